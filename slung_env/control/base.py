@@ -20,6 +20,8 @@ class ControlOutput(NamedTuple):
         ok: False when the controller had to fall back (singularity, solver failure, ...).
         message: empty when ok, else a human-readable reason.
         diagnostics: controller-specific typed record (e.g. projection info), or None.
+        thrust_rate_w: optional (2, 3) du/dt (N/s) for the inner loop's body-rate
+            feed-forward (the DEA's extended state provides it), or None.
     """
 
     thrust_w: np.ndarray
@@ -27,6 +29,7 @@ class ControlOutput(NamedTuple):
     ok: bool = True
     message: str = ""
     diagnostics: Any = None
+    thrust_rate_w: np.ndarray | None = None
 
 
 class Controller(Protocol):

@@ -31,9 +31,12 @@ import numpy as np
 from slung_env.model.params import SystemParams
 
 __all__ = ["build_model", "build_mjcf", "rotor_positions_b", "rotor_yaw_signs",
-           "hover_rotor_thrusts", "HOVER_PAYLOAD_POS_M"]
+           "hover_rotor_thrusts", "HOVER_PAYLOAD_POS_M", "TAUT_STRETCH_M"]
 
 HOVER_PAYLOAD_POS_M = (0.0, 0.0, 1.5)
+# UAVs of the keyframe sit this far beyond the cable length so that the tendon limits
+# are engaged at t = 0 (the static stretch at hover is ~0.8 um with the default solref).
+TAUT_STRETCH_M = 1e-6
 
 
 def rotor_positions_b(arm_length_m: float) -> np.ndarray:
@@ -86,7 +89,7 @@ def build_mjcf(params: SystemParams) -> str:
     tendons = []
     actuators = []
     for i, uav in enumerate(params.uavs):
-        pos = p_l + params.cable_length_m[i] * q_hover[i]
+        pos = p_l + (params.cable_length_m[i] + TAUT_STRETCH_M) * q_hover[i]
         quat = _hover_uav_quat(u_hover[i])
         rotors = rotor_positions_b(uav.arm_length_m)
         arm = uav.arm_length_m
@@ -128,7 +131,8 @@ def build_mjcf(params: SystemParams) -> str:
     # Hover keyframe: free joints (pos + quat) of payload, uav0, uav1; rotor states.
     qpos = [*p_l, 1, 0, 0, 0]
     for i in range(2):
-        qpos += [*(p_l + params.cable_length_m[i] * q_hover[i]), *_hover_uav_quat(u_hover[i])]
+        qpos += [*(p_l + (params.cable_length_m[i] + TAUT_STRETCH_M) * q_hover[i]),
+                 *_hover_uav_quat(u_hover[i])]
     act = hover_rotor_thrusts(params).ravel()
 
     return f"""<mujoco model="slung_load">

@@ -21,7 +21,7 @@ import mujoco
 import numpy as np
 from numba import njit
 
-from slung_env.model.mjcf import build_model, rotor_positions_b, rotor_yaw_signs
+from slung_env.model.mjcf import TAUT_STRETCH_M, build_model, rotor_positions_b, rotor_yaw_signs
 from slung_env.model.params import SystemParams
 from slung_env.sim.disturbances import DisturbanceConfig, WindProcess
 from slung_env.sim.inner_loop import attitude_control, mixer_matrix
@@ -336,7 +336,7 @@ class Simulator:
         w = np.asarray(cable_omega_w, dtype=float)
         p = np.asarray(payload_pos_w, dtype=float)
         v = np.asarray(payload_vel_w, dtype=float)
-        lengths = self.params.cable_length_m
+        lengths = self.params.cable_length_m + TAUT_STRETCH_M
         d.qpos[self._payload_qadr:self._payload_qadr + 3] = p
         d.qvel[self._payload_vadr:self._payload_vadr + 3] = v
         for i in range(2):

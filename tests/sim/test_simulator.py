@@ -24,8 +24,8 @@ def test_hover_keyframe_holds_with_hover_thrusts():
     assert np.linalg.norm(s.payload_pos_w - s0.payload_pos_w) < 0.01
     expected = params.payload.mass_kg * params.gravity_m_s2 / (2 * math.cos(math.radians(45)))
     assert expected == pytest.approx(2.22, abs=0.005)
-    # After the first physics steps engage the cable limits, tension is at its static value.
-    np.testing.assert_allclose(np.array(tensions[10:]), expected, rtol=0.02)
+    # The keyframe starts taut: tension is at its static value from t = 0.
+    np.testing.assert_allclose(np.array([s0.tension_n, *tensions]), expected, rtol=0.02)
     assert not s.slack.any()
 
 

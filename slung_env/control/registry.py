@@ -1,0 +1,59 @@
+"""Controllers by name, each built from the model parameters and an optional config."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from slung_env.control.base import Controller
+from slung_env.model.params import SystemParams
+
+__all__ = ["CONTROLLER_NAMES", "make_controller", "load_controller_config", "CONFIG_DIR"]
+
+CONFIG_DIR = Path(__file__).resolve().parents[2] / "configs" / "controllers"
+
+
+def _hover_pd(params: SystemParams, config: Mapping[str, Any]) -> Controller:
+    from slung_env.control.hover_pd import HoverPD
+    return HoverPD(params, **config)
+
+
+def _dea_nominal(params: SystemParams, config: Mapping[str, Any]) -> Controller:
+    from slung_env.control.dea import DEAController, DEAGains
+    return DEAController(params, DEAGains.from_dict(config) if config else None)
+
+
+_FACTORIES: dict[str, Callable[[SystemParams, Mapping[str, Any]], Controller]] = {
+    "hover-pd": _hover_pd,
+    "dea-nominal": _dea_nominal,
+}
+# Config file of each controller under configs/controllers (None: no file).
+_CONFIG_FILES = {"hover-pd": None, "dea-nominal": "dea.yaml"}
+
+CONTROLLER_NAMES: tuple[str, ...] = tuple(_FACTORIES)
+
+
+def load_controller_config(name: str, path: str | Path | None = None) -> dict[str, Any]:
+    """The controller's YAML config (``configs/controllers/...``), or {} if it has none."""
+    if path is None:
+        file = _CONFIG_FILES.get(name)
+        if file is None:
+            return {}
+        path = CONFIG_DIR / file
+    with open(path) as f:
+        data = yaml.safe_load(f) or {}
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: a controller config must be a mapping; got {data!r}")
+    return data
+
+
+def make_controller(name: str, params: SystemParams,
+                    config: Mapping[str, Any] | None = None) -> Controller:
+    """Build controller ``name``; ``config`` defaults to its YAML file's content."""
+    if name not in _FACTORIES:
+        raise ValueError(f"unknown controller {name!r}; available: {', '.join(CONTROLLER_NAMES)}")
+    cfg = load_controller_config(name) if config is None else dict(config)
+    return _FACTORIES[name](params, cfg)

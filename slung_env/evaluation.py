@@ -1,0 +1,41 @@
+"""Evaluate a controller on a named scenario: the function behind scripts/evaluate.py."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from slung_env.control.registry import make_controller
+from slung_env.metrics import summarize
+from slung_env.model.params import SystemParams
+from slung_env.runner import RunLog, run_closed_loop
+from slung_env.scenarios.scenario import ScenarioSpec, load_scenario
+from slung_env.sim.simulator import Simulator
+
+__all__ = ["evaluate"]
+
+
+def evaluate(controller: str, scenario: str | ScenarioSpec, seed: int = 0,
+             params: SystemParams | None = None,
+             controller_config: dict[str, Any] | None = None) -> tuple[dict[str, Any], RunLog]:
+    """Run ``controller`` on ``scenario`` and summarise it (SPEC 10 metrics).
+
+    Args:
+        controller: a name from ``slung_env.control.registry.CONTROLLER_NAMES``.
+        scenario: a scenario name (``configs/scenarios``) or a ``ScenarioSpec``.
+        seed: seeds disturbances and noise.
+        params: the controller's model parameters (default ``SystemParams()``); the
+            simulator uses them with the scenario's mismatch applied.
+
+    Returns:
+        (summary dict in the SPEC 12 layout, the run's log).
+    """
+    model_params = params or SystemParams()
+    spec = scenario if isinstance(scenario, ScenarioSpec) else load_scenario(scenario)
+    ctrl = make_controller(controller, model_params, controller_config)
+    sim = Simulator(spec.sim_params(model_params), spec.disturbances)
+    log = run_closed_loop(ctrl, spec.make_reference(), sim, model_params, scenario=spec.name,
+                          seed=seed, initial_offset_m=spec.initial_offset_m)
+    summary = summarize(log, model_params)
+    summary["controller"] = controller
+    summary["seed"] = seed
+    return summary, log

@@ -1,0 +1,131 @@
+"""Named scenarios: a reference plus disturbances and model mismatch, from YAML.
+
+A scenario file (``configs/scenarios/NAME.yaml``) looks like::
+
+    description: staircase with gusts and a heavier payload than modelled
+    reference: {name: staircase}          # + any reference overrides
+    disturbances:                          # optional, see slung_env.sim.disturbances
+      wind: {mean_m_s: [1.0, 0.0, 0.0], gust_std_m_s: 1.0, gust_time_constant_s: 0.5}
+      noise: {position_m: 0.005}
+      rotor_efficiency: [1.0, 1.0]
+    mismatch: {payload_mass_kg: 0.45}      # true simulator values; the controller keeps its model
+    initial_offset_m: [0.0, 0.0, 0.0]
+
+Unknown keys are errors (naming the key and the file).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from slung_env.model.params import SystemParams
+from slung_env.scenarios.references import PayloadReference, make_reference
+from slung_env.sim.disturbances import DisturbanceConfig, NoiseConfig, WindConfig, mismatched
+
+__all__ = ["ScenarioSpec", "load_scenario", "scenario_names", "SCENARIO_DIR"]
+
+SCENARIO_DIR = Path(__file__).resolve().parents[2] / "configs" / "scenarios"
+
+
+@dataclasses.dataclass(frozen=True)
+class ScenarioSpec:
+    """A fully specified evaluation scenario.
+
+    Attributes:
+        name: scenario name.
+        description: one line for tables.
+        reference_name: payload reference (``hover``, ``staircase``, ``figure8``).
+        reference_options: overrides passed to ``make_reference``.
+        disturbances: simulator-side disturbances.
+        payload_mass_kg: true payload mass in the simulator (None: as modelled).
+        cable_length_m: true cable lengths in the simulator (None: as modelled).
+        initial_offset_m: (3,) initial payload offset from the reference (m).
+    """
+
+    name: str
+    description: str = ""
+    reference_name: str = "hover"
+    reference_options: Mapping[str, Any] = dataclasses.field(default_factory=dict)
+    disturbances: DisturbanceConfig = DisturbanceConfig()
+    payload_mass_kg: float | None = None
+    cable_length_m: tuple[float, float] | None = None
+    initial_offset_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def make_reference(self) -> PayloadReference:
+        return make_reference(self.reference_name, **dict(self.reference_options))
+
+    def sim_params(self, model_params: SystemParams) -> SystemParams:
+        """The simulator's (true) parameters given the controller's model."""
+        return mismatched(model_params, self.payload_mass_kg, self.cable_length_m)
+
+
+def _only(data: Mapping[str, Any], allowed: set[str], where: str) -> None:
+    if not isinstance(data, Mapping):
+        raise ValueError(f"{where} must be a mapping; got {data!r}")
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise ValueError(f"{where}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+
+
+def _tuples(d: Mapping[str, Any]) -> dict[str, Any]:
+    return {k: tuple(v) if isinstance(v, list) else v for k, v in d.items()}
+
+
+def _dataclass_from(cls: type, data: Mapping[str, Any], where: str) -> Any:
+    _only(data, {f.name for f in dataclasses.fields(cls)}, where)
+    return cls(**_tuples(data))
+
+
+def scenario_from_dict(name: str, data: Mapping[str, Any], where: str = "") -> ScenarioSpec:
+    """Parse and validate one scenario mapping."""
+    where = where or name
+    _only(data, {"description", "reference", "disturbances", "mismatch", "initial_offset_m"},
+          where)
+    ref = dict(data.get("reference", {"name": "hover"}))
+    if "name" not in ref:
+        raise ValueError(f"{where}: reference.name is required")
+    ref_name = ref.pop("name")
+    dist = data.get("disturbances", {}) or {}
+    _only(dist, {"wind", "noise", "rotor_efficiency"}, f"{where}: disturbances")
+    disturbances = DisturbanceConfig(
+        wind=_dataclass_from(WindConfig, dist.get("wind", {}) or {}, f"{where}: wind"),
+        noise=_dataclass_from(NoiseConfig, dist.get("noise", {}) or {}, f"{where}: noise"),
+        rotor_efficiency=tuple(dist.get("rotor_efficiency", (1.0, 1.0))),
+    )
+    mis = data.get("mismatch", {}) or {}
+    _only(mis, {"payload_mass_kg", "cable_length_m"}, f"{where}: mismatch")
+    spec = ScenarioSpec(
+        name=name,
+        description=str(data.get("description", "")),
+        reference_name=ref_name,
+        reference_options=_tuples(ref),
+        disturbances=disturbances,
+        payload_mass_kg=mis.get("payload_mass_kg"),
+        cable_length_m=tuple(mis["cable_length_m"]) if "cable_length_m" in mis else None,
+        initial_offset_m=tuple(data.get("initial_offset_m", (0.0, 0.0, 0.0))),
+    )
+    spec.make_reference()  # validate the reference options now, not mid-run
+    return spec
+
+
+def scenario_names(directory: Path = SCENARIO_DIR) -> tuple[str, ...]:
+    """Names of the scenario files in ``directory``."""
+    return tuple(sorted(p.stem for p in Path(directory).glob("*.yaml")))
+
+
+def load_scenario(name_or_path: str | Path, directory: Path = SCENARIO_DIR) -> ScenarioSpec:
+    """Load ``configs/scenarios/NAME.yaml`` (or a YAML file path)."""
+    path = Path(name_or_path)
+    if path.suffix not in (".yaml", ".yml"):
+        path = Path(directory) / f"{name_or_path}.yaml"
+    if not path.is_file():
+        raise ValueError(f"unknown scenario {str(name_or_path)!r}; available: "
+                         f"{', '.join(scenario_names(directory))}")
+    with open(path) as f:
+        data = yaml.safe_load(f) or {}
+    return scenario_from_dict(path.stem, data, where=str(path))
