@@ -26,12 +26,18 @@ def _dea_nominal(params: SystemParams, config: Mapping[str, Any]) -> Controller:
     return DEAController(params, DEAGains.from_dict(config) if config else None)
 
 
+def _pd(params: SystemParams, config: Mapping[str, Any]) -> Controller:
+    from slung_env.control.pd import CascadedPD, PDGains
+    return CascadedPD(params, PDGains.from_dict(config))
+
+
 _FACTORIES: dict[str, Callable[[SystemParams, Mapping[str, Any]], Controller]] = {
     "hover-pd": _hover_pd,
     "dea-nominal": _dea_nominal,
+    "pd": _pd,
 }
 # Config file of each controller under configs/controllers (None: no file).
-_CONFIG_FILES = {"hover-pd": None, "dea-nominal": "dea.yaml"}
+_CONFIG_FILES = {"hover-pd": None, "dea-nominal": "dea.yaml", "pd": "pd.yaml"}
 
 CONTROLLER_NAMES: tuple[str, ...] = tuple(_FACTORIES)
 
