@@ -31,7 +31,7 @@ import numpy as np
 from slung_env.model.params import SystemParams
 
 __all__ = ["build_model", "build_mjcf", "rotor_positions_b", "rotor_yaw_signs",
-           "hover_rotor_thrusts", "HOVER_PAYLOAD_POS_M", "TAUT_STRETCH_M"]
+           "hover_rotor_thrusts", "hover_uav_quat", "HOVER_PAYLOAD_POS_M", "TAUT_STRETCH_M"]
 
 HOVER_PAYLOAD_POS_M = (0.0, 0.0, 1.5)
 # UAVs of the keyframe sit this far beyond the cable length so that the tendon limits
@@ -59,7 +59,7 @@ def hover_rotor_thrusts(params: SystemParams) -> np.ndarray:
     return np.repeat(np.linalg.norm(u, axis=1)[:, None] / 4.0, 4, axis=1)
 
 
-def _hover_uav_quat(u_w: np.ndarray) -> np.ndarray:
+def hover_uav_quat(u_w: np.ndarray) -> np.ndarray:
     """Unit quaternion (w, x, y, z) whose body z axis is along u_w, yaw zero (minimal tilt)."""
     b3 = u_w / np.linalg.norm(u_w)
     axis = np.cross([0.0, 0.0, 1.0], b3)
@@ -90,7 +90,7 @@ def build_mjcf(params: SystemParams) -> str:
     actuators = []
     for i, uav in enumerate(params.uavs):
         pos = p_l + (params.cable_length_m[i] + TAUT_STRETCH_M) * q_hover[i]
-        quat = _hover_uav_quat(u_hover[i])
+        quat = hover_uav_quat(u_hover[i])
         rotors = rotor_positions_b(uav.arm_length_m)
         arm = uav.arm_length_m
         rotor_sites = "\n".join(
@@ -132,7 +132,7 @@ def build_mjcf(params: SystemParams) -> str:
     qpos = [*p_l, 1, 0, 0, 0]
     for i in range(2):
         qpos += [*(p_l + (params.cable_length_m[i] + TAUT_STRETCH_M) * q_hover[i]),
-                 *_hover_uav_quat(u_hover[i])]
+                 *hover_uav_quat(u_hover[i])]
     act = hover_rotor_thrusts(params).ravel()
 
     return f"""<mujoco model="slung_load">

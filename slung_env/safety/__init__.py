@@ -1,0 +1,32 @@
+"""Safety layer: constraint rows and the QP projection (the only package using piqp/daqp).
+
+``SafetyProjector(params, config).project(state, u_proposed, H=None) -> (u_safe, info)``
+projects a proposed thrust command (a controller's or a learned policy's) onto the
+payload layer's safe set; see ``slung_env.safety.projection`` for the QP, the solver
+scaling and the fallback chain, and ``slung_env.safety.constraints`` for the rows and the
+polyhedral thrust approximation.
+"""
+
+from slung_env.safety.constraints import (
+    ConstraintGroup,
+    ConstraintRow,
+    PayloadConstraints,
+    ThrustPolyhedron,
+)
+from slung_env.safety.projection import (
+    ProjectionConfig,
+    ProjectionInfo,
+    ProjectionStatus,
+    SafetyProjector,
+)
+
+__all__ = [
+    "ConstraintGroup",
+    "ConstraintRow",
+    "PayloadConstraints",
+    "ThrustPolyhedron",
+    "ProjectionConfig",
+    "ProjectionInfo",
+    "ProjectionStatus",
+    "SafetyProjector",
+]

@@ -104,6 +104,24 @@ def _read_state(qpos, qvel, act, payload_qadr, payload_vadr, uav_qadr, uav_vadr,
 
 
 @njit(cache=True)
+def _all_finite(x):
+    for v in x.ravel():
+        if not np.isfinite(v):
+            return False
+    return True
+
+
+@njit(cache=True)
+def _any_changed(a, b):
+    """True if the int arrays differ (numba: ~1 us vs ~10 us for np.array_equal)."""
+    changed = False
+    for k in range(a.shape[0]):
+        if a[k] != b[k]:
+            changed = True
+    return changed
+
+
+@njit(cache=True)
 def _tendon_limit_forces(efc_type, efc_id, efc_force, tendon_ids, out):
     """Constraint force of each cable's tendon-limit row (0 when the row is absent)."""
     out[0] = 0.0
@@ -234,7 +252,7 @@ class Simulator:
         qpos, qvel, ctrl = d.qpos, d.qvel, d.ctrl
         u_sub = self._u_sub
         dt = self.physics_dt_s
-        interpolate = bool(self._du.any())
+        interpolate = thrust_rate_w is not None and self.body_rate_feedforward
         u_sub[:] = self._u
         for k in range(self.substeps):
             if interpolate and k:
@@ -304,8 +322,8 @@ class Simulator:
 
     def _check_warnings(self) -> None:
         # The vectorised read (d.warning.number) costs ~0.5 us; iterating the list ~80 us.
-        counts = np.asarray(self.data.warning.number)
-        if not np.array_equal(counts, self._warning_counts):
+        counts = self.data.warning.number
+        if _any_changed(counts, self._warning_counts):
             names = [mujoco.mjtWarning(k).name for k in np.flatnonzero(counts
                                                                       != self._warning_counts)]
             self._warning_counts[:] = counts
@@ -316,7 +334,7 @@ class Simulator:
     def _check_finite(name: str, x: np.ndarray, shape: tuple[int, ...]) -> None:
         if x.shape != shape:
             raise SimulatorError(f"{name} must have shape {shape}; got {x.shape}")
-        if not np.all(np.isfinite(x)):
+        if not _all_finite(x):
             bad = tuple(int(k) for k in np.argwhere(~np.isfinite(x))[0])
             raise SimulatorError(f"{name}{list(bad)} must be finite; got {float(x[bad])}")
 

@@ -1,0 +1,200 @@
+"""Benchmark the envs through ``gymnasium.make`` with random actions (SPEC 11, 12).
+
+    python scripts/bench_env.py [--steps 4000] [--repeats 5] [--json OUT]
+
+Measures env steps/s (median over repeats) of
+
+- ``raw``: ``gym.make("SlungLoad-v0")`` (thrust mode, hover scenario),
+- ``shielded``: the same wrapped in ``SafetyProjection`` (piqp, the default backend;
+  ``shielded_daqp`` with the daqp backend),
+- ``residual``: ``action_mode="residual"`` on each available base controller (hover-pd,
+  dea-nominal, at-dea, ...); ``residual_steps_per_s`` is the env's default base (the best
+  registered one that can be built), whose own cost is included,
+- ``multi_agent``: the PettingZoo parallel env,
+
+plus ``reset()`` times (plain, and with payload-mass / cable-length randomisation, which
+edits the compiled model in place). Actions are drawn up front from a seeded generator,
+so the figures are env cost only; episodes that end are reset outside the timed steps
+(``*_with_resets`` includes them). Never asserted in tests (SPEC 11).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import statistics
+import time
+from collections.abc import Callable
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import slung_env  # noqa: F401  (registers SlungLoad-v0)
+from slung_env.control.registry import CONTROLLER_NAMES
+from slung_env.envs.core import BASE_CONTROLLER_PREFERENCE, default_base_controller
+from slung_env.envs.multi_agent import parallel_env
+from slung_env.wrappers import SafetyProjection
+
+TARGETS = {"raw_steps_per_s": 6000.0, "shielded_steps_per_s": 4000.0,
+           "residual_steps_per_s": 3000.0}
+
+
+def _time_gym(make: Callable[[], gym.Env], steps: int, repeats: int, seed: int = 0
+              ) -> dict[str, Any]:
+    env = make()
+    rng = np.random.default_rng(seed)
+    shape = env.action_space.shape
+    rates, rates_resets, resets = [], [], []
+    env.reset(seed=seed)
+    for _ in range(50):  # warm-up: numba dispatch, solver set-up
+        env.step(rng.uniform(-1, 1, shape).astype(np.float32))
+    for r in range(repeats):
+        actions = rng.uniform(-1, 1, (steps, *shape)).astype(np.float32)
+        env.reset(seed=seed + r)
+        step_time = reset_time = 0.0
+        episodes = 0
+        for k in range(steps):
+            t0 = time.perf_counter()
+            _, _, terminated, truncated, _ = env.step(actions[k])
+            t1 = time.perf_counter()
+            step_time += t1 - t0
+            if terminated or truncated:
+                env.reset()
+                reset_time += time.perf_counter() - t1
+                episodes += 1
+        rates.append(steps / step_time)
+        rates_resets.append(steps / (step_time + reset_time))
+        if episodes:
+            resets.append(reset_time / episodes)
+    env.close()
+    return {"steps_per_s": statistics.median(rates),
+            "steps_per_s_with_resets": statistics.median(rates_resets),
+            "all_runs_steps_per_s": rates,
+            "reset_ms_median": 1e3 * statistics.median(resets) if resets else None}
+
+
+def _time_parallel(steps: int, repeats: int, seed: int = 0) -> dict[str, Any]:
+    env = parallel_env()
+    rng = np.random.default_rng(seed)
+    rates = []
+    env.reset(seed=seed)
+    for r in range(repeats):
+        actions = rng.uniform(-1, 1, (steps, 2, 3)).astype(np.float32)
+        env.reset(seed=seed + r)
+        step_time = 0.0
+        for k in range(steps):
+            act = {"uav_0": actions[k, 0], "uav_1": actions[k, 1]}
+            t0 = time.perf_counter()
+            _, _, term, trunc, _ = env.step(act)
+            step_time += time.perf_counter() - t0
+            if term["uav_0"] or trunc["uav_0"]:
+                env.reset()
+        rates.append(steps / step_time)
+    env.close()
+    return {"steps_per_s": statistics.median(rates), "all_runs_steps_per_s": rates}
+
+
+def _time_resets(make: Callable[[], gym.Env], n: int = 2000) -> float:
+    env = make()
+    env.reset(seed=0)
+    times = []
+    for k in range(n):
+        t0 = time.perf_counter()
+        env.reset(seed=k)
+        times.append(time.perf_counter() - t0)
+    env.close()
+    return 1e3 * statistics.median(times)
+
+
+def bench(steps: int, repeats: int) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    raw = _time_gym(lambda: gym.make("SlungLoad-v0"), steps, repeats)
+    out["raw_steps_per_s"] = raw["steps_per_s"]
+    shielded = _time_gym(lambda: SafetyProjection(gym.make("SlungLoad-v0")), steps, repeats)
+    out["shielded_steps_per_s"] = shielded["steps_per_s"]
+    shielded_daqp = _time_gym(lambda: SafetyProjection(gym.make("SlungLoad-v0"),
+                                                       {"backend": "daqp"}), steps, repeats)
+    out["shielded_daqp_steps_per_s"] = shielded_daqp["steps_per_s"]
+
+    residual: dict[str, Any] = {}
+    for name in BASE_CONTROLLER_PREFERENCE[::-1]:
+        if name not in CONTROLLER_NAMES:
+            continue
+        # Its YAML config first; if that cannot be built (a controller still under
+        # construction), its class defaults, labelled as such.
+        for config, label in ((None, name), ({}, f"{name} (class defaults)")):
+            try:
+                r = _time_gym(lambda n=name, c=config: gym.make(
+                    "SlungLoad-v0", action_mode="residual", base_controller=n,
+                    base_controller_config=c), steps, repeats)
+            except Exception as exc:  # report, do not stop the run
+                residual[label] = {"steps_per_s": None, "error": f"{type(exc).__name__}: {exc}"}
+                continue
+            residual[label] = {"steps_per_s": r["steps_per_s"],
+                               "steps_per_s_with_resets": r["steps_per_s_with_resets"]}
+            break
+    default = default_base_controller()
+    out["residual_base"] = default
+    out["residual_steps_per_s"] = residual.get(default, {}).get("steps_per_s")
+    if out["residual_steps_per_s"] is None:  # the default base does not build right now
+        for name in BASE_CONTROLLER_PREFERENCE:
+            for label in (name, f"{name} (class defaults)"):
+                if residual.get(label, {}).get("steps_per_s") is not None:
+                    out["residual_base"] = label
+                    out["residual_steps_per_s"] = residual[label]["steps_per_s"]
+                    break
+            if out["residual_base"] != default:
+                break
+    out["residual_by_base"] = residual
+
+    out["multi_agent_steps_per_s"] = _time_parallel(steps, repeats)["steps_per_s"]
+    out["reset_ms"] = {
+        "plain": _time_resets(lambda: gym.make("SlungLoad-v0")),
+        "randomized_mass_length_wind": _time_resets(lambda: gym.make(
+            "SlungLoad-v0", randomization={"payload_mass_kg": (0.25, 0.45),
+                                           "cable_length_m": (0.9, 1.1),
+                                           "wind_speed_m_s": (0.0, 2.0),
+                                           "initial_offset_m": (0.2, 0.2, 0.2)})),
+        "residual_hover_pd": _time_resets(lambda: gym.make(
+            "SlungLoad-v0", action_mode="residual", base_controller="hover-pd")),
+    }
+    out["raw_steps_per_s_with_resets"] = raw["steps_per_s_with_resets"]
+    out["shielded_steps_per_s_with_resets"] = shielded["steps_per_s_with_resets"]
+    out["all_runs"] = {"raw": raw["all_runs_steps_per_s"],
+                       "shielded": shielded["all_runs_steps_per_s"]}
+    out["targets"] = TARGETS
+    out["steps"] = steps
+    out["repeats"] = repeats
+    out["python"] = platform.python_version()
+    out["machine"] = platform.machine()
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--steps", type=int, default=4000)
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--json", type=str, default=None, help="write the figures to this file")
+    args = ap.parse_args()
+    r = bench(args.steps, args.repeats)
+    for key, target in TARGETS.items():
+        v = r[key]
+        shown = "n/a" if v is None else f"{v:,.0f}"
+        note = f", base {r['residual_base']}" if key == "residual_steps_per_s" else ""
+        print(f"{key:24s} {shown:>8s}  (target >= {target:,.0f}{note})")
+    print(f"{'shielded (daqp)':24s} {r['shielded_daqp_steps_per_s']:>8,.0f}")
+    print(f"{'multi-agent parallel':24s} {r['multi_agent_steps_per_s']:>8,.0f}")
+    for name, v in r["residual_by_base"].items():
+        s = "error: " + v["error"] if v.get("steps_per_s") is None else f"{v['steps_per_s']:,.0f}"
+        print(f"  residual on {name:28s} {s}")
+    print("reset (ms, median): " + ", ".join(f"{k} {v:.3f}" for k, v in r["reset_ms"].items()))
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(r, f, indent=2)
+
+
+if __name__ == "__main__":
+    main()

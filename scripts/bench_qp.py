@@ -1,0 +1,175 @@
+"""Benchmark the QP safety projection (SPEC 6 / 11: QP mean <= 50 us, <= 15 iterations).
+
+Three workloads, each a few thousand (state, proposed command) pairs, identical for every
+backend:
+
+* ``hover``: hover formation with the cable directions tilted by up to 5 deg, |w_i| <= 0.3
+  rad/s, proposals = hover thrust + Gaussian noise of 1, 5 or 15 N per axis.
+* ``perturbed``: cable angles 10-80 deg from vertical, any azimuth, |w_i| <= 2 rad/s,
+  proposals = hover + perturbations from 1e-2 to 3e2 N (1 in 5 a raw random vector of up to
+  60 N per axis, like an untrained policy): independent cycles, no useful warm start.
+* ``sequence``: consecutive 200 Hz cycles (15 s at 3000 cycles) of a smoothly varying
+  state (cables swinging +-15-25 deg around the formation) and proposal (hover + ~12 N
+  per axis, sums of sinusoids): the control-loop case, where daqp's warm start from the
+  previous active set pays off.
+
+Printed per backend and workload: the share of cycles that needed the solver (the others take
+the feasible fast path), solver time (update + solve + polish, wall clock) and iterations over
+the cycles that called it, the whole ``project()`` call over all cycles, and the fallbacks.
+
+    python scripts/bench_qp.py [--cycles 3000] [--seed 0] [--backends piqp daqp] [--json OUT]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+
+import numpy as np
+
+from slung_env.model import SystemParams
+from slung_env.safety import ProjectionConfig, SafetyProjector
+
+
+def _unit(theta: float, phi: float) -> np.ndarray:
+    return np.array([math.sin(theta) * math.cos(phi), math.sin(theta) * math.sin(phi),
+                     math.cos(theta)])
+
+
+def _perp(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    return v - (v @ q) * q
+
+
+def make_workload(name: str, n: int, params: SystemParams, rng: np.random.Generator,
+                  ) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """``n`` tuples (q (2, 3), w (2, 3), u_proposed (2, 3) N) of the named workload."""
+    hover_q, hover_u = params.hover_cable_dirs, params.hover_thrusts_w()
+    out = []
+    if name == "hover":
+        for _ in range(n):
+            q = hover_q + rng.normal(scale=math.radians(5.0) / math.sqrt(3), size=(2, 3))
+            q /= np.linalg.norm(q, axis=1, keepdims=True)
+            w = np.stack([_perp(q[i], rng.normal(size=3)) for i in range(2)])
+            w *= rng.uniform(0, 0.3, size=(2, 1)) / np.linalg.norm(w, axis=1, keepdims=True)
+            u = hover_u + rng.normal(scale=rng.choice([1.0, 5.0, 15.0]), size=(2, 3))
+            out.append((q, w, u))
+    elif name == "perturbed":
+        for _ in range(n):
+            q = np.stack([_unit(math.radians(rng.uniform(10, 80)), rng.uniform(0, 2 * math.pi))
+                          for _ in range(2)])
+            w = np.stack([_perp(q[i], rng.normal(size=3)) for i in range(2)])
+            w *= rng.uniform(0, 2.0, size=(2, 1)) / np.linalg.norm(w, axis=1, keepdims=True)
+            d = rng.uniform(-1, 1, size=(2, 3))
+            u = d * 60.0 if rng.integers(5) == 0 else hover_u + 10 ** rng.uniform(-2, 2.5) * d
+            out.append((q, w, u))
+    elif name == "sequence":
+        # Smooth signals: sums of sinusoids (0.3-3 rad/s for the cables, 0.5-8 rad/s for
+        # the proposal), so that w = q x dq is analytic and |w| stays ~1 rad/s.
+        dt = 1.0 / params.rates.control_hz
+        half = math.radians(params.formation_half_angle_deg)
+        k = 4
+        om_q = rng.uniform(0.3, 3.0, size=(4, k))
+        ph_q = rng.uniform(0, 2 * math.pi, size=(4, k))
+        amp_q = np.array([0.25, 0.4, 0.25, 0.4])[:, None] / k * 2  # rad
+        om_u = rng.uniform(0.5, 8.0, size=(6, k))
+        ph_u = rng.uniform(0, 2 * math.pi, size=(6, k))
+        for step in range(n):
+            t = step * dt
+            ang = (amp_q * np.sin(om_q * t + ph_q)).sum(axis=1)
+            dang = (amp_q * om_q * np.cos(om_q * t + ph_q)).sum(axis=1)
+            q, w = np.empty((2, 3)), np.empty((2, 3))
+            for i, (base_phi) in enumerate((math.pi, 0.0)):
+                th, ph = half + ang[2 * i], base_phi + ang[2 * i + 1]
+                dth, dph = dang[2 * i], dang[2 * i + 1]
+                q[i] = _unit(th, ph)
+                dq = (np.array([math.cos(th) * math.cos(ph), math.cos(th) * math.sin(ph),
+                                -math.sin(th)]) * dth
+                      + np.array([-math.sin(th) * math.sin(ph), math.sin(th) * math.cos(ph),
+                                  0.0]) * dph)
+                w[i] = np.cross(q[i], dq)
+            du = (12.0 / math.sqrt(k) * np.sin(om_u * t + ph_u)).sum(axis=1).reshape(2, 3)
+            out.append((q, w, hover_u + du))
+    else:
+        raise ValueError(f"unknown workload {name!r}; allowed: hover, perturbed, sequence")
+    return out
+
+
+def _stats(x: np.ndarray) -> dict[str, float]:
+    if x.size == 0:
+        return {"median": float("nan"), "mean": float("nan"), "p99": float("nan"),
+                "max": float("nan")}
+    return {"median": float(np.median(x)), "mean": float(np.mean(x)),
+            "p99": float(np.percentile(x, 99)), "max": float(np.max(x))}
+
+
+def run_benchmark(cycles: int = 3000, seed: int = 0,
+                  backends: tuple[str, ...] = ("piqp", "daqp"),
+                  workloads: tuple[str, ...] = ("hover", "perturbed", "sequence"),
+                  params: SystemParams | None = None) -> dict:
+    """Time ``SafetyProjector.project`` on each workload and backend; returns nested dicts."""
+    params = SystemParams() if params is None else params
+    offsets = {"hover": 0, "perturbed": 1, "sequence": 2}  # same data whatever the selection
+    data = {wl: make_workload(wl, cycles, params, np.random.default_rng(seed + offsets[wl]))
+            for wl in workloads}
+    results: dict = {}
+    for backend in backends:
+        results[backend] = {}
+        for wl, samples in data.items():
+            proj = SafetyProjector(params, ProjectionConfig(backend=backend))
+            call_us, solve_us, iters, statuses = [], [], [], []
+            for q, w, u in samples:
+                t0 = time.perf_counter()
+                _, info = proj.project((q, w), u)
+                call_us.append((time.perf_counter() - t0) * 1e6)
+                statuses.append(info.status.value)
+                if info.solver_status != "skipped":
+                    solve_us.append(info.solve_time_s * 1e6)
+                    iters.append(info.iterations)
+            it = np.array(iters, dtype=float)
+            results[backend][wl] = {
+                "cycles": len(samples),
+                "qp_share": len(solve_us) / len(samples),
+                "solve_us": _stats(np.array(solve_us)),
+                "iterations": {"mean": float(it.mean()) if it.size else float("nan"),
+                               "max": int(it.max()) if it.size else 0},
+                "project_us": _stats(np.array(call_us)),
+                "status": {s: statuses.count(s) for s in sorted(set(statuses))},
+            }
+    return results
+
+
+def print_results(results: dict) -> None:
+    head = (f"{'backend':7} {'workload':10} {'QP%':>5} | {'solve us: median':>16} {'mean':>6} "
+            f"{'p99':>6} | {'iter mean':>9} {'max':>4} | {'project() us: median':>20} "
+            f"{'mean':>6} {'p99':>6} | status")
+    print(head)
+    print("-" * len(head))
+    for backend, per in results.items():
+        for wl, r in per.items():
+            s, p, it = r["solve_us"], r["project_us"], r["iterations"]
+            print(f"{backend:7} {wl:10} {100 * r['qp_share']:5.1f} | {s['median']:16.1f} "
+                  f"{s['mean']:6.1f} {s['p99']:6.1f} | {it['mean']:9.2f} {it['max']:4d} | "
+                  f"{p['median']:20.1f} {p['mean']:6.1f} {p['p99']:6.1f} | {r['status']}")
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cycles", type=int, default=3000, help="cycles per workload")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--backends", nargs="+", default=["piqp", "daqp"],
+                    choices=["piqp", "daqp"])
+    ap.add_argument("--workloads", nargs="+", default=["hover", "perturbed", "sequence"],
+                    choices=["hover", "perturbed", "sequence"])
+    ap.add_argument("--json", metavar="OUT", help="also write the figures as JSON")
+    args = ap.parse_args(argv)
+    results = run_benchmark(args.cycles, args.seed, tuple(args.backends), tuple(args.workloads))
+    print_results(results)
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump(results, fh, indent=2)
+
+
+if __name__ == "__main__":
+    main()

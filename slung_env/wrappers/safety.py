@@ -1,0 +1,158 @@
+"""Safety projection of learned commands, for the Gymnasium and the PettingZoo env.
+
+``SafetyProjection(env)`` installs a command hook in the env's ``SlungLoadCore``: after the
+env has mapped the action(s) to thrust vectors (thrust or residual mode, either API), the
+proposed command of **both** vehicles is projected jointly by ``SafetyProjector`` (the
+tension constraints couple them through the payload), with the measured state the command
+is computed for. The wrapper itself adds no mapping code; it is ``certify(state, proposed)
+-> (action, info)`` in safe-control-gym's terms.
+
+Reported every step in ``info["safety"]`` (per agent in the parallel API):
+
+| key | meaning |
+|---|---|
+| ``correction_norm_n`` | ``|u* - u_nom|`` (N) |
+| ``status`` | ``"solved"``, ``"relaxed"``, ``"clipped"`` or ``"invalid_input"`` |
+| ``solved`` | the full QP's optimum was applied (incl. the already-feasible fast path) |
+| ``fallback`` | None, ``"relaxed_qp"``, ``"actuator_clip"`` or ``"hover_command"`` |
+| ``slack_n`` | largest soft-constraint slack (N, thrust-equivalent) |
+| ``hard_violation_n`` | largest hard-row violation of the applied command (N), 0 normally |
+| ``active`` | names of the active constraint rows |
+| ``iterations`` | solver iterations (0 on the already-feasible fast path) |
+| ``nominal_thrust_w``, ``safe_thrust_w`` | (2, 3) proposed and applied commands (N) |
+
+Wall-clock solve times are left out of ``info`` (it must be deterministic for a given seed,
+which Gymnasium's checker tests); the full ``ProjectionInfo`` of the last step, with
+``solve_time_s``, duals and constraint values, is ``wrapper.hook.last_info``.
+
+With ``penalty_per_n = k > 0`` the reward gets the named term ``"projection" = -k |u* -
+u_nom|`` (always present in ``info["reward_terms"]`` under this wrapper, 0 when k = 0), so
+``reward == sum(reward_terms)`` still holds.
+
+Note: the hook lives in the wrapped env's core, so ``wrapper.unwrapped.step`` is shielded
+too; ``close()`` on the wrapper removes it.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium
+import numpy as np
+from pettingzoo import ParallelEnv
+from pettingzoo.utils.wrappers import BaseParallelWrapper
+
+from slung_env.envs.core import HookResult, SlungLoadCore
+from slung_env.safety.projection import ProjectionConfig, ProjectionInfo, SafetyProjector
+from slung_env.sim.state import SystemState
+
+__all__ = ["SafetyProjection", "ParallelSafetyProjection", "ProjectionHook"]
+
+
+class ProjectionHook:
+    """The command hook: joint QP projection of both UAVs' thrusts.
+
+    Args:
+        core: the env core (its nominal ``params`` build the projector).
+        config: projection settings (``ProjectionConfig()`` if None) or a mapping of them.
+        penalty_per_n: k of the reward term ``-k |u* - u_nom|`` (>= 0).
+    """
+
+    def __init__(self, core: SlungLoadCore, config: ProjectionConfig | dict | None = None,
+                 penalty_per_n: float = 0.0) -> None:
+        if isinstance(config, dict):
+            config = ProjectionConfig.from_dict(config)
+        if not (isinstance(penalty_per_n, (int, float)) and not isinstance(penalty_per_n, bool)
+                and math.isfinite(penalty_per_n) and penalty_per_n >= 0):
+            raise ValueError(f"penalty_per_n must be a finite number >= 0; got {penalty_per_n!r}")
+        self.projector = SafetyProjector(core.params, config)
+        self.penalty_per_n = float(penalty_per_n)
+        self.last_info: ProjectionInfo | None = None
+
+    def __call__(self, state: SystemState, thrust_w: np.ndarray) -> HookResult:
+        u_safe, info = self.projector.project(state, thrust_w)
+        corr = info.correction_norm
+        slack = info.slack_n
+        safety = {
+            "correction_norm_n": corr,
+            "status": info.status.value,
+            "solved": info.solved,
+            "fallback": info.fallback,
+            "slack_n": float(slack.max()) if slack.size else 0.0,
+            "hard_violation_n": info.hard_violation_n,
+            "active": info.active_names,
+            "iterations": info.iterations,
+            "nominal_thrust_w": np.array(thrust_w, dtype=float),
+            "safe_thrust_w": u_safe,
+        }
+        self.last_info = info
+        return HookResult(u_safe, {"safety": safety}, {"projection": -self.penalty_per_n * corr})
+
+
+def _core_of(env: Any) -> SlungLoadCore:
+    core = getattr(getattr(env, "unwrapped", env), "core", None)
+    if not isinstance(core, SlungLoadCore):
+        raise TypeError("SafetyProjection wraps a slung-env environment (SlungLoad-v0 or "
+                        f"slung_env.parallel_env); got {type(env).__name__}")
+    return core
+
+
+class SafetyProjection(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
+    """Project the commands of a slung-load env onto the safe set (SPEC 6).
+
+    Wraps a Gymnasium ``SlungLoad-v0`` env (this class) or a PettingZoo parallel env
+    (then ``SafetyProjection(env)`` returns a ``ParallelSafetyProjection``).
+
+    Args:
+        env: the env to shield.
+        config: ``ProjectionConfig`` (or a mapping of its fields); default settings if None.
+        penalty_per_n: weight k of the reward term ``"projection" = -k |u* - u_nom|``.
+
+    Raises:
+        TypeError: ``env`` is not a slung-env environment.
+        ValueError: invalid config or penalty.
+    """
+
+    def __new__(cls, env: Any, *args: Any, **kwargs: Any) -> Any:
+        if isinstance(env, ParallelEnv) and not isinstance(env, gymnasium.Env):
+            return ParallelSafetyProjection(env, *args, **kwargs)
+        return super().__new__(cls)
+
+    def __init__(self, env: gymnasium.Env, config: ProjectionConfig | dict | None = None, *,
+                 penalty_per_n: float = 0.0) -> None:
+        core = _core_of(env)
+        gymnasium.utils.RecordConstructorArgs.__init__(self, config=config,
+                                                       penalty_per_n=penalty_per_n)
+        gymnasium.Wrapper.__init__(self, env)
+        self.hook = ProjectionHook(core, config, penalty_per_n)
+        self._core = core
+        core.add_command_hook(self.hook)
+
+    @property
+    def projector(self) -> SafetyProjector:
+        return self.hook.projector
+
+    def close(self) -> None:
+        self._core.remove_command_hook(self.hook)
+        super().close()
+
+
+class ParallelSafetyProjection(BaseParallelWrapper):
+    """``SafetyProjection`` for the PettingZoo parallel env (same arguments and info)."""
+
+    def __init__(self, env: ParallelEnv, config: ProjectionConfig | dict | None = None, *,
+                 penalty_per_n: float = 0.0) -> None:
+        core = _core_of(env)
+        super().__init__(env)
+        self.hook = ProjectionHook(core, config, penalty_per_n)
+        self._core = core
+        core.add_command_hook(self.hook)
+
+    @property
+    def projector(self) -> SafetyProjector:
+        return self.hook.projector
+
+    def close(self) -> None:
+        self._core.remove_command_hook(self.hook)
+        super().close()
