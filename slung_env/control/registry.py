@@ -22,8 +22,8 @@ def _hover_pd(params: SystemParams, config: Mapping[str, Any]) -> Controller:
 
 
 def _dea_nominal(params: SystemParams, config: Mapping[str, Any]) -> Controller:
-    from slung_env.control.dea import DEAController, DEAGains
-    return DEAController(params, DEAGains.from_dict(config) if config else None)
+    from slung_env.control.dea import DEAConfig, DEAController
+    return DEAController(params, DEAConfig.from_dict(config) if config else None)
 
 
 def _pd(params: SystemParams, config: Mapping[str, Any]) -> Controller:
