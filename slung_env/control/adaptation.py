@@ -7,9 +7,9 @@ Every ``period_cycles`` control cycles:
     H       <- Proj_SPD[ H + rho_H (E I + gamma Upsilon) - sigma_H (H - H_0) ]
     lambda  <- Proj[ lambda + rho_K E - sigma_K (lambda - 1) ]
 
-``V_DEA(z) = sum_c z_c^T P_c z_c`` with ``P_c`` solving the Lyapunov equation
-``A_c^T P + P A_c = -I`` of each output channel's designed error dynamics, so E grows
-with the error chain in the metric the DEA itself decreases.
+``V_DEA(z) = z^T P z`` with ``P`` solving the Lyapunov equation ``A_cl^T P + P A_cl = -I``
+of the DEA's designed closed-loop error dynamics ``dz/dt = A_cl z`` (``A_c - B_c K_e``), so
+E grows with the error chain in the metric the DEA itself decreases.
 
 The gain update of SPEC 7 (``K_e <- Proj[K_e + rho_K E G - sigma_K K_e]``) is realised
 through one scalar, the pole-bandwidth scale ``lambda``: the DEA places every channel's
@@ -20,6 +20,16 @@ back to their nominal values (the ``sigma`` terms; we leak towards the nominal v
 rather than towards zero so that without error the tuning returns to the design).
 Physical limits are never touched: only the weight of the correction and the gains
 change.
+
+Calibration of the defaults: at steady state ``lambda - 1 = (rho_k / sigma_k) E`` (0.2 E)
+and ``H - H_0 = (rho_h / sigma_h)(E I + gamma Upsilon)``. Measured with the DEA in MuJoCo,
+nominal tracking gives E < 0.2 (figure-eight, V_DEA median 0.07) and a gusty run with a
+heavier payload E ~ 5-12; so nominal flight raises the bandwidth by at most ~4 %, while a
+persistent disturbance drives it to ``bandwidth_max`` = 1.2 within a few seconds
+(time constant ``period / sigma_k`` = 2.5 s). 1.2 is the largest scale measured to keep the
+staircase and gust runs stable with the default DEA poles (``scripts/`` note in
+``configs/controllers/fusion.yaml``); the nominal 60 s figure-eight degrades above ~1.1,
+which its low energy never reaches.
 """
 
 from __future__ import annotations
@@ -32,7 +42,7 @@ from typing import Any
 import numpy as np
 import scipy.linalg
 
-__all__ = ["AdaptationConfig", "AdaptiveTuner", "lyapunov_matrices"]
+__all__ = ["AdaptationConfig", "AdaptiveTuner", "lyapunov_matrix"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -54,16 +64,16 @@ class AdaptationConfig:
 
     period_cycles: int = 10
     alpha: float = 50.0
-    rho_h: float = 0.05
-    gamma: float = 0.01
+    rho_h: float = 0.005
+    gamma: float = 1.0
     sigma_h: float = 0.02
     h_min: float = 0.2
     h_max: float = 20.0
-    rho_k: float = 0.5
+    rho_k: float = 0.004
     sigma_k: float = 0.02
-    bandwidth_min: float = 0.8
-    bandwidth_max: float = 1.6
-    energy_cap: float = 1.0
+    bandwidth_min: float = 0.9
+    bandwidth_max: float = 1.2
+    energy_cap: float = 10.0
 
     def __post_init__(self) -> None:
         o = "AdaptationConfig"
@@ -94,24 +104,15 @@ class AdaptationConfig:
         return cls(**data)
 
 
-def lyapunov_matrices(gains: Sequence[np.ndarray]) -> list[np.ndarray]:
-    """P_c solving A_c^T P + P A_c = -I for each channel's companion matrix.
-
-    Args:
-        gains: per channel, the coefficients (k_0, ..., k_{r-1}) of
-            e^(r) + k_{r-1} e^(r-1) + ... + k_0 e = 0.
-    """
-    out = []
-    for k in gains:
-        k = np.asarray(k, dtype=float)
-        r = len(k)
-        a = np.zeros((r, r))
-        a[:-1, 1:] = np.eye(r - 1)
-        a[-1] = -k
-        if np.max(np.linalg.eigvals(a).real) >= 0:
-            raise ValueError(f"channel gains {k.tolist()} are not Hurwitz")
-        out.append(scipy.linalg.solve_continuous_lyapunov(a.T, -np.eye(r)))
-    return out
+def lyapunov_matrix(closed_loop: np.ndarray) -> np.ndarray:
+    """P solving A^T P + P A = -I for a Hurwitz closed-loop error matrix A (n, n)."""
+    a = np.asarray(closed_loop, dtype=float)
+    if a.ndim != 2 or a.shape[0] != a.shape[1]:
+        raise ValueError(f"closed-loop matrix must be square; got shape {a.shape}")
+    if np.max(np.linalg.eigvals(a).real) >= 0:
+        raise ValueError("closed-loop error matrix is not Hurwitz")
+    p = scipy.linalg.solve_continuous_lyapunov(a.T, -np.eye(len(a)))
+    return 0.5 * (p + p.T)
 
 
 def _project_spd(h: np.ndarray, lo: float, hi: float) -> np.ndarray:
@@ -128,15 +129,17 @@ class AdaptiveTuner:
     Args:
         config: adaptation settings.
         h_nominal: (6, 6) nominal QP weight H_0.
-        channel_gains: nominal per-channel error-dynamics coefficients (for V_DEA).
+        closed_loop: (n, n) designed error dynamics A_cl of the error chain z (for V_DEA).
+        position_indices: indices in z of the payload position errors (for |e|^2).
     """
 
     def __init__(self, config: AdaptationConfig, h_nominal: np.ndarray,
-                 channel_gains: Sequence[np.ndarray]) -> None:
+                 closed_loop: np.ndarray, position_indices: Sequence[int]) -> None:
         self.config = config
         self.h_nominal = _project_spd(np.asarray(h_nominal, dtype=float), config.h_min,
                                       config.h_max)
-        self._p = lyapunov_matrices(channel_gains)
+        self._p = lyapunov_matrix(closed_loop)
+        self._pos = np.asarray(position_indices, dtype=int)
         self.reset()
 
     def reset(self) -> None:
@@ -147,21 +150,17 @@ class AdaptiveTuner:
         self._upsilon = np.zeros((6, 6))
         self._n_upsilon = 0
 
-    def energy_of(self, error_chains: Sequence[np.ndarray]) -> float:
-        """E = V_DEA(z) + alpha/2 |e|^2 for per-channel error chains (e, de, ...)."""
-        v = 0.0
-        e2 = 0.0
-        for z, p in zip(error_chains, self._p, strict=True):
-            z = np.asarray(z, dtype=float)
-            v += float(z @ p @ z)
-            e2 += float(z[0] ** 2)
-        return v + 0.5 * self.config.alpha * e2
+    def energy_of(self, error_chain: np.ndarray) -> float:
+        """E = V_DEA(z) + alpha/2 |e|^2 for the error chain z (n,)."""
+        z = np.asarray(error_chain, dtype=float)
+        e = z[self._pos]
+        return float(z @ self._p @ z) + 0.5 * self.config.alpha * float(e @ e)
 
-    def observe(self, error_chains: Sequence[np.ndarray], upsilon: np.ndarray | None) -> bool:
+    def observe(self, error_chain: np.ndarray, upsilon: np.ndarray | None) -> bool:
         """Record one control cycle; every ``period_cycles`` update H and lambda.
 
         Args:
-            error_chains: per output channel, the error and its derivatives.
+            error_chain: (n,) the DEA's error chain z this cycle.
             upsilon: (6, 6) A^T diag(mu) A of this cycle's QP, or None.
 
         Returns:
@@ -174,7 +173,7 @@ class AdaptiveTuner:
         if self._cycle % self.config.period_cycles:
             return False
         c = self.config
-        energy = min(self.energy_of(error_chains), c.energy_cap)
+        energy = min(self.energy_of(error_chain), c.energy_cap)
         self.energy = energy
         ups = self._upsilon / max(self._n_upsilon, 1)
         # Duals are in the solver's units; normalise so gamma is scale-free.

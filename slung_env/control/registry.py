@@ -31,28 +31,71 @@ def _pd(params: SystemParams, config: Mapping[str, Any]) -> Controller:
     return CascadedPD(params, PDGains.from_dict(config))
 
 
+def _fusion(params: SystemParams, config: Mapping[str, Any], adaptive: bool) -> Controller:
+    from slung_env.control.adaptation import AdaptationConfig
+    from slung_env.control.dea import DEAConfig
+    from slung_env.control.fusion import FusionController
+    from slung_env.safety import ProjectionConfig
+
+    allowed = {"dea", "projection", "adaptation"}
+    unknown = sorted(set(config) - allowed)
+    if unknown:
+        raise ValueError(f"fusion config: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+    adaptation = None
+    if adaptive:
+        adaptation = AdaptationConfig.from_dict(config.get("adaptation", {}) or {})
+    return FusionController(
+        params,
+        DEAConfig.from_dict(config["dea"]) if config.get("dea") else None,
+        ProjectionConfig.from_dict(config["projection"]) if config.get("projection") else None,
+        adaptation,
+    )
+
+
+def _dea(params: SystemParams, config: Mapping[str, Any]) -> Controller:
+    return _fusion(params, config, adaptive=False)
+
+
+def _at_dea(params: SystemParams, config: Mapping[str, Any]) -> Controller:
+    return _fusion(params, config, adaptive=True)
+
+
 _FACTORIES: dict[str, Callable[[SystemParams, Mapping[str, Any]], Controller]] = {
     "hover-pd": _hover_pd,
     "dea-nominal": _dea_nominal,
     "pd": _pd,
+    "dea": _dea,
+    "at-dea": _at_dea,
 }
 # Config file of each controller under configs/controllers (None: no file).
-_CONFIG_FILES = {"hover-pd": None, "dea-nominal": "dea.yaml", "pd": "pd.yaml"}
+_CONFIG_FILES = {"hover-pd": None, "dea-nominal": "dea.yaml", "pd": "pd.yaml",
+                 "dea": "fusion.yaml", "at-dea": "fusion.yaml"}
 
 CONTROLLER_NAMES: tuple[str, ...] = tuple(_FACTORIES)
 
 
+def _read_yaml(path: Path) -> dict[str, Any]:
+    with open(path) as f:
+        data = yaml.safe_load(f) or {}
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: a controller config must be a mapping; got {data!r}")
+    return data
+
+
 def load_controller_config(name: str, path: str | Path | None = None) -> dict[str, Any]:
-    """The controller's YAML config (``configs/controllers/...``), or {} if it has none."""
+    """The controller's YAML config (``configs/controllers/...``), or {} if it has none.
+
+    The fusion controllers (``dea``, ``at-dea``) share ``fusion.yaml``; its ``dea`` entry
+    defaults to the content of ``dea.yaml`` so the DEA gains live in one file.
+    """
     if path is None:
         file = _CONFIG_FILES.get(name)
         if file is None:
             return {}
         path = CONFIG_DIR / file
-    with open(path) as f:
-        data = yaml.safe_load(f) or {}
-    if not isinstance(data, dict):
-        raise ValueError(f"{path}: a controller config must be a mapping; got {data!r}")
+    data = _read_yaml(Path(path))
+    if name in ("dea", "at-dea") and "dea" not in data:
+        data["dea"] = _read_yaml(CONFIG_DIR / "dea.yaml")
     return data
 
 

@@ -5,31 +5,30 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from slung_env.control.adaptation import AdaptationConfig, AdaptiveTuner, lyapunov_matrices
+from slung_env.control.adaptation import AdaptationConfig, AdaptiveTuner, lyapunov_matrix
+from slung_env.control.dea import DEAConfig
 
-GAINS = [np.array([16.0, 32.0, 24.0, 8.0])] * 3 + [np.array([4.0, 4.0])] * 3
+GAINS = DEAConfig().gains()
+A_CL = GAINS.closed_loop_matrix()
+N = len(A_CL)
+POS = (0, 4, 8)
 
 
-def test_lyapunov_matrices_solve_the_equation():
-    for k, p in zip(GAINS, lyapunov_matrices(GAINS), strict=True):
-        r = len(k)
-        a = np.zeros((r, r))
-        a[:-1, 1:] = np.eye(r - 1)
-        a[-1] = -k
-        np.testing.assert_allclose(a.T @ p + p @ a, -np.eye(r), atol=1e-9)
-        assert np.all(np.linalg.eigvalsh(p) > 0)
+def test_lyapunov_matrix_solves_the_equation():
+    p = lyapunov_matrix(A_CL)
+    np.testing.assert_allclose(A_CL.T @ p + p @ A_CL, -np.eye(N), atol=1e-8)
+    assert np.all(np.linalg.eigvalsh(p) > 0)
     with pytest.raises(ValueError, match="not Hurwitz"):
-        lyapunov_matrices([np.array([-1.0, 1.0])])
+        lyapunov_matrix(np.array([[0.0, 1.0], [1.0, -1.0]]))
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.lists(st.floats(-5, 5), min_size=18, max_size=18),
+@given(st.lists(st.floats(-5, 5), min_size=N, max_size=N),
        st.lists(st.floats(-3, 3), min_size=36, max_size=36), st.integers(1, 200))
 def test_projections_hold_for_any_inputs(errs, ups, cycles):
     cfg = AdaptationConfig(period_cycles=1)
-    tuner = AdaptiveTuner(cfg, np.eye(6), GAINS)
-    chains = [np.array(errs[3 * c:3 * c + len(GAINS[c])] + [0.0] * 4)[:len(GAINS[c])]
-              for c in range(6)]
+    tuner = AdaptiveTuner(cfg, np.eye(6), A_CL, POS)
+    chains = np.array(errs)
     u = np.array(ups).reshape(6, 6)
     upsilon = u @ u.T  # PSD like A^T diag(mu) A
     for _ in range(cycles):
@@ -42,13 +41,14 @@ def test_projections_hold_for_any_inputs(errs, ups, cycles):
 
 def test_error_raises_bandwidth_and_leak_returns_to_nominal():
     cfg = AdaptationConfig(period_cycles=10)
-    tuner = AdaptiveTuner(cfg, np.eye(6), GAINS)
-    big = [np.r_[0.1, np.zeros(len(k) - 1)] for k in GAINS]
+    tuner = AdaptiveTuner(cfg, np.eye(6), A_CL, POS)
+    big = np.zeros(N)
+    big[list(POS)] = 0.1
     for _ in range(500):
         tuner.observe(big, None)
-    assert tuner.bandwidth > 1.2
+    assert tuner.bandwidth > 1.1
     assert np.linalg.eigvalsh(tuner.h).min() > 1.0  # H grew with the error energy
-    zero = [np.zeros(len(k)) for k in GAINS]
+    zero = np.zeros(N)
     for _ in range(20000):
         tuner.observe(zero, None)
     assert tuner.bandwidth == pytest.approx(1.0, abs=1e-3)
@@ -56,8 +56,8 @@ def test_error_raises_bandwidth_and_leak_returns_to_nominal():
 
 
 def test_update_only_every_period():
-    tuner = AdaptiveTuner(AdaptationConfig(period_cycles=10), np.eye(6), GAINS)
-    chains = [np.ones(len(k)) for k in GAINS]
+    tuner = AdaptiveTuner(AdaptationConfig(period_cycles=10), np.eye(6), A_CL, POS)
+    chains = np.ones(N)
     updates = [tuner.observe(chains, None) for _ in range(30)]
     assert sum(updates) == 3 and updates[9] and updates[19] and updates[29]
 
