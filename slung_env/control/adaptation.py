@@ -23,13 +23,15 @@ change.
 
 Calibration of the defaults: at steady state ``lambda - 1 = (rho_k / sigma_k) E`` (0.2 E)
 and ``H - H_0 = (rho_h / sigma_h)(E I + gamma Upsilon)``. Measured with the DEA in MuJoCo,
-nominal tracking gives E < 0.2 (figure-eight, V_DEA median 0.07) and a gusty run with a
-heavier payload E ~ 5-12; so nominal flight raises the bandwidth by at most ~4 %, while a
-persistent disturbance drives it to ``bandwidth_max`` = 1.2 within a few seconds
-(time constant ``period / sigma_k`` = 2.5 s). 1.2 is the largest scale measured to keep the
-staircase and gust runs stable with the default DEA poles (``scripts/`` note in
-``configs/controllers/fusion.yaml``); the nominal 60 s figure-eight degrades above ~1.1,
-which its low energy never reaches.
+nominal tracking gives E < 0.2 (figure-eight: V_DEA median 0.07, max 0.16; staircase max
+0.04) and a gusty run with a heavier payload E ~ 5-12. E below the dead zone (0.3) is
+ignored, so nominal flight runs the designed gains exactly, while a persistent disturbance
+drives the bandwidth to ``bandwidth_max`` = 1.2 within a few seconds (time constant
+``period / sigma_k`` = 2.5 s). Fixed scales measured on the gust-heavy staircase with the
+DEA: RMSE z 0.152 / 0.124 / 0.102 / 0.086 m at 0.9 / 1.0 / 1.1 / 1.2, all stable; on the
+nominal figure-eight a fixed 1.1 doubles the error (0.017 vs 0.008 m) and 1.25 diverges over
+60 s, which is why nominal energies must not raise the scale (the dead zone) and the cap
+stays at 1.2.
 """
 
 from __future__ import annotations
@@ -60,6 +62,8 @@ class AdaptationConfig:
         sigma_k: leakage of the bandwidth scale towards 1.
         bandwidth_min, bandwidth_max: bounds of the bandwidth scale lambda.
         energy_cap: E is clipped to this before use (robustness to transients).
+        energy_deadzone: E below this is treated as 0 (the classic dead-zone modification:
+            no adaptation on the small errors of nominal tracking).
     """
 
     period_cycles: int = 10
@@ -74,13 +78,15 @@ class AdaptationConfig:
     bandwidth_min: float = 0.9
     bandwidth_max: float = 1.2
     energy_cap: float = 10.0
+    energy_deadzone: float = 0.3
 
     def __post_init__(self) -> None:
         o = "AdaptationConfig"
         if not (isinstance(self.period_cycles, int) and self.period_cycles >= 1):
             raise ValueError(f"{o}.period_cycles must be an integer >= 1; "
                              f"got {self.period_cycles!r}")
-        for name in ("alpha", "rho_h", "gamma", "sigma_h", "rho_k", "sigma_k", "energy_cap"):
+        for name in ("alpha", "rho_h", "gamma", "sigma_h", "rho_k", "sigma_k", "energy_cap",
+                     "energy_deadzone"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
                 raise ValueError(f"{o}.{name} must be a finite number >= 0; got {v!r}")
@@ -173,7 +179,8 @@ class AdaptiveTuner:
         if self._cycle % self.config.period_cycles:
             return False
         c = self.config
-        energy = min(self.energy_of(error_chain), c.energy_cap)
+        raw = self.energy_of(error_chain)
+        energy = min(raw, c.energy_cap) if raw > c.energy_deadzone else 0.0
         self.energy = energy
         ups = self._upsilon / max(self._n_upsilon, 1)
         # Duals are in the solver's units; normalise so gamma is scale-free.

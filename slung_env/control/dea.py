@@ -211,7 +211,13 @@ class DEAGains:
             raise ValueError(f"factor must be a finite number > 0; got {factor!r}")
         sp = factor ** (5 - np.arange(5))
         sc = factor ** (2 - np.arange(2))
-        return DEAGains(self.payload * sp, self.cable * sc)
+        # Scaling every root by factor > 0 keeps a Hurwitz polynomial Hurwitz, so the
+        # validation (np.roots per row, ~200 us) is skipped: this runs inside the AT-DEA loop.
+        out = object.__new__(DEAGains)
+        for name, value in (("payload", self.payload * sp), ("cable", self.cable * sc)):
+            value.setflags(write=False)
+            object.__setattr__(out, name, value)
+        return out
 
     def poles(self) -> tuple[np.ndarray, np.ndarray]:
         """Closed-loop poles: (3, 4) or (3, 5) payload and (3, 2) cable, complex."""

@@ -93,7 +93,9 @@ class FusionController:
             dea_diag = nominal.diagnostics
             chain = dea_diag.error_chain if dea_diag is not None else None
             if chain is not None and nominal.ok:
-                ups = self.projector.upsilon(info) if info.solved else None
+                # Upsilon is zero unless some inequality carries a multiplier.
+                ups = (self.projector.upsilon(info)
+                       if info.solved and info.duals.any() else None)
                 if self.tuner.observe(chain, ups):
                     self.dea.set_gains(self._nominal_gains.scaled(self.tuner.bandwidth))
             bandwidth, energy = self.tuner.bandwidth, self.tuner.energy

@@ -69,3 +69,15 @@ def test_update_only_every_period():
 def test_invalid_config_names_field(kwargs, field):
     with pytest.raises(ValueError, match=field):
         AdaptationConfig(**kwargs)
+
+
+def test_no_adaptation_inside_the_dead_zone():
+    cfg = AdaptationConfig(period_cycles=1)
+    tuner = AdaptiveTuner(cfg, np.eye(6), A_CL, POS)
+    small = np.zeros(N)
+    small[0] = 0.01  # a centimetre: nominal-tracking energy, below the dead zone
+    assert tuner.energy_of(small) < cfg.energy_deadzone
+    for _ in range(100):
+        tuner.observe(small, None)
+    assert tuner.bandwidth == 1.0
+    np.testing.assert_array_equal(tuner.h, np.eye(6))

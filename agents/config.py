@@ -1,0 +1,309 @@
+"""Training configuration: typed, validated dataclasses parsed from ``configs/training/*.yaml``.
+
+A training YAML has four sections (all optional except ``algo``)::
+
+    algo: ppo            # "ppo" (single agent, SlungLoad-v0) or "marl" (shared-parameter PPO
+                         # on the PettingZoo env)
+    env: {...}           # EnvConfig: what the env is built with
+    ppo: {...}           # PPOConfig: SB3 PPO hyper-parameters
+    train: {...}         # TrainConfig: budget, parallelism, evaluation, checkpoints
+    notes: "..."         # free text (the learning curve that justifies the defaults)
+
+Unknown keys and ill-typed values raise ``ValueError`` naming the key (``env.thrust_scale_n``);
+the env's own dataclasses (``RewardWeights``, ``Randomization``) validate their mappings when
+the env is built, and ``validate_env_mappings`` does that at parse time too.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import types
+import typing
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+
+__all__ = ["EnvConfig", "PPOConfig", "TrainConfig", "TrainingConfig", "load_config",
+           "parse_config", "config_to_dict", "save_config"]
+
+ALGOS = ("ppo", "marl")
+
+
+@dataclasses.dataclass(frozen=True)
+class EnvConfig:
+    """How the training env is built (keyword arguments of ``SlungLoad-v0`` plus the shield).
+
+    Attributes:
+        scenario: scenario name in ``configs/scenarios``.
+        action_mode: ``"thrust"`` or ``"residual"``.
+        thrust_scale_n: N per unit action (thrust mode).
+        residual_scale_n: N per unit action (residual mode).
+        base_controller: residual base controller name (None: the env's default, AT-DEA).
+        episode_length_s: training episode length (s); None = the scenario's duration.
+        randomization: mapping of ``slung_env.envs.core.Randomization`` fields.
+        reward_weights: mapping of ``RewardWeights`` fields (None: defaults).
+        shield: wrap the env in ``SafetyProjection``.
+        shield_penalty_per_n: the projection reward term's weight (1/N).
+    """
+
+    scenario: str = "hover"
+    action_mode: Literal["thrust", "residual"] = "thrust"
+    thrust_scale_n: float = 3.0
+    residual_scale_n: float = 2.0
+    base_controller: str | None = None
+    episode_length_s: float | None = 5.0
+    randomization: dict[str, Any] | None = None
+    reward_weights: dict[str, Any] | None = None
+    shield: bool = True
+    shield_penalty_per_n: float = 0.0
+
+    def __post_init__(self) -> None:
+        _positive("env.thrust_scale_n", self.thrust_scale_n)
+        _positive("env.residual_scale_n", self.residual_scale_n)
+        if self.episode_length_s is not None:
+            _positive("env.episode_length_s", self.episode_length_s)
+        if not (math.isfinite(self.shield_penalty_per_n) and self.shield_penalty_per_n >= 0):
+            raise ValueError("env.shield_penalty_per_n must be a finite number >= 0; got "
+                             f"{self.shield_penalty_per_n!r}")
+
+    def env_kwargs(self) -> dict[str, Any]:
+        """Keyword arguments for ``gymnasium.make("SlungLoad-v0", ...)`` / ``parallel_env``."""
+        kw: dict[str, Any] = {"scenario": self.scenario, "action_mode": self.action_mode,
+                              "thrust_scale_n": self.thrust_scale_n,
+                              "residual_scale_n": self.residual_scale_n}
+        if self.base_controller is not None:
+            kw["base_controller"] = self.base_controller
+        if self.episode_length_s is not None:
+            kw["episode_length_s"] = self.episode_length_s
+        if self.randomization is not None:
+            kw["randomization"] = self.randomization
+        if self.reward_weights is not None:
+            kw["reward_weights"] = self.reward_weights
+        return kw
+
+
+@dataclasses.dataclass(frozen=True)
+class PPOConfig:
+    """SB3 ``PPO`` hyper-parameters (names as in SB3; ``net_arch`` for both pi and vf)."""
+
+    learning_rate: float = 3e-4
+    n_steps: int = 1024
+    batch_size: int = 256
+    n_epochs: int = 10
+    gamma: float = 0.99
+    gae_lambda: float = 0.95
+    clip_range: float = 0.2
+    ent_coef: float = 0.0
+    vf_coef: float = 0.5
+    max_grad_norm: float = 0.5
+    target_kl: float | None = None
+    net_arch: tuple[int, ...] = (64, 64)
+    activation: Literal["tanh", "relu"] = "tanh"
+    log_std_init: float = -0.5
+
+    def __post_init__(self) -> None:
+        _positive("ppo.learning_rate", self.learning_rate)
+        for name in ("n_steps", "batch_size", "n_epochs"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"ppo.{name} must be an integer >= 1; got {getattr(self, name)}")
+        for name in ("gamma", "gae_lambda"):
+            v = getattr(self, name)
+            if not 0.0 < v <= 1.0:
+                raise ValueError(f"ppo.{name} must be in (0, 1]; got {v}")
+        _positive("ppo.clip_range", self.clip_range)
+        if not self.net_arch or min(self.net_arch) < 1:
+            raise ValueError(f"ppo.net_arch must be a non-empty list of layer widths >= 1; got "
+                             f"{list(self.net_arch)}")
+
+
+@dataclasses.dataclass(frozen=True)
+class TrainConfig:
+    """Budget, parallelism, normalisation, evaluation and checkpointing.
+
+    Attributes:
+        total_timesteps: env steps (summed over envs; per agent-step for MARL).
+        n_envs: parallel envs.
+        vec_env: ``"subproc"`` (one process per env) or ``"dummy"`` (in-process).
+        seed: seeds PPO and the envs (env k gets seed + k).
+        normalize_obs, normalize_reward: ``VecNormalize`` switches.
+        clip_obs: VecNormalize observation clip.
+        eval_freq: env steps between closed-loop evaluations (0: none).
+        eval_scenario: scenario of the closed-loop evaluation (``run_closed_loop``).
+        eval_seeds: seeds of the evaluation runs.
+        checkpoint_freq: env steps between checkpoints (0: none).
+        device: torch device.
+    """
+
+    total_timesteps: int = 1_000_000
+    n_envs: int = 2
+    vec_env: Literal["subproc", "dummy"] = "subproc"
+    seed: int = 0
+    normalize_obs: bool = True
+    normalize_reward: bool = True
+    clip_obs: float = 10.0
+    eval_freq: int = 100_000
+    eval_scenario: str = "hover"
+    eval_seeds: tuple[int, ...] = (0,)
+    checkpoint_freq: int = 200_000
+    device: str = "cpu"
+
+    def __post_init__(self) -> None:
+        if self.total_timesteps < 1:
+            raise ValueError(f"train.total_timesteps must be >= 1; got {self.total_timesteps}")
+        if self.n_envs < 1:
+            raise ValueError(f"train.n_envs must be >= 1; got {self.n_envs}")
+        for name in ("eval_freq", "checkpoint_freq"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"train.{name} must be >= 0; got {getattr(self, name)}")
+        _positive("train.clip_obs", self.clip_obs)
+
+
+@dataclasses.dataclass(frozen=True)
+class TrainingConfig:
+    """A whole training YAML."""
+
+    algo: Literal["ppo", "marl"] = "ppo"
+    env: EnvConfig = EnvConfig()
+    ppo: PPOConfig = PPOConfig()
+    train: TrainConfig = TrainConfig()
+    notes: str = ""
+
+
+# --------------------------------------------------------------------------- parsing
+def _positive(name: str, v: float) -> None:
+    if not (math.isfinite(v) and v > 0):
+        raise ValueError(f"{name} must be a finite number > 0; got {v!r}")
+
+
+def _type_name(tp: Any) -> str:
+    return getattr(tp, "__name__", None) or str(tp).replace("typing.", "")
+
+
+def _convert(value: Any, tp: Any, where: str) -> Any:
+    """``value`` checked against / converted to the annotation ``tp`` (ValueError otherwise)."""
+    origin = typing.get_origin(tp)
+    args = typing.get_args(tp)
+    if origin in (typing.Union, types.UnionType):
+        if value is None and type(None) in args:
+            return None
+        errors = []
+        for a in args:
+            if a is type(None):
+                continue
+            try:
+                return _convert(value, a, where)
+            except ValueError as e:
+                errors.append(str(e))
+        raise ValueError(f"{where} must be {' or '.join(_type_name(a) for a in args)}; got "
+                         f"{value!r}")
+    if origin is Literal:
+        if value not in args:
+            raise ValueError(f"{where} must be one of {list(args)}; got {value!r}")
+        return value
+    if dataclasses.is_dataclass(tp):
+        return _parse_dataclass(tp, value, where)
+    if origin is tuple:
+        if not isinstance(value, (list, tuple)):
+            raise ValueError(f"{where} must be a list; got {value!r}")
+        item = args[0]
+        return tuple(_convert(v, item, f"{where}[{i}]") for i, v in enumerate(value))
+    if origin is dict or tp is dict:
+        if not isinstance(value, Mapping):
+            raise ValueError(f"{where} must be a mapping; got {value!r}")
+        return dict(value)
+    if tp is Any:
+        return value
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise ValueError(f"{where} must be true or false; got {value!r}")
+        return value
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ValueError(f"{where} must be an integer; got {value!r}")
+        return value
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ValueError(f"{where} must be a number; got {value!r}")
+        return float(value)
+    if tp is str:
+        if not isinstance(value, str):
+            raise ValueError(f"{where} must be a string; got {value!r}")
+        return value
+    raise TypeError(f"unsupported annotation {tp!r} at {where}")  # pragma: no cover
+
+
+def _parse_dataclass(cls: type, data: Any, where: str) -> Any:
+    if isinstance(data, cls):
+        return data
+    if data is None:
+        data = {}
+    if not isinstance(data, Mapping):
+        raise ValueError(f"{where or 'config'} must be a mapping; got {data!r}")
+    hints = typing.get_type_hints(cls)
+    names = [f.name for f in dataclasses.fields(cls)]
+    unknown = sorted(set(data) - set(names))
+    if unknown:
+        prefix = f"{where}." if where else ""
+        raise ValueError(f"unknown key(s) {[prefix + k for k in unknown]}; allowed in "
+                         f"{where or 'the top level'}: {names}")
+    kwargs = {k: _convert(v, hints[k], f"{where}.{k}" if where else k) for k, v in data.items()}
+    return cls(**kwargs)
+
+
+def validate_env_mappings(env: EnvConfig) -> None:
+    """Check the env's own mappings now (their dataclasses name the bad key)."""
+    from slung_env.envs.core import Randomization, RewardWeights
+    for name, cls in (("randomization", Randomization), ("reward_weights", RewardWeights)):
+        data = getattr(env, name)
+        if data is None:
+            continue
+        allowed = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(data) - allowed)
+        if unknown:
+            raise ValueError(f"unknown key(s) {[f'env.{name}.{k}' for k in unknown]}; "
+                             f"allowed: {sorted(allowed)}")
+        try:
+            cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
+        except (TypeError, ValueError) as e:
+            raise ValueError(f"env.{name}: {e}") from e
+
+
+def parse_config(data: Mapping[str, Any] | None) -> TrainingConfig:
+    """A ``TrainingConfig`` from a mapping (a loaded YAML); ValueError names a bad key."""
+    cfg = _parse_dataclass(TrainingConfig, data or {}, "")
+    validate_env_mappings(cfg.env)
+    if cfg.train.eval_seeds == ():
+        raise ValueError("train.eval_seeds must hold at least one seed")
+    return cfg
+
+
+def load_config(path: str | Path) -> TrainingConfig:
+    """Parse a training YAML file."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"training config not found: {path}")
+    try:
+        return parse_config(yaml.safe_load(path.read_text()))
+    except ValueError as e:
+        raise ValueError(f"{path}: {e}") from e
+
+
+def config_to_dict(cfg: TrainingConfig) -> dict[str, Any]:
+    """Plain (YAML-safe) dict of ``cfg``; ``parse_config`` inverts it."""
+    def plain(v: Any) -> Any:
+        if isinstance(v, tuple):
+            return [plain(x) for x in v]
+        if isinstance(v, dict):
+            return {k: plain(x) for k, x in v.items()}
+        return v
+    return {k: plain(v) for k, v in dataclasses.asdict(cfg).items()}
+
+
+def save_config(cfg: TrainingConfig, path: str | Path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.safe_dump(config_to_dict(cfg), sort_keys=False))
+    return path

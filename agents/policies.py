@@ -1,0 +1,261 @@
+"""Saved SB3 policies as ``Controller``s for ``run_closed_loop`` (and scripts/evaluate.py).
+
+``make_policy_controller("ppo:PATH")`` loads ``PATH`` (an SB3 PPO ``.zip``) with the training
+config saved beside it (``PATH`` minus ``.zip`` plus ``.yaml``) and its observation
+normalisation (``*_obs_norm.npz``), and returns a controller that, every cycle, builds the
+env's observation from the measured state (the env's own kernel, so the numbers are the
+env's), normalises it, takes the deterministic action and maps it to thrust exactly as the
+env does (``u_hover + scale a`` or, in residual mode, ``u_base + scale a``). Specs:
+
+| spec | policy |
+|---|---|
+| ``ppo:PATH`` | single-agent PPO; shielded if it was trained shielded |
+| ``ppo+shield:PATH`` | the same policy with the safety projection forced on |
+| ``ppo-shield:PATH`` | ... forced off |
+| ``marl:PATH`` | one shared per-vehicle policy (PettingZoo env, mirrored observations) |
+| ``marl+shield:PATH``, ``marl-shield:PATH`` | shield forced on / off |
+
+The model's observation and action spaces are checked against the env's; a mismatch
+(e.g. a MARL model passed as ``ppo:``) raises ``ValueError`` saying which.
+With the shield, ``ControlOutput.diagnostics`` is the ``ProjectionInfo``, so the runner
+logs QP time, iterations and activations as for the fusion controllers.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from agents.common import artefact_paths
+from agents.config import TrainingConfig, load_config
+from slung_env.control.base import ControlOutput
+from slung_env.envs.core import (
+    ACTION_SIZE,
+    OBS_SIZE,
+    SlungLoadCore,
+    _evaluate,  # the env's observation kernel: the adapter must see what the env sees
+    mirror_permutation,
+)
+from slung_env.model.params import SystemParams
+from slung_env.sim.state import SystemState
+
+__all__ = ["PolicyController", "ObsNormalizer", "load_policy", "make_policy_controller",
+           "POLICY_KINDS", "is_policy_spec"]
+
+POLICY_KINDS = ("ppo", "marl")
+_MIRROR_ACTION = np.array([-1.0, 1.0, 1.0])
+#: Accepted spec prefixes: a kind, optionally forcing the shield on (+) or off (-).
+POLICY_HEADS = tuple(k + s for k in POLICY_KINDS for s in ("", "+shield", "-shield"))
+
+
+@dataclasses.dataclass(frozen=True)
+class ObsNormalizer:
+    """VecNormalize's observation transform: clip((obs - mean) / sqrt(var + eps), +-clip)."""
+
+    mean: np.ndarray
+    var: np.ndarray
+    clip_obs: float = 10.0
+    epsilon: float = 1e-8
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        return np.clip((obs - self.mean) / np.sqrt(self.var + self.epsilon),
+                       -self.clip_obs, self.clip_obs).astype(np.float32)
+
+    @classmethod
+    def from_vecnormalize(cls, vn: Any) -> ObsNormalizer:
+        return cls(np.array(vn.obs_rms.mean), np.array(vn.obs_rms.var), float(vn.clip_obs),
+                   float(vn.epsilon))
+
+    def save(self, path: str | Path) -> None:
+        np.savez(path, mean=self.mean, var=self.var, clip_obs=self.clip_obs,
+                 epsilon=self.epsilon)
+
+    @classmethod
+    def load(cls, path: str | Path) -> ObsNormalizer:
+        with np.load(path) as d:
+            return cls(d["mean"], d["var"], float(d["clip_obs"]), float(d["epsilon"]))
+
+
+def expected_spaces(kind: str) -> tuple[spaces.Box, spaces.Box]:
+    """(observation, action) spaces of the env a ``kind`` policy acts in."""
+    if kind not in POLICY_KINDS:
+        raise ValueError(f"policy kind must be one of {POLICY_KINDS}; got {kind!r}")
+    act = ACTION_SIZE if kind == "ppo" else 3
+    return (spaces.Box(-np.inf, np.inf, (OBS_SIZE,), np.float32),
+            spaces.Box(-1.0, 1.0, (act,), np.float32))
+
+
+def check_spaces(model: Any, kind: str, where: str = "model") -> None:
+    """Raise ``ValueError`` if ``model``'s spaces differ from the env's for ``kind``."""
+    obs_space, act_space = expected_spaces(kind)
+    env_name = "SlungLoad-v0" if kind == "ppo" else "the PettingZoo env (per agent)"
+    mo, ma = model.observation_space, model.action_space
+    if not isinstance(mo, spaces.Box) or mo.shape != obs_space.shape:
+        raise ValueError(f"{where}: observation space {mo} does not match {env_name}'s "
+                         f"{obs_space} (a policy trained for another env or env version?)")
+    if not isinstance(ma, spaces.Box) or ma.shape != act_space.shape or not (
+            np.allclose(ma.low, act_space.low) and np.allclose(ma.high, act_space.high)):
+        hint = ""
+        if isinstance(ma, spaces.Box) and ma.shape in ((3,), (6,)):
+            hint = (" -- a per-vehicle (marl) model has 3 actions, a single-agent (ppo) one 6; "
+                    f"use the {'marl' if ma.shape == (3,) else 'ppo'}: prefix")
+        raise ValueError(f"{where}: action space {ma} does not match {env_name}'s "
+                         f"{act_space}{hint}")
+
+
+class PolicyController:
+    """A trained SB3 policy acting as a payload-layer ``Controller``.
+
+    Args:
+        model: an SB3 model with ``predict(obs, deterministic=True)``.
+        config: the training config (action mode and scales, scenario-independent).
+        kind: ``"ppo"`` (6 actions, world frame) or ``"marl"`` (3 per vehicle, shared policy,
+            agent-relative mirrored observations).
+        normalizer: observation normalisation used in training, or None.
+        params: the controller's nominal model parameters.
+        shield: project the command with ``SafetyProjector`` (None: as in training).
+        name: name recorded in the run log.
+    """
+
+    def __init__(self, model: Any, config: TrainingConfig, kind: str = "ppo",
+                 normalizer: ObsNormalizer | None = None, params: SystemParams | None = None,
+                 shield: bool | None = None, name: str = "") -> None:
+        check_spaces(model, kind)
+        self.model = model
+        self.kind = kind
+        self.config = config
+        self.normalizer = normalizer
+        self.params = params or SystemParams()
+        env = config.env
+        # The core gives the observation constants, u_hover and (residual mode) the base
+        # controller exactly as the training env had them; its simulator is not stepped.
+        kw = env.env_kwargs()
+        kw.pop("randomization", None)
+        kw.pop("episode_length_s", None)
+        self._core = SlungLoadCore(params=self.params, **kw)
+        self.shield = env.shield if shield is None else bool(shield)
+        self._projector = None
+        if self.shield:
+            from slung_env.safety.projection import SafetyProjector
+            self._projector = SafetyProjector(self.params)
+        self._perm, self._sign = mirror_permutation()
+        self._a = np.zeros(ACTION_SIZE)
+        self._a_prev = np.zeros(ACTION_SIZE)
+        self._obs = np.empty(OBS_SIZE, dtype=np.float32)
+        self._out = np.zeros(15)
+        self._u_prev = self.params.hover_thrusts_w()
+        self.name = name or f"{kind}{'+shield' if self.shield else ''}"
+
+    def reset(self, state: SystemState | None = None) -> None:
+        self._a[:] = 0.0
+        self._a_prev[:] = 0.0
+        self._u_prev = self.params.hover_thrusts_w()
+        if self._core.controller is not None:
+            self._core.controller.reset(state)
+
+    def observation(self, t: float, state: SystemState, reference: Any) -> np.ndarray:
+        """The env's (47,) float32 world-frame observation of ``state`` at time ``t``."""
+        s = state
+        _evaluate(s.payload_pos_w, s.payload_vel_w, s.cable_dir, s.cable_omega_w, s.uav_rot_w,
+                  s.uav_omega_b, s.tension_n, s.payload_pos_w, s.payload_vel_w, s.cable_dir,
+                  s.uav_pos_w, s.uav_rot_w, s.tension_n, reference.sample(t), self._u_prev,
+                  self._a, self._a_prev, self._core._k, self._obs, self._out)
+        return self._obs.copy()
+
+    def _act(self, obs: np.ndarray) -> np.ndarray:
+        """World-frame (6,) action in [-1, 1] for the world-frame observation."""
+        if self.kind == "ppo":
+            x = obs if self.normalizer is None else self.normalizer(obs)
+            a, _ = self.model.predict(x, deterministic=True)
+            return np.clip(np.asarray(a, dtype=float).reshape(ACTION_SIZE), -1.0, 1.0)
+        per_agent = np.stack([obs, obs[self._perm] * self._sign])
+        if self.normalizer is not None:
+            per_agent = self.normalizer(per_agent)
+        a, _ = self.model.predict(per_agent, deterministic=True)
+        a = np.clip(np.asarray(a, dtype=float).reshape(2, 3), -1.0, 1.0)
+        return np.concatenate([a[0], a[1] * _MIRROR_ACTION])
+
+    def compute(self, t: float, state: SystemState, reference: Any) -> ControlOutput:
+        obs = self.observation(t, state, reference)
+        a = self._act(obs)
+        rate = None
+        if self._core.controller is not None:
+            base = self._core.controller.compute(t, state, reference)
+            u_base, rate = np.asarray(base.thrust_w, dtype=float), base.thrust_rate_w
+            scale = self._core.residual_scale_n
+        else:
+            u_base, scale = self._core._u_hover, self._core.thrust_scale_n
+        u_nom = u_base + scale * a.reshape(2, 3)
+        diagnostics = None
+        u = u_nom
+        if self._projector is not None:
+            u, diagnostics = self._projector.project(state, u_nom)
+            if not np.array_equal(u, u_nom):
+                rate = None
+        self._a_prev[:] = self._a
+        self._a[:] = a
+        self._u_prev = u
+        return ControlOutput(thrust_w=u, nominal_thrust_w=u_nom, ok=True,
+                             diagnostics=diagnostics, thrust_rate_w=rate)
+
+
+def load_policy(path: str | Path, kind: str | None = None) -> tuple[Any, TrainingConfig,
+                                                                      ObsNormalizer | None]:
+    """(SB3 model, training config, observation normaliser) saved at ``path``.
+
+    Raises:
+        FileNotFoundError: the model or its config is missing (the message names the file).
+        ValueError: the config's algo differs from ``kind`` or the spaces do not match.
+    """
+    files = artefact_paths(path)
+    if not files["model"].is_file():
+        raise FileNotFoundError(f"no saved policy at {files['model']} (train one with "
+                                "scripts/train_ppo.py or scripts/train_marl.py)")
+    if not files["config"].is_file():
+        raise FileNotFoundError(f"the policy {files['model']} has no training config beside it "
+                                f"({files['config']}); it is needed to map actions to thrust")
+    cfg = load_config(files["config"])
+    kind = kind or cfg.algo
+    if cfg.algo != kind:
+        raise ValueError(f"{files['model']} was trained with algo {cfg.algo!r}; use the "
+                         f"'{cfg.algo}:' prefix, not '{kind}:'")
+    from stable_baselines3 import PPO
+    model = PPO.load(files["model"], device="cpu")
+    check_spaces(model, kind, str(files["model"]))
+    normalizer = ObsNormalizer.load(files["obs_norm"]) if files["obs_norm"].is_file() else None
+    if normalizer is None and cfg.train.normalize_obs:
+        raise FileNotFoundError(f"{files['model']} was trained with normalize_obs but "
+                                f"{files['obs_norm']} is missing")
+    return model, cfg, normalizer
+
+
+def is_policy_spec(spec: str) -> bool:
+    """True for ``"ppo:..."``, ``"ppo+shield:..."``, ``"marl:..."`` etc."""
+    return ":" in spec and spec.split(":", 1)[0] in POLICY_HEADS
+
+
+def make_policy_controller(spec: str, params: SystemParams | None = None) -> PolicyController:
+    """A ``Controller`` from ``"ppo:PATH"``, ``"ppo+shield:PATH"``, ``"marl:PATH"``, ...
+
+    Raises:
+        ValueError: unknown prefix, or model/env space mismatch.
+        FileNotFoundError: missing model, config or normalisation file.
+    """
+    if ":" not in spec:
+        raise ValueError(f"policy spec must be KIND:PATH with KIND in {POLICY_KINDS} "
+                         f"(optionally +shield / -shield); got {spec!r}")
+    head, path = spec.split(":", 1)
+    shield: bool | None = None
+    kind = head
+    for suffix, value in (("+shield", True), ("-shield", False)):
+        if head.endswith(suffix):
+            kind, shield = head[: -len(suffix)], value
+    if kind not in POLICY_KINDS:
+        raise ValueError(f"unknown policy kind {kind!r} in {spec!r}; use one of "
+                         f"{list(POLICY_HEADS)}")
+    model, cfg, normalizer = load_policy(path, kind)
+    return PolicyController(model, cfg, kind, normalizer, params, shield, name=head)
