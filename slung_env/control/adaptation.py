@@ -44,6 +44,8 @@ from typing import Any
 import numpy as np
 import scipy.linalg
 
+from slung_env.config import dataclass_from_mapping
+
 __all__ = ["AdaptationConfig", "AdaptiveTuner", "lyapunov_matrix"]
 
 
@@ -103,11 +105,7 @@ class AdaptationConfig:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> AdaptationConfig:
-        names = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(data) - names)
-        if unknown:
-            raise ValueError(f"adaptation: unknown key(s) {unknown}; allowed: {sorted(names)}")
-        return cls(**data)
+        return dataclass_from_mapping(cls, data, "adaptation")
 
 
 def lyapunov_matrix(closed_loop: np.ndarray) -> np.ndarray:

@@ -59,6 +59,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from slung_env.config import dataclass_from_mapping
 from slung_env.control import dea_kernels as _k
 from slung_env.control.base import ControlOutput
 from slung_env.model.params import SystemParams
@@ -323,13 +324,7 @@ class DEAConfig:
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> DEAConfig:
         """From a mapping (parsed YAML); unknown keys are errors."""
-        if not isinstance(data, Mapping):
-            raise ValueError(f"DEA config must be a mapping; got {data!r}")
-        names = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(data) - names)
-        if unknown:
-            raise ValueError(f"DEA config: unknown key(s) {unknown}; allowed: {sorted(names)}")
-        return cls(**dict(data))
+        return dataclass_from_mapping(cls, data, "DEA config")
 
     def gains(self) -> DEAGains:
         return DEAGains.from_poles(self.payload_poles_per_s, self.cable_poles_per_s)

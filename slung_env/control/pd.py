@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from slung_env.config import dataclass_from_mapping
 from slung_env.control.base import ControlOutput
 from slung_env.model.params import SystemParams
 from slung_env.scenarios import formation_reference
@@ -62,11 +63,7 @@ class PDGains:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> PDGains:
-        names = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(data) - names)
-        if unknown:
-            raise ValueError(f"PD gains: unknown key(s) {unknown}; allowed: {sorted(names)}")
-        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
+        return dataclass_from_mapping(cls, data, "PD gains")
 
 
 class CascadedPD:

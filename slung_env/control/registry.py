@@ -8,6 +8,7 @@ from typing import Any
 
 import yaml
 
+from slung_env.config import check_keys
 from slung_env.control.base import Controller
 from slung_env.model.params import SystemParams
 
@@ -37,10 +38,7 @@ def _fusion(params: SystemParams, config: Mapping[str, Any], adaptive: bool) -> 
     from slung_env.control.fusion import FusionController
     from slung_env.safety import ProjectionConfig
 
-    allowed = {"dea", "projection", "adaptation"}
-    unknown = sorted(set(config) - allowed)
-    if unknown:
-        raise ValueError(f"fusion config: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
+    check_keys(config, ("dea", "projection", "adaptation"), "fusion config")
     adaptation = None
     if adaptive:
         adaptation = AdaptationConfig.from_dict(config.get("adaptation", {}) or {})

@@ -32,6 +32,7 @@ import mujoco
 import numpy as np
 from numba import njit
 
+from slung_env.config import dataclass_from_mapping
 from slung_env.control.base import Controller
 from slung_env.model.mjcf import (
     HOVER_PAYLOAD_POS_M,
@@ -140,11 +141,7 @@ def _from_mapping(cls: type, data: Any, where: str) -> Any:
         return data
     if not isinstance(data, Mapping):
         raise ValueError(f"{where} must be a {cls.__name__} or a mapping; got {data!r}")
-    names = {f.name for f in dataclasses.fields(cls)}
-    unknown = sorted(set(data) - names)
-    if unknown:
-        raise ValueError(f"{where}: unknown key(s) {unknown}; allowed: {sorted(names)}")
-    return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
+    return dataclass_from_mapping(cls, data, where)
 
 
 # --------------------------------------------------------------------------- configuration

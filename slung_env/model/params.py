@@ -18,6 +18,8 @@ from typing import Any
 
 import numpy as np
 
+from slung_env.config import check_keys, dataclass_from_mapping
+
 __all__ = [
     "QuadrotorParams",
     "PayloadParams",
@@ -338,39 +340,21 @@ _NESTED = {
 }
 
 
-def _build(cls: type, data: Mapping[str, Any], where: str) -> Any:
-    if not isinstance(data, Mapping):
-        raise ValueError(f"{where} must be a mapping; got {data!r}")
-    names = {f.name for f in dataclasses.fields(cls)}
-    unknown = sorted(set(data) - names)
-    if unknown:
-        raise ValueError(f"{where}: unknown key(s) {unknown}; allowed: {sorted(names)}")
-    kwargs = {}
-    for k, v in data.items():
-        kwargs[k] = tuple(v) if isinstance(v, list) else v
-    return cls(**kwargs)
-
-
 def from_dict(data: Mapping[str, Any]) -> SystemParams:
     """Build SystemParams from a nested mapping (e.g. parsed YAML); unknown keys are errors.
 
     ``uavs`` may be one mapping (applied to both UAVs) or a list of two mappings.
     """
-    if not isinstance(data, Mapping):
-        raise ValueError(f"system params must be a mapping; got {data!r}")
-    names = {f.name for f in dataclasses.fields(SystemParams)}
-    unknown = sorted(set(data) - names)
-    if unknown:
-        raise ValueError(f"system params: unknown key(s) {unknown}; allowed: {sorted(names)}")
+    check_keys(data, (f.name for f in dataclasses.fields(SystemParams)), "system params")
     kwargs: dict[str, Any] = {}
     for k, v in data.items():
         if k in _NESTED:
-            kwargs[k] = _build(_NESTED[k], v, k)
+            kwargs[k] = dataclass_from_mapping(_NESTED[k], v, k)
         elif k == "uavs":
             items = [v, v] if isinstance(v, Mapping) else list(v)
             if len(items) != 2:
                 raise ValueError(f"uavs must be one mapping or a list of two; got {v!r}")
-            kwargs[k] = tuple(_build(QuadrotorParams, it, f"uavs[{i}]")
+            kwargs[k] = tuple(dataclass_from_mapping(QuadrotorParams, it, f"uavs[{i}]")
                               for i, it in enumerate(items))
         else:
             kwargs[k] = v

@@ -75,6 +75,7 @@ import numba
 import numpy as np
 import piqp
 
+from slung_env.config import dataclass_from_mapping
 from slung_env.model.params import SystemParams
 from slung_env.safety.constraints import ConstraintGroup, PayloadConstraints, _state_rows
 from slung_env.sim.state import SystemState
@@ -196,14 +197,7 @@ class ProjectionConfig:
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> ProjectionConfig:
         """Build from a mapping (e.g. parsed YAML); unknown keys raise ``ValueError``."""
-        if not isinstance(data, Mapping):
-            raise ValueError(f"ProjectionConfig data must be a mapping; got {data!r}")
-        names = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(data) - names)
-        if unknown:
-            raise ValueError(f"ProjectionConfig: unknown key(s) {unknown}; "
-                             f"allowed: {sorted(names)}")
-        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
+        return dataclass_from_mapping(cls, data, "ProjectionConfig")
 
     def default_hessian(self) -> np.ndarray:
         """(6, 6) default H = diag(weights) (weights on N^2)."""

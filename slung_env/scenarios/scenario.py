@@ -23,6 +23,7 @@ from typing import Any
 
 import yaml
 
+from slung_env.config import check_keys, dataclass_from_mapping
 from slung_env.model.params import SystemParams
 from slung_env.scenarios.references import PayloadReference, make_reference
 from slung_env.sim.disturbances import DisturbanceConfig, NoiseConfig, WindConfig, mismatched
@@ -64,41 +65,28 @@ class ScenarioSpec:
         return mismatched(model_params, self.payload_mass_kg, self.cable_length_m)
 
 
-def _only(data: Mapping[str, Any], allowed: set[str], where: str) -> None:
-    if not isinstance(data, Mapping):
-        raise ValueError(f"{where} must be a mapping; got {data!r}")
-    unknown = sorted(set(data) - allowed)
-    if unknown:
-        raise ValueError(f"{where}: unknown key(s) {unknown}; allowed: {sorted(allowed)}")
-
-
 def _tuples(d: Mapping[str, Any]) -> dict[str, Any]:
     return {k: tuple(v) if isinstance(v, list) else v for k, v in d.items()}
-
-
-def _dataclass_from(cls: type, data: Mapping[str, Any], where: str) -> Any:
-    _only(data, {f.name for f in dataclasses.fields(cls)}, where)
-    return cls(**_tuples(data))
 
 
 def scenario_from_dict(name: str, data: Mapping[str, Any], where: str = "") -> ScenarioSpec:
     """Parse and validate one scenario mapping."""
     where = where or name
-    _only(data, {"description", "reference", "disturbances", "mismatch", "initial_offset_m"},
+    check_keys(data, {"description", "reference", "disturbances", "mismatch", "initial_offset_m"},
           where)
     ref = dict(data.get("reference", {"name": "hover"}))
     if "name" not in ref:
         raise ValueError(f"{where}: reference.name is required")
     ref_name = ref.pop("name")
     dist = data.get("disturbances", {}) or {}
-    _only(dist, {"wind", "noise", "rotor_efficiency"}, f"{where}: disturbances")
+    check_keys(dist, {"wind", "noise", "rotor_efficiency"}, f"{where}: disturbances")
     disturbances = DisturbanceConfig(
-        wind=_dataclass_from(WindConfig, dist.get("wind", {}) or {}, f"{where}: wind"),
-        noise=_dataclass_from(NoiseConfig, dist.get("noise", {}) or {}, f"{where}: noise"),
+        wind=dataclass_from_mapping(WindConfig, dist.get("wind", {}) or {}, f"{where}: wind"),
+        noise=dataclass_from_mapping(NoiseConfig, dist.get("noise", {}) or {}, f"{where}: noise"),
         rotor_efficiency=tuple(dist.get("rotor_efficiency", (1.0, 1.0))),
     )
     mis = data.get("mismatch", {}) or {}
-    _only(mis, {"payload_mass_kg", "cable_length_m"}, f"{where}: mismatch")
+    check_keys(mis, {"payload_mass_kg", "cable_length_m"}, f"{where}: mismatch")
     spec = ScenarioSpec(
         name=name,
         description=str(data.get("description", "")),
