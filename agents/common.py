@@ -18,14 +18,16 @@ import math
 from pathlib import Path
 from typing import Any
 
+import gymnasium
 import numpy as np
+from numba import njit
 
 from slung_env.envs.core import HookResult, SlungLoadCore
 from slung_env.model.payload_dynamics import PayloadLayerModel
 from slung_env.sim.state import SystemState
 
 __all__ = ["HARD_LIMIT_KINDS", "HardLimitMonitor", "install_monitor", "artefact_paths",
-           "TOLERANCE"]
+           "TOLERANCE", "SlimInfo", "slim_info"]
 
 HARD_LIMIT_KINDS = ("thrust", "tilt", "tension")
 #: Numerical slack allowed before a step counts (N for thrust/tension, deg for tilt): the
@@ -46,23 +48,21 @@ class HardLimitMonitor:
         self.thrust_min_n = float(lim.thrust_min_n)
         self.thrust_max_n = float(lim.thrust_max_n)
         self.tilt_max_deg = float(lim.tilt_max_deg)
-        self.model = PayloadLayerModel(p)
+        model = PayloadLayerModel(p)
+        # m_1, m_2, m_L, L_1, L_2, g, thrust min/max, tilt max
+        self._consts = np.array([*model.m_uav, model.m_payload, *model.length, model.g,
+                                 self.thrust_min_n, self.thrust_max_n, self.tilt_max_deg])
+        self._out = np.zeros(3)
         self.counts = dict.fromkeys(HARD_LIMIT_KINDS, 0)
         self.steps = 0
 
     def check(self, state: SystemState, thrust_w: np.ndarray) -> dict[str, float]:
         """Violation magnitudes (0 when satisfied) of the command ``thrust_w`` (2, 3) N."""
-        u = np.asarray(thrust_w, dtype=float).reshape(2, 3)
-        mag = np.linalg.norm(u, axis=1)
-        v_thrust = float(np.maximum(mag - self.thrust_max_n, 0.0).max()
-                         + np.maximum(self.thrust_min_n - mag, 0.0).max())
-        tilt = np.degrees(np.arctan2(np.linalg.norm(u[:, :2], axis=1), u[:, 2]))
-        v_tilt = float(np.maximum(tilt - self.tilt_max_deg, 0.0).max())
-        q, w = state.cable_dir, state.cable_omega_w
-        acc = self.model.payload_acceleration(q, w, u)
-        tension = self.model.tensions(q, w, u, acc)
-        v_tension = float(np.maximum(-tension, 0.0).max())
-        return {"thrust": v_thrust, "tilt": v_tilt, "tension": v_tension}
+        out = self._out
+        _violations(np.asarray(thrust_w, dtype=np.float64).reshape(2, 3),
+                    np.asarray(state.cable_dir, dtype=np.float64),
+                    np.asarray(state.cable_omega_w, dtype=np.float64), self._consts, out)
+        return {"thrust": float(out[0]), "tilt": float(out[1]), "tension": float(out[2])}
 
     def __call__(self, state: SystemState, thrust_w: np.ndarray) -> HookResult:
         v = self.check(state, thrust_w)
@@ -73,6 +73,44 @@ class HardLimitMonitor:
         info = {"hard_limit": {**flags, "any": any(flags.values()),
                                **{f"{k}_magnitude": v[k] for k in HARD_LIMIT_KINDS}}}
         return HookResult(thrust_w, info, None)
+
+
+@njit(cache=True)
+def _violations(u, q, w, c, out):  # pragma: no cover - numba
+    """Thrust, tilt and model-tension violations (``PayloadLayerModel`` maths, inlined:
+    the numpy version cost ~150 us a step, a third of the env step)."""
+    m = c[0:2]
+    m_l, g = c[2], c[5]
+    v_thr = 0.0
+    v_tilt = 0.0
+    for i in range(2):
+        h = math.sqrt(u[i, 0] ** 2 + u[i, 1] ** 2)
+        mag = math.sqrt(h * h + u[i, 2] ** 2)
+        v_thr = max(v_thr, mag - c[7], c[6] - mag)
+        v_tilt = max(v_tilt, math.degrees(math.atan2(h, u[i, 2])) - c[8])
+    # payload acceleration: S(q) a = sum_i mu_i q_i - m_L g e3 - ..., S = m_L I + sum m_i q q^T
+    s = np.zeros((3, 3))
+    rhs = np.zeros(3)
+    mu = np.zeros(2)
+    for i in range(2):
+        mu[i] = (q[i, 0] * u[i, 0] + q[i, 1] * u[i, 1] + q[i, 2] * u[i, 2]
+                 + m[i] * c[3 + i] * (w[i, 0] ** 2 + w[i, 1] ** 2 + w[i, 2] ** 2))
+        for r in range(3):
+            rhs[r] += mu[i] * q[i, r]
+            for k in range(3):
+                s[r, k] += m[i] * q[i, r] * q[i, k]
+    for r in range(3):
+        s[r, r] += m_l
+    acc = np.linalg.solve(s, rhs)
+    acc[2] -= g
+    v_ten = 0.0
+    for i in range(2):
+        t = (mu[i] - m[i] * g * q[i, 2]
+             - m[i] * (q[i, 0] * acc[0] + q[i, 1] * acc[1] + q[i, 2] * acc[2]))
+        v_ten = max(v_ten, -t)
+    out[0] = max(v_thr, 0.0)
+    out[1] = max(v_tilt, 0.0)
+    out[2] = max(v_ten, 0.0)
 
 
 def install_monitor(env: Any) -> HardLimitMonitor:
@@ -102,3 +140,26 @@ def artefact_paths(model_path: str | Path) -> dict[str, Path]:
 def seconds(t: float) -> str:
     m, s = divmod(int(round(t)), 60)
     return f"{m}:{s:02d}" if m else f"{t:.1f} s" if math.isfinite(t) else "n/a"
+
+
+#: Info entries the trainers read; the rest (arrays of the shield, reward terms) is dropped
+#: in the training envs, because SB3 deep-copies (DummyVecEnv) or pickles (SubprocVecEnv)
+#: every info dict: ~100 us a step for the full one.
+KEPT_INFO = ("hard_limit", "termination_reason", "position_error_m", "cost")
+
+
+def slim_info(info: dict[str, Any]) -> dict[str, Any]:
+    """The training-relevant part of a step's info (see ``KEPT_INFO``)."""
+    out = {k: info[k] for k in KEPT_INFO if k in info}
+    sf = info.get("safety")
+    if sf is not None:
+        out["safety"] = {"fallback": sf["fallback"], "correction_norm_n": sf["correction_norm_n"]}
+    return out
+
+
+class SlimInfo(gymnasium.Wrapper):
+    """Keep only ``slim_info(info)`` (training envs)."""
+
+    def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        obs, r, term, trunc, info = self.env.step(action)
+        return obs, r, term, trunc, slim_info(info)

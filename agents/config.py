@@ -27,9 +27,15 @@ from typing import Any, Literal
 import yaml
 
 __all__ = ["EnvConfig", "PPOConfig", "TrainConfig", "TrainingConfig", "load_config",
-           "parse_config", "config_to_dict", "save_config"]
+           "parse_config", "config_to_dict", "save_config", "apply_overrides", "cli"]
 
 ALGOS = ("ppo", "marl")
+
+
+def _positive(name: str, v: float) -> None:
+    if not (math.isfinite(v) and v > 0):
+        raise ValueError(f"{name} must be a finite number > 0; got {v!r}")
+
 
 
 @dataclasses.dataclass(frozen=True)
@@ -87,7 +93,13 @@ class EnvConfig:
 
 @dataclasses.dataclass(frozen=True)
 class PPOConfig:
-    """SB3 ``PPO`` hyper-parameters (names as in SB3; ``net_arch`` for both pi and vf)."""
+    """SB3 ``PPO`` hyper-parameters (names as in SB3; ``net_arch`` for both pi and vf).
+
+    ``use_sde`` / ``sde_sample_freq``: generalised state-dependent exploration, noise redrawn
+    every ``sde_sample_freq`` steps (-1: once per rollout). At 200 Hz, independent per-step
+    Gaussian noise is low-pass filtered away by the motor lag and the inertia, so the return
+    hardly depends on it; temporally correlated noise is what makes exploration visible.
+    """
 
     learning_rate: float = 3e-4
     n_steps: int = 1024
@@ -103,6 +115,8 @@ class PPOConfig:
     net_arch: tuple[int, ...] = (64, 64)
     activation: Literal["tanh", "relu"] = "tanh"
     log_std_init: float = -0.5
+    use_sde: bool = False
+    sde_sample_freq: int = -1
 
     def __post_init__(self) -> None:
         _positive("ppo.learning_rate", self.learning_rate)
@@ -166,18 +180,13 @@ class TrainingConfig:
     """A whole training YAML."""
 
     algo: Literal["ppo", "marl"] = "ppo"
-    env: EnvConfig = EnvConfig()
-    ppo: PPOConfig = PPOConfig()
-    train: TrainConfig = TrainConfig()
+    env: EnvConfig = dataclasses.field(default_factory=EnvConfig)
+    ppo: PPOConfig = dataclasses.field(default_factory=PPOConfig)
+    train: TrainConfig = dataclasses.field(default_factory=TrainConfig)
     notes: str = ""
 
 
 # --------------------------------------------------------------------------- parsing
-def _positive(name: str, v: float) -> None:
-    if not (math.isfinite(v) and v > 0):
-        raise ValueError(f"{name} must be a finite number > 0; got {v!r}")
-
-
 def _type_name(tp: Any) -> str:
     return getattr(tp, "__name__", None) or str(tp).replace("typing.", "")
 
@@ -307,3 +316,44 @@ def save_config(cfg: TrainingConfig, path: str | Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(yaml.safe_dump(config_to_dict(cfg), sort_keys=False))
     return path
+
+
+def apply_overrides(cfg: TrainingConfig, *, total_timesteps: int | None = None,
+                    seed: int | None = None, n_envs: int | None = None,
+                    vec_env: str | None = None, shield: bool | None = None) -> TrainingConfig:
+    """``cfg`` with command-line overrides (None keeps the config's value), re-validated."""
+    train_kw = {k: v for k, v in (("total_timesteps", total_timesteps), ("seed", seed),
+                                  ("n_envs", n_envs), ("vec_env", vec_env)) if v is not None}
+    env_kw = {} if shield is None else {"shield": shield}
+    return parse_config({**config_to_dict(cfg),
+                         "train": {**config_to_dict(cfg)["train"], **train_kw},
+                         "env": {**config_to_dict(cfg)["env"], **env_kw}})
+
+
+def cli(algo: str, doc: str, default_config: Path, default_out: Path) -> None:
+    """The shared command line of scripts/train_ppo.py and scripts/train_marl.py."""
+    import argparse
+    import json
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--config", type=Path, default=default_config)
+    ap.add_argument("--out", type=Path, default=default_out)
+    ap.add_argument("--timesteps", type=int, default=None, help="total (agent-)steps")
+    ap.add_argument("--seed", type=int, default=None)
+    ap.add_argument("--n-envs", type=int, default=None)
+    ap.add_argument("--vec-env", choices=("subproc", "dummy"), default=None)
+    ap.add_argument("--no-shield", action="store_true", help="train without SafetyProjection")
+    ap.add_argument("--resume", type=Path, default=None, help="checkpoint .zip to continue")
+    ap.add_argument("--no-progress", action="store_true", help="no progress bar")
+    args = ap.parse_args()
+    cfg = apply_overrides(load_config(args.config), total_timesteps=args.timesteps,
+                          seed=args.seed, n_envs=args.n_envs, vec_env=args.vec_env,
+                          shield=False if args.no_shield else None)
+    if cfg.algo != algo:
+        ap.error(f"{args.config} is an algo {cfg.algo!r} config; this script trains {algo!r}")
+    if algo == "ppo":
+        from agents.ppo import train
+    else:
+        from agents.marl import train
+    summary = train(cfg, args.out, resume=args.resume, progress_bar=not args.no_progress)
+    summary.pop("curve", None)
+    print(json.dumps(summary, indent=1))

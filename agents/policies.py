@@ -44,7 +44,7 @@ from slung_env.model.params import SystemParams
 from slung_env.sim.state import SystemState
 
 __all__ = ["PolicyController", "ObsNormalizer", "load_policy", "make_policy_controller",
-           "POLICY_KINDS", "is_policy_spec"]
+           "evaluate_any", "POLICY_KINDS", "is_policy_spec"]
 
 POLICY_KINDS = ("ppo", "marl")
 _MIRROR_ACTION = np.array([-1.0, 1.0, 1.0])
@@ -66,7 +66,10 @@ class ObsNormalizer:
                        -self.clip_obs, self.clip_obs).astype(np.float32)
 
     @classmethod
-    def from_vecnormalize(cls, vn: Any) -> ObsNormalizer:
+    def from_vecnormalize(cls, vn: Any) -> ObsNormalizer | None:
+        """The observation part of a ``VecNormalize`` (None if it does not normalise obs)."""
+        if not vn.norm_obs:
+            return None
         return cls(np.array(vn.obs_rms.mean), np.array(vn.obs_rms.var), float(vn.clip_obs),
                    float(vn.epsilon))
 
@@ -259,3 +262,29 @@ def make_policy_controller(spec: str, params: SystemParams | None = None) -> Pol
                          f"{list(POLICY_HEADS)}")
     model, cfg, normalizer = load_policy(path, kind)
     return PolicyController(model, cfg, kind, normalizer, params, shield, name=head)
+
+
+def evaluate_any(controller: str, scenario: str, seed: int = 0,
+                 params: SystemParams | None = None) -> tuple[dict[str, Any], Any]:
+    """``slung_env.evaluation.evaluate`` that also takes policy specs (``ppo:PATH``, ...).
+
+    Registered names go to ``evaluate`` unchanged; a policy spec runs the same closed loop
+    (same simulator, initial offset, seed and ``summarize``) with ``make_policy_controller``.
+    """
+    from slung_env.evaluation import evaluate
+    if not is_policy_spec(controller):
+        return evaluate(controller, scenario, seed=seed, params=params)
+    from slung_env.metrics import summarize
+    from slung_env.runner import run_closed_loop
+    from slung_env.scenarios.scenario import load_scenario
+    from slung_env.sim.simulator import Simulator
+    model_params = params or SystemParams()
+    spec = load_scenario(scenario)
+    ctrl = make_policy_controller(controller, model_params)
+    sim = Simulator(spec.sim_params(model_params), spec.disturbances)
+    log = run_closed_loop(ctrl, spec.make_reference(), sim, model_params, scenario=spec.name,
+                          seed=seed, initial_offset_m=spec.initial_offset_m)
+    summary = summarize(log, model_params)
+    summary["controller"] = controller
+    summary["seed"] = seed
+    return summary, log

@@ -32,8 +32,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
 
-from agents.common import HARD_LIMIT_KINDS, artefact_paths, install_monitor
+from agents.common import HARD_LIMIT_KINDS, SlimInfo, artefact_paths, install_monitor
 from agents.config import TrainingConfig, save_config
 from agents.policies import ObsNormalizer, PolicyController
 
@@ -52,6 +53,7 @@ def make_env(cfg: TrainingConfig, seed: int) -> Callable[[], Any]:
         if cfg.env.shield:
             env = SafetyProjection(env, penalty_per_n=cfg.env.shield_penalty_per_n)
         install_monitor(env)
+        env = SlimInfo(env)
         env.reset(seed=seed)
         env.action_space.seed(seed)
         return env
@@ -89,17 +91,13 @@ def evaluate_policy_rmse(controller: PolicyController, scenario: str, seeds: tup
         rows.append(summarize(log, params))
     rmse = {a: float(np.mean([r["rmse_m"][a] for r in rows])) for a in "xyz"}
     return {"rmse_m": rmse, "rmse_max_axis_m": max(rmse.values()),
+            "rmse_3d_m": float(np.sqrt(sum(v * v for v in rmse.values()))),
             "max_abs_error_m": {a: float(np.max([r["max_abs_error_m"][a] for r in rows]))
                                 for a in "xyz"},
             "terminated": [r["terminated"] for r in rows]}
 
 
-def _callbacks_base() -> Any:
-    from stable_baselines3.common.callbacks import BaseCallback
-    return BaseCallback
-
-
-class HardLimitCounter(_callbacks_base()):
+class HardLimitCounter(BaseCallback):
     """Counts steps whose applied command broke a hard limit (``info["hard_limit"]``).
 
     Args:
@@ -138,7 +136,7 @@ class HardLimitCounter(_callbacks_base()):
         return True
 
 
-class ClosedLoopEval(_callbacks_base()):
+class ClosedLoopEval(BaseCallback):
     """Every ``eval_freq`` env steps: closed-loop RMSE of the current policy; keeps the best.
 
     Args:
@@ -164,7 +162,8 @@ class ClosedLoopEval(_callbacks_base()):
 
     def _init_callback(self) -> None:
         freq = self.cfg.train.eval_freq
-        self._next = (self.num_timesteps // freq + 1) * freq if freq else -1
+        # self.num_timesteps is only set in on_step; a resumed model already has steps
+        self._next = (self.model.num_timesteps // freq + 1) * freq if freq else -1
 
     def _on_step(self) -> bool:
         if self._next > 0 and self.num_timesteps >= self._next:
@@ -185,6 +184,7 @@ class ClosedLoopEval(_callbacks_base()):
         point = {"timesteps": int(self.num_timesteps), "wall_s": round(elapsed, 1),
                  **{f"rmse_{a}_m": round(res["rmse_m"][a], 4) for a in "xyz"},
                  "rmse_max_axis_m": round(res["rmse_max_axis_m"], 4),
+                 "rmse_3d_m": round(res["rmse_3d_m"], 4),
                  "terminated": any(t is not None for t in res["terminated"])}
         ep = [e["r"] for e in self.model.ep_info_buffer] if self.model.ep_info_buffer else []
         point["ep_rew_mean"] = round(float(np.mean(ep)), 2) if ep else None
@@ -200,8 +200,7 @@ class ClosedLoopEval(_callbacks_base()):
             save_artefacts(self.model, self.cfg, self.out_dir / "best_model.zip",
                            summary={"eval": point})
         (self.out_dir / "curve.json").write_text(json.dumps(self.curve, indent=1))
-        if self.verbose or True:
-            print(f"[eval] {point}", flush=True)
+        print(f"[eval] {point}", flush=True)
         self.start_time += time.time() - t_eval  # evaluation time is not training time
         return point
 
@@ -216,7 +215,9 @@ def save_artefacts(model: Any, cfg: TrainingConfig, path: Path,
     save_config(cfg, files["config"])
     venv = model.get_env()
     if isinstance(venv, VecNormalize):
-        ObsNormalizer.from_vecnormalize(venv).save(files["obs_norm"])
+        norm = ObsNormalizer.from_vecnormalize(venv)
+        if norm is not None:
+            norm.save(files["obs_norm"])
         venv.save(str(files["vecnormalize"]))
     if summary is not None:
         files["summary"].write_text(json.dumps(summary, indent=1))
@@ -242,6 +243,7 @@ def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,
     """A new PPO for ``cfg`` (or the one saved at ``resume``) on ``venv``."""
     import torch
     from stable_baselines3 import PPO
+    torch.set_num_threads(1)  # 2 cores: the envs need the other one; 64x64 nets gain nothing
     if resume is not None:
         return PPO.load(resume, env=venv, device=cfg.train.device,
                         tensorboard_log=str(tb_dir) if tb_dir else None)
@@ -253,6 +255,7 @@ def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,
                batch_size=p.batch_size, n_epochs=p.n_epochs, gamma=p.gamma,
                gae_lambda=p.gae_lambda, clip_range=p.clip_range, ent_coef=p.ent_coef,
                vf_coef=p.vf_coef, max_grad_norm=p.max_grad_norm, target_kl=p.target_kl,
+               use_sde=p.use_sde, sde_sample_freq=p.sde_sample_freq,
                policy_kwargs=policy_kwargs, tensorboard_log=str(tb_dir) if tb_dir else None,
                seed=cfg.train.seed, device=cfg.train.device, verbose=0)
 
@@ -295,10 +298,14 @@ def run_training(cfg: TrainingConfig, out_dir: str | Path, venv: Any, kind: str,
     tb_dir = out_dir / "tb" if tb else None
     model = build_model(cfg, venv, tb_dir, resume)
     save_config(cfg, out_dir / "config.yaml")
-    counter = HardLimitCounter(agents_per_env, prev.get("hard_limit_counts"))
+    carried = prev.get("hard_limit_counts")
+    wall0 = prev.get("train_wall_s", 0.0)
+    if resume is not None and not prev and curve:  # interrupted run: only curve.json is left
+        wall0 = curve[-1]["wall_s"]
+        carried = {"any": curve[-1].get("hard_limit_steps", 0)}
+    counter = HardLimitCounter(agents_per_env, carried)
     start = time.time()
-    evaluator = ClosedLoopEval(cfg, out_dir, kind, start, curve,
-                               prev.get("train_wall_s", 0.0), counter)
+    evaluator = ClosedLoopEval(cfg, out_dir, kind, start, curve, wall0, counter)
     cbs = [counter, evaluator]
     if cfg.train.checkpoint_freq:
         per_call = max(cfg.train.checkpoint_freq // venv.num_envs, 1)
@@ -309,7 +316,11 @@ def run_training(cfg: TrainingConfig, out_dir: str | Path, venv: Any, kind: str,
         model.learn(remaining, callback=CallbackList(cbs), progress_bar=progress_bar,
                     reset_num_timesteps=resume is None, tb_log_name=kind.upper())
     train_wall = evaluator.elapsed_offset_s + (time.time() - evaluator.start_time)
-    final = evaluator.evaluate() if cfg.train.eval_freq else None
+    final = None
+    if cfg.train.eval_freq:
+        last = evaluator.curve[-1] if evaluator.curve else None
+        same = last is not None and last["timesteps"] == model.num_timesteps
+        final = last if same else evaluator.evaluate()
     summary = {"algo": kind, "timesteps": int(model.num_timesteps),
                "train_wall_s": round(train_wall, 1), "final_eval": final,
                "best_rmse_max_axis_m": evaluator.best,

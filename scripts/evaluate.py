@@ -3,7 +3,9 @@
     python scripts/evaluate.py --controller dea-nominal --scenario figure8 [--seed 0]
         [--json OUT] [--plots DIR]
 
-Controllers: see ``slung_env.control.registry``; scenarios: configs/scenarios/*.yaml.
+Controllers: see ``slung_env.control.registry``, or saved policies (``ppo:PATH``,
+``ppo+shield:PATH``, ``ppo-shield:PATH``, ``marl:PATH``, see ``agents.policies``);
+scenarios: configs/scenarios/*.yaml.
 """
 
 from __future__ import annotations
@@ -12,8 +14,8 @@ import argparse
 import json
 from pathlib import Path
 
+from agents.policies import evaluate_any
 from slung_env.control.registry import CONTROLLER_NAMES
-from slung_env.evaluation import evaluate
 from slung_env.scenarios.scenario import scenario_names
 
 
@@ -46,13 +48,15 @@ def format_summary(s: dict) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    ap.add_argument("--controller", required=True, help=", ".join(CONTROLLER_NAMES))
+    ap.add_argument("--controller", required=True,
+                    help=", ".join(CONTROLLER_NAMES) + ", or a saved policy: ppo:PATH, "
+                    "ppo+shield:PATH, ppo-shield:PATH (without the shield), marl:PATH")
     ap.add_argument("--scenario", required=True, help=", ".join(scenario_names()))
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", type=Path, default=None, help="write the summary here")
     ap.add_argument("--plots", type=Path, default=None, help="write figures to this folder")
     args = ap.parse_args()
-    summary, log = evaluate(args.controller, args.scenario, seed=args.seed)
+    summary, log = evaluate_any(args.controller, args.scenario, seed=args.seed)
     print(format_summary(summary))
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)

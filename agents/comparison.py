@@ -1,0 +1,198 @@
+"""Compare controllers and learned policies over scenarios: one table, SPEC 10 metrics.
+
+Each entry is a controller spec, optionally labelled ``LABEL=SPEC``:
+
+- a registered controller name (``at-dea``, ``dea``, ``dea-nominal``, ``pd``, ``hover-pd``);
+- a saved policy (``ppo:PATH``, ``ppo+shield:PATH``, ``ppo-shield:PATH``, ``marl:PATH``;
+  a residual policy is a ``ppo:`` policy whose config says ``action_mode: residual``).
+
+Every (entry, scenario, seed) run is ``run_closed_loop`` + ``slung_env.metrics.summarize``
+exactly as in ``slung_env.evaluation.evaluate`` (same simulator construction, same initial
+offset), so a row equals what ``scripts/evaluate.py`` prints for it. Over seeds, RMSEs and
+means are averaged and maxima / counts take the worst / sum.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from slung_env.model.params import SystemParams
+
+__all__ = ["Entry", "parse_entry", "make_entry_controller", "run_comparison", "COLUMNS",
+           "aggregate", "write_table"]
+
+
+@dataclasses.dataclass(frozen=True)
+class Entry:
+    label: str
+    spec: str
+
+
+def parse_entry(text: str) -> Entry:
+    """``"LABEL=SPEC"`` or ``"SPEC"`` (label: the spec with a policy path shortened)."""
+    if "=" in text:
+        label, spec = text.split("=", 1)
+        return Entry(label.strip(), spec.strip())
+    if ":" in text:
+        head, path = text.split(":", 1)
+        return Entry(f"{head}:{Path(path).stem}", text)
+    return Entry(text, text)
+
+
+def make_entry_controller(spec: str, params: SystemParams) -> Any:
+    """A fresh ``Controller`` for a spec (registered name or policy spec)."""
+    from agents.policies import is_policy_spec, make_policy_controller
+    if is_policy_spec(spec):
+        return make_policy_controller(spec, params)
+    from slung_env.control.registry import make_controller
+    return make_controller(spec, params, None)
+
+
+#: (column, header, how to get it from a summary, how to combine seeds)
+COLUMNS: tuple[tuple[str, str, Any, str], ...] = (
+    ("rmse_x_m", "RMSE x (m)", lambda s: s["rmse_m"]["x"], "mean"),
+    ("rmse_y_m", "RMSE y (m)", lambda s: s["rmse_m"]["y"], "mean"),
+    ("rmse_z_m", "RMSE z (m)", lambda s: s["rmse_m"]["z"], "mean"),
+    ("max_x_m", "max abs x (m)", lambda s: s["max_abs_error_m"]["x"], "max"),
+    ("max_y_m", "max abs y (m)", lambda s: s["max_abs_error_m"]["y"], "max"),
+    ("max_z_m", "max abs z (m)", lambda s: s["max_abs_error_m"]["z"], "max"),
+    ("swing_max_deg", "swing max (deg)", lambda s: s["swing_deg"]["max"], "max"),
+    ("swing_rms_deg", "swing RMS (deg)", lambda s: s["swing_deg"]["rms"], "mean"),
+    ("tension_min_n", "T min (N)", lambda s: s["tension_n"]["min"], "min"),
+    ("tension_max_n", "T max (N)", lambda s: s["tension_n"]["max"], "max"),
+    ("tension_outside_s", "T outside (s)", lambda s: s["tension_outside_time_s"], "sum"),
+    ("slack_events", "slack events", lambda s: s["slack_events"], "sum"),
+    ("thrust_max_n", "thrust max (N)", lambda s: s["thrust_n"]["max"], "max"),
+    ("tilt_max_deg", "tilt max (deg)", lambda s: s["tilt_deg"]["max"], "max"),
+    ("saturation_pct", "saturation (%)", lambda s: 100 * s["saturation_fraction"], "mean"),
+    ("thrust_tv_n", "TV(u) (N)", lambda s: s["thrust_total_variation_n"], "mean"),
+    ("qp_active_pct", "QP active (%)",
+     lambda s: None if s["qp"]["activation_rate"] is None else 100 * s["qp"]["activation_rate"],
+     "mean"),
+    ("qp_fallbacks", "QP fallbacks", lambda s: s["qp"]["fallbacks"], "sum"),
+    ("qp_mean_us", "QP mean (us)", lambda s: s["qp"]["mean_us"], "mean"),
+    ("ctrl_mean_us", "ctrl mean (us)", lambda s: s["timing_us"]["mean"], "mean"),
+    ("ctrl_p99_us", "ctrl p99 (us)", lambda s: s["timing_us"]["p99"], "max"),
+    ("deadline_misses", "5 ms misses", lambda s: s["deadline_misses"], "sum"),
+)
+
+
+def aggregate(summaries: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """One row from the per-seed summaries of an (entry, scenario) pair."""
+    row: dict[str, Any] = {}
+    for key, _, get, how in COLUMNS:
+        vals = [get(s) for s in summaries]
+        if any(v is None for v in vals):
+            row[key] = None
+            continue
+        f = {"mean": np.mean, "max": np.max, "min": np.min, "sum": np.sum}[how]
+        v = f(vals)
+        row[key] = int(v) if how == "sum" and all(isinstance(x, int) for x in vals) else float(v)
+    terminated = [s["terminated"] for s in summaries if s["terminated"]]
+    row["terminated"] = terminated[0] if terminated else ""
+    return row
+
+
+def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
+                   seeds: Sequence[int] = (0,), out_dir: str | Path | None = None,
+                   plots: bool = True, params: SystemParams | None = None,
+                   verbose: bool = True, command: str = "") -> list[dict[str, Any]]:
+    """Run every entry on every scenario and seed; write the table (and plots) to ``out_dir``.
+
+    Returns:
+        Rows ``{"policy", "spec", "scenario", "seeds", <COLUMNS>, "terminated", "wall_s"}``.
+        Plots (``out_dir/plots/<scenario>_*.png``) overlay all entries, first seed.
+    """
+    from slung_env.metrics import summarize
+    from slung_env.runner import run_closed_loop
+    from slung_env.scenarios.scenario import load_scenario
+    from slung_env.sim.simulator import Simulator
+    params = params or SystemParams()
+    entries = [parse_entry(e) if isinstance(e, str) else e for e in entries]
+    rows, per_run = [], []
+    out = Path(out_dir) if out_dir is not None else None
+    for scenario in scenarios:
+        spec = load_scenario(scenario)
+        logs = []
+        for entry in entries:
+            t0 = time.perf_counter()
+            sums = []
+            for seed in seeds:
+                ctrl = make_entry_controller(entry.spec, params)
+                sim = Simulator(spec.sim_params(params), spec.disturbances)
+                log = run_closed_loop(ctrl, spec.make_reference(), sim, params,
+                                      scenario=spec.name, seed=seed,
+                                      initial_offset_m=spec.initial_offset_m)
+                log.controller = entry.label
+                s = summarize(log, params)
+                s.update(controller=entry.label, spec=entry.spec, seed=seed)
+                sums.append(s)
+                per_run.append(s)
+                if seed == seeds[0]:
+                    logs.append(log)
+            row = {"policy": entry.label, "spec": entry.spec, "scenario": spec.name,
+                   "seeds": list(seeds), **aggregate(sums),
+                   "wall_s": round(time.perf_counter() - t0, 2)}
+            rows.append(row)
+            if verbose:
+                print(f"{spec.name:>15} {entry.label:>24}: RMSE x/y/z "
+                      f"{row['rmse_x_m']:.3f}/{row['rmse_y_m']:.3f}/{row['rmse_z_m']:.3f} m"
+                      f"{' TERMINATED ' + row['terminated'] if row['terminated'] else ''}"
+                      f" ({row['wall_s']:.1f} s)", flush=True)
+        if out is not None and plots:
+            from slung_env.viz.plots import plot_all
+            plot_all(logs, out / "plots", prefix=spec.name)
+    if out is not None:
+        write_table(rows, per_run, out, command)
+    return rows
+
+
+def _fmt(v: Any) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return f"{v:.3f}" if abs(v) < 100 else f"{v:.0f}"
+    return str(v)
+
+
+def write_table(rows: Sequence[dict[str, Any]], per_run: Sequence[dict[str, Any]],
+                out_dir: str | Path, command: str = "") -> dict[str, Path]:
+    """``comparison.md``, ``comparison.csv``, ``comparison.json`` (rows + per-seed runs)."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    keys = ["policy", "spec", "scenario", *[c[0] for c in COLUMNS], "terminated", "wall_s"]
+    paths = {"csv": out / "comparison.csv", "md": out / "comparison.md",
+             "json": out / "comparison.json"}
+    with paths["csv"].open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: r.get(k) for k in keys})
+    headers = ["scenario", "policy", *[c[1] for c in COLUMNS], "terminated"]
+    lines = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
+    for r in rows:
+        cells = [r["scenario"], r["policy"], *[_fmt(r[c[0]]) for c in COLUMNS],
+                 r["terminated"] or ""]
+        lines.append("| " + " | ".join(cells) + " |")
+    seeds = sorted({s for r in rows for s in r["seeds"]})
+    specs = {r["policy"]: r["spec"] for r in rows}
+    md = [f"# Comparison ({len(specs)} policies x {len({r['scenario'] for r in rows})} "
+          f"scenarios, seeds {seeds})", ""]
+    if command:
+        md += ["Regenerate with:", "", "```bash", command, "```", ""]
+    md += ["Policies: " + "; ".join(f"`{k}` = `{v}`" for k, v in specs.items()), "",
+           "RMSEs and means are averaged over seeds; maxima, minima and counts are the worst /"
+           " total. Metrics: `slung_env.metrics.summarize` (the numbers of scripts/evaluate.py).",
+           "", *lines, ""]
+    paths["md"].write_text("\n".join(md))
+    paths["json"].write_text(json.dumps({"command": command, "rows": list(rows),
+                                         "runs": list(per_run)}, indent=1, default=float))
+    return paths

@@ -1,0 +1,91 @@
+"""Per-vehicle PPO on the PettingZoo env: one policy shared by ``uav_0`` and ``uav_1``.
+
+The parallel env gives both agents identical, mirrored observation and action spaces
+(``slung_env.envs.multi_agent``), so parameter sharing is exact for the symmetric task:
+SuperSuit turns the ``ParallelEnv`` into a vector env with one slot per agent
+(``pettingzoo_env_to_vec_env_v1``) and stacks ``n_envs`` copies
+(``concat_vec_envs_v1``), which SB3 PPO trains as a single-agent vec env of
+``2 * n_envs`` slots. Each copy is shielded (``SafetyProjection`` on the parallel env: the
+projection is joint over both vehicles) and monitored (``HardLimitMonitor``).
+
+Everything else (VecNormalize, closed-loop evaluation with ``PolicyController(kind="marl")``,
+checkpoints, resume, summary files) is ``agents.ppo.run_training``. ``total_timesteps``
+counts agent-steps (two per env step), as SB3 sees them.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from pettingzoo.utils.wrappers import BaseParallelWrapper
+
+from agents.common import install_monitor, slim_info
+from agents.config import TrainingConfig
+from agents.ppo import run_training
+
+__all__ = ["make_parallel_env", "make_vec_env", "train", "SlimParallelInfo"]
+
+
+class SlimParallelInfo(BaseParallelWrapper):
+    """Keep only the training-relevant info entries (``agents.common.slim_info``)."""
+
+    def step(self, actions: Any) -> tuple:
+        obs, rew, term, trunc, infos = self.env.step(actions)
+        slim = {}
+        for agent, info in infos.items():
+            slim[agent] = slim_info(info)
+        return obs, rew, term, trunc, slim
+
+
+def make_parallel_env(cfg: TrainingConfig) -> Any:
+    """One shielded, monitored PettingZoo env for ``cfg``."""
+    from slung_env import parallel_env
+    from slung_env.wrappers import SafetyProjection
+    env = parallel_env(**cfg.env.env_kwargs())
+    if cfg.env.shield:
+        env = SafetyProjection(env, penalty_per_n=cfg.env.shield_penalty_per_n)
+    install_monitor(env)
+    return SlimParallelInfo(env)
+
+
+def make_vec_env(cfg: TrainingConfig, seed: int | None = None) -> Any:
+    """``cfg.train.n_envs`` copies x 2 agents as one SB3 vec env (in-process)."""
+    import supersuit as ss
+    from stable_baselines3.common.vec_env import VecMonitor
+    from supersuit.vector import ConcatVecEnv
+    from supersuit.vector.sb3_vector_wrapper import SB3VecEnvWrapper
+    seed = cfg.train.seed if seed is None else seed
+    # concat_vec_envs_v1 would clone one env with cloudpickle, which the shield's solver
+    # objects do not support; its ConcatVecEnv with fresh envs is the same thing.
+    fns = [lambda: ss.pettingzoo_env_to_vec_env_v1(make_parallel_env(cfg))
+           for _ in range(cfg.train.n_envs)]
+    venv = _seeded(SB3VecEnvWrapper)(ConcatVecEnv(fns))
+    venv.seed(seed)
+    return VecMonitor(venv)
+
+
+def _seeded(base: type) -> type:
+    """SuperSuit's SB3 wrapper with SB3's ``seed()`` (seeds the next reset; copy k: seed + k)."""
+    class Seeded(base):
+        _next_seed: int | None = None
+
+        def seed(self, seed: int | None = None) -> list:
+            self._next_seed = seed
+            return [None] * self.num_envs
+
+        def reset(self, seed: int | None = None, options: Any = None) -> Any:
+            seed = self._next_seed if seed is None else seed
+            self._next_seed = None
+            observations, self.reset_infos = self.venv.reset(seed=seed, options=options)
+            return observations
+    return Seeded
+
+
+def train(cfg: TrainingConfig, out_dir: str | Path, resume: str | Path | None = None,
+          progress_bar: bool = True, tb: bool = True) -> dict[str, Any]:
+    """Train the shared per-vehicle policy per ``cfg`` (algo ``"marl"``) into ``out_dir``."""
+    if cfg.algo != "marl":
+        raise ValueError(f"agents.marl.train needs algo 'marl'; got {cfg.algo!r} "
+                         "(use agents.ppo.train)")
+    return run_training(cfg, out_dir, make_vec_env(cfg), "marl", 2, resume, progress_bar, tb)

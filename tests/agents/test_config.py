@@ -1,0 +1,69 @@
+"""Training config: typed parsing, unknown / ill-typed keys named in the error."""
+
+from pathlib import Path
+
+import pytest
+
+from agents.config import (
+    EnvConfig,
+    TrainingConfig,
+    config_to_dict,
+    load_config,
+    parse_config,
+)
+
+CONFIGS = sorted((Path(__file__).resolve().parents[2] / "configs/training").glob("*.yaml"))
+
+
+def test_defaults_parse():
+    cfg = parse_config({"algo": "ppo"})
+    assert isinstance(cfg, TrainingConfig)
+    assert cfg.env == EnvConfig()
+
+
+@pytest.mark.parametrize("path", CONFIGS, ids=[p.stem for p in CONFIGS])
+def test_shipped_configs_parse_and_round_trip(path):
+    cfg = load_config(path)
+    assert parse_config(config_to_dict(cfg)) == cfg
+
+
+@pytest.mark.parametrize("data, key", [
+    ({"algo": "ppo", "bogus": 1}, "bogus"),
+    ({"env": {"thrust_scal_n": 2.0}}, "env.thrust_scal_n"),
+    ({"ppo": {"lr": 1e-3}}, "ppo.lr"),
+    ({"train": {"timesteps": 10}}, "train.timesteps"),
+    ({"env": {"randomization": {"offset": [0.1, 0.1, 0.1]}}}, "env.randomization.offset"),
+    ({"env": {"reward_weights": {"trackin_per_m": 1.0}}}, "env.reward_weights.trackin_per_m"),
+])
+def test_unknown_keys_are_named(data, key):
+    with pytest.raises(ValueError, match=key.replace(".", r"\.")):
+        parse_config(data)
+
+
+@pytest.mark.parametrize("data, key", [
+    ({"algo": "dqn"}, "algo"),
+    ({"env": {"thrust_scale_n": "big"}}, "env.thrust_scale_n"),
+    ({"env": {"shield": "yes"}}, "env.shield"),
+    ({"ppo": {"n_steps": 10.5}}, "ppo.n_steps"),
+    ({"ppo": {"net_arch": [64, "x"]}}, r"ppo.net_arch\[1\]"),
+    ({"ppo": {"gamma": 1.5}}, "ppo.gamma"),
+    ({"train": {"n_envs": 0}}, "train.n_envs"),
+    ({"train": {"vec_env": "ray"}}, "train.vec_env"),
+    ({"env": {"randomization": {"initial_offset_m": [-1, 0, 0]}}}, "initial_offset_m"),
+    ({"env": "hover"}, "env"),
+])
+def test_ill_typed_values_are_named(data, key):
+    with pytest.raises(ValueError, match=key):
+        parse_config(data)
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(FileNotFoundError, match="nope.yaml"):
+        load_config(tmp_path / "nope.yaml")
+
+
+def test_file_errors_name_the_file(tmp_path):
+    p = tmp_path / "bad.yaml"
+    p.write_text("algo: ppo\nppo: {clip: 0.1}\n")
+    with pytest.raises(ValueError, match=r"bad\.yaml.*ppo\.clip"):
+        load_config(p)

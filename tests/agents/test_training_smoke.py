@@ -1,0 +1,67 @@
+"""Smoke tests of the trainers: a few thousand steps, save, reload, evaluate, resume.
+
+Marked slow (``python -m pytest -m slow tests/agents``): each trains for ~10-30 s.
+"""
+
+import json
+
+import pytest
+
+from agents.config import parse_config
+from agents.policies import make_policy_controller
+from agents.ppo import evaluate_policy_rmse
+
+
+def _cfg(algo, **train):
+    return parse_config({
+        "algo": algo,
+        "env": {"episode_length_s": 1.0, "thrust_scale_n": 2.0},
+        "ppo": {"n_steps": 256, "batch_size": 128, "n_epochs": 2, "log_std_init": -1.5},
+        "train": {"total_timesteps": 2048, "n_envs": 2, "vec_env": "dummy",
+                  "eval_freq": 1024, "checkpoint_freq": 1024, **train},
+    })
+
+
+def _check_run(out, algo, steps):
+    summary = json.loads((out / "model_summary.json").read_text())
+    assert summary["timesteps"] >= steps
+    # the shield leaves no hard-limit violation of the applied command
+    assert summary["hard_limit_counts"]["any"] == 0
+    assert summary["hard_limit_counts"]["steps"] > 0
+    assert summary["curve"] and summary["curve"][-1]["timesteps"] == summary["timesteps"]
+    steps = [p["timesteps"] for p in summary["curve"]]
+    assert steps == sorted(set(steps)), f"evaluations repeated: {steps}"
+    ctrl = make_policy_controller(f"{algo}:{out / 'model.zip'}")
+    res = evaluate_policy_rmse(ctrl, "hover", (0,))
+    assert all(t is None for t in res["terminated"])
+    assert res["rmse_max_axis_m"] > 0
+    return summary
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("algo", ["ppo", "marl"])
+def test_train_save_reload_evaluate_resume(tmp_path, algo):
+    if algo == "ppo":
+        from agents.ppo import train
+    else:
+        from agents.marl import train
+    out = tmp_path / algo
+    cfg = _cfg(algo)
+    first = train(cfg, out, progress_bar=False)
+    _check_run(out, algo, 2048)
+    ckpts = sorted((out / "checkpoints").glob("model_*_steps.zip"))
+    assert ckpts, "no checkpoint written"
+    longer = _cfg(algo, total_timesteps=4096)
+    second = train(longer, out, resume=ckpts[-1], progress_bar=False)
+    _check_run(out, algo, 4096)
+    # progress is kept: the curve continues, steps are counted on
+    assert len(second["curve"]) > len(first["curve"])
+    assert second["hard_limit_counts"]["steps"] > first["hard_limit_counts"]["steps"]
+    tb_runs = list((out / "tb").iterdir())
+    assert len(tb_runs) == 1, f"resume opened a new TensorBoard run: {tb_runs}"
+
+
+def test_missing_resume_checkpoint(tmp_path):
+    from agents.ppo import train
+    with pytest.raises(FileNotFoundError, match="resume"):
+        train(_cfg("ppo"), tmp_path, resume=tmp_path / "nope.zip", progress_bar=False)
