@@ -37,7 +37,6 @@ from slung_env.envs.core import (
     ACTION_SIZE,
     OBS_SIZE,
     SlungLoadCore,
-    _evaluate,  # the env's observation kernel: the adapter must see what the env sees
     mirror_permutation,
 )
 from slung_env.model.params import SystemParams
@@ -148,8 +147,6 @@ class PolicyController:
         self._perm, self._sign = mirror_permutation()
         self._a = np.zeros(ACTION_SIZE)
         self._a_prev = np.zeros(ACTION_SIZE)
-        self._obs = np.empty(OBS_SIZE, dtype=np.float32)
-        self._out = np.zeros(15)
         self._u_prev = self.params.hover_thrusts_w()
         self.name = name or f"{kind}{'+shield' if self.shield else ''}"
 
@@ -162,12 +159,8 @@ class PolicyController:
 
     def observation(self, t: float, state: SystemState, reference: Any) -> np.ndarray:
         """The env's (47,) float32 world-frame observation of ``state`` at time ``t``."""
-        s = state
-        _evaluate(s.payload_pos_w, s.payload_vel_w, s.cable_dir, s.cable_omega_w, s.uav_rot_w,
-                  s.uav_omega_b, s.tension_n, s.payload_pos_w, s.payload_vel_w, s.cable_dir,
-                  s.uav_pos_w, s.uav_rot_w, s.tension_n, reference.sample(t), self._u_prev,
-                  self._a, self._a_prev, self._core._k, self._obs, self._out)
-        return self._obs.copy()
+        return self._core.observe(state, reference.sample(t), self._u_prev, self._a,
+                                  self._a_prev)
 
     def _act(self, obs: np.ndarray) -> np.ndarray:
         """World-frame (6,) action in [-1, 1] for the world-frame observation."""
@@ -191,7 +184,7 @@ class PolicyController:
             u_base, rate = np.asarray(base.thrust_w, dtype=float), base.thrust_rate_w
             scale = self._core.residual_scale_n
         else:
-            u_base, scale = self._core._u_hover, self._core.thrust_scale_n
+            u_base, scale = self._core.hover_thrust_w, self._core.thrust_scale_n
         u_nom = u_base + scale * a.reshape(2, 3)
         diagnostics = None
         u = u_nom

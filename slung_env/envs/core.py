@@ -591,6 +591,35 @@ class SlungLoadCore:
                base)
         return base
 
+    @property
+    def hover_thrust_w(self) -> np.ndarray:
+        """(2, 3) hover thrust vectors (N): the thrust-mode action origin (copy)."""
+        return self._u_hover.copy()
+
+    def observe(self, measured: SystemState, derivs: np.ndarray, last_thrust_w: np.ndarray,
+                action: np.ndarray, prev_action: np.ndarray) -> np.ndarray:
+        """The (47,) float32 observation the env would emit for ``measured``.
+
+        For policy adapters outside the env (``agents.policies``): the same kernel as
+        ``step``, with the measured state standing in for the true one (the reward and
+        termination parts of the kernel's output are discarded).
+
+        Args:
+            measured: the state the policy sees.
+            derivs: (5, 3) reference sample at the current time.
+            last_thrust_w: (2, 3) command applied in the previous cycle (N).
+            action, prev_action: (6,) current and previous actions in [-1, 1].
+        """
+        obs = np.empty(OBS_SIZE, dtype=np.float32)
+        ms = measured
+        _evaluate(ms.payload_pos_w, ms.payload_vel_w, ms.cable_dir, ms.cable_omega_w,
+                  ms.uav_rot_w, ms.uav_omega_b, ms.tension_n,
+                  ms.payload_pos_w, ms.payload_vel_w, ms.cable_dir, ms.uav_pos_w, ms.uav_rot_w,
+                  ms.tension_n, np.ascontiguousarray(derivs, dtype=np.float64),
+                  np.asarray(last_thrust_w, dtype=np.float64), action, prev_action, self._k,
+                  obs, np.zeros(_N_OUT))
+        return obs
+
     def _pack_constants(self) -> np.ndarray:
         p = self.params
         sc = OBSERVATION_SCALES
