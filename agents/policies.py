@@ -267,17 +267,7 @@ def evaluate_any(controller: str, scenario: str, seed: int = 0,
     from slung_env.evaluation import evaluate
     if not is_policy_spec(controller):
         return evaluate(controller, scenario, seed=seed, params=params)
-    from slung_env.metrics import summarize
-    from slung_env.runner import run_closed_loop
-    from slung_env.scenarios.scenario import load_scenario
-    from slung_env.sim.simulator import Simulator
-    model_params = params or SystemParams()
-    spec = load_scenario(scenario)
-    ctrl = make_policy_controller(controller, model_params)
-    sim = Simulator(spec.sim_params(model_params), spec.disturbances)
-    log = run_closed_loop(ctrl, spec.make_reference(), sim, model_params, scenario=spec.name,
-                          seed=seed, initial_offset_m=spec.initial_offset_m)
-    summary = summarize(log, model_params)
+    summary, log = evaluate(make_policy_controller(controller, params or SystemParams()),
+                            scenario, seed=seed, params=params)
     summary["controller"] = controller
-    summary["seed"] = seed
     return summary, log

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from slung_env.control.base import Controller
 from slung_env.control.registry import make_controller
 from slung_env.metrics import summarize
 from slung_env.model.params import SystemParams
@@ -14,13 +15,14 @@ from slung_env.sim.simulator import Simulator
 __all__ = ["evaluate"]
 
 
-def evaluate(controller: str, scenario: str | ScenarioSpec, seed: int = 0,
+def evaluate(controller: str | Controller, scenario: str | ScenarioSpec, seed: int = 0,
              params: SystemParams | None = None,
              controller_config: dict[str, Any] | None = None) -> tuple[dict[str, Any], RunLog]:
     """Run ``controller`` on ``scenario`` and summarise it (SPEC 10 metrics).
 
     Args:
-        controller: a name from ``slung_env.control.registry.CONTROLLER_NAMES``.
+        controller: a name from ``slung_env.control.registry.CONTROLLER_NAMES``, or a
+            ``Controller`` instance (e.g. a saved policy from ``agents.policies``).
         scenario: a scenario name (``configs/scenarios``) or a ``ScenarioSpec``.
         seed: seeds disturbances and noise.
         params: the controller's model parameters (default ``SystemParams()``); the
@@ -31,11 +33,16 @@ def evaluate(controller: str, scenario: str | ScenarioSpec, seed: int = 0,
     """
     model_params = params or SystemParams()
     spec = scenario if isinstance(scenario, ScenarioSpec) else load_scenario(scenario)
-    ctrl = make_controller(controller, model_params, controller_config)
+    if isinstance(controller, str):
+        ctrl = make_controller(controller, model_params, controller_config)
+        label = controller
+    else:
+        ctrl = controller
+        label = getattr(controller, "name", type(controller).__name__)
     sim = Simulator(spec.sim_params(model_params), spec.disturbances)
     log = run_closed_loop(ctrl, spec.make_reference(), sim, model_params, scenario=spec.name,
                           seed=seed, initial_offset_m=spec.initial_offset_m)
     summary = summarize(log, model_params)
-    summary["controller"] = controller
+    summary["controller"] = label
     summary["seed"] = seed
     return summary, log

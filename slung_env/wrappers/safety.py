@@ -98,7 +98,29 @@ def _core_of(env: Any) -> SlungLoadCore:
     return core
 
 
-class SafetyProjection(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs):
+class _ProjectionHookOwner:
+    """Installs a ``ProjectionHook`` on an env's core and removes it on close."""
+
+    hook: ProjectionHook
+    _core: SlungLoadCore
+
+    def _install(self, core: SlungLoadCore, config: ProjectionConfig | dict | None,
+                 penalty_per_n: float) -> None:
+        self.hook = ProjectionHook(core, config, penalty_per_n)
+        self._core = core
+        core.add_command_hook(self.hook)
+
+    @property
+    def projector(self) -> SafetyProjector:
+        return self.hook.projector
+
+    def close(self) -> None:
+        self._core.remove_command_hook(self.hook)
+        super().close()  # type: ignore[misc]
+
+
+class SafetyProjection(_ProjectionHookOwner, gymnasium.Wrapper,
+                       gymnasium.utils.RecordConstructorArgs):
     """Project the commands of a slung-load env onto the safe set (SPEC 6).
 
     Wraps a Gymnasium ``SlungLoad-v0`` env (this class) or a PettingZoo parallel env
@@ -125,34 +147,14 @@ class SafetyProjection(gymnasium.Wrapper, gymnasium.utils.RecordConstructorArgs)
         gymnasium.utils.RecordConstructorArgs.__init__(self, config=config,
                                                        penalty_per_n=penalty_per_n)
         gymnasium.Wrapper.__init__(self, env)
-        self.hook = ProjectionHook(core, config, penalty_per_n)
-        self._core = core
-        core.add_command_hook(self.hook)
-
-    @property
-    def projector(self) -> SafetyProjector:
-        return self.hook.projector
-
-    def close(self) -> None:
-        self._core.remove_command_hook(self.hook)
-        super().close()
+        self._install(core, config, penalty_per_n)
 
 
-class ParallelSafetyProjection(BaseParallelWrapper):
+class ParallelSafetyProjection(_ProjectionHookOwner, BaseParallelWrapper):
     """``SafetyProjection`` for the PettingZoo parallel env (same arguments and info)."""
 
     def __init__(self, env: ParallelEnv, config: ProjectionConfig | dict | None = None, *,
                  penalty_per_n: float = 0.0) -> None:
         core = _core_of(env)
         super().__init__(env)
-        self.hook = ProjectionHook(core, config, penalty_per_n)
-        self._core = core
-        core.add_command_hook(self.hook)
-
-    @property
-    def projector(self) -> SafetyProjector:
-        return self.hook.projector
-
-    def close(self) -> None:
-        self._core.remove_command_hook(self.hook)
-        super().close()
+        self._install(core, config, penalty_per_n)
