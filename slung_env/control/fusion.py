@@ -8,7 +8,8 @@ fixed gains); with an ``AdaptationConfig`` it is ``AT-DEA``. Every cycle:
    with weight ``H`` (the fallback chain never raises);
 3. the DEA keeps integrating its own extension state (mu_i, dmu_i): shifting mu_i by the
    change the projection made to the tension channel (a classic anti-windup) was tried
-   and measured to destabilise the figure-eight (RMSE > 0.9 m vs 0.023 m without), since
+   and measured to destabilise the figure-eight (RMSE > 0.9 m vs 0.023 m without, with
+   CBF gains (100, 20) so that the QP acted on 6 % of its cycles), since
    the DEA then reads the shift as an acceleration error of its slow payload chain; the
    nominal thrust-rate feed-forward is passed on unchanged (dropping it on corrected
    cycles diverged the figure-eight);
