@@ -34,5 +34,18 @@ notes: |
     600k  369 s  0.408 0.203 0.256   ep_rew  218   (agents/pretrained/marl_hover.zip)
     800k  555 s  0.451 0.371 0.304   ep_rew  278
     1.0M  673 s  0.348 0.448 0.443   ep_rew  318   (stopped here)
-  The return was still rising; hover < 0.1 m was NOT reached in this budget. 0 hard-limit
+  Resumed from the 1.0M checkpoint (python scripts/train_marl.py --out runs/marl_a --resume
+  runs/marl_a/checkpoints/model_1000000_steps.zip --timesteps 3000000), machine otherwise idle:
+    1.2M   756 s  0.145 0.134 0.289   ep_rew 330
+    1.4M   830 s  0.247 0.938 0.518   ep_rew 314
+    1.6M   915 s  0.111 0.164 0.344   ep_rew 345
+    1.8M   987 s  0.106 0.149 0.342   ep_rew 392
+    2.0M  1059 s  0.084 0.103 0.396   ep_rew 389
+    2.2M  1136 s  0.076 0.125 0.462   ep_rew 406
+    2.4M  1221 s  0.122 0.140 0.270   ep_rew 407
+    2.6M  1311 s  0.090 0.101 0.491   ep_rew 322
+    2.8M  1397 s  0.062 0.126 0.312   ep_rew 398
+    3.0M  1477 s  0.071 0.141 0.348   ep_rew 339
+  x and y come down to ~0.07-0.14 m but z stalls at 0.27-0.49 m: hover < 0.1 m was NOT
+  reached in 3.0M agent-steps (25 min); the shipped marl_hover.zip is the 600k model. 0 hard-limit
   violations. Same PPO settings as ppo_shielded_hover.yaml (per agent 3 actions).
