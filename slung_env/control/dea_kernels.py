@@ -711,6 +711,25 @@ def _flow(pos, vel, q, w, ext, nu, out, rot, rotor_thrust, use_measured, phys, e
 
 
 
+@njit(cache=True)
+def _measured_thrust_status(rot, rotor_thrust, use_measured):
+    """STATUS_OK, or why the measured attitude / rotor thrusts cannot drive the rate flow."""
+    if use_measured:
+        if not _all_finite(rot):
+            return STATUS_NONFINITE_ROT
+        if not _all_finite(rotor_thrust):
+            return STATUS_NONFINITE_ROTOR
+    return STATUS_OK
+
+
+@njit(cache=True)
+def _store_thrust_rate(out, out_eps, status_eps, eps):
+    """thrust_rate = (u(x + eps f) - u(x)) / eps into ``out`` (left 0 if the step failed)."""
+    if status_eps == STATUS_OK:
+        for j in range(6):
+            out[_DU + j] = (out_eps[_U + j] - out[_U + j]) / eps
+
+
 @njit(cache=True, error_model="numpy")
 def dea_law(pos, vel, q_in, w_in, ext, ref, ref_eps, form, form_eps, use_form, consts, eps, dt,
             rot, rotor_thrust, use_measured):
@@ -742,11 +761,9 @@ def dea_law(pos, vel, q_in, w_in, ext, ref, ref_eps, form, form_eps, use_form, c
         (a directional derivative of the model-based law; no measured signal is differenced).
     """
     out = np.zeros(OUT_SIZE)
-    if use_measured:
-        if not _all_finite(rot):
-            return STATUS_NONFINITE_ROT, out
-        if not _all_finite(rotor_thrust):
-            return STATUS_NONFINITE_ROTOR, out
+    status = _measured_thrust_status(rot, rotor_thrust, use_measured)
+    if status != STATUS_OK:
+        return status, out
     status, q, w, dq, h, u_perp, nu = _evaluate_square(pos, vel, q_in, w_in, ext, ref, form,
                                                        use_form, consts, dt, out)
     if status != STATUS_OK or not eps > 0.0:
@@ -756,9 +773,7 @@ def dea_law(pos, vel, q_in, w_in, ext, ref, ref_eps, form, form_eps, use_form, c
     out2 = np.zeros(OUT_SIZE)
     st2 = _evaluate_square(pos2, vel2, q2, w2, ext2, ref_eps, form_eps, use_form, consts, 0.0,
                            out2)[0]
-    if st2 == STATUS_OK:
-        for j in range(6):
-            out[_DU + j] = (out2[_U + j] - out[_U + j]) / eps
+    _store_thrust_rate(out, out2, st2, eps)
     return status, out
 
 
@@ -767,11 +782,9 @@ def dea_law_pinv(pos, vel, q_in, w_in, ext, ref, ref_eps, form, form_eps, use_fo
                  eps, dt, rot, rotor_thrust, use_measured):
     """The 5x6 pseudo-inverse variant of ``dea_law`` (same arguments and output)."""
     out = np.zeros(OUT_SIZE)
-    if use_measured:
-        if not _all_finite(rot):
-            return STATUS_NONFINITE_ROT, out
-        if not _all_finite(rotor_thrust):
-            return STATUS_NONFINITE_ROTOR, out
+    status = _measured_thrust_status(rot, rotor_thrust, use_measured)
+    if status != STATUS_OK:
+        return status, out
     status, q, w, dq, h, u_perp, nu = _evaluate_pinv(pos, vel, q_in, w_in, ext, ref, form,
                                                      use_form, consts, dt, out)
     if status != STATUS_OK or not eps > 0.0:
@@ -781,7 +794,5 @@ def dea_law_pinv(pos, vel, q_in, w_in, ext, ref, ref_eps, form, form_eps, use_fo
     out2 = np.zeros(OUT_SIZE)
     st2 = _evaluate_pinv(pos2, vel2, q2, w2, ext2, ref_eps, form_eps, use_form, consts, 0.0,
                          out2)[0]
-    if st2 == STATUS_OK:
-        for j in range(6):
-            out[_DU + j] = (out2[_U + j] - out[_U + j]) / eps
+    _store_thrust_rate(out, out2, st2, eps)
     return status, out

@@ -73,6 +73,7 @@ class FusionController:
         self.name = "at-dea" if adaptation is not None else "dea"
         self._nominal_gains = self.dea.gains
         self._h_nominal = self.projector.config.default_hessian()
+        self._bandwidth = 1.0  # scale of the gains the DEA currently runs
         self.tuner = None
         if adaptation is not None:
             self.tuner = AdaptiveTuner(adaptation, self._h_nominal,
@@ -80,6 +81,7 @@ class FusionController:
                                        _POSITION_INDICES)
 
     def reset(self, state: SystemState | None = None) -> None:
+        self._bandwidth = 1.0
         self.dea.set_gains(self._nominal_gains)
         self.dea.reset(state)
         if self.tuner is not None:
@@ -97,8 +99,9 @@ class FusionController:
                 # Upsilon is zero unless some inequality carries a multiplier.
                 ups = (self.projector.upsilon(info)
                        if info.solved and info.duals.any() else None)
-                if self.tuner.observe(chain, ups):
-                    self.dea.set_gains(self._nominal_gains.scaled(self.tuner.bandwidth))
+                if self.tuner.observe(chain, ups) and self.tuner.bandwidth != self._bandwidth:
+                    self._bandwidth = self.tuner.bandwidth
+                    self.dea.set_gains(self._nominal_gains.scaled(self._bandwidth))
             bandwidth, energy = self.tuner.bandwidth, self.tuner.energy
         diag = FusionDiagnostics(
             dea=nominal.diagnostics, projection=info, bandwidth_scale=bandwidth,
