@@ -99,9 +99,13 @@ class PPOConfig:
     every ``sde_sample_freq`` steps (-1: once per rollout). At 200 Hz, independent per-step
     Gaussian noise is low-pass filtered away by the motor lag and the inertia, so the return
     hardly depends on it; temporally correlated noise is what makes exploration visible.
+
+    ``lr_schedule``: ``"constant"`` or ``"linear"`` (from ``learning_rate`` down to 0 at
+    ``train.total_timesteps``; SB3's progress counter, so a resumed run continues the ramp).
     """
 
     learning_rate: float = 3e-4
+    lr_schedule: Literal["constant", "linear"] = "constant"
     n_steps: int = 1024
     batch_size: int = 256
     n_epochs: int = 10

@@ -5,8 +5,10 @@ The parallel env gives both agents identical, mirrored observation and action sp
 SuperSuit turns the ``ParallelEnv`` into a vector env with one slot per agent
 (``pettingzoo_env_to_vec_env_v1``) and stacks ``n_envs`` copies
 (``concat_vec_envs_v1``), which SB3 PPO trains as a single-agent vec env of
-``2 * n_envs`` slots. Each copy is shielded (``SafetyProjection`` on the parallel env: the
-projection is joint over both vehicles) and monitored (``HardLimitMonitor``).
+``2 * n_envs`` slots, with time-limit ends flagged as truncations (SuperSuit's SB3 wrapper
+omits the flag; without it the default run stalled at 0.3-0.5 m z error). Each copy is
+shielded (``SafetyProjection`` on the parallel env: the projection is joint over both
+vehicles) and monitored (``HardLimitMonitor``).
 
 Everything else (VecNormalize, closed-loop evaluation with ``PolicyController(kind="marl")``,
 checkpoints, resume, summary files) is ``agents.ppo.run_training``. ``total_timesteps``
@@ -18,6 +20,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from pettingzoo.utils.wrappers import BaseParallelWrapper
 
 from agents.common import install_monitor, slim_info
@@ -60,14 +63,22 @@ def make_vec_env(cfg: TrainingConfig, seed: int | None = None) -> Any:
     # objects do not support; its ConcatVecEnv with fresh envs is the same thing.
     fns = [lambda: ss.pettingzoo_env_to_vec_env_v1(make_parallel_env(cfg))
            for _ in range(cfg.train.n_envs)]
-    venv = _seeded(SB3VecEnvWrapper)(ConcatVecEnv(fns))
+    venv = _with_sb3_contract(SB3VecEnvWrapper)(ConcatVecEnv(fns))
     venv.seed(seed)
     return VecMonitor(venv)
 
 
-def _seeded(base: type) -> type:
-    """SuperSuit's SB3 wrapper with SB3's ``seed()`` (seeds the next reset; copy k: seed + k)."""
-    class Seeded(base):
+def _with_sb3_contract(base: type) -> type:
+    """SuperSuit's SB3 wrapper made to follow SB3's VecEnv contract in two places.
+
+    - ``seed()`` seeds the next reset (copy k: seed + k), as SB3's own vec envs do.
+    - A time-limit end is reported as ``info["TimeLimit.truncated"]``: SuperSuit folds
+      truncation into ``done`` without it, so PPO would treat every 5 s time limit as a
+      terminal state (value 0) instead of bootstrapping from ``terminal_observation``,
+      which biases the critic toward an end of episode it cannot observe (known upstream:
+      Farama-Foundation/PettingZoo issue 1126).
+    """
+    class SB3ContractVecEnv(base):
         _next_seed: int | None = None
 
         def seed(self, seed: int | None = None) -> list:
@@ -79,7 +90,15 @@ def _seeded(base: type) -> type:
             self._next_seed = None
             observations, self.reset_infos = self.venv.reset(seed=seed, options=options)
             return observations
-    return Seeded
+
+        def step_wait(self) -> tuple:
+            observations, rewards, terminations, truncations, infos = self.venv.step_wait()
+            dones = np.logical_or(terminations, truncations)
+            for info, term, trunc in zip(infos, terminations, truncations, strict=True):
+                if trunc and not term:
+                    info["TimeLimit.truncated"] = True
+            return observations, rewards, dones, infos
+    return SB3ContractVecEnv
 
 
 def train(cfg: TrainingConfig, out_dir: str | Path, resume: str | Path | None = None,

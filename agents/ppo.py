@@ -243,6 +243,7 @@ def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,
     """A new PPO for ``cfg`` (or the one saved at ``resume``) on ``venv``."""
     import torch
     from stable_baselines3 import PPO
+    from stable_baselines3.common.utils import get_linear_fn
     torch.set_num_threads(1)  # 2 cores: the envs need the other one; 64x64 nets gain nothing
     if resume is not None:
         return PPO.load(resume, env=venv, device=cfg.train.device,
@@ -251,7 +252,10 @@ def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,
     act = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}[p.activation]
     policy_kwargs = {"net_arch": {"pi": list(p.net_arch), "vf": list(p.net_arch)},
                      "activation_fn": act, "log_std_init": p.log_std_init}
-    return PPO("MlpPolicy", venv, learning_rate=p.learning_rate, n_steps=p.n_steps,
+    # SB3 calls a schedule with the remaining progress, 1 -> 0 over total_timesteps.
+    lr = p.learning_rate if p.lr_schedule == "constant" else get_linear_fn(p.learning_rate,
+                                                                            0.0, 1.0)
+    return PPO("MlpPolicy", venv, learning_rate=lr, n_steps=p.n_steps,
                batch_size=p.batch_size, n_epochs=p.n_epochs, gamma=p.gamma,
                gae_lambda=p.gae_lambda, clip_range=p.clip_range, ent_coef=p.ent_coef,
                vf_coef=p.vf_coef, max_grad_norm=p.max_grad_norm, target_kl=p.target_kl,

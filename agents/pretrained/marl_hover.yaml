@@ -16,6 +16,7 @@ env:
   shield_penalty_per_n: 0.0
 ppo:
   learning_rate: 0.0003
+  lr_schedule: linear
   n_steps: 2048
   batch_size: 1024
   n_epochs: 10
@@ -34,7 +35,7 @@ ppo:
   use_sde: false
   sde_sample_freq: -1
 train:
-  total_timesteps: 4000000
+  total_timesteps: 3000000
   n_envs: 2
   vec_env: subproc
   seed: 0

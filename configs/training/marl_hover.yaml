@@ -10,6 +10,7 @@ env:
   shield: true
 ppo:
   learning_rate: 3.0e-4
+  lr_schedule: linear         # constant: seed 1 relapsed to 0.3-0.5 m at 3.0M and 4.0M
   target_kl: 0.02
   n_steps: 2048
   batch_size: 1024
@@ -19,7 +20,7 @@ ppo:
   net_arch: [64, 64]
   log_std_init: -1.5
 train:
-  total_timesteps: 4000000
+  total_timesteps: 3000000     # agent-steps; hover < 0.1 m from 1.2-1.4M on (notes)
   n_envs: 2
   seed: 0
   eval_freq: 200000
@@ -27,25 +28,24 @@ train:
   eval_seeds: [0]
   checkpoint_freq: 500000
 notes: |
-  Measured (seed 0; 2 env copies x 2 agents; niced on the core left by another training job):
-  closed-loop hover RMSE per axis (m) by agent-steps (2 per env step) and training wall time
-    200k  100 s  0.759 0.974 0.775   ep_rew -105
-    400k  196 s  0.386 1.043 0.583   ep_rew  136
-    600k  369 s  0.408 0.203 0.256   ep_rew  218   (agents/pretrained/marl_hover.zip)
-    800k  555 s  0.451 0.371 0.304   ep_rew  278
-    1.0M  673 s  0.348 0.448 0.443   ep_rew  318   (stopped here)
-  Resumed from the 1.0M checkpoint (python scripts/train_marl.py --out runs/marl_a --resume
-  runs/marl_a/checkpoints/model_1000000_steps.zip --timesteps 3000000), machine otherwise idle:
-    1.2M   756 s  0.145 0.134 0.289   ep_rew 330
-    1.4M   830 s  0.247 0.938 0.518   ep_rew 314
-    1.6M   915 s  0.111 0.164 0.344   ep_rew 345
-    1.8M   987 s  0.106 0.149 0.342   ep_rew 392
-    2.0M  1059 s  0.084 0.103 0.396   ep_rew 389
-    2.2M  1136 s  0.076 0.125 0.462   ep_rew 406
-    2.4M  1221 s  0.122 0.140 0.270   ep_rew 407
-    2.6M  1311 s  0.090 0.101 0.491   ep_rew 322
-    2.8M  1397 s  0.062 0.126 0.312   ep_rew 398
-    3.0M  1477 s  0.071 0.141 0.348   ep_rew 339
-  x and y come down to ~0.07-0.14 m but z stalls at 0.27-0.49 m: hover < 0.1 m was NOT
-  reached in 3.0M agent-steps (25 min); the shipped marl_hover.zip is the 600k model. 0 hard-limit
-  violations. Same PPO settings as ppo_shielded_hover.yaml (per agent 3 actions).
+  Measured 2026-12-13 (python scripts/train_marl.py [--seed 1]); two seeds trained at once,
+  one per core. Closed-loop hover RMSE per axis (m) of the deterministic shared policy with the
+  shield (run_closed_loop, 20 s, 0.2 m offset per axis), by agent-steps (2 per env step) and
+  training wall time without evaluations:
+    this config (linear lr decay), seed 0 -> agents/pretrained/marl_hover.zip
+      0.4M   152 s  0.553 0.277 0.850   ep_rew 123
+      0.8M   298 s  0.059 0.122 0.098   ep_rew 474
+      1.2M   494 s  0.049 0.129 0.087   ep_rew 555
+      1.4M   590 s  0.046 0.054 0.063   ep_rew 609   <- < 0.1 m on every axis after 9.8 min
+      2.0M   875 s  0.042 0.060 0.046   ep_rew 647
+      2.4M  1040 s  0.040 0.053 0.058   ep_rew 664
+      3.0M  1299 s  0.041 0.059 0.052   ep_rew 684   (final; < 0.1 m at every eval from 1.4M)
+    seed 1: 0.8M 296 s (0.070 0.297 0.347); 1.2M 490 s (0.055 0.076 0.057) <- < 0.1 m, and at
+      every eval after; 3.0M 1282 s (0.041 0.049 0.048).
+  Hard-limit violations of the applied command: 0 in 1.5M env steps per seed (shield
+  corrections 0: the policy keeps inside the limits itself).
+  Constant lr 3e-4, 4.0M agent-steps: seed 0 < 0.1 m from 1.2M (465 s) to the end, final
+  (0.049 0.070 0.040); seed 1 < 0.1 m from 2.0M, but 0.32-0.58 m at the 3.0M and 4.0M evals.
+  The decisive fix (before it, this config stalled at 0.27-0.49 m z after 3.0M agent-steps):
+  SuperSuit's SB3 wrapper reported time-limit ends as terminal; agents/marl.py now flags them
+  as TimeLimit.truncated so PPO bootstraps the value there, as it does in single-agent PPO.

@@ -49,6 +49,7 @@ def test_unknown_keys_are_named(data, key):
     ({"ppo": {"gamma": 1.5}}, "ppo.gamma"),
     ({"train": {"n_envs": 0}}, "train.n_envs"),
     ({"train": {"vec_env": "ray"}}, "train.vec_env"),
+    ({"ppo": {"lr_schedule": "cosine"}}, "ppo.lr_schedule"),
     ({"env": {"randomization": {"initial_offset_m": [-1, 0, 0]}}}, "initial_offset_m"),
     ({"env": "hover"}, "env"),
 ])
@@ -67,3 +68,16 @@ def test_file_errors_name_the_file(tmp_path):
     p.write_text("algo: ppo\nppo: {clip: 0.1}\n")
     with pytest.raises(ValueError, match=r"bad\.yaml.*ppo\.clip"):
         load_config(p)
+
+
+@pytest.mark.parametrize("schedule, at_half", [("constant", 3e-4), ("linear", 1.5e-4)])
+def test_learning_rate_schedule_reaches_the_model(schedule, at_half):
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from agents.ppo import build_model, make_env
+    cfg = parse_config({"algo": "ppo", "ppo": {"learning_rate": 3e-4, "lr_schedule": schedule},
+                        "env": {"shield": False}})
+    model = build_model(cfg, DummyVecEnv([make_env(cfg, 0)]), None)
+    # SB3 evaluates the schedule at the remaining progress (1 at the start, 0 at the end).
+    assert model.lr_schedule(1.0) == pytest.approx(3e-4)
+    assert model.lr_schedule(0.5) == pytest.approx(at_half)

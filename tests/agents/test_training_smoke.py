@@ -65,3 +65,24 @@ def test_missing_resume_checkpoint(tmp_path):
     from agents.ppo import train
     with pytest.raises(FileNotFoundError, match="resume"):
         train(_cfg("ppo"), tmp_path, resume=tmp_path / "nope.zip", progress_bar=False)
+
+
+def _trained_params(algo, out, seed):
+    import torch
+    from stable_baselines3 import PPO
+    train = __import__(f"agents.{algo}", fromlist=["train"]).train
+    cfg = _cfg(algo, total_timesteps=1024, eval_freq=10**6, checkpoint_freq=10**6, seed=seed)
+    train(cfg, out, progress_bar=False, tb=False)
+    params = PPO.load(out / "model.zip", device="cpu").policy.state_dict()
+    return torch.cat([p.flatten() for p in params.values()])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("algo", ["ppo", "marl"])
+def test_training_is_deterministic_for_a_seed(tmp_path, algo):
+    import torch
+    a = _trained_params(algo, tmp_path / "a", seed=5)
+    b = _trained_params(algo, tmp_path / "b", seed=5)
+    c = _trained_params(algo, tmp_path / "c", seed=6)
+    assert torch.equal(a, b), "same seed, different weights"
+    assert not torch.equal(a, c), "another seed gave the same weights"
