@@ -48,3 +48,10 @@ notes: |
   return falling while training): gamma 0.99 / lambda 0.95 with std 0.6 or 0.22; gSDE
   (sde_sample_freq 20); no obs normalisation; lr 1e-4 with 2048-sample batches; stronger
   velocity/swing reward terms.
+  The same config with --no-shield (one uninterrupted 1.1M-step run, 447 s) gives the same
+  curve within 0.001 m at every eval (1.1M: 0.039 0.053 0.050 m), 0 violations: the shield
+  corrected no command, and training is deterministic per seed (seed tests in
+  tests/agents/test_training_smoke.py). At 2 N per unit action and
+  std 0.22 the policy never comes near a hard limit. With wide exploration (thrust_scale_n 8,
+  log_std_init 0, 106k steps, both runs diverge) the counts differ: without the shield 39,402
+  steps violate a hard limit (tilt 34,210, tension 9,843), with it 0 (53,489 corrections).

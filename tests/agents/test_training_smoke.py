@@ -39,19 +39,21 @@ def _check_run(out, algo, steps):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("algo", ["ppo", "marl"])
-def test_train_save_reload_evaluate_resume(tmp_path, algo):
+@pytest.mark.parametrize("algo, vec_env", [("ppo", "dummy"), ("ppo", "subproc"),
+                                           ("marl", "dummy")])
+def test_train_save_reload_evaluate_resume(tmp_path, algo, vec_env):
+    # subproc: the shield and the hard-limit counts live in the worker processes.
     if algo == "ppo":
         from agents.ppo import train
     else:
         from agents.marl import train
     out = tmp_path / algo
-    cfg = _cfg(algo)
+    cfg = _cfg(algo, vec_env=vec_env)
     first = train(cfg, out, progress_bar=False)
     _check_run(out, algo, 2048)
     ckpts = sorted((out / "checkpoints").glob("model_*_steps.zip"))
     assert ckpts, "no checkpoint written"
-    longer = _cfg(algo, total_timesteps=4096)
+    longer = _cfg(algo, total_timesteps=4096, vec_env=vec_env)
     second = train(longer, out, resume=ckpts[-1], progress_bar=False)
     _check_run(out, algo, 4096)
     # progress is kept: the curve continues, steps are counted on
@@ -86,3 +88,24 @@ def test_training_is_deterministic_for_a_seed(tmp_path, algo):
     c = _trained_params(algo, tmp_path / "c", seed=6)
     assert torch.equal(a, b), "same seed, different weights"
     assert not torch.equal(a, c), "another seed gave the same weights"
+
+
+@pytest.mark.slow
+def test_violation_count_with_and_without_the_shield(tmp_path):
+    # Wide exploration (std 1 x 8 N) reaches the tilt and tension limits often: the counter
+    # must see that without the shield and see none with it.
+    from agents.ppo import train
+    counts = {}
+    for shield in (False, True):
+        cfg = parse_config({
+            "algo": "ppo",
+            "env": {"episode_length_s": 1.0, "thrust_scale_n": 8.0, "shield": shield},
+            "ppo": {"n_steps": 512, "batch_size": 256, "n_epochs": 1, "log_std_init": 0.0},
+            "train": {"total_timesteps": 2048, "n_envs": 2, "vec_env": "dummy",
+                      "eval_freq": 0, "checkpoint_freq": 10**6},
+        })
+        counts[shield] = train(cfg, tmp_path / str(shield), progress_bar=False,
+                               tb=False)["hard_limit_counts"]
+    assert counts[False]["any"] > 100, counts[False]
+    assert counts[True]["any"] == 0, counts[True]
+    assert counts[True]["shield_corrections"] > 100, counts[True]
