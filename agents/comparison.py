@@ -104,12 +104,15 @@ def aggregate(summaries: Sequence[dict[str, Any]]) -> dict[str, Any]:
 def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
                    seeds: Sequence[int] = (0,), out_dir: str | Path | None = None,
                    plots: bool = True, params: SystemParams | None = None,
-                   verbose: bool = True, command: str = "") -> list[dict[str, Any]]:
+                   verbose: bool = True, command: str = "", videos: bool = False
+                   ) -> list[dict[str, Any]]:
     """Run every entry on every scenario and seed; write the table (and plots) to ``out_dir``.
 
     Returns:
         Rows ``{"policy", "spec", "scenario", "seeds", <COLUMNS>, "terminated", "wall_s"}``.
-        Plots (``out_dir/plots/<scenario>_*.png``) overlay all entries, first seed.
+        Plots (``out_dir/plots/<scenario>_*.png``) overlay all entries, first seed; with
+        ``videos``, ``out_dir/videos/<scenario>_<label>.mp4`` shows each entry's first seed
+        (offscreen rendering, ~0.1 s per frame on a CPU: opt in).
     """
     from slung_env.metrics import summarize
     from slung_env.runner import run_closed_loop
@@ -150,6 +153,10 @@ def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
         if out is not None and plots:
             from slung_env.viz.plots import plot_all
             plot_all(logs, out / "plots", prefix=spec.name)
+        if out is not None and videos:
+            from slung_env.viz.video import write_video
+            for log in logs:
+                write_video(log, out / "videos" / f"{spec.name}_{log.controller}.mp4")
     if out is not None:
         write_table(rows, per_run, out, command)
     return rows

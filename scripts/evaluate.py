@@ -1,19 +1,36 @@
-"""Evaluate a controller on a scenario and print/write the SPEC 10 metrics.
+"""Evaluate a controller on a scenario, or compare several over scenarios (SPEC 10 metrics).
+
+One run:
 
     python scripts/evaluate.py --controller dea-nominal --scenario figure8 [--seed 0]
-        [--json OUT] [--plots DIR]
+        [--json OUT] [--plots DIR] [--video OUT.mp4]
+
+Comparison mode (one table for all entries x scenarios x seeds):
+
+    python scripts/evaluate.py --compare at-dea dea pd \
+        ppo=ppo:agents/pretrained/ppo_shielded_hover.zip \
+        marl=marl:agents/pretrained/marl_hover.zip \
+        [--scenarios hover staircase ...] [--seeds 0 1] [--out results/comparison] [--no-plots]
+        [--videos]
 
 Controllers: see ``slung_env.control.registry``, or saved policies (``ppo:PATH``,
-``ppo+shield:PATH``, ``ppo-shield:PATH``, ``marl:PATH``, see ``agents.policies``);
-scenarios: configs/scenarios/*.yaml.
+``ppo+shield:PATH``, ``ppo-shield:PATH``, ``marl:PATH``, see ``agents.policies``); comparison
+entries may be labelled ``LABEL=SPEC``. Scenarios: configs/scenarios/*.yaml (comparison
+default: all). The comparison writes OUT/comparison.{md,csv,json}, OUT/plots/ and, with
+``--videos``, OUT/videos/<scenario>_<label>.mp4 of the first seed (``agents.comparison``).
+Videos render offscreen: set ``MUJOCO_GL=egl`` on a machine without a display.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import shlex
+import sys
+import time
 from pathlib import Path
 
+from agents.comparison import parse_entry, run_comparison
 from agents.policies import evaluate_any
 from slung_env.control.registry import CONTROLLER_NAMES
 from slung_env.scenarios.scenario import scenario_names
@@ -46,16 +63,7 @@ def format_summary(s: dict) -> str:
     return "\n".join(lines)
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    ap.add_argument("--controller", required=True,
-                    help=", ".join(CONTROLLER_NAMES) + ", or a saved policy: ppo:PATH, "
-                    "ppo+shield:PATH, ppo-shield:PATH (without the shield), marl:PATH")
-    ap.add_argument("--scenario", required=True, help=", ".join(scenario_names()))
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--json", type=Path, default=None, help="write the summary here")
-    ap.add_argument("--plots", type=Path, default=None, help="write figures to this folder")
-    args = ap.parse_args()
+def evaluate_one(args: argparse.Namespace) -> None:
     summary, log = evaluate_any(args.controller, args.scenario, seed=args.seed)
     print(format_summary(summary))
     if args.json:
@@ -65,6 +73,53 @@ def main() -> None:
         from slung_env.viz.plots import plot_all
         for p in plot_all([log], args.plots, prefix=f"{args.scenario}_{args.controller}"):
             print(f"wrote {p}")
+    if args.video:
+        from slung_env.viz.video import write_video
+        print(f"wrote {write_video(log, args.video)}")
+
+
+def compare(args: argparse.Namespace, ap: argparse.ArgumentParser) -> None:
+    scenarios = args.scenarios or list(scenario_names())
+    unknown = sorted(set(scenarios) - set(scenario_names()))
+    if unknown:
+        ap.error(f"unknown scenario(s) {unknown}; available: {', '.join(scenario_names())}")
+    t0 = time.perf_counter()
+    entries = [parse_entry(p) for p in args.compare]
+    command = "python scripts/evaluate.py " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    run_comparison(entries, scenarios, args.seeds, args.out, plots=not args.no_plots,
+                   videos=args.videos, command=command)
+    print(f"wrote {args.out}/comparison.{{md,csv,json}} in {time.perf_counter() - t0:.0f} s")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    mode = ap.add_mutually_exclusive_group(required=True)
+    mode.add_argument("--controller",
+                      help=", ".join(CONTROLLER_NAMES) + ", or a saved policy: ppo:PATH, "
+                      "ppo+shield:PATH, ppo-shield:PATH (without the shield), marl:PATH")
+    mode.add_argument("--compare", nargs="+", metavar="[LABEL=]SPEC",
+                      help="comparison mode: controllers / policy specs to compare")
+    one = ap.add_argument_group("one run (--controller)")
+    one.add_argument("--scenario", help=", ".join(scenario_names()))
+    one.add_argument("--seed", type=int, default=0)
+    one.add_argument("--json", type=Path, default=None, help="write the summary here")
+    one.add_argument("--plots", type=Path, default=None, help="write figures to this folder")
+    one.add_argument("--video", type=Path, default=None, help="write an MP4 of the run here")
+    many = ap.add_argument_group("comparison mode (--compare)")
+    many.add_argument("--scenarios", nargs="+", default=None, help="default: all")
+    many.add_argument("--seeds", nargs="+", type=int, default=[0])
+    many.add_argument("--out", type=Path, default=Path("results/comparison"))
+    many.add_argument("--no-plots", action="store_true")
+    many.add_argument("--videos", action="store_true", help="one MP4 per scenario and entry")
+    args = ap.parse_args()
+    if args.controller is not None:
+        if args.scenario is None:
+            ap.error("--controller needs --scenario")
+        evaluate_one(args)
+    else:
+        if args.scenario is not None:
+            ap.error("--compare takes --scenarios (plural), not --scenario")
+        compare(args, ap)
 
 
 if __name__ == "__main__":

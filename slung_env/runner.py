@@ -51,6 +51,8 @@ class RunLog:
     qp_slack_n: np.ndarray        # (N,) max slack used
     qp_fallback: np.ndarray       # (N,) bool
     qp_correction_n: np.ndarray   # (N,) |u* - u_nom|
+    qpos: np.ndarray              # (N, nq) MuJoCo generalised positions (replay, video)
+    sim_params: SystemParams | None = None  # what the simulator ran (differs under mismatch)
     cycles: int = 0               # cycles actually run (< N if terminated early)
     terminated: str | None = None  # reason of an early stop
 
@@ -66,7 +68,7 @@ class RunLog:
 
 
 def _empty_log(controller: str, scenario: str, params: SystemParams, n: int,
-               metrics_start_s: float) -> RunLog:
+               metrics_start_s: float, nq: int = 0) -> RunLog:
     nan = np.nan
     return RunLog(
         controller=controller, scenario=scenario, params=params,
@@ -79,6 +81,7 @@ def _empty_log(controller: str, scenario: str, params: SystemParams, n: int,
         ok=np.ones(n, bool), qp_time_s=np.full(n, nan), qp_iterations=np.full(n, -1),
         qp_active=np.zeros(n, bool), qp_slack_n=np.full(n, nan),
         qp_fallback=np.zeros(n, bool), qp_correction_n=np.full(n, nan),
+        qpos=np.zeros((n, nq)),
     )
 
 
@@ -116,7 +119,8 @@ def run_closed_loop(controller: Controller, reference: PayloadReference, sim: Si
     total = reference.duration_s if duration_s is None else duration_s
     n = int(round(total / dt))
     log = _empty_log(getattr(controller, "name", type(controller).__name__), scenario,
-                     params, n, reference.metrics_start_s)
+                     params, n, reference.metrics_start_s, sim.model.nq)
+    log.sim_params = sim.params
     start = reference.sample(0.0)[0]
     if initial_offset_m is not None:
         start = start + np.asarray(initial_offset_m, dtype=float)
@@ -137,6 +141,7 @@ def run_closed_loop(controller: Controller, reference: PayloadReference, sim: Si
         log.uav_pos[k] = state.uav_pos_w
         log.tension_n[k] = state.tension_n
         log.slack[k] = state.slack
+        log.qpos[k] = sim.data.qpos
         log.thrust_cmd[k] = out.thrust_w
         log.thrust_nominal[k] = out.nominal_thrust_w
         log.ok[k] = out.ok

@@ -33,3 +33,29 @@ def test_evaluate_json_layout(tmp_path):
     assert s["qp"]["mean_us"] is None  # no QP in this controller: nulls, as SPEC 12 says
     q = _run("dea", "hover", tmp_path)["qp"]
     assert q["fallbacks"] == 0 and q["max_iterations"] >= 0
+
+
+def test_comparison_mode_writes_one_table(tmp_path):
+    out = tmp_path / "cmp"
+    subprocess.run([sys.executable, str(ROOT / "scripts" / "evaluate.py"), "--compare",
+                    "hover-pd", "ref=dea", "--scenarios", "hover", "--no-plots", "--out",
+                    str(out)], check=True, capture_output=True, cwd=ROOT)
+    md = (out / "comparison.md").read_text()
+    assert "python scripts/evaluate.py --compare hover-pd ref=dea" in md
+    rows = [line for line in md.splitlines() if line.startswith("| hover |")]
+    assert [r.split("|")[2].strip() for r in rows] == ["hover-pd", "ref"]
+    data = json.loads((out / "comparison.json").read_text())
+    # the table's numbers are the single-run evaluation's
+    single = _run("dea", "hover", tmp_path)
+    ref = next(r for r in data["rows"] if r["policy"] == "ref")
+    assert ref["rmse_x_m"] == single["rmse_m"]["x"]
+
+
+def test_mode_errors_are_named():
+    script = [sys.executable, str(ROOT / "scripts" / "evaluate.py")]
+    r = subprocess.run(script + ["--controller", "dea"], capture_output=True, text=True,
+                       cwd=ROOT)
+    assert r.returncode == 2 and "--controller needs --scenario" in r.stderr
+    r = subprocess.run(script + ["--compare", "dea", "--scenarios", "nowhere"],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 2 and "unknown scenario(s) ['nowhere']" in r.stderr
