@@ -16,7 +16,7 @@ import warnings
 import mujoco
 import numpy as np
 
-__all__ = ["RENDER_MODES", "MujocoRendering", "has_display"]
+__all__ = ["RENDER_MODES", "MujocoRendering", "has_display", "check_render_target"]
 
 RENDER_MODES = ("human", "rgb_array")
 
@@ -26,6 +26,23 @@ def has_display() -> bool:
     if sys.platform in ("darwin", "win32"):
         return True
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def check_render_target(model: mujoco.MjModel, camera: str, width: int, height: int,
+                        prefix: str = "render_") -> None:
+    """Raise ``ValueError`` naming the field unless ``camera`` exists in ``model`` and a
+    ``width`` x ``height`` image (pixels) fits its offscreen buffer."""
+    for name, v in ((prefix + "width", width), (prefix + "height", height)):
+        if not (isinstance(v, int) and v > 0):
+            raise ValueError(f"{name} must be a positive integer; got {v!r}")
+    if width > model.vis.global_.offwidth or height > model.vis.global_.offheight:
+        raise ValueError(f"image size {width}x{height} exceeds the model's offscreen "
+                         f"buffer {model.vis.global_.offwidth}x{model.vis.global_.offheight}")
+    try:
+        model.camera(camera)
+    except KeyError:
+        raise ValueError(f"unknown camera {camera!r}; the model has "
+                         f"{[model.camera(i).name for i in range(model.ncam)]}") from None
 
 
 class MujocoRendering:
@@ -44,18 +61,7 @@ class MujocoRendering:
         if render_mode is not None and render_mode not in RENDER_MODES:
             raise ValueError(f"render_mode must be None or one of {RENDER_MODES}; "
                              f"got {render_mode!r}")
-        for name, v in (("render_width", width), ("render_height", height)):
-            if not (isinstance(v, int) and v > 0):
-                raise ValueError(f"{name} must be a positive integer; got {v!r}")
-        if width > model.vis.global_.offwidth or height > model.vis.global_.offheight:
-            raise ValueError(f"render size {width}x{height} exceeds the model's offscreen "
-                             f"buffer {model.vis.global_.offwidth}x"
-                             f"{model.vis.global_.offheight}")
-        try:
-            model.camera(camera)
-        except KeyError:
-            raise ValueError(f"unknown camera {camera!r}; the model has "
-                             f"{[model.camera(i).name for i in range(model.ncam)]}") from None
+        check_render_target(model, camera, width, height)
         self.model = model
         self.data = data
         self.render_mode = render_mode

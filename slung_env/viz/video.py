@@ -16,6 +16,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from slung_env.envs.rendering import check_render_target
 from slung_env.model.mjcf import build_model
 
 __all__ = ["write_video", "frame_indices"]
@@ -52,14 +53,7 @@ def write_video(log, path: str | Path, fps: float = 30.0, width: int = 640, heig
     if log.qpos.shape[1] != model.nq:
         raise ValueError(f"log.qpos has {log.qpos.shape[1]} coordinates; the model of "
                          f"log.sim_params has nq = {model.nq}")
-    try:
-        model.camera(camera)
-    except KeyError:
-        raise ValueError(f"unknown camera {camera!r}; the model has "
-                         f"{[model.camera(i).name for i in range(model.ncam)]}") from None
-    if width > model.vis.global_.offwidth or height > model.vis.global_.offheight:
-        raise ValueError(f"video size {width}x{height} exceeds the model's offscreen buffer "
-                         f"{model.vis.global_.offwidth}x{model.vis.global_.offheight}")
+    check_render_target(model, camera, width, height, prefix="")
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     data = mujoco.MjData(model)
