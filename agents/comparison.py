@@ -17,6 +17,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import json
+import re
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -155,8 +156,9 @@ def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
             plot_all(logs, out / "plots", prefix=spec.name)
         if out is not None and videos:
             from slung_env.viz.video import write_video
-            for log in logs:
-                write_video(log, out / "videos" / f"{spec.name}_{log.controller}.mp4")
+            for log in logs:  # an unlabelled policy's label is its spec, a path
+                name = re.sub(r"[^A-Za-z0-9_.+-]", "_", f"{spec.name}_{log.controller}")
+                write_video(log, out / "videos" / f"{name}.mp4")
     if out is not None:
         write_table(rows, per_run, out, command)
     return rows
