@@ -777,6 +777,9 @@ def dea_law(pos, vel, q_in, w_in, ext, ref, ref_eps, form, form_eps, use_form, c
     return status, out
 
 
+# The body repeats dea_law's with _evaluate_pinv on purpose: passing the evaluation as a
+# jitted function argument was measured to stop numba caching dea_law ("uses dynamic
+# globals": cached load 0.4 s -> 4.1 s), and a flag would compile both variants for everyone.
 @njit(cache=True, error_model="numpy")
 def dea_law_pinv(pos, vel, q_in, w_in, ext, ref, ref_eps, form, form_eps, use_form, consts,
                  eps, dt, rot, rotor_thrust, use_measured):
