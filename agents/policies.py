@@ -40,6 +40,7 @@ from slung_env.envs.core import (
     mirror_permutation,
 )
 from slung_env.model.params import SystemParams
+from slung_env.safety.feedforward import corrected_thrust_rate
 from slung_env.sim.state import SystemState
 
 __all__ = ["PolicyController", "ObsNormalizer", "load_policy", "make_policy_controller",
@@ -190,8 +191,7 @@ class PolicyController:
         u = u_nom
         if self._projector is not None:
             u, diagnostics = self._projector.project(state, u_nom)
-            if not np.array_equal(u, u_nom):
-                rate = None
+            rate = corrected_thrust_rate(rate, u_nom, u)
         self._a_prev[:] = self._a
         self._a[:] = a
         self._u_prev = u

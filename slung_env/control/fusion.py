@@ -6,13 +6,10 @@ fixed gains); with an ``AdaptationConfig`` it is ``AT-DEA``. Every cycle:
 1. the DEA computes the nominal command ``u_nom`` from the measured state;
 2. ``SafetyProjector`` projects it onto thrust, tilt, tension and cable-angle limits
    with weight ``H`` (the fallback chain never raises);
-3. the DEA keeps integrating its own extension state (mu_i, dmu_i): shifting mu_i by the
-   change the projection made to the tension channel (a classic anti-windup) was tried
-   and measured to destabilise the figure-eight (RMSE > 0.9 m vs 0.023 m without, with
-   CBF gains (100, 20) so that the QP acted on 6 % of its cycles), since
-   the DEA then reads the shift as an acceleration error of its slow payload chain; the
-   nominal thrust-rate feed-forward is passed on unchanged (dropping it on corrected
-   cycles diverged the figure-eight);
+3. the DEA keeps integrating its own extension state (mu_i, dmu_i), unshifted by the
+   projection's correction (no anti-windup: docs/safety.md says why), and the thrust-rate
+   feed-forward sent with the safe command follows the one rule of
+   ``slung_env.safety.feedforward.corrected_thrust_rate``;
 4. AT-DEA only: the tuner sees the DEA error chain and the QP's constraint activity
    ``A^T diag(mu) A``; every ``period_cycles`` it updates ``H`` and the DEA bandwidth.
 """
@@ -28,6 +25,7 @@ from slung_env.control.base import ControlOutput
 from slung_env.control.dea import DEAConfig, DEAController
 from slung_env.model.params import SystemParams
 from slung_env.safety import ProjectionConfig, ProjectionInfo, SafetyProjector
+from slung_env.safety.feedforward import corrected_thrust_rate
 from slung_env.sim.state import SystemState
 
 __all__ = ["FusionController", "FusionDiagnostics"]
@@ -60,7 +58,8 @@ class FusionController:
     Args:
         params: model parameters.
         dea_config: DEA gains and options (``configs/controllers/dea.yaml``).
-        projection_config: QP settings.
+        projection_config: QP settings; None: ``ProjectionConfig()``, the safety
+            configuration file shared with the ``SafetyProjection`` wrapper.
         adaptation: ``AdaptationConfig`` for AT-DEA, None for the fixed-gain DEA.
     """
 
@@ -106,5 +105,6 @@ class FusionController:
         diag = FusionDiagnostics(
             dea=nominal.diagnostics, projection=info, bandwidth_scale=bandwidth,
             energy=energy, h_diag=np.diag(h if h is not None else self._h_nominal).copy())
+        rate = corrected_thrust_rate(nominal.thrust_rate_w, nominal.thrust_w, u_safe)
         return ControlOutput(u_safe, nominal.thrust_w, nominal.ok and info.solved,
-                             nominal.message or info.message, diag, nominal.thrust_rate_w)
+                             nominal.message or info.message, diag, rate)

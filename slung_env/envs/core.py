@@ -16,8 +16,8 @@ Mode differences (thrust vs residual) are bound once at construction, not branch
 Command hooks. After the action -> thrust mapping each installed hook may replace the
 command (``hook(measured_state, thrust_w) -> HookResult``); the safety projection wrapper
 is one. A hook can add named reward terms (summed into the reward) and info entries.
-When a hook changes the command, the base controller's thrust-rate feed-forward is
-dropped, so the command the simulator holds over the period is exactly the hook's.
+What happens to the base controller's thrust-rate feed-forward when a hook changes the
+command is decided by ``slung_env.safety.feedforward.corrected_thrust_rate``.
 """
 
 from __future__ import annotations
@@ -41,6 +41,7 @@ from slung_env.model.mjcf import (
 )
 from slung_env.model.params import SystemParams
 from slung_env.scenarios.references import PayloadReference
+from slung_env.safety.feedforward import corrected_thrust_rate
 from slung_env.scenarios.scenario import ScenarioSpec, load_scenario
 from slung_env.sim.disturbances import mismatched
 from slung_env.sim.simulator import Simulator
@@ -803,8 +804,7 @@ class SlungLoadCore:
         for hook in self._hooks:
             res = hook(self.measured, u)
             u_new = np.asarray(res.thrust_w, dtype=np.float64).reshape(2, 3)
-            if rate is not None and not np.array_equal(u_new, u):
-                rate = None
+            rate = corrected_thrust_rate(rate, u, u_new)
             u = u_new
             if res.info:
                 info.update(res.info)

@@ -55,7 +55,9 @@ class ProjectionHook:
 
     Args:
         core: the env core (its nominal ``params`` build the projector).
-        config: projection settings (``ProjectionConfig()`` if None) or a mapping of them.
+        config: projection settings or a mapping of fields overriding the safety
+            configuration file; None: ``ProjectionConfig()``, i.e. the file
+            (``configs/controllers/safety.yaml``) the fusion controllers use too.
         penalty_per_n: k of the reward term ``-k |u* - u_nom|`` (>= 0).
     """
 
@@ -128,7 +130,9 @@ class SafetyProjection(_ProjectionHookOwner, gymnasium.Wrapper,
 
     Args:
         env: the env to shield.
-        config: ``ProjectionConfig`` (or a mapping of its fields); default settings if None.
+        config: ``ProjectionConfig`` (or a mapping of fields overriding the safety
+            configuration file); None: the safety configuration the fusion
+            controllers use (``configs/controllers/safety.yaml``).
         penalty_per_n: weight k of the reward term ``"projection" = -k |u* - u_nom|``.
 
     Raises:

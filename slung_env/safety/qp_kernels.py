@@ -1,0 +1,217 @@
+"""numba kernels of the QP projection: the per-cycle glue between rows and solver.
+
+The same glue in numpy cost ~30 us per cycle in call overhead alone.
+Arrays are float64 and C-contiguous unless noted; ``SafetyProjector`` owns the buffers.
+"""
+
+import math
+
+import numba
+import numpy as np
+
+from slung_env.safety.constraints import _state_rows
+
+__all__ = ["evaluate_rows", "fill_qp", "polish_active_set", "prepare_cycle", "sanitize_state"]
+
+
+@numba.njit(cache=True)
+def prepare_cycle(u, q_raw, w_raw, q, w, m_uav, length, consts, a, b, k_act, inv_scale, p,
+                  s_up, s_lo, inf, skip, g, hl, hu, c):  # pragma: no cover - numba
+    """``sanitize_state``, then (if the inputs are usable) the state rows and ``fill_qp``."""
+    code = sanitize_state(u, q_raw, w_raw, q, w)
+    if code != 0:
+        return code, np.inf
+    _state_rows(q, w, m_uav, length, consts, a, b, k_act)
+    return 0, fill_qp(a, b, u, inv_scale, p, s_up, s_lo, inf, skip, g, hl, hu, c)
+
+
+@numba.njit(cache=True)
+def sanitize_state(u, q_raw, w_raw, q, w):  # pragma: no cover - numba
+    """Copy q (normalised) and w (made perpendicular to q) into q, w.
+
+    Returns a bit mask: 1 u non-finite, 2 q non-finite, 4 w non-finite, 8 a zero q row.
+    """
+    code = 0
+    for k in range(6):
+        if not np.isfinite(u[k]):
+            code |= 1
+    for i in range(2):
+        for k in range(3):
+            if not np.isfinite(q_raw[i, k]):
+                code |= 2
+            if not np.isfinite(w_raw[i, k]):
+                code |= 4
+    if code & 2:
+        return code
+    for i in range(2):
+        nrm = math.sqrt(q_raw[i, 0] ** 2 + q_raw[i, 1] ** 2 + q_raw[i, 2] ** 2)
+        if nrm < 1e-6:
+            code |= 8
+            continue
+        for k in range(3):
+            q[i, k] = q_raw[i, k] / nrm
+        if code & 4:
+            continue
+        d = w_raw[i, 0] * q[i, 0] + w_raw[i, 1] * q[i, 1] + w_raw[i, 2] * q[i, 2]
+        for k in range(3):
+            w[i, k] = w_raw[i, k] - d * q[i, k]
+    return code
+
+
+@numba.njit(cache=True)
+def fill_qp(a, b, u_nom, inv_scale, p, s_up, s_lo, inf, skip, g, hl, hu, c):
+    """Max_r (A_r u_nom - b_r) (N); unless it is <= 0 and ``skip``, also fill the solver data.
+
+    Solver row j bounds ``G_j x`` by the named row ``s_up[j]`` from above and ``s_lo[j]``
+    from below (-1: none); G_j is the upper row's normal (minus the lower row's if only a
+    lower bound exists). Slack columns of ``g`` are left untouched.
+    """  # pragma: no cover - numba
+    gmax = -np.inf
+    for r in range(a.shape[0]):
+        acc = -b[r]
+        for k in range(6):
+            acc += a[r, k] * u_nom[k]
+        if acc > gmax:
+            gmax = acc
+    if skip and gmax <= 0.0:
+        return gmax
+    for j in range(s_up.size):
+        up, lo = s_up[j], s_lo[j]
+        if up >= 0:
+            for k in range(6):
+                g[j, k] = a[up, k]
+            hu[j] = b[up] * inv_scale
+        else:
+            for k in range(6):
+                g[j, k] = -a[lo, k]
+            hu[j] = inf
+        hl[j] = -b[lo] * inv_scale if lo >= 0 else -inf
+    for k in range(6):
+        acc = 0.0
+        for col in range(6):
+            acc += p[k, col] * u_nom[col] * inv_scale
+        c[k] = -acc
+    return gmax
+
+
+@numba.njit(cache=True)
+def evaluate_rows(a, b, u, u_nom, x, z_l, z_u, signed, use_slack, rows, hard, nmap,
+                  soft_rows, cst, g, mu, active, slack):  # pragma: no cover - numba
+    """Fill g, mu, active (m,) and slack (n_soft,) for the named rows at ``u`` (6,) N.
+
+    ``nmap`` (3, m): solver row, side (+1 upper / -1 lower) and slack variable (-1: none)
+    of each named row; ``cst`` = (scale N, dual scale N, active tolerance N). Returns
+    (max hard violation over ``rows`` (inf if x is not finite), max hard violation over all
+    rows clipped at 0, |u - u_nom|), all in N.
+    """
+    scale, dual_scale, active_tol = cst[0], cst[1], cst[2]
+    for k in range(x.size):
+        if not np.isfinite(x[k]):
+            return np.inf, np.inf, np.inf
+    m = a.shape[0]
+    viol_rows = -np.inf
+    viol_all = 0.0
+    j_soft = 0
+    for r in range(m):
+        acc = -b[r]
+        for k in range(6):
+            acc += a[r, k] * u[k]
+        g[r] = acc
+        j, side, sv = nmap[0, r], nmap[1, r], nmap[2, r]
+        s_r = 0.0
+        if sv >= 0 and use_slack:
+            s_r = max(side * x[sv] * scale, 0.0) + 0.0  # + 0.0 turns -0.0 into 0.0
+        if j_soft < soft_rows.size and soft_rows[j_soft] == r:
+            slack[j_soft] = s_r
+            j_soft += 1
+        z = 0.0
+        if rows[r]:
+            if signed:
+                z = side * z_u[j]
+            elif side > 0:
+                z = z_u[j]
+            else:
+                z = z_l[j]
+        mu[r] = z * dual_scale if (np.isfinite(z) and z > 0.0) else 0.0
+        active[r] = acc - s_r >= -active_tol
+        if hard[r]:
+            if acc > viol_all:
+                viol_all = acc
+            if rows[r] and acc > viol_rows:
+                viol_rows = acc
+    d = 0.0
+    for k in range(6):
+        d += (u[k] - u_nom[k]) ** 2
+    return viol_rows, viol_all, math.sqrt(d)
+
+
+@numba.njit(cache=True)
+def polish_active_set(p, c, g, hl, hu, x0, z_l, z_u, rounds, x_out,
+                      lam_out):  # pragma: no cover - numba
+    """Exact solution on the active set identified from an interior-point answer.
+
+    Scaled problem ``min 1/2 x'Px + c'x, hl <= Gx <= hu``. A bound is guessed active when
+    its multiplier exceeds its slack (the usual interior-point indicator: z -> z* > 0 and
+    slack -> 0 on active rows, the reverse on inactive ones). The equality-constrained KKT
+    system is solved; while the answer has a wrong-sign multiplier (the most negative is
+    dropped) or violates a row (the most violated is added), repeat, for up to ``rounds``
+    rounds. On success write x (n,) and one signed multiplier per row (> 0 upper, < 0
+    lower), which satisfy every row to 1e-11 and stationarity exactly, and return True.
+    """
+    ms, n = g.shape
+    side = np.zeros(ms, dtype=np.int64)
+    for j in range(ms):
+        gx = 0.0
+        for k in range(n):
+            gx += g[j, k] * x0[k]
+        if np.isfinite(hu[j]) and z_u[j] > hu[j] - gx:
+            side[j] = 1
+        elif np.isfinite(hl[j]) and z_l[j] > gx - hl[j]:
+            side[j] = -1
+    ptol, dtol = 1e-11, 1e-11
+    for _ in range(rounds):
+        act = np.flatnonzero(side != 0)
+        na = act.size
+        kkt = np.zeros((n + na, n + na))
+        rhs = np.zeros(n + na)
+        for i in range(n):
+            for k in range(n):
+                kkt[i, k] = p[i, k]
+            rhs[i] = -c[i]
+        for a in range(na):
+            j = act[a]
+            for k in range(n):
+                kkt[n + a, k] = g[j, k]
+                kkt[k, n + a] = g[j, k]
+            kkt[n + a, n + a] = -1e-14  # quasi-definite even with dependent active rows
+            rhs[n + a] = hu[j] if side[j] > 0 else hl[j]
+        sol = np.linalg.solve(kkt, rhs)
+        worst_dual, drop = -dtol, -1
+        for a in range(na):
+            v = side[act[a]] * sol[n + a]
+            if v < worst_dual:
+                worst_dual, drop = v, act[a]
+        worst_primal, add, add_side = ptol, -1, 0
+        for j in range(ms):
+            if side[j] != 0:
+                continue
+            gx = 0.0
+            for k in range(n):
+                gx += g[j, k] * sol[k]
+            if gx - hu[j] > worst_primal:
+                worst_primal, add, add_side = gx - hu[j], j, 1
+            if hl[j] - gx > worst_primal:
+                worst_primal, add, add_side = hl[j] - gx, j, -1
+        if drop < 0 and add < 0:
+            for k in range(n):
+                x_out[k] = sol[k]
+            for j in range(ms):
+                lam_out[j] = 0.0
+            for a in range(na):
+                lam_out[act[a]] = sol[n + a]
+            return True
+        if drop >= 0:
+            side[drop] = 0
+        else:
+            side[add] = add_side
+    return False
