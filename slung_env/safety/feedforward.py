@@ -8,10 +8,9 @@ command ``u_nom`` by ``u_safe``, the rate belongs to the nominal command. This m
 decides, in one place, what the inner loop then receives; every layer that corrects a
 command calls ``corrected_thrust_rate``.
 
-The rule: **keep** the nominal rate. Measured (``docs/feedforward.md``, produced by
-``scripts/measure_feedforward.py``): with the rate dropped on corrected cycles the inner
-loop loses its body-rate feed-forward exactly when the command moves most, and the
-figure-eight diverges or terminates where keeping it tracks.
+The rule: **keep** the nominal rate. Chosen by measurement (``scripts/measure_feedforward.py``;
+results and reasons in ``docs/safety.md``): dropping it on corrected cycles diverged or
+doubled the tracking error where keeping it tracked.
 """
 
 from __future__ import annotations
