@@ -26,6 +26,8 @@ from typing import Any, Literal
 
 import yaml
 
+from slung_env.envs.config import RESIDUAL_SCALE_N, THRUST_SCALE_N
+
 __all__ = ["EnvConfig", "PPOConfig", "TrainConfig", "TrainingConfig", "load_config",
            "parse_config", "config_to_dict", "save_config", "apply_overrides", "cli"]
 
@@ -45,8 +47,9 @@ class EnvConfig:
     Attributes:
         scenario: scenario name in ``configs/scenarios``.
         action_mode: ``"thrust"`` or ``"residual"``.
-        thrust_scale_n: N per unit action (thrust mode).
-        residual_scale_n: N per unit action (residual mode).
+        thrust_scale_n: N per unit action (thrust mode); default: the env's
+            (``slung_env.envs.config.THRUST_SCALE_N``).
+        residual_scale_n: N per unit action (residual mode); default: the env's.
         base_controller: residual base controller name (None: the env's default, AT-DEA).
         episode_length_s: training episode length (s); None = the scenario's duration.
         randomization: mapping of ``slung_env.envs.core.Randomization`` fields.
@@ -57,8 +60,8 @@ class EnvConfig:
 
     scenario: str = "hover"
     action_mode: Literal["thrust", "residual"] = "thrust"
-    thrust_scale_n: float = 3.0
-    residual_scale_n: float = 2.0
+    thrust_scale_n: float = THRUST_SCALE_N
+    residual_scale_n: float = RESIDUAL_SCALE_N
     base_controller: str | None = None
     episode_length_s: float | None = 5.0
     randomization: dict[str, Any] | None = None

@@ -15,7 +15,14 @@ import numpy as np
 from slung_env.config import dataclass_from_mapping
 
 __all__ = ["RewardWeights", "CostWeights", "TerminationConfig", "Randomization",
-           "ObservationScales", "OBSERVATION_SCALES", "from_mapping", "check", "is_num"]
+           "ObservationScales", "OBSERVATION_SCALES", "THRUST_SCALE_N", "RESIDUAL_SCALE_N",
+           "from_mapping", "check", "is_num"]
+
+# Action scales (N per unit action, per axis): the one default of ``thrust_scale_n`` /
+# ``residual_scale_n`` for the envs (``SlungLoad-v0``, ``parallel_env``) and the training
+# configs (``agents.config.EnvConfig``). A training YAML that sets them states its own choice.
+THRUST_SCALE_N = 10.0    # thrust mode: u = u_hover + THRUST_SCALE_N a
+RESIDUAL_SCALE_N = 2.0   # residual mode: u = u_base + RESIDUAL_SCALE_N a
 
 
 def check(cond: bool, field: str, allowed: str, value: Any) -> None:

@@ -125,6 +125,8 @@ _N_OUT = 15
 
 from slung_env.envs.config import (  # noqa: E402 - re-exported here
     OBSERVATION_SCALES,
+    RESIDUAL_SCALE_N,
+    THRUST_SCALE_N,
     CostWeights,
     ObservationScales,
     Randomization,
@@ -510,7 +512,8 @@ class SlungLoadCore:
 
     def __init__(self, *, params: SystemParams | None = None,
                  scenario: str | ScenarioSpec = "hover", action_mode: str = "thrust",
-                 thrust_scale_n: float = 10.0, residual_scale_n: float = 2.0,
+                 thrust_scale_n: float = THRUST_SCALE_N,
+                 residual_scale_n: float = RESIDUAL_SCALE_N,
                  base_controller: str | Controller | None = None,
                  base_controller_config: Mapping[str, Any] | None = None,
                  reward_weights: RewardWeights | Mapping[str, Any] | None = None,

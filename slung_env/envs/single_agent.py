@@ -20,6 +20,7 @@ from slung_env.envs.core import (
     TerminationConfig,
     _warn_unknown_options,
 )
+from slung_env.envs.config import RESIDUAL_SCALE_N, THRUST_SCALE_N
 from slung_env.envs.rendering import RENDER_MODES, MujocoRendering
 from slung_env.model.params import SystemParams
 from slung_env.scenarios.scenario import ScenarioSpec
@@ -149,7 +150,8 @@ class SlungLoadEnv(gymnasium.Env):
 
     def __init__(self, *, scenario: str | ScenarioSpec = "hover",
                  params: SystemParams | None = None, action_mode: str = "thrust",
-                 thrust_scale_n: float = 10.0, residual_scale_n: float = 2.0,
+                 thrust_scale_n: float = THRUST_SCALE_N,
+                 residual_scale_n: float = RESIDUAL_SCALE_N,
                  base_controller: str | Controller | None = None,
                  base_controller_config: Mapping[str, Any] | None = None,
                  reward_weights: RewardWeights | Mapping[str, Any] | None = None,

@@ -81,3 +81,22 @@ def test_learning_rate_schedule_reaches_the_model(schedule, at_half):
     # SB3 evaluates the schedule at the remaining progress (1 at the start, 0 at the end).
     assert model.lr_schedule(1.0) == pytest.approx(3e-4)
     assert model.lr_schedule(0.5) == pytest.approx(at_half)
+
+
+def test_action_scales_default_to_the_env_defaults():
+    """One default for thrust_scale_n / residual_scale_n: the env's (envs/config.py)."""
+    import inspect
+
+    from slung_env.envs.config import RESIDUAL_SCALE_N, THRUST_SCALE_N
+    from slung_env.envs.core import SlungLoadCore
+    from slung_env.envs.single_agent import SlungLoadEnv
+
+    cfg = EnvConfig()
+    assert (cfg.thrust_scale_n, cfg.residual_scale_n) == (THRUST_SCALE_N, RESIDUAL_SCALE_N)
+    for cls in (SlungLoadCore, SlungLoadEnv):
+        sig = inspect.signature(cls.__init__).parameters
+        assert sig["thrust_scale_n"].default == THRUST_SCALE_N
+        assert sig["residual_scale_n"].default == RESIDUAL_SCALE_N
+    import gymnasium as gym
+    env = gym.make("SlungLoad-v0")
+    assert env.unwrapped.core.thrust_scale_n == cfg.thrust_scale_n
