@@ -114,7 +114,8 @@ class SafetyProjector:
         names: (m) named rows; ``hard``: (m,) bool; ``soft_names``: names of the slack rows.
 
     One projector per control loop: it keeps the solver workspace (and, for daqp, the
-    previous active set) between calls and is not thread-safe.
+    previous active set) between calls and is not thread-safe. It pickles (and
+    ``copy.deepcopy``-s): the solver is set up again in the copy (``solvers``).
 
     Example:
         >>> proj = SafetyProjector(SystemParams())

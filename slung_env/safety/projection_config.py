@@ -24,6 +24,7 @@ __all__ = ["ProjectionConfig", "ProjectionInfo", "ProjectionStatus", "SAFETY_CON
            "load_safety_config"]
 
 BACKENDS = ("piqp", "daqp")
+REFINEMENTS = ("daqp", "kkt", "none")
 SAFETY_CONFIG_FILE = "safety.yaml"  # under slung_env.control.registry.CONFIG_DIR
 
 
@@ -108,9 +109,11 @@ class ProjectionConfig:
         eps_abs: solver tolerance on the scaled problem (piqp ``eps_abs`` and ``eps_rel``,
             daqp ``primal_tol``); 1e-9 scaled is 3.4e-8 N at the default f_max.
         eps_gap: piqp's duality-gap tolerance (abs and rel, scaled).
-        polish: after a piqp solve, solve the KKT system of the active set the interior
-            point identified for an exact vertex/face solution and exact duals; kept only if
-            primal and dual feasible, else the interior-point answer is used.
+        refine: what follows a solved piqp answer: ``"daqp"`` (daqp, an exact dual
+            active-set solver, started from the active set piqp identified: an exact
+            vertex/face solution and duals; piqp's answer is kept if daqp fails), ``"kkt"``
+            (the KKT system of that active set with a few primal-dual corrections) or
+            ``"none"``. Ignored by the daqp backend.
         max_iter: solver iteration limit per stage.
         feasibility_tol_n: an answer violating a hard row by more than this (N) is rejected
             and the fallback chain continues.
@@ -131,7 +134,7 @@ class ProjectionConfig:
     skip_if_feasible: bool = _from_file("skip_if_feasible")
     eps_abs: float = _from_file("eps_abs")
     eps_gap: float = _from_file("eps_gap")
-    polish: bool = _from_file("polish")
+    refine: str = _from_file("refine")
     max_iter: int = _from_file("max_iter")
     feasibility_tol_n: float = _from_file("feasibility_tol_n")
     active_tol_n: float = _from_file("active_tol_n")
@@ -160,8 +163,9 @@ class ProjectionConfig:
         _check(len(w) in (3, 6) and all(_pos(x) for x in w), "weights",
                "3 or 6 finite numbers > 0", self.weights)
         object.__setattr__(self, "weights", tuple(float(x) for x in w))
-        for name in ("cbf", "tension_max_hard", "skip_if_feasible", "polish"):
+        for name in ("cbf", "tension_max_hard", "skip_if_feasible"):
             _check(isinstance(getattr(self, name), bool), name, "a bool", getattr(self, name))
+        _check(self.refine in REFINEMENTS, "refine", f"one of {REFINEMENTS}", self.refine)
         _check(self.invalid_input in ("raise", "fallback"), "invalid_input",
                "'raise' or 'fallback'", self.invalid_input)
 

@@ -11,7 +11,8 @@ import numpy as np
 
 from slung_env.safety.constraints import _state_rows
 
-__all__ = ["evaluate_rows", "fill_qp", "polish_active_set", "prepare_cycle", "sanitize_state"]
+__all__ = ["active_set_guess", "evaluate_rows", "fill_qp", "polish_active_set", "prepare_cycle",
+           "sanitize_state"]
 
 
 @numba.njit(cache=True)
@@ -215,3 +216,20 @@ def polish_active_set(p, c, g, hl, hu, x0, z_l, z_u, rounds, x_out,
         else:
             side[add] = add_side
     return False
+
+
+@numba.njit(cache=True)
+def active_set_guess(g, hl, hu, x, z_l, z_u, sense):  # pragma: no cover - numba
+    """daqp working-set flags (1 upper active, 3 lower active, 0 inactive) from an
+    interior-point answer: a bound is guessed active when its multiplier exceeds its slack
+    (z -> z* > 0 and slack -> 0 on active rows, the reverse on inactive ones)."""
+    ms, n = g.shape
+    for j in range(ms):
+        gx = 0.0
+        for k in range(n):
+            gx += g[j, k] * x[k]
+        sense[j] = 0
+        if np.isfinite(hu[j]) and z_u[j] > hu[j] - gx:
+            sense[j] = 1
+        elif np.isfinite(hl[j]) and z_l[j] > gx - hl[j]:
+            sense[j] = 3

@@ -3,22 +3,28 @@
 Both backends solve the scaled problem ``min 1/2 x'Px + c'x  s.t.  h_l <= G x <= h_u``
 (``slung_env.safety.projection`` builds it), are set up once and then only updated each
 cycle (dimensions and sparsity never change), and return a ``SolverResult``.
+
+They pickle: the C++ workspaces are not picklable, so a backend keeps references to the
+problem arrays it was set up with (the projector's buffers, which always hold the latest
+cycle's data) and is set up again from them on unpickle.
 """
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import daqp
 import numpy as np
 import piqp
 
 from slung_env.safety.projection_config import ProjectionConfig
-from slung_env.safety.qp_kernels import polish_active_set
+from slung_env.safety.qp_kernels import active_set_guess, polish_active_set
 
 __all__ = ["BACKEND_CLASSES", "DAQP_INF", "DaqpBackend", "PiqpBackend", "SolverResult"]
 
 DAQP_INF = 1e30  # daqp's own infinite bound (DAQP_INF)
+# daqp constraint-sense flags (daqp's ACTIVE and LOWER bits): a warm-start working set.
+_DAQP_ACTIVE, _DAQP_LOWER = 1, 2
 
 
 class SolverResult(NamedTuple):
@@ -33,14 +39,85 @@ class SolverResult(NamedTuple):
     iterations: int
 
 
-class PiqpBackend:
-    """piqp.DenseSolver: set up once, then ``update`` (P only when H changed) + ``solve``."""
+class _Rebuildable:
+    """Pickle support: drop the C++ workspace, set it up again from the problem data."""
+
+    _data: tuple[np.ndarray, ...]
+    _cfg: ProjectionConfig
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {"data": self._data, "cfg": self._cfg, "extra": self._extra_state()}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__init__(*state["data"], state["cfg"])  # type: ignore[misc]
+        self._restore_extra(state["extra"])
+
+    def _extra_state(self) -> Any:
+        return None
+
+    def _restore_extra(self, extra: Any) -> None:
+        pass
+
+
+class _DaqpModel:
+    """A daqp.Model on the scaled problem, with its working set readable and settable."""
+
+    def __init__(self, p: np.ndarray, c: np.ndarray, g: np.ndarray, h_l: np.ndarray,
+                 h_u: np.ndarray, cfg: ProjectionConfig,
+                 sense: np.ndarray | None = None) -> None:
+        self.m = h_u.size
+        self.sense = np.zeros(self.m, dtype=np.int32) if sense is None else sense
+        self.model = daqp.Model()
+        self.model.settings = {"primal_tol": cfg.eps_abs, "iter_limit": cfg.max_iter}
+        flag, _ = self.model.setup(np.ascontiguousarray(p), c, np.ascontiguousarray(g),
+                                   _finite(h_u), _finite(h_l), self.sense.copy())
+        if flag < 0:
+            raise RuntimeError(f"daqp setup failed with exit flag {flag}")
+
+    def solve(self, p: np.ndarray | None, c: np.ndarray, g: np.ndarray, h_l: np.ndarray,
+              h_u: np.ndarray, sense: np.ndarray | None = None) -> SolverResult:
+        """Update (``p`` None: keep P; ``sense`` None: warm start from the last working
+        set) and solve; multipliers are signed (> 0 upper bound active)."""
+        kw: dict[str, Any] = {"f": c, "A": np.ascontiguousarray(g), "bupper": _finite(h_u),
+                              "blower": _finite(h_l)}
+        if p is not None:
+            kw["H"] = np.ascontiguousarray(p)
+        if sense is not None:
+            kw["sense"] = sense
+        flag = self.model.update(**kw)
+        if flag < 0:
+            zero = np.zeros(self.m)
+            return SolverResult(np.full(c.size, np.nan), zero, zero, True, False,
+                                f"DAQP_UPDATE_{flag}", 0)
+        x, _, exitflag, info = self.model.solve()
+        lam = info["lam"]
+        # Remember the working set (for a rebuilt copy to start where this one is).
+        self.sense[:] = np.where(lam > 0, _DAQP_ACTIVE,
+                                 np.where(lam < 0, _DAQP_ACTIVE | _DAQP_LOWER, 0))
+        return SolverResult(x, lam, lam, True, exitflag == 1, f"DAQP_EXITFLAG_{exitflag}",
+                            int(info["iterations"]))
+
+
+def _finite(b: np.ndarray) -> np.ndarray:
+    """Bounds with +-inf replaced by daqp's infinity."""
+    return np.clip(b, -DAQP_INF, DAQP_INF)
+
+
+class PiqpBackend(_Rebuildable):
+    """piqp.DenseSolver: set up once, then ``update`` (P only when H changed) + ``solve``.
+
+    ``cfg.refine``: ``"none"`` returns piqp's interior-point answer; ``"daqp"`` hands the
+    active set piqp identified to daqp as its starting working set and returns daqp's exact
+    active-set solution when it solves (else piqp's); ``"kkt"`` solves the equality KKT
+    system of that active set with a few primal-dual corrections (``polish_active_set``).
+    """
 
     inf = np.inf
     order = "F"  # piqp's dense interface takes column-major G
 
     def __init__(self, p: np.ndarray, c: np.ndarray, g: np.ndarray, h_l: np.ndarray,
                  h_u: np.ndarray, cfg: ProjectionConfig) -> None:
+        self._data, self._cfg = (p, c, g, h_l, h_u), cfg
         self._s = piqp.DenseSolver()
         st = self._s.settings
         st.verbose = False
@@ -54,9 +131,11 @@ class PiqpBackend:
         # Fraction-to-boundary 0.999 instead of 0.99: 6.8 instead of 7.7 iterations on this
         # small, well-scaled QP (measured over 1260 random projections, no failures).
         st.tau = 0.999
-        self._polish = cfg.polish
+        self._refine = cfg.refine
         self._x_p = np.empty(c.size)
         self._lam = np.empty(h_u.size)
+        self._sense = np.zeros(h_u.size, dtype=np.int32)
+        self._daqp = _DaqpModel(p, c, g, h_l, h_u, cfg) if cfg.refine == "daqp" else None
         self._s.setup(np.asfortranarray(p), c, None, None, g, h_l, h_u)
 
     def solve(self, p: np.ndarray, p_changed: bool, c: np.ndarray, g: np.ndarray,
@@ -69,48 +148,45 @@ class PiqpBackend:
         r = self._s.result
         ok = status == piqp.PIQP_SOLVED
         x, z_l, z_u = r.x, r.z_l, r.z_u
-        if ok and self._polish:
+        iters = int(r.info.iter)
+        if ok and self._daqp is not None:
+            active_set_guess(g, h_l, h_u, x, z_l, z_u, self._sense)
+            ref = self._daqp.solve(p if p_changed else None, c, g, h_l, h_u, self._sense)
+            if ref.ok:
+                return ref._replace(status=status.name, iterations=iters + ref.iterations)
+        elif ok and self._refine == "kkt":
             try:
-                polished = polish_active_set(p, c, g, h_l, h_u, x, z_l, z_u, 8, self._x_p, self._lam)
+                polished = polish_active_set(p, c, g, h_l, h_u, x, z_l, z_u, 8, self._x_p,
+                                             self._lam)
             except Exception:  # singular KKT system: keep the interior-point answer
                 polished = False
             if polished:  # (the buffers are only read before the next solve)
                 return SolverResult(self._x_p, self._lam, self._lam, True, True, status.name,
-                               int(r.info.iter))
-        return SolverResult(x, z_l, z_u, False, ok, status.name, int(r.info.iter))
+                                    iters)
+        return SolverResult(x, z_l, z_u, False, ok, status.name, iters)
 
 
-class DaqpBackend:
-    """daqp.Model: set up once; ``update`` without ``sense`` keeps the previous working set,
-    so each cycle is warm-started from the last active set."""
+class DaqpBackend(_Rebuildable):
+    """daqp.Model: set up once; each cycle is warm-started from the last working set
+    (restored too when a pickled backend is rebuilt)."""
 
     inf = DAQP_INF
     order = "C"
 
     def __init__(self, p: np.ndarray, c: np.ndarray, g: np.ndarray, h_l: np.ndarray,
                  h_u: np.ndarray, cfg: ProjectionConfig) -> None:
-        self._m = h_u.size
-        self._model = daqp.Model()
-        self._model.settings = {"primal_tol": cfg.eps_abs, "iter_limit": cfg.max_iter}
-        flag, _ = self._model.setup(np.ascontiguousarray(p), c, g, h_u, h_l)
-        if flag < 0:
-            raise RuntimeError(f"daqp setup failed with exit flag {flag}")
+        self._data, self._cfg = (p, c, g, h_l, h_u), cfg
+        self._model = _DaqpModel(p, c, g, h_l, h_u, cfg)
 
     def solve(self, p: np.ndarray, p_changed: bool, c: np.ndarray, g: np.ndarray,
               h_l: np.ndarray, h_u: np.ndarray) -> SolverResult:
-        if not p_changed:
-            flag = self._model.update(f=c, A=g, bupper=h_u, blower=h_l)
-        else:
-            flag = self._model.update(H=np.ascontiguousarray(p), f=c, A=g, bupper=h_u,
-                                      blower=h_l)
-        if flag < 0:
-            zero = np.zeros(self._m)
-            return SolverResult(np.full(c.size, np.nan), zero, zero, True, False,
-                           f"DAQP_UPDATE_{flag}", 0)
-        x, _, exitflag, info = self._model.solve()
-        lam = info["lam"]
-        return SolverResult(x, lam, lam, True, exitflag == 1, f"DAQP_EXITFLAG_{exitflag}",
-                       int(info["iterations"]))
+        return self._model.solve(p if p_changed else None, c, g, h_l, h_u)
+
+    def _extra_state(self) -> Any:
+        return self._model.sense.copy()
+
+    def _restore_extra(self, extra: Any) -> None:
+        self._model = _DaqpModel(*self._data, self._cfg, sense=extra)
 
 
 BACKEND_CLASSES = {"piqp": PiqpBackend, "daqp": DaqpBackend}

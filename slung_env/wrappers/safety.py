@@ -140,7 +140,8 @@ class SafetyProjection(_ProjectionHookOwner, gymnasium.Wrapper,
         ValueError: invalid config or penalty.
     """
 
-    def __new__(cls, env: Any, *args: Any, **kwargs: Any) -> Any:
+    def __new__(cls, env: Any = None, *args: Any, **kwargs: Any) -> Any:
+        # env is None when pickle / copy rebuild an instance (then __setstate__ follows).
         if isinstance(env, ParallelEnv) and not isinstance(env, gymnasium.Env):
             return ParallelSafetyProjection(env, *args, **kwargs)
         return super().__new__(cls)
