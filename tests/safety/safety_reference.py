@@ -176,6 +176,9 @@ def reference_qp(rows, u_nom: np.ndarray, h: np.ndarray, rho: float):
         np.hstack([np.zeros((ns, 6)), -np.eye(ns)]),
     ])
     gv = np.concatenate([bh, bs, np.zeros(ns)])
+    # Unit-norm rows: the LDP's NNLS is only as accurate as its worst-scaled row.
+    nrm = np.linalg.norm(g, axis=1)
+    g, gv = g / nrm[:, None], gv / nrm
     el = np.linalg.cholesky(q)
     linv_c = np.linalg.solve(el, c)
     e = np.linalg.solve(el, g.T).T  # G L^-T
@@ -191,7 +194,7 @@ def reference_qp(rows, u_nom: np.ndarray, h: np.ndarray, rho: float):
     y = -r[:n] / r[-1]
     z = np.linalg.solve(el.T, y - linv_c)
     u, s = z[:6], z[6:]
-    feas = bool((g @ z - gv).max() <= 1e-7)
+    feas = bool(((g @ z - gv) * nrm).max() <= 1e-7)
     du = u - u_nom
     return u, s, float(0.5 * du @ h @ du + 0.5 * rho * s @ s), feas
 
