@@ -147,8 +147,8 @@ class TrainConfig:
     Attributes:
         total_timesteps: env steps (summed over envs; per agent-step for MARL).
         n_envs: parallel envs.
-        vec_env: ``"subproc"`` (one process per env) or ``"dummy"`` (in-process); single-agent
-            only: MARL runs its copies in-process (the shield's solvers cannot be pickled).
+        vec_env: ``"subproc"`` (one process per env) or ``"dummy"`` (in-process), for the
+            single-agent and the MARL vec env alike.
         seed: seeds PPO and the envs (env k gets seed + k).
         normalize_obs, normalize_reward: ``VecNormalize`` switches.
         clip_obs: VecNormalize observation clip.

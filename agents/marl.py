@@ -17,6 +17,7 @@ counts agent-steps (two per env step), as SB3 sees them.
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 from typing import Any
 
@@ -52,18 +53,38 @@ def make_parallel_env(cfg: TrainingConfig) -> Any:
     return SlimParallelInfo(env)
 
 
-def make_vec_env(cfg: TrainingConfig, seed: int | None = None) -> Any:
-    """``cfg.train.n_envs`` copies x 2 agents as one SB3 vec env (in-process)."""
+def _markov_env(cfg: TrainingConfig) -> Any:
+    """One env as a SuperSuit vector env of its two agents (built where it is called)."""
     import supersuit as ss
+    return ss.pettingzoo_env_to_vec_env_v1(make_parallel_env(cfg))
+
+
+def make_vec_env(cfg: TrainingConfig, seed: int | None = None) -> Any:
+    """``cfg.train.n_envs`` copies x 2 agents as one SB3 vec env.
+
+    ``train.vec_env``: ``"subproc"`` runs each copy in its own process (SuperSuit's
+    ``ProcConcatVec``; each process builds its env from ``cfg``), ``"dummy"`` all in this
+    process (``ConcatVecEnv``). Copy k is seeded with seed + k either way, so both give the
+    same transitions.
+    """
     from stable_baselines3.common.vec_env import VecMonitor
-    from supersuit.vector import ConcatVecEnv
+    from supersuit.vector import ConcatVecEnv, ProcConcatVec
+    from supersuit.vector.constructors import call_wrap
     from supersuit.vector.sb3_vector_wrapper import SB3VecEnvWrapper
     seed = cfg.train.seed if seed is None else seed
-    # concat_vec_envs_v1 would clone one env with cloudpickle, which the shield's solver
-    # objects do not support; its ConcatVecEnv with fresh envs is the same thing.
-    fns = [lambda: ss.pettingzoo_env_to_vec_env_v1(make_parallel_env(cfg))
-           for _ in range(cfg.train.n_envs)]
-    venv = _with_sb3_contract(SB3VecEnvWrapper)(ConcatVecEnv(fns))
+    fns = [functools.partial(_markov_env, cfg) for _ in range(cfg.train.n_envs)]
+    if cfg.train.vec_env == "subproc" and cfg.train.n_envs > 1:
+        example = fns[0]()
+        spaces = example.observation_space, example.action_space
+        metadata, slots = example.metadata, example.num_envs * len(fns)
+        example.close()
+        # One process per copy (one ConcatVecEnv of one env each): process k reset with
+        # seed + k seeds its env exactly as the in-process ConcatVecEnv seeds copy k.
+        inner = ProcConcatVec([call_wrap(ConcatVecEnv, [fn]) for fn in fns], *spaces, slots,
+                              metadata)
+    else:
+        inner = ConcatVecEnv(fns)
+    venv = _with_sb3_contract(SB3VecEnvWrapper)(inner)
     venv.seed(seed)
     return VecMonitor(venv)
 

@@ -44,3 +44,27 @@ def test_termination_is_not_marked_truncated():
             break
     assert dones.all()
     assert all(info.get("TimeLimit.truncated", False) is False for info in infos)
+
+
+def test_subproc_vec_env_matches_the_in_process_one():
+    """train.vec_env: subproc runs the shielded copies in processes, same transitions."""
+    base = {"algo": "marl", "env": {"episode_length_s": 0.5, "thrust_scale_n": 8.0},
+            "train": {"n_envs": 2}}
+    runs = {}
+    for kind in ("subproc", "dummy"):
+        cfg = parse_config({**base, "train": {**base["train"], "vec_env": kind}})
+        venv = make_vec_env(cfg, seed=4)
+        if kind == "subproc":
+            from supersuit.vector import ProcConcatVec
+            assert isinstance(venv.venv.venv, ProcConcatVec)
+        rng = np.random.default_rng(0)
+        obs = [venv.reset()]
+        rewards = []
+        for _ in range(150):  # past the first episode end (100 steps)
+            o, r, _, _ = venv.step(rng.uniform(-1, 1, (4, 3)).astype(np.float32))
+            obs.append(o)
+            rewards.append(r)
+        venv.close()
+        runs[kind] = np.array(obs), np.array(rewards)
+    np.testing.assert_array_equal(runs["subproc"][0], runs["dummy"][0])
+    np.testing.assert_array_equal(runs["subproc"][1], runs["dummy"][1])
