@@ -22,6 +22,7 @@ ppo:
 train:
   total_timesteps: 3000000     # agent-steps; hover < 0.1 m from 1.2-1.4M on (notes)
   n_envs: 2
+  vec_env: dummy               # measured (scripts/bench_marl_vec.py): dummy x2 1180 env steps/s, subproc x2 560
   seed: 0
   eval_freq: 200000
   eval_scenario: hover
