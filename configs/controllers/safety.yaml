@@ -18,7 +18,7 @@ tension_max_hard: true   # T_i <= T_max hard (SPEC 6) or soft
 skip_if_feasible: true   # return an already-feasible command without calling the solver
 eps_abs: 1.0e-9          # solver tolerance on the scaled problem
 eps_gap: 1.0e-8          # piqp duality-gap tolerance (scaled)
-refine: kkt              # after piqp: "daqp", "kkt" or "none" (ProjectionConfig)
+refine: daqp             # after piqp: "daqp" or "none" (ProjectionConfig)
 max_iter: 100            # solver iterations per fallback stage
 feasibility_tol_n: 1.0e-6  # hard-row violation (N) above which an answer is rejected
 active_tol_n: 1.0e-6     # a row is reported active when g_r - s_r >= -active_tol_n (N)

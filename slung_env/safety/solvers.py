@@ -66,41 +66,45 @@ class _DaqpModel:
                  h_u: np.ndarray, cfg: ProjectionConfig,
                  sense: np.ndarray | None = None) -> None:
         self.m = h_u.size
-        self.sense = np.zeros(self.m, dtype=np.int32) if sense is None else sense
+        self._bu, self._bl = np.empty(self.m), np.empty(self.m)
+        self._lam = np.zeros(self.m)
         self.model = daqp.Model()
         self.model.settings = {"primal_tol": cfg.eps_abs, "iter_limit": cfg.max_iter}
+        if sense is None:
+            sense = np.zeros(self.m, dtype=np.int32)
         flag, _ = self.model.setup(np.ascontiguousarray(p), c, np.ascontiguousarray(g),
-                                   _finite(h_u), _finite(h_l), self.sense.copy())
+                                   *self._bounds(h_l, h_u), sense)
         if flag < 0:
             raise RuntimeError(f"daqp setup failed with exit flag {flag}")
+
+    def _bounds(self, h_l: np.ndarray, h_u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(upper, lower) bounds with +-inf replaced by daqp's infinity."""
+        np.minimum(h_u, DAQP_INF, out=self._bu)
+        np.maximum(h_l, -DAQP_INF, out=self._bl)
+        return self._bu, self._bl
+
+    @property
+    def sense(self) -> np.ndarray:
+        """(m,) daqp working-set flags of the last solve (its warm start for the next)."""
+        return np.where(self._lam > 0, _DAQP_ACTIVE,
+                        np.where(self._lam < 0, _DAQP_ACTIVE | _DAQP_LOWER, 0)).astype(np.int32)
 
     def solve(self, p: np.ndarray | None, c: np.ndarray, g: np.ndarray, h_l: np.ndarray,
               h_u: np.ndarray, sense: np.ndarray | None = None) -> SolverResult:
         """Update (``p`` None: keep P; ``sense`` None: warm start from the last working
         set) and solve; multipliers are signed (> 0 upper bound active)."""
-        kw: dict[str, Any] = {"f": c, "A": np.ascontiguousarray(g), "bupper": _finite(h_u),
-                              "blower": _finite(h_l)}
-        if p is not None:
-            kw["H"] = np.ascontiguousarray(p)
-        if sense is not None:
-            kw["sense"] = sense
-        flag = self.model.update(**kw)
+        bu, bl = self._bounds(h_l, h_u)
+        flag = self.model.update(H=None if p is None else np.ascontiguousarray(p), f=c,
+                                 A=np.ascontiguousarray(g), bupper=bu, blower=bl,
+                                 sense=sense)
         if flag < 0:
             zero = np.zeros(self.m)
             return SolverResult(np.full(c.size, np.nan), zero, zero, True, False,
                                 f"DAQP_UPDATE_{flag}", 0)
         x, _, exitflag, info = self.model.solve()
-        lam = info["lam"]
-        # Remember the working set (for a rebuilt copy to start where this one is).
-        self.sense[:] = np.where(lam > 0, _DAQP_ACTIVE,
-                                 np.where(lam < 0, _DAQP_ACTIVE | _DAQP_LOWER, 0))
+        self._lam = lam = info["lam"]
         return SolverResult(x, lam, lam, True, exitflag == 1, f"DAQP_EXITFLAG_{exitflag}",
                             int(info["iterations"]))
-
-
-def _finite(b: np.ndarray) -> np.ndarray:
-    """Bounds with +-inf replaced by daqp's infinity."""
-    return np.clip(b, -DAQP_INF, DAQP_INF)
 
 
 class PiqpBackend(_Rebuildable):
