@@ -1,7 +1,8 @@
 """Benchmark the QP safety projection (SPEC 6 / 11: QP mean <= 50 us, <= 15 iterations).
 
 Three workloads, each a few thousand (state, proposed command) pairs, identical for every
-backend:
+solver variant (``VARIANTS``: piqp alone at three tolerances, piqp + daqp refinement, daqp
+alone):
 
 * ``hover``: hover formation with the cable directions tilted by up to 5 deg, |w_i| <= 0.3
   rad/s, proposals = hover thrust + Gaussian noise of 1, 5 or 15 N per axis.
@@ -13,11 +14,16 @@ backend:
   per axis, sums of sinusoids): the control-loop case, where daqp's warm start from the
   previous active set pays off.
 
-Printed per backend and workload: the share of cycles that needed the solver (the others take
-the feasible fast path), solver time (update + solve + polish, wall clock) and iterations over
-the cycles that called it, the whole ``project()`` call over all cycles, and the fallbacks.
+Printed per variant and workload: the share of cycles that needed the solver (the others take
+the feasible fast path), solver time (update + solve + refinement, wall clock) and iterations
+over the cycles that called it, the whole ``project()`` call over all cycles, and the
+fallbacks. With ``--accuracy`` also, over the solved QPs: the largest hard-row violation and
+soft-row excess over its slack (N), the KKT stationarity residual
+``|H (u* - u_nom) + A^T mu|`` and ``|rho s - mu_soft|`` (N), complementarity
+``max |mu_r (g_r - s_r)|`` (N^2), and the distance to daqp's exact answer (N).
 
-    python scripts/bench_qp.py [--cycles 3000] [--seed 0] [--backends piqp daqp] [--json OUT]
+    python scripts/bench_qp.py [--cycles 3000] [--seed 0] [--variants piqp+daqp daqp]
+                               [--accuracy] [--json OUT]
 """
 
 from __future__ import annotations
@@ -110,7 +116,6 @@ VARIANTS: dict[str, dict] = {
     "piqp-gap1e-10": {"backend": "piqp", "refine": "none", "eps_gap": 1e-10},
     "piqp-gap1e-12": {"backend": "piqp", "refine": "none", "eps_gap": 1e-12,
                       "eps_abs": 1e-11},
-    "piqp+kkt": {"backend": "piqp", "refine": "kkt"},
     "piqp+daqp": {"backend": "piqp", "refine": "daqp"},
     "daqp": {"backend": "daqp"},
 }
@@ -224,7 +229,7 @@ def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cycles", type=int, default=3000, help="cycles per workload")
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--variants", "--backends", nargs="+", default=["piqp+kkt", "daqp"],
+    ap.add_argument("--variants", "--backends", nargs="+", default=["piqp+daqp", "daqp"],
                     choices=list(VARIANTS), help="solver variants (VARIANTS)")
     ap.add_argument("--accuracy", action="store_true",
                     help="also measure KKT accuracy and the distance to daqp's answer")

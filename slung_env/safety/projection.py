@@ -16,8 +16,7 @@ How the solver sees it (internal layout, same for both backends):
 
 * Variables ``x = [u; s] / f_max``; the cost is divided by ``f_max^2 mean(diag H)``. With
   force-scaled rows (norms <= ~1) every matrix entry and right-hand side is O(1), so piqp's
-  own Ruiz equilibration is switched off (it cost ~15 us per update and did not save
-  iterations).
+  own Ruiz equilibration is switched off (docs/safety.md).
 * Rows that share a normal become one two-sided row ``l <= G x <= u``: ``0 <= T_i <= T_max``
   is one row, and the two cable-angle ECBFs of cable i bound the same scalar
   ``c_i . u`` from both sides (the band is never empty: its width is

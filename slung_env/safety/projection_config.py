@@ -24,7 +24,7 @@ __all__ = ["ProjectionConfig", "ProjectionInfo", "ProjectionStatus", "SAFETY_CON
            "load_safety_config"]
 
 BACKENDS = ("piqp", "daqp")
-REFINEMENTS = ("daqp", "kkt", "none")
+REFINEMENTS = ("daqp", "none")
 SAFETY_CONFIG_FILE = "safety.yaml"  # under slung_env.control.registry.CONFIG_DIR
 
 
@@ -111,8 +111,7 @@ class ProjectionConfig:
         eps_gap: piqp's duality-gap tolerance (abs and rel, scaled).
         refine: what follows a solved piqp answer: ``"daqp"`` (daqp, an exact dual
             active-set solver, started from the active set piqp identified: an exact
-            vertex/face solution and duals; piqp's answer is kept if daqp fails), ``"kkt"``
-            (the KKT system of that active set with a few primal-dual corrections) or
+            vertex/face solution and duals; piqp's answer is kept if daqp fails) or
             ``"none"``. Ignored by the daqp backend.
         max_iter: solver iteration limit per stage.
         feasibility_tol_n: an answer violating a hard row by more than this (N) is rejected

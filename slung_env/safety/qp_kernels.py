@@ -11,8 +11,7 @@ import numpy as np
 
 from slung_env.safety.constraints import _state_rows
 
-__all__ = ["active_set_guess", "evaluate_rows", "fill_qp", "polish_active_set", "prepare_cycle",
-           "sanitize_state"]
+__all__ = ["active_set_guess", "evaluate_rows", "fill_qp", "prepare_cycle", "sanitize_state"]
 
 
 @numba.njit(cache=True)
@@ -144,78 +143,6 @@ def evaluate_rows(a, b, u, u_nom, x, z_l, z_u, signed, use_slack, rows, hard, nm
     for k in range(6):
         d += (u[k] - u_nom[k]) ** 2
     return viol_rows, viol_all, math.sqrt(d)
-
-
-@numba.njit(cache=True)
-def polish_active_set(p, c, g, hl, hu, x0, z_l, z_u, rounds, x_out,
-                      lam_out):  # pragma: no cover - numba
-    """Exact solution on the active set identified from an interior-point answer.
-
-    Scaled problem ``min 1/2 x'Px + c'x, hl <= Gx <= hu``. A bound is guessed active when
-    its multiplier exceeds its slack (the usual interior-point indicator: z -> z* > 0 and
-    slack -> 0 on active rows, the reverse on inactive ones). The equality-constrained KKT
-    system is solved; while the answer has a wrong-sign multiplier (the most negative is
-    dropped) or violates a row (the most violated is added), repeat, for up to ``rounds``
-    rounds. On success write x (n,) and one signed multiplier per row (> 0 upper, < 0
-    lower), which satisfy every row to 1e-11 and stationarity exactly, and return True.
-    """
-    ms, n = g.shape
-    side = np.zeros(ms, dtype=np.int64)
-    for j in range(ms):
-        gx = 0.0
-        for k in range(n):
-            gx += g[j, k] * x0[k]
-        if np.isfinite(hu[j]) and z_u[j] > hu[j] - gx:
-            side[j] = 1
-        elif np.isfinite(hl[j]) and z_l[j] > gx - hl[j]:
-            side[j] = -1
-    ptol, dtol = 1e-11, 1e-11
-    for _ in range(rounds):
-        act = np.flatnonzero(side != 0)
-        na = act.size
-        kkt = np.zeros((n + na, n + na))
-        rhs = np.zeros(n + na)
-        for i in range(n):
-            for k in range(n):
-                kkt[i, k] = p[i, k]
-            rhs[i] = -c[i]
-        for a in range(na):
-            j = act[a]
-            for k in range(n):
-                kkt[n + a, k] = g[j, k]
-                kkt[k, n + a] = g[j, k]
-            kkt[n + a, n + a] = -1e-14  # quasi-definite even with dependent active rows
-            rhs[n + a] = hu[j] if side[j] > 0 else hl[j]
-        sol = np.linalg.solve(kkt, rhs)
-        worst_dual, drop = -dtol, -1
-        for a in range(na):
-            v = side[act[a]] * sol[n + a]
-            if v < worst_dual:
-                worst_dual, drop = v, act[a]
-        worst_primal, add, add_side = ptol, -1, 0
-        for j in range(ms):
-            if side[j] != 0:
-                continue
-            gx = 0.0
-            for k in range(n):
-                gx += g[j, k] * sol[k]
-            if gx - hu[j] > worst_primal:
-                worst_primal, add, add_side = gx - hu[j], j, 1
-            if hl[j] - gx > worst_primal:
-                worst_primal, add, add_side = hl[j] - gx, j, -1
-        if drop < 0 and add < 0:
-            for k in range(n):
-                x_out[k] = sol[k]
-            for j in range(ms):
-                lam_out[j] = 0.0
-            for a in range(na):
-                lam_out[act[a]] = sol[n + a]
-            return True
-        if drop >= 0:
-            side[drop] = 0
-        else:
-            side[add] = add_side
-    return False
 
 
 @numba.njit(cache=True)

@@ -18,7 +18,7 @@ import numpy as np
 import piqp
 
 from slung_env.safety.projection_config import ProjectionConfig
-from slung_env.safety.qp_kernels import active_set_guess, polish_active_set
+from slung_env.safety.qp_kernels import active_set_guess
 
 __all__ = ["BACKEND_CLASSES", "DAQP_INF", "DaqpBackend", "PiqpBackend", "SolverResult"]
 
@@ -112,8 +112,10 @@ class PiqpBackend(_Rebuildable):
 
     ``cfg.refine``: ``"none"`` returns piqp's interior-point answer; ``"daqp"`` hands the
     active set piqp identified to daqp as its starting working set and returns daqp's exact
-    active-set solution when it solves (else piqp's); ``"kkt"`` solves the equality KKT
-    system of that active set with a few primal-dual corrections (``polish_active_set``).
+    active-set solution (primal and signed duals) when it solves, else piqp's answer.
+    An interior point approaches a face only as sqrt(duality gap); the refinement makes
+    the answer a vertex/face solution with exact duals (``scripts/bench_qp.py
+    --accuracy``; docs/safety.md). Iterations reported are piqp's plus daqp's.
     """
 
     inf = np.inf
@@ -131,13 +133,8 @@ class PiqpBackend(_Rebuildable):
         st.eps_duality_gap_abs = cfg.eps_gap
         st.eps_duality_gap_rel = cfg.eps_gap
         st.max_iter = cfg.max_iter
-        st.preconditioner_iter = 0  # rows are scaled by us (module docstring)
-        # Fraction-to-boundary 0.999 instead of 0.99: 6.8 instead of 7.7 iterations on this
-        # small, well-scaled QP (measured over 1260 random projections, no failures).
-        st.tau = 0.999
-        self._refine = cfg.refine
-        self._x_p = np.empty(c.size)
-        self._lam = np.empty(h_u.size)
+        st.preconditioner_iter = 0  # rows are scaled by us (docs/safety.md)
+        st.tau = 0.999  # fraction-to-boundary: fewer iterations on this small QP (docs)
         self._sense = np.zeros(h_u.size, dtype=np.int32)
         self._daqp = _DaqpModel(p, c, g, h_l, h_u, cfg) if cfg.refine == "daqp" else None
         self._s.setup(np.asfortranarray(p), c, None, None, g, h_l, h_u)
@@ -158,15 +155,6 @@ class PiqpBackend(_Rebuildable):
             ref = self._daqp.solve(p if p_changed else None, c, g, h_l, h_u, self._sense)
             if ref.ok:
                 return ref._replace(status=status.name, iterations=iters + ref.iterations)
-        elif ok and self._refine == "kkt":
-            try:
-                polished = polish_active_set(p, c, g, h_l, h_u, x, z_l, z_u, 8, self._x_p,
-                                             self._lam)
-            except Exception:  # singular KKT system: keep the interior-point answer
-                polished = False
-            if polished:  # (the buffers are only read before the next solve)
-                return SolverResult(self._x_p, self._lam, self._lam, True, True, status.name,
-                                    iters)
         return SolverResult(x, z_l, z_u, False, ok, status.name, iters)
 
 
