@@ -40,8 +40,8 @@ from slung_env.model.mjcf import (
     hover_uav_quat,  # the keyframe's UAV attitude; see _PhysicalRandomizer
 )
 from slung_env.model.params import SystemParams
-from slung_env.scenarios.references import PayloadReference
 from slung_env.safety.feedforward import corrected_thrust_rate
+from slung_env.scenarios.references import PayloadReference
 from slung_env.scenarios.scenario import ScenarioSpec, load_scenario
 from slung_env.sim.disturbances import mismatched
 from slung_env.sim.simulator import Simulator

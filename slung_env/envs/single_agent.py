@@ -10,6 +10,7 @@ import numpy as np
 from gymnasium import spaces
 
 from slung_env.control.base import Controller
+from slung_env.envs.config import RESIDUAL_SCALE_N, THRUST_SCALE_N
 from slung_env.envs.core import (
     ACTION_SIZE,
     OBS_SIZE,
@@ -20,7 +21,6 @@ from slung_env.envs.core import (
     TerminationConfig,
     _warn_unknown_options,
 )
-from slung_env.envs.config import RESIDUAL_SCALE_N, THRUST_SCALE_N
 from slung_env.envs.rendering import RENDER_MODES, MujocoRendering
 from slung_env.model.params import SystemParams
 from slung_env.scenarios.scenario import ScenarioSpec

@@ -4,7 +4,9 @@
 projects a proposed thrust command (a controller's or a learned policy's) onto the
 payload layer's safe set; see ``slung_env.safety.projection`` for the QP, the solver
 scaling and the fallback chain, and ``slung_env.safety.constraints`` for the rows and the
-polyhedral thrust approximation.
+polyhedral thrust approximation. ``ProjectionConfig()`` is the one safety configuration
+(``configs/controllers/safety.yaml``, ``load_safety_config``) that the fusion controllers
+and the ``SafetyProjection`` wrapper share.
 """
 
 from slung_env.safety.constraints import (
@@ -19,6 +21,7 @@ from slung_env.safety.projection import (
     ProjectionStatus,
     SafetyProjector,
 )
+from slung_env.safety.projection_config import load_safety_config
 
 __all__ = [
     "ConstraintGroup",
@@ -29,4 +32,5 @@ __all__ = [
     "ProjectionInfo",
     "ProjectionStatus",
     "SafetyProjector",
+    "load_safety_config",
 ]
