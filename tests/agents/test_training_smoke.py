@@ -40,7 +40,7 @@ def _check_run(out, algo, steps):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("algo, vec_env", [("ppo", "dummy"), ("ppo", "subproc"),
-                                           ("marl", "dummy")])
+                                           ("marl", "dummy"), ("marl", "subproc")])
 def test_train_save_reload_evaluate_resume(tmp_path, algo, vec_env):
     # subproc: the shield and the hard-limit counts live in the worker processes.
     if algo == "ppo":
