@@ -214,6 +214,31 @@ def _figure8_sample(t: float, c: np.ndarray) -> np.ndarray:
     return out
 
 
+@njit("float64[:, :, ::1](float64[::1], float64[:, ::1])", cache=True)
+def _piecewise_sample_many(times: np.ndarray, table: np.ndarray) -> np.ndarray:
+    """(N, 5, 3) ``_piecewise_sample`` at each of the N times (s); one call for a whole path."""
+    out = np.empty((times.size, 5, 3))
+    for k in range(times.size):
+        out[k] = _piecewise_sample(times[k], table)
+    return out
+
+
+@njit("float64[:, :, ::1](float64[::1], float64[::1])", cache=True)
+def _figure8_sample_many(times: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """(N, 5, 3) ``_figure8_sample`` at each of the N times (s)."""
+    out = np.empty((times.size, 5, 3))
+    for k in range(times.size):
+        out[k] = _figure8_sample(times[k], c)
+    return out
+
+
+def _check_times(times_s: Sequence[float] | np.ndarray) -> np.ndarray:
+    times = np.ascontiguousarray(times_s, dtype=np.float64)
+    if times.ndim != 1 or not bool(np.all(np.isfinite(times))):
+        raise ValueError(f"times_s must be a 1-D sequence of finite times in s; got {times_s!r}")
+    return times
+
+
 # --------------------------------------------------------------------------- interface
 class PayloadReference(abc.ABC):
     """A payload position reference with analytic derivatives.
@@ -234,8 +259,9 @@ class PayloadReference(abc.ABC):
         snap (m/s^4), world frame, z up, at time ``t`` (s). A new array on every call."""
 
     def sample_many(self, times_s: Sequence[float] | np.ndarray) -> np.ndarray:
-        """(N, 5, 3) ``sample`` at each of N times (s); for plots and metrics, not hot loops."""
-        return np.stack([self.sample(float(t)) for t in np.asarray(times_s, dtype=float)])
+        """(N, 5, 3) ``sample`` at each of N times (s), for plots, metrics and whole-path
+        checks. The built-in references override it with one compiled call."""
+        return np.stack([self.sample(float(t)) for t in _check_times(times_s)])
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -268,6 +294,9 @@ class HoverReference(PayloadReference):
     def sample(self, t: float) -> np.ndarray:
         _check_time(t)
         return self._table.copy()
+
+    def sample_many(self, times_s: Sequence[float] | np.ndarray) -> np.ndarray:
+        return np.repeat(self._table[None], _check_times(times_s).size, axis=0)
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -346,6 +375,9 @@ class StaircaseReference(PayloadReference):
     def sample(self, t: float) -> np.ndarray:
         return _piecewise_sample(_check_time(t), self._table)
 
+    def sample_many(self, times_s: Sequence[float] | np.ndarray) -> np.ndarray:
+        return _piecewise_sample_many(_check_times(times_s), self._table)
+
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Figure8Reference(PayloadReference):
@@ -408,6 +440,9 @@ class Figure8Reference(PayloadReference):
 
     def sample(self, t: float) -> np.ndarray:
         return _figure8_sample(_check_time(t), self._coefs)
+
+    def sample_many(self, times_s: Sequence[float] | np.ndarray) -> np.ndarray:
+        return _figure8_sample_many(_check_times(times_s), self._coefs)
 
 
 # --------------------------------------------------------------------------- factory

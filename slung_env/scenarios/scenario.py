@@ -10,8 +10,13 @@ A scenario file (``configs/scenarios/NAME.yaml``) looks like::
       rotor_efficiency: [1.0, 1.0]
     mismatch: {payload_mass_kg: 0.45}      # true simulator values; the controller keeps its model
     initial_offset_m: [0.0, 0.0, 0.0]
+    allow_infeasible: false                # true: skip the feasibility check (stress tests)
 
-Unknown keys are errors (naming the key and the file).
+Unknown keys are errors (naming the key and the file). Every loaded scenario's reference is
+checked against the configured limits along its whole path by the quasi-static formation
+(``slung_env.scenarios.feasibility``, with the true, mismatched parameters): an infeasible
+one is refused with an ``InfeasibleReferenceError`` naming the limit, its peak value and
+the time, unless the file says ``allow_infeasible: true``.
 """
 
 from __future__ import annotations
@@ -25,6 +30,12 @@ import yaml
 
 from slung_env.config import check_keys, dataclass_from_mapping
 from slung_env.model.params import SystemParams
+from slung_env.scenarios.feasibility import (
+    FeasibilityEnvelope,
+    FeasibilityReport,
+    check_reference,
+    require_feasible,
+)
 from slung_env.scenarios.references import PayloadReference, make_reference
 from slung_env.sim.disturbances import DisturbanceConfig, NoiseConfig, WindConfig, mismatched
 
@@ -46,6 +57,8 @@ class ScenarioSpec:
         payload_mass_kg: true payload mass in the simulator (None: as modelled).
         cable_length_m: true cable lengths in the simulator (None: as modelled).
         initial_offset_m: (3,) initial payload offset from the reference (m).
+        allow_infeasible: True lets a reference outside the feasibility envelope load
+            (stress tests); loading checks it otherwise.
     """
 
     name: str
@@ -56,6 +69,7 @@ class ScenarioSpec:
     payload_mass_kg: float | None = None
     cable_length_m: tuple[float, float] | None = None
     initial_offset_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    allow_infeasible: bool = False
 
     def make_reference(self) -> PayloadReference:
         return make_reference(self.reference_name, **dict(self.reference_options))
@@ -64,16 +78,40 @@ class ScenarioSpec:
         """The simulator's (true) parameters given the controller's model."""
         return mismatched(model_params, self.payload_mass_kg, self.cable_length_m)
 
+    def feasibility(self, model_params: SystemParams | None = None) -> FeasibilityReport:
+        """The reference checked against the configured limits of the true system
+        (``sim_params(model_params)``, ``SystemParams()`` if None)."""
+        return check_reference(self.make_reference(),
+                               self.sim_params(model_params or SystemParams()),
+                               FeasibilityEnvelope.configured())
+
 
 def _tuples(d: Mapping[str, Any]) -> dict[str, Any]:
     return {k: tuple(v) if isinstance(v, list) else v for k, v in d.items()}
 
 
-def scenario_from_dict(name: str, data: Mapping[str, Any], where: str = "") -> ScenarioSpec:
-    """Parse and validate one scenario mapping."""
+def scenario_from_dict(name: str, data: Mapping[str, Any], where: str = "",
+                       model_params: SystemParams | None = None) -> ScenarioSpec:
+    """Parse and validate one scenario mapping.
+
+    Args:
+        name: scenario name.
+        data: the parsed YAML.
+        where: where it came from, for error messages (default ``name``).
+        model_params: the controller's model; the feasibility check uses it with the
+            scenario's mismatch applied (``SystemParams()`` if None).
+
+    Raises:
+        ValueError: an unknown key or a bad value (naming it).
+        InfeasibleReferenceError: (a ``ValueError``) the reference breaks a configured limit
+            and ``allow_infeasible`` is not true.
+    """
     where = where or name
-    check_keys(data, {"description", "reference", "disturbances", "mismatch", "initial_offset_m"},
-          where)
+    check_keys(data, {"description", "reference", "disturbances", "mismatch", "initial_offset_m",
+                      "allow_infeasible"}, where)
+    allow = data.get("allow_infeasible", False)
+    if not isinstance(allow, bool):
+        raise ValueError(f"{where}: allow_infeasible must be true or false; got {allow!r}")
     ref = dict(data.get("reference", {"name": "hover"}))
     if "name" not in ref:
         raise ValueError(f"{where}: reference.name is required")
@@ -96,8 +134,12 @@ def scenario_from_dict(name: str, data: Mapping[str, Any], where: str = "") -> S
         payload_mass_kg=mis.get("payload_mass_kg"),
         cable_length_m=tuple(mis["cable_length_m"]) if "cable_length_m" in mis else None,
         initial_offset_m=tuple(data.get("initial_offset_m", (0.0, 0.0, 0.0))),
+        allow_infeasible=allow,
     )
-    spec.make_reference()  # validate the reference options now, not mid-run
+    reference = spec.make_reference()  # validate the reference options now, not mid-run
+    if not allow:
+        require_feasible(reference, spec.sim_params(model_params or SystemParams()),
+                         FeasibilityEnvelope.configured(), where=where)
     return spec
 
 
@@ -106,8 +148,10 @@ def scenario_names(directory: Path = SCENARIO_DIR) -> tuple[str, ...]:
     return tuple(sorted(p.stem for p in Path(directory).glob("*.yaml")))
 
 
-def load_scenario(name_or_path: str | Path, directory: Path = SCENARIO_DIR) -> ScenarioSpec:
-    """Load ``configs/scenarios/NAME.yaml`` (or a YAML file path)."""
+def load_scenario(name_or_path: str | Path, directory: Path = SCENARIO_DIR,
+                  model_params: SystemParams | None = None) -> ScenarioSpec:
+    """Load ``configs/scenarios/NAME.yaml`` (or a YAML file path); see ``scenario_from_dict``
+    for the checks and ``model_params``."""
     path = Path(name_or_path)
     if path.suffix not in (".yaml", ".yml"):
         path = Path(directory) / f"{name_or_path}.yaml"
@@ -116,4 +160,4 @@ def load_scenario(name_or_path: str | Path, directory: Path = SCENARIO_DIR) -> S
                          f"{', '.join(scenario_names(directory))}")
     with open(path) as f:
         data = yaml.safe_load(f) or {}
-    return scenario_from_dict(path.stem, data, where=str(path))
+    return scenario_from_dict(path.stem, data, where=str(path), model_params=model_params)
