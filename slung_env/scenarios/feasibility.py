@@ -21,8 +21,8 @@ tighter envelope of the tracking distribution (85 % thrust, 35 deg tilt, 3 deg b
 Where ``F`` has no direction (free fall) or points down the formation is undefined: that is
 reported as the limit ``formation``.
 
-The whole path is evaluated with numpy over all samples at once; the formation itself is one
-compiled call per sample.
+The whole path is evaluated in one compiled pass that calls the formation's compiled kernel
+at every sample (about 1 ms for a 20 s path at 50 Hz).
 """
 
 from __future__ import annotations
@@ -182,29 +182,45 @@ def check_times(duration_s: float, rate_hz: float) -> np.ndarray:
 
 
 @njit(cache=True)
-def _formation_path(derivs: np.ndarray, g: float, sin_a: float, cos_a: float
-                    ) -> tuple[np.ndarray, np.ndarray, int]:
-    """(q (N, 2, 3), ddq (N, 2, 3), first undefined index or -1) along (N, 5, 3) samples.
+def _envelope_path(derivs: np.ndarray, g: float, sin_a: float, cos_a: float, m_uav: np.ndarray,
+                   length: np.ndarray, m_payload: float
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """The quasi-static flight of an (N, 5, 3) sampled path, one compiled pass.
 
-    From the first sample where the formation is undefined on, q and ddq are nan.
+    Returns:
+        (thrust |u_i| (N, 2) N, tilt angle(u_i, e3) (N, 2) deg, cable angle(q_i, e3) (N, 2)
+        deg, tension (N,) N, first index where the formation is undefined or -1); from that
+        index on every value is nan.
     """
     n = derivs.shape[0]
-    q = np.full((n, 2, 3), np.nan)
-    ddq = np.full((n, 2, 3), np.nan)
+    thrust = np.full((n, 2), np.nan)
+    tilt = np.full((n, 2), np.nan)
+    cable = np.full((n, 2), np.nan)
+    tension = np.full(n, np.nan)
     for k in range(n):
         form, status = _formation_kernel(derivs[k], g, sin_a, cos_a)
         if status != 0:
-            return q, ddq, k
-        q[k] = form[0]
-        ddq[k] = form[2]
-    return q, ddq, -1
-
-
-def _formations(derivs: np.ndarray, params: SystemParams) -> tuple[np.ndarray, np.ndarray, int]:
-    """``formation_reference`` (rows q and ddq) at every sample of an (N, 5, 3) path."""
-    half = math.radians(params.formation_half_angle_deg)
-    return _formation_path(np.ascontiguousarray(derivs), params.gravity_m_s2, math.sin(half),
-                           math.cos(half))
+            return thrust, tilt, cable, tension, k
+        fx = derivs[k, 2, 0]
+        fy = derivs[k, 2, 1]
+        fz = derivs[k, 2, 2] + g
+        sx = form[0, 0, 0] + form[0, 1, 0]
+        sy = form[0, 0, 1] + form[0, 1, 1]
+        sz = form[0, 0, 2] + form[0, 1, 2]
+        # The payload's balance T (q_1 + q_2) = m_L (a + g e3), with T equal on both cables.
+        t = m_payload * math.sqrt(fx * fx + fy * fy + fz * fz) / math.sqrt(sx * sx + sy * sy
+                                                                             + sz * sz)
+        tension[k] = t
+        for i in range(2):
+            # UAV i at P_L + L_i q_i: u_i = m_i (a + L_i ddq_i + g e3) + T q_i.
+            ux = m_uav[i] * (fx + length[i] * form[2, i, 0]) + t * form[0, i, 0]
+            uy = m_uav[i] * (fy + length[i] * form[2, i, 1]) + t * form[0, i, 1]
+            uz = m_uav[i] * (fz + length[i] * form[2, i, 2]) + t * form[0, i, 2]
+            un = math.sqrt(ux * ux + uy * uy + uz * uz)
+            thrust[k, i] = un
+            tilt[k, i] = math.degrees(math.acos(min(1.0, max(-1.0, uz / un))))
+            cable[k, i] = math.degrees(math.acos(min(1.0, max(-1.0, form[0, i, 2]))))
+    return thrust, tilt, cable, tension, -1
 
 
 def _worst(values: np.ndarray, times: np.ndarray, bad: np.ndarray, high: bool,
@@ -233,17 +249,10 @@ def check_reference(reference: PayloadReference, params: SystemParams,
     times = check_times(reference.duration_s, env.check_rate_hz)
     derivs = reference.sample_many(times)
     acc = derivs[:, 2]
-    q, ddq, undefined_at = _formations(derivs, params)
-
-    g_e3 = np.array([0.0, 0.0, params.gravity_m_s2])
-    force = params.payload.mass_kg * (acc + g_e3)  # (N, 3) net cable force on the payload
-    tension = np.linalg.norm(force, axis=1) / np.linalg.norm(q[:, 0] + q[:, 1], axis=1)
-    m = params.uav_mass_kg[None, :, None]
-    length = params.cable_length_m[None, :, None]
-    u = m * (acc[:, None, :] + length * ddq + g_e3) + tension[:, None, None] * q  # (N, 2, 3)
-    thrust = np.linalg.norm(u, axis=2)
-    tilt = np.degrees(np.arccos(np.clip(u[..., 2] / thrust, -1.0, 1.0)))
-    cable = np.degrees(np.arccos(np.clip(q[..., 2], -1.0, 1.0)))
+    half = math.radians(params.formation_half_angle_deg)
+    thrust, tilt, cable, tension, undefined_at = _envelope_path(
+        np.ascontiguousarray(derivs), params.gravity_m_s2, math.sin(half), math.cos(half),
+        params.uav_mass_kg, params.cable_length_m, params.payload.mass_kg)
 
     uavs = ("UAV 1", "UAV 2")
     cables = ("cable 1", "cable 2")
