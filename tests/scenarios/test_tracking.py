@@ -24,9 +24,7 @@ from slung_env.scenarios.tracking import TrackingSampler, scripted_references
 from slung_env.scenarios.tracking_config import (
     FamilyWeights,
     HoverFamily,
-    LissajousFamily,
     TrackingConfig,
-    WaypointFamily,
     load_tracking_config,
 )
 
