@@ -29,3 +29,12 @@ envelope:                      # SPEC 13
   check_rate_hz: 50.0
 max_attempts: 200
 held_out_distance_m: 0.05      # closer than this to a configs/scenarios reference: redrawn
+notes: |
+  Rejection rates of this config, `python -m slung_env.scenarios.tracking --draws 2000
+  --seed 0` (2026-12-14): waypoints 18.4 % (cable_angle_max 180, cable_angle_min 119,
+  tilt 57 of 1027 draws), lissajous 3.5 % (cable angle 50, tilt 2 of 800), hover 0 %;
+  none held out. 1.9 ms per accepted draw with rejections, while two other test jobs ran.
+  Reshaped once: with min_move_s 1.0 the waypoint family rejected 56 % (short hops at
+  5 m/s^2 need jerk and snap that tilt the thrust past 35 deg and swing the cables); with
+  2.0 s (the staircase's move time) 19 %. Lateral acceleration along x (the cables' plane)
+  is what binds: ~4 m/s^2 already takes cable 1 to 67 deg.

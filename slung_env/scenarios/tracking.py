@@ -41,7 +41,8 @@ from slung_env.scenarios.path_references import (
 from slung_env.scenarios.references import HoverReference, PayloadReference
 from slung_env.scenarios.tracking_config import FAMILIES, TrackingConfig
 
-__all__ = ["TrackingDraw", "FamilyStats", "TrackingSampler", "scripted_references"]
+__all__ = ["TrackingDraw", "FamilyStats", "TrackingSampler", "scripted_references",
+           "rejection_statistics"]
 
 #: Sampling period (s) of the held-out comparison, which only has to tell the same path from
 #: another one.
@@ -224,3 +225,44 @@ class TrackingSampler:
         half = fam.initial_offset_m
         offset = tuple(float(v) for v in rng.uniform(-half, half, 3))
         return HoverReference(position_m=point, duration_s=self.config.duration_s), offset
+
+
+def rejection_statistics(config: TrackingConfig | None = None, draws: int = 1000, seed: int = 0
+                         ) -> dict[str, dict[str, object]]:
+    """Per family: accepted, rejected (infeasible, held out), rejection rate and the limits
+    broken, over ``draws`` accepted draws from ``default_rng(seed)``."""
+    sampler = TrackingSampler(config)
+    rng = np.random.default_rng(seed)
+    for _ in range(draws):
+        sampler.sample(rng)
+    return {f: {"accepted": s.accepted, "infeasible": s.infeasible, "held_out": s.held_out,
+                "rejection_rate": s.rejection_rate, "limits": dict(s.limits)}
+            for f, s in sampler.stats.items()}
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Print the rejection statistics of a tracking config (``python -m
+    slung_env.scenarios.tracking [--config YAML] [--draws N] [--seed S]``)."""
+    import argparse
+    import time
+
+    from slung_env.scenarios.tracking_config import TRACKING_CONFIG_FILE, load_tracking_config
+
+    parser = argparse.ArgumentParser(description=main.__doc__.splitlines()[0])
+    parser.add_argument("--config", default=str(TRACKING_CONFIG_FILE))
+    parser.add_argument("--draws", type=int, default=1000)
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+    t0 = time.perf_counter()
+    table = rejection_statistics(load_tracking_config(args.config), args.draws, args.seed)
+    wall = time.perf_counter() - t0
+    print(f"{'family':<10} {'accepted':>8} {'infeasible':>10} {'held out':>8} {'rejected':>8}"
+          "  limits broken")
+    for fam, row in table.items():
+        print(f"{fam:<10} {row['accepted']:>8} {row['infeasible']:>10} {row['held_out']:>8} "
+              f"{row['rejection_rate']:>8.1%}  {row['limits']}")
+    print(f"{wall / args.draws * 1e3:.2f} ms per accepted draw (rejections included)")
+
+
+if __name__ == "__main__":
+    main()

@@ -279,3 +279,14 @@ def test_any_seed_gives_a_feasible_draw_of_the_family(seed, family) -> None:
     d = s.sample(np.random.default_rng(seed))
     assert d.family == family and d.report.feasible
     assert check_reference(d.reference, SystemParams(), CONFIG.envelope).feasible
+
+
+def test_rejection_statistics_cli_prints_every_family(capsys) -> None:
+    from slung_env.scenarios.tracking import main, rejection_statistics
+    table = rejection_statistics(CONFIG, draws=30, seed=1)
+    assert sum(row["accepted"] for row in table.values()) == 30
+    main(["--draws", "10", "--seed", "2"])
+    out = capsys.readouterr().out
+    for fam in ("waypoints", "lissajous", "hover"):
+        assert fam in out
+    assert "ms per accepted draw" in out
