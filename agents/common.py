@@ -23,6 +23,13 @@ import numpy as np
 from numba import njit
 
 from slung_env.envs.core import HookResult, SlungLoadCore
+from slung_env.model.kernels import (
+    band_violation,
+    model_tensions,
+    specific_cable_force,
+    tension_scalars,
+    thrust_and_tilt,
+)
 from slung_env.model.payload_dynamics import PayloadLayerModel
 from slung_env.sim.state import SystemState
 
@@ -77,40 +84,21 @@ class HardLimitMonitor:
 
 @njit(cache=True)
 def _violations(u, q, w, c, out):  # pragma: no cover - numba
-    """Thrust, tilt and model-tension violations (``PayloadLayerModel`` maths, inlined:
-    the numpy version cost ~150 us a step, a third of the env step)."""
-    m = c[0:2]
-    m_l, g = c[2], c[5]
+    """Thrust, tilt and model-tension violations, from the compiled model
+    (``slung_env.model.kernels``)."""
+    m, length = c[0:2], c[3:5]
     v_thr = 0.0
     v_tilt = 0.0
     for i in range(2):
-        h = math.sqrt(u[i, 0] ** 2 + u[i, 1] ** 2)
-        mag = math.sqrt(h * h + u[i, 2] ** 2)
-        v_thr = max(v_thr, mag - c[7], c[6] - mag)
-        v_tilt = max(v_tilt, math.degrees(math.atan2(h, u[i, 2])) - c[8])
-    # payload acceleration: S(q) a = sum_i mu_i q_i - m_L g e3 - ..., S = m_L I + sum m_i q q^T
-    s = np.zeros((3, 3))
-    rhs = np.zeros(3)
-    mu = np.zeros(2)
-    for i in range(2):
-        mu[i] = (q[i, 0] * u[i, 0] + q[i, 1] * u[i, 1] + q[i, 2] * u[i, 2]
-                 + m[i] * c[3 + i] * (w[i, 0] ** 2 + w[i, 1] ** 2 + w[i, 2] ** 2))
-        for r in range(3):
-            rhs[r] += mu[i] * q[i, r]
-            for k in range(3):
-                s[r, k] += m[i] * q[i, r] * q[i, k]
-    for r in range(3):
-        s[r, r] += m_l
-    acc = np.linalg.solve(s, rhs)
-    acc[2] -= g
-    v_ten = 0.0
-    for i in range(2):
-        t = (mu[i] - m[i] * g * q[i, 2]
-             - m[i] * (q[i, 0] * acc[0] + q[i, 1] * acc[1] + q[i, 2] * acc[2]))
-        v_ten = max(v_ten, -t)
-    out[0] = max(v_thr, 0.0)
-    out[1] = max(v_tilt, 0.0)
-    out[2] = max(v_ten, 0.0)
+        mag, tilt = thrust_and_tilt(u[i])
+        v_thr = max(v_thr, band_violation(mag, c[6], c[7]))
+        v_tilt = max(v_tilt, band_violation(tilt, -math.inf, c[8]))
+    mu = tension_scalars(q, w, u, m, length)
+    tension = model_tensions(q, mu, specific_cable_force(q, mu, m, c[2]), m)
+    out[0] = v_thr
+    out[1] = v_tilt
+    out[2] = max(band_violation(tension[0], 0.0, math.inf),
+                 band_violation(tension[1], 0.0, math.inf))
 
 
 def install_monitor(env: Any) -> HardLimitMonitor:

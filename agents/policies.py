@@ -39,6 +39,7 @@ from slung_env.envs.core import (
     SlungLoadCore,
     mirror_permutation,
 )
+from slung_env.envs.observation import ObservationBuilder
 from slung_env.model.params import SystemParams
 from slung_env.sim.state import SystemState
 
@@ -144,6 +145,7 @@ class PolicyController:
         if self.shield:
             from slung_env.safety.projection import SafetyProjector
             self._projector = SafetyProjector(self.params)
+        self._observe = ObservationBuilder(self.params)
         self._perm, self._sign = mirror_permutation()
         self._a = np.zeros(ACTION_SIZE)
         self._a_prev = np.zeros(ACTION_SIZE)
@@ -159,8 +161,7 @@ class PolicyController:
 
     def observation(self, t: float, state: SystemState, reference: Any) -> np.ndarray:
         """The env's (47,) float32 world-frame observation of ``state`` at time ``t``."""
-        return self._core.observe(state, reference.sample(t), self._u_prev, self._a,
-                                  self._a_prev)
+        return self._observe(state, reference.sample(t), self._a)
 
     def _act(self, obs: np.ndarray) -> np.ndarray:
         """World-frame (6,) action in [-1, 1] for the world-frame observation."""

@@ -28,7 +28,7 @@ import numpy as np
 from slung_env.config import dataclass_from_mapping
 from slung_env.control.base import ControlOutput
 from slung_env.model.params import SystemParams
-from slung_env.scenarios import formation_reference
+from slung_env.scenarios import formation_reference, formation_tension_n
 from slung_env.sim.state import SystemState
 
 __all__ = ["PDGains", "CascadedPD"]
@@ -80,10 +80,8 @@ class CascadedPD:
         self.params = params
         self.gains = gains or PDGains()
         self._m = params.uav_mass_kg
-        self._m_l = params.payload.mass_kg
         self._len = params.cable_length_m
         self._g = params.gravity_m_s2
-        self._cos_a = math.cos(math.radians(params.formation_half_angle_deg))
         self._kp_l = np.asarray(self.gains.payload_kp_per_s2)
         self._kd_l = np.asarray(self.gains.payload_kd_per_s)
         self._derivs = np.zeros((5, 3))
@@ -105,8 +103,7 @@ class CascadedPD:
             q_ref = formation_reference(ref, self.params)
         except ValueError as err:  # commanded free fall or downward force: hold last command
             return ControlOutput(self._last_u.copy(), self._last_u.copy(), False, str(err))
-        f_d = self._m_l * math.sqrt(acc_cmd[0]**2 + acc_cmd[1]**2 + (acc_cmd[2] + self._g)**2)
-        tension = f_d / (2.0 * self._cos_a)
+        tension = formation_tension_n(d, self.params)
         g = self.gains
         m = self._m[:, None]
         length = self._len[:, None]

@@ -67,7 +67,8 @@ class SlungLoadEnv(gymnasium.Env):
     | 39, 40 | measured tensions T_1, T_2 | / model hover tension (2.22 N) |
     | 41-46 | last (clipped) action | 1 |
 
-    The layout is ``slung_env.envs.core.OBS_LAYOUT``; scales ``ObservationScales``.
+    The layout is ``slung_env.envs.observation.OBS`` (named blocks; ``OBS_LAYOUT`` is its
+    tuple form); scales ``ObservationScales``.
 
     ## Rewards
     ``reward = sum(info["reward_terms"].values())`` (tested), terms from the *true* state:
@@ -138,8 +139,8 @@ class SlungLoadEnv(gymnasium.Env):
     forms raise ``ValueError``. ``reset(options={"initial_offset_m": (3,)})`` overrides the
     initial payload offset for one episode (unknown option keys are ignored with a warning).
 
-    ``reset`` costs ~0.1 ms (keyframe reset, no model rebuild; randomised masses/lengths are
-    written into the compiled model in place).
+    ``reset`` is a keyframe reset, no model rebuild; randomised masses/lengths are written
+    into the compiled model in place (timings: ``docs/measurements.md``).
 
     ## Version history
     - v0: initial version (this one).

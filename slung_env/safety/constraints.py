@@ -66,9 +66,9 @@ band, the ``angle_min_cbf`` row asks for a large thrust change per unit of its v
 (with rho = 1e3, hover thrust at a 5 deg cable angle is corrected by ~29 N, into the tilt
 limits; at 15 deg by ~3.6 N); at exactly 0 deg it is inert and only its slack moves.
 
-The state-dependent rows are assembled by a numba kernel (the control loop runs them
-every 5 ms; the numpy version of ``tension_affine`` alone takes ~45 us here). The tests
-check the kernel against ``PayloadLayerModel``.
+The state-dependent rows are assembled by a numba kernel (the control loop runs them every
+5 ms) from the affine maps of ``slung_env.model.kernels``; the tests check them against
+``PayloadLayerModel``.
 """
 
 from __future__ import annotations
@@ -80,6 +80,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
+from slung_env.model.kernels import payload_acceleration_affine, tension_affine
 from slung_env.model.params import LimitParams, SystemParams
 
 __all__ = [
@@ -373,61 +374,9 @@ def _state_rows(q, w, m_uav, length, consts, a, b, r0):  # pragma: no cover - nu
     m_l, g, t_min, t_max, cos_amax, cos_amin, k0, k1, cbf_on = (
         consts[0], consts[1], consts[2], consts[3], consts[4], consts[5], consts[6],
         consts[7], consts[8])
-    # S = m_L I + sum m_i q_i q_i^T and its inverse (3x3 adjugate; S is SPD).
-    s = np.zeros((3, 3))
-    for j in range(3):
-        s[j, j] = m_l
-    for i in range(2):
-        for j in range(3):
-            for k in range(3):
-                s[j, k] += m_uav[i] * q[i, j] * q[i, k]
-    si = np.empty((3, 3))
-    si[0, 0] = s[1, 1] * s[2, 2] - s[1, 2] * s[2, 1]
-    si[0, 1] = s[0, 2] * s[2, 1] - s[0, 1] * s[2, 2]
-    si[0, 2] = s[0, 1] * s[1, 2] - s[0, 2] * s[1, 1]
-    si[1, 0] = s[1, 2] * s[2, 0] - s[1, 0] * s[2, 2]
-    si[1, 1] = s[0, 0] * s[2, 2] - s[0, 2] * s[2, 0]
-    si[1, 2] = s[0, 2] * s[1, 0] - s[0, 0] * s[1, 2]
-    si[2, 0] = s[1, 0] * s[2, 1] - s[1, 1] * s[2, 0]
-    si[2, 1] = s[0, 1] * s[2, 0] - s[0, 0] * s[2, 1]
-    si[2, 2] = s[0, 0] * s[1, 1] - s[0, 1] * s[1, 0]
-    det = s[0, 0] * si[0, 0] + s[0, 1] * si[1, 0] + s[0, 2] * si[2, 0]
-    for j in range(3):
-        for k in range(3):
-            si[j, k] /= det
-    # ddP_L = M u + c, M = [S^-1 q_1 q_1^T, S^-1 q_2 q_2^T] (3, 6).
-    cent = np.empty(2)
-    for i in range(2):
-        cent[i] = m_uav[i] * length[i] * (w[i, 0] ** 2 + w[i, 1] ** 2 + w[i, 2] ** 2)
-    sq = np.zeros((2, 3))  # S^-1 q_i
-    for i in range(2):
-        for j in range(3):
-            for k in range(3):
-                sq[i, j] += si[j, k] * q[i, k]
-    mm = np.zeros((3, 6))
-    for i in range(2):
-        for j in range(3):
-            for k in range(3):
-                mm[j, 3 * i + k] = sq[i, j] * q[i, k]
-    c = np.zeros(3)
-    c[2] = -g
-    for i in range(2):
-        for j in range(3):
-            c[j] += sq[i, j] * cent[i]
-
-    # Tension T_i = at[i] . u + bt[i].
-    at = np.zeros((2, 6))
-    bt = np.empty(2)
-    for i in range(2):
-        for k in range(3):
-            at[i, 3 * i + k] += q[i, k]
-        for col in range(6):
-            acc = 0.0
-            for j in range(3):
-                acc += q[i, j] * mm[j, col]
-            at[i, col] -= m_uav[i] * acc
-        qc = q[i, 0] * c[0] + q[i, 1] * c[1] + q[i, 2] * c[2]
-        bt[i] = -m_uav[i] * g * q[i, 2] - m_uav[i] * qc + cent[i]
+    # ddP_L = M u + c and T_i = at[i] . u + bt[i] (SPEC 2), from the one compiled model.
+    mm, c = payload_acceleration_affine(q, w, m_uav, length, m_l, g)
+    at, bt = tension_affine(q, w, mm, c, m_uav, length, g)
 
     r = r0
     # T_i >= 0   ->  -at u <= bt

@@ -10,17 +10,15 @@ import pytest
 
 from slung_env.control.hover_pd import HoverPD
 from slung_env.envs.core import (
-    _N_K,
-    _N_OUT,
-    _O_SWING,
     OBS_LAYOUT,
     OBS_SIZE,
     SlungLoadCore,
-    _evaluate,
-    _PhysicalRandomizer,
     default_base_controller,
     mirror_permutation,
 )
+from slung_env.envs.randomization import PhysicalRandomizer as _PhysicalRandomizer
+from slung_env.envs.task import TASK_OUT
+from slung_env.envs.task import evaluate as _evaluate
 from slung_env.model.mjcf import build_model
 from slung_env.model.params import SystemParams
 from slung_env.scenarios import formation_reference, make_reference
@@ -28,6 +26,8 @@ from slung_env.sim.disturbances import mismatched
 from slung_env.sim.simulator import Simulator
 
 M = np.diag([-1.0, 1.0, 1.0])
+_N_OUT = TASK_OUT.size
+_O_SWING = TASK_OUT.swing_max_deg
 
 
 def _random_rotation(rng):
@@ -86,7 +86,6 @@ def test_layout_is_contiguous():
         assert lo == stops[-1]
         stops.append(hi)
     assert stops[-1] == OBS_SIZE
-    assert core is not None and _N_K > 0
 
 
 def test_mirror_view_of_the_mirrored_state_equals_the_original_view(core):
