@@ -35,6 +35,7 @@ import math
 import numpy as np
 from numba import njit
 
+from slung_env.control import dea_layout as _layout
 from slung_env.control.dea_decoupling import (
     decoupling_system,
     lie_derivatives,
@@ -43,7 +44,7 @@ from slung_env.control.dea_decoupling import (
     solve_square,
     static_extension,
 )
-from slung_env.control import dea_layout as _layout
+from slung_env.control.dea_layout import *  # noqa: F403 - the layout API, re-exported
 from slung_env.control.dea_layout import (
     _DDQR,
     _DQR,
@@ -63,9 +64,6 @@ from slung_env.control.dea_layout import (
     _U,
     _UP,
     _Z,
-    CONST,
-    CONST_SIZE,
-    OUT,
     OUT_SIZE,
     STATUS_CABLE1_HORIZONTAL,
     STATUS_CABLE2_HORIZONTAL,
@@ -84,8 +82,6 @@ from slung_env.control.dea_layout import (
     STATUS_OK,
     STATUS_TENSION1,
     STATUS_ZERO_Q,
-    DEAStatus,
-    pack_constants,
 )
 from slung_env.model import kernels as _mk
 from slung_env.model.kernels import all_finite as _all_finite
