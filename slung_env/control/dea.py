@@ -60,7 +60,7 @@ import numpy as np
 from slung_env.control import dea_kernels as _k
 from slung_env.control.base import ControlOutput
 from slung_env.control.dea_config import DEAConfig, DEAGains, load_dea_config, poles_to_coefficients
-from slung_env.model.kernels import FormationStatus, formation
+from slung_env.model.kernels import FormationStatus, formation, tension_scalars
 from slung_env.model.params import SystemParams
 from slung_env.sim.state import SystemState
 
@@ -332,10 +332,9 @@ class DEAController:
                 raise ValueError("state.uav_rot_w contains non-finite values")
             if not np.all(np.isfinite(thrust)):
                 raise ValueError("state.rotor_thrust_n contains non-finite values")
-            u = rot[:, :, 2] * thrust[:, None]
+            u = np.ascontiguousarray(rot[:, :, 2] * thrust[:, None])
             wt = w - np.sum(w * q, axis=1, keepdims=True) * q
-            mu = (np.sum(q * u, axis=1)
-                  + self._phys[:2] * self._phys[3:5] * np.sum(wt * wt, axis=1))
+            mu = tension_scalars(q, wt, u, self._phys[0:2], self._phys[3:5])
         else:
             mu = self.static_extension_state(q)
         self.set_extension_state(mu, np.zeros(2))

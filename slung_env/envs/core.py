@@ -1,19 +1,19 @@
 """Shared step logic of the slung-load environments (Gymnasium and PettingZoo).
 
 ``SlungLoadCore`` owns the simulator, the scenario reference, the optional residual base
-controller and the action -> thrust mapping, and runs the task each step. The task is
-split by concern: ``observation`` (layout, builder, mirror), ``rewards``, ``costs``
-(constraint violations), ``termination`` (``TerminationReason``), ``randomization``
-(domain draws, in-place model edit) and ``task`` (the one-pass kernel that calls them).
-The single-agent and the multi-agent envs are thin API adapters over the core
-(dm_control's Physics / Task / Environment split).
+controller and the command hooks, and runs the task each step. The task is split by
+concern: ``actions`` (action -> thrust), ``observation`` (layout, builder, mirror),
+``rewards``, ``costs`` (constraint violations), ``termination`` (``TerminationReason``),
+``randomization`` (domain draws, in-place model edit) and ``task`` (the one-pass kernel
+that calls them). The single-agent and the multi-agent envs are thin API adapters over
+the core (dm_control's Physics / Task / Environment split).
 
 Hot path. One ``step`` is the simulator step (5 physics steps with the inner loop) plus
-three numba kernels here (``_clip_action``: finiteness check and clip; ``_map_thrust``:
-u = u_base + scale a; ``task.evaluate``: observation, reward terms, violations, cost and
-termination in one pass), one reference sample and the info dict. Mode differences
-(thrust vs residual) are bound once at construction, not branched on in ``step``.
-``scripts/bench_env.py`` measures the envs (figures in ``docs/measurements.md``).
+three numba kernels (``actions.clip_action``: finiteness check and clip;
+``actions.map_thrust``: u = u_base + scale a; ``task.evaluate``: observation, reward
+terms, violations, cost and termination in one pass), one reference sample and the info
+dict. Mode differences (thrust vs residual) are bound once at construction, not branched
+on in ``step``. ``scripts/bench_env.py`` measures the envs (``docs/measurements.md``).
 
 Command hooks. After the action -> thrust mapping each installed hook may replace the
 command (``hook(measured_state, thrust_w) -> HookResult``); the safety projection wrapper
@@ -24,15 +24,16 @@ dropped, so the command the simulator holds over the period is exactly the hook'
 
 from __future__ import annotations
 
-import math
 import warnings
 from collections.abc import Mapping
 from typing import Any, NamedTuple, Protocol
 
 import numpy as np
-from numba import njit
 
 from slung_env.control.base import Controller
+from slung_env.envs.actions import ACTION_MODES, ACTION_SIZE
+from slung_env.envs.actions import clip_action as _clip_action
+from slung_env.envs.actions import map_thrust as _map_thrust
 from slung_env.envs.config import (  # re-exported here
     OBSERVATION_SCALES,
     CostWeights,
@@ -96,10 +97,6 @@ __all__ = [
     "RESET_OPTIONS",
 ]
 
-ACTION_MODES = ("thrust", "residual")
-#: Action dimension of the single-agent env: (u_1 delta, u_2 delta), world frame.
-ACTION_SIZE = 6
-
 #: Residual-mode default base controller: the first of these that is registered.
 BASE_CONTROLLER_PREFERENCE = ("at-dea", "dea", "dea-nominal", "pd", "hover-pd")
 
@@ -142,40 +139,6 @@ class StepResult(NamedTuple):
     terminated: bool
     truncated: bool
     info: dict[str, Any]
-
-
-# --------------------------------------------------------------------------- kernels
-@njit(cache=True)
-def _clip_action(a_in, a_out):  # pragma: no cover - numba
-    """Clip a (6,) action into [-1, 1] (into ``a_out``).
-
-    Returns (index of the first non-finite entry or -1, max |a - clip(a)|); ``a_out`` is
-    left untouched when an entry is non-finite.
-    """
-    for k in range(6):
-        if not math.isfinite(a_in[k]):
-            return k, 0.0
-    clip = 0.0
-    for k in range(6):
-        x = a_in[k]
-        y = x
-        if y > 1.0:
-            y = 1.0
-        elif y < -1.0:
-            y = -1.0
-        d = abs(x - y)
-        if d > clip:
-            clip = d
-        a_out[k] = y
-    return -1, clip
-
-
-@njit(cache=True)
-def _map_thrust(u_base, scale, a, u_out):  # pragma: no cover - numba
-    """u = u_base + scale * a, with a (6,) stacked per UAV."""
-    for i in range(2):
-        for j in range(3):
-            u_out[i, j] = u_base[i, j] + scale * a[3 * i + j]
 
 
 # --------------------------------------------------------------------------- helpers

@@ -185,6 +185,7 @@ def test_thrust_and_tilt_are_the_definitions(u):
         assert tilt == pytest.approx(expected, abs=1e-6)
 
 
+@settings(deadline=None)  # the first call loads the compiled kernel
 @given(st.floats(-50, 50), st.floats(-10, 10), st.floats(0, 20))
 def test_band_violation_is_the_distance_outside_the_band(x, lo, width):
     hi = lo + width
@@ -193,6 +194,7 @@ def test_band_violation_is_the_distance_outside_the_band(x, lo, width):
     assert mk.band_violation(x, -math.inf, hi) == pytest.approx(max(x - hi, 0.0), abs=1e-12)
 
 
+@settings(deadline=None)
 @given(st.floats(-1.5, 1.5))
 def test_angle_from_cos_is_clipped_acos(c):
     assert mk.angle_from_cos_deg(c) == pytest.approx(
