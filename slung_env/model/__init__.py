@@ -1,4 +1,8 @@
-"""Parameters, the MuJoCo model builder and the analytic payload-layer model."""
+"""Parameters, the MuJoCo model builder and the analytic payload-layer model.
+
+``kernels`` is the compiled model every layer calls; ``PayloadLayerModel`` its numpy
+reference (the tests compare them).
+"""
 
 from slung_env.model.params import (
     CableParams,
