@@ -165,7 +165,10 @@ def tension_scalars(q, w, u, m_uav, length):
 def specific_cable_force(q, mu, m_uav, m_payload):
     """h = S(q)^-1 sum_i mu_i q_i (3,) m/s^2, which equals ddP_L + g e3 (SPEC 2, eq. 6)."""
     s_inv = inverse_sym3(inertia_matrix(q, m_uav, m_payload))
-    return matvec3(s_inv, mu[0] * q[0] + mu[1] * q[1])
+    b = np.empty(3)
+    for r in range(3):
+        b[r] = mu[0] * q[0, r] + mu[1] * q[1, r]
+    return matvec3(s_inv, b)
 
 
 @njit(cache=True, error_model="numpy")
@@ -190,7 +193,14 @@ def cable_angular_acceleration(q, u, h, m_uav, length):
     """dw_i = q_i x (u_i - m_i h) / (m_i L_i) (2, 3) rad/s^2, ``h = ddP_L + g e3``."""
     dw = np.empty((2, 3))
     for i in range(2):
-        dw[i] = cross3(q[i], u[i] - m_uav[i] * h) / (m_uav[i] * length[i])
+        m = m_uav[i]
+        ml = m * length[i]
+        f0 = u[i, 0] - m * h[0]
+        f1 = u[i, 1] - m * h[1]
+        f2 = u[i, 2] - m * h[2]
+        dw[i, 0] = (q[i, 1] * f2 - q[i, 2] * f1) / ml
+        dw[i, 1] = (q[i, 2] * f0 - q[i, 0] * f2) / ml
+        dw[i, 2] = (q[i, 0] * f1 - q[i, 1] * f0) / ml
     return dw
 
 
