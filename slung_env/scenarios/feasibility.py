@@ -34,12 +34,8 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+from slung_env.model.kernels import FREE_FALL_TOL, angle_from_cos_deg, formation, thrust_and_tilt
 from slung_env.model.params import SystemParams
-
-# The formation's own compiled arithmetic, called once per sample from one compiled loop
-# (``formation_reference`` is its validated per-sample Python entry point: ~4 us a call, which
-# would make a 65 s path at 50 Hz cost ~15 ms).
-from slung_env.scenarios.formation import _formation_kernel
 from slung_env.scenarios.references import PayloadReference
 
 __all__ = [
@@ -182,7 +178,7 @@ def check_times(duration_s: float, rate_hz: float) -> np.ndarray:
 
 
 @njit(cache=True)
-def _envelope_path(derivs: np.ndarray, g: float, sin_a: float, cos_a: float, m_uav: np.ndarray,
+def _envelope_path(derivs: np.ndarray, g: float, q_hover: np.ndarray, m_uav: np.ndarray,
                    length: np.ndarray, m_payload: float
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
     """The quasi-static flight of an (N, 5, 3) sampled path, one compiled pass.
@@ -197,29 +193,30 @@ def _envelope_path(derivs: np.ndarray, g: float, sin_a: float, cos_a: float, m_u
     tilt = np.full((n, 2), np.nan)
     cable = np.full((n, 2), np.nan)
     tension = np.full(n, np.nan)
+    u = np.empty(3)
     for k in range(n):
-        form, status = _formation_kernel(derivs[k], g, sin_a, cos_a)
+        # The formation's compiled kernel (the one formation_reference calls), per sample.
+        status, q, _, ddq = formation(derivs[k, 2], derivs[k, 3], derivs[k, 4], q_hover, g,
+                                      FREE_FALL_TOL * g)
         if status != 0:
             return thrust, tilt, cable, tension, k
         fx = derivs[k, 2, 0]
         fy = derivs[k, 2, 1]
         fz = derivs[k, 2, 2] + g
-        sx = form[0, 0, 0] + form[0, 1, 0]
-        sy = form[0, 0, 1] + form[0, 1, 1]
-        sz = form[0, 0, 2] + form[0, 1, 2]
+        sx = q[0, 0] + q[1, 0]
+        sy = q[0, 1] + q[1, 1]
+        sz = q[0, 2] + q[1, 2]
         # The payload's balance T (q_1 + q_2) = m_L (a + g e3), with T equal on both cables.
         t = m_payload * math.sqrt(fx * fx + fy * fy + fz * fz) / math.sqrt(sx * sx + sy * sy
                                                                              + sz * sz)
         tension[k] = t
         for i in range(2):
             # UAV i at P_L + L_i q_i: u_i = m_i (a + L_i ddq_i + g e3) + T q_i.
-            ux = m_uav[i] * (fx + length[i] * form[2, i, 0]) + t * form[0, i, 0]
-            uy = m_uav[i] * (fy + length[i] * form[2, i, 1]) + t * form[0, i, 1]
-            uz = m_uav[i] * (fz + length[i] * form[2, i, 2]) + t * form[0, i, 2]
-            un = math.sqrt(ux * ux + uy * uy + uz * uz)
-            thrust[k, i] = un
-            tilt[k, i] = math.degrees(math.acos(min(1.0, max(-1.0, uz / un))))
-            cable[k, i] = math.degrees(math.acos(min(1.0, max(-1.0, form[0, i, 2]))))
+            u[0] = m_uav[i] * (fx + length[i] * ddq[i, 0]) + t * q[i, 0]
+            u[1] = m_uav[i] * (fy + length[i] * ddq[i, 1]) + t * q[i, 1]
+            u[2] = m_uav[i] * (fz + length[i] * ddq[i, 2]) + t * q[i, 2]
+            thrust[k, i], tilt[k, i] = thrust_and_tilt(u)
+            cable[k, i] = angle_from_cos_deg(q[i, 2])
     return thrust, tilt, cable, tension, -1
 
 
@@ -249,9 +246,8 @@ def check_reference(reference: PayloadReference, params: SystemParams,
     times = check_times(reference.duration_s, env.check_rate_hz)
     derivs = reference.sample_many(times)
     acc = derivs[:, 2]
-    half = math.radians(params.formation_half_angle_deg)
     thrust, tilt, cable, tension, undefined_at = _envelope_path(
-        np.ascontiguousarray(derivs), params.gravity_m_s2, math.sin(half), math.cos(half),
+        np.ascontiguousarray(derivs), params.gravity_m_s2, params.hover_cable_dirs,
         params.uav_mass_kg, params.cable_length_m, params.payload.mass_kg)
 
     uavs = ("UAV 1", "UAV 2")
