@@ -137,11 +137,6 @@ def artefact_paths(model_path: str | Path) -> dict[str, Path]:
             "summary": stem.with_name(stem.name + "_summary.json")}
 
 
-def seconds(t: float) -> str:
-    m, s = divmod(int(round(t)), 60)
-    return f"{m}:{s:02d}" if m else f"{t:.1f} s" if math.isfinite(t) else "n/a"
-
-
 #: Info entries the trainers read; the rest (arrays of the shield, reward terms) is dropped
 #: in the training envs, because SB3 deep-copies (DummyVecEnv) or pickles (SubprocVecEnv)
 #: every info dict: ~100 us a step for the full one.

@@ -6,10 +6,9 @@ Each entry is a controller spec, optionally labelled ``LABEL=SPEC``:
 - a saved policy (``ppo:PATH``, ``ppo+shield:PATH``, ``ppo-shield:PATH``, ``marl:PATH``;
   a residual policy is a ``ppo:`` policy whose config says ``action_mode: residual``).
 
-Every (entry, scenario, seed) run is ``run_closed_loop`` + ``slung_env.metrics.summarize``
-exactly as in ``slung_env.evaluation.evaluate`` (same simulator construction, same initial
-offset), so a row equals what ``scripts/evaluate.py`` prints for it. Over seeds, RMSEs and
-means are averaged and maxima / counts take the worst / sum.
+Every (entry, scenario, seed) run is ``slung_env.evaluation.evaluate``, so a row equals
+what ``scripts/evaluate.py`` prints for it. Over seeds, RMSEs and means are averaged and
+maxima / counts take the worst / sum.
 """
 
 from __future__ import annotations
@@ -27,8 +26,7 @@ import numpy as np
 
 from slung_env.model.params import SystemParams
 
-__all__ = ["Entry", "parse_entry", "make_entry_controller", "run_comparison", "COLUMNS",
-           "aggregate", "write_table"]
+__all__ = ["Entry", "parse_entry", "run_comparison", "COLUMNS", "aggregate", "write_table"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -46,15 +44,6 @@ def parse_entry(text: str) -> Entry:
         head, path = text.split(":", 1)
         return Entry(f"{head}:{Path(path).stem}", text)
     return Entry(text, text)
-
-
-def make_entry_controller(spec: str, params: SystemParams) -> Any:
-    """A fresh ``Controller`` for a spec (registered name or policy spec)."""
-    from agents.policies import is_policy_spec, make_policy_controller
-    if is_policy_spec(spec):
-        return make_policy_controller(spec, params)
-    from slung_env.control.registry import make_controller
-    return make_controller(spec, params, None)
 
 
 #: (column, header, how to get it from a summary, how to combine seeds)
@@ -115,10 +104,9 @@ def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
         ``videos``, ``out_dir/videos/<scenario>_<label>.mp4`` shows each entry's first seed
         (offscreen rendering, ~0.1 s per frame on a CPU: opt in).
     """
-    from slung_env.metrics import summarize
-    from slung_env.runner import run_closed_loop
+    from agents.policies import make_controller_from_spec
+    from slung_env.evaluation import evaluate
     from slung_env.scenarios.scenario import load_scenario
-    from slung_env.sim.simulator import Simulator
     params = params or SystemParams()
     entries = [parse_entry(e) if isinstance(e, str) else e for e in entries]
     rows, per_run = [], []
@@ -130,14 +118,9 @@ def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
             t0 = time.perf_counter()
             sums = []
             for seed in seeds:
-                ctrl = make_entry_controller(entry.spec, params)
-                sim = Simulator(spec.sim_params(params), spec.disturbances)
-                log = run_closed_loop(ctrl, spec.make_reference(), sim, params,
-                                      scenario=spec.name, seed=seed,
-                                      initial_offset_m=spec.initial_offset_m)
-                log.controller = entry.label
-                s = summarize(log, params)
-                s.update(controller=entry.label, spec=entry.spec, seed=seed)
+                ctrl = make_controller_from_spec(entry.spec, params)
+                s, log = evaluate(ctrl, spec, seed=seed, params=params, label=entry.label)
+                s.update(spec=entry.spec, seed=s.pop("seed"))  # key order of earlier tables
                 sums.append(s)
                 per_run.append(s)
                 if seed == seeds[0]:

@@ -27,7 +27,7 @@ from typing import Any, Literal
 import yaml
 
 __all__ = ["EnvConfig", "PPOConfig", "TrainConfig", "TrainingConfig", "load_config",
-           "parse_config", "config_to_dict", "save_config", "apply_overrides", "cli"]
+           "parse_config", "config_to_dict", "save_config", "apply_overrides"]
 
 ALGOS = ("ppo", "marl")
 
@@ -333,32 +333,3 @@ def apply_overrides(cfg: TrainingConfig, *, total_timesteps: int | None = None,
     return parse_config({**config_to_dict(cfg),
                          "train": {**config_to_dict(cfg)["train"], **train_kw},
                          "env": {**config_to_dict(cfg)["env"], **env_kw}})
-
-
-def cli(algo: str, doc: str, default_config: Path, default_out: Path) -> None:
-    """The shared command line of scripts/train_ppo.py and scripts/train_marl.py."""
-    import argparse
-    import json
-    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawTextHelpFormatter)
-    ap.add_argument("--config", type=Path, default=default_config)
-    ap.add_argument("--out", type=Path, default=default_out)
-    ap.add_argument("--timesteps", type=int, default=None, help="total (agent-)steps")
-    ap.add_argument("--seed", type=int, default=None)
-    ap.add_argument("--n-envs", type=int, default=None)
-    ap.add_argument("--vec-env", choices=("subproc", "dummy"), default=None)
-    ap.add_argument("--no-shield", action="store_true", help="train without SafetyProjection")
-    ap.add_argument("--resume", type=Path, default=None, help="checkpoint .zip to continue")
-    ap.add_argument("--no-progress", action="store_true", help="no progress bar")
-    args = ap.parse_args()
-    cfg = apply_overrides(load_config(args.config), total_timesteps=args.timesteps,
-                          seed=args.seed, n_envs=args.n_envs, vec_env=args.vec_env,
-                          shield=False if args.no_shield else None)
-    if cfg.algo != algo:
-        ap.error(f"{args.config} is an algo {cfg.algo!r} config; this script trains {algo!r}")
-    if algo == "ppo":
-        from agents.ppo import train
-    else:
-        from agents.marl import train
-    summary = train(cfg, args.out, resume=args.resume, progress_bar=not args.no_progress)
-    summary.pop("curve", None)
-    print(json.dumps(summary, indent=1))

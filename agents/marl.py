@@ -11,8 +11,8 @@ shielded (``SafetyProjection`` on the parallel env: the projection is joint over
 vehicles) and monitored (``HardLimitMonitor``).
 
 Everything else (VecNormalize, closed-loop evaluation with ``PolicyController(kind="marl")``,
-checkpoints, resume, summary files) is ``agents.ppo.run_training``. ``total_timesteps``
-counts agent-steps (two per env step), as SB3 sees them.
+checkpoints, resume, summary files) is ``agents.training.run_training``, as for single-agent
+PPO. ``total_timesteps`` counts agent-steps (two per env step), as SB3 sees them.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from pettingzoo.utils.wrappers import BaseParallelWrapper
 
 from agents.common import install_monitor, slim_info
 from agents.config import TrainingConfig
-from agents.ppo import run_training
+from agents.training import run_training
 
 __all__ = ["make_parallel_env", "make_vec_env", "train", "SlimParallelInfo"]
 

@@ -15,6 +15,10 @@ env does (``u_hover + scale a`` or, in residual mode, ``u_base + scale a``). Spe
 | ``marl:PATH`` | one shared per-vehicle policy (PettingZoo env, mirrored observations) |
 | ``marl+shield:PATH``, ``marl-shield:PATH`` | shield forced on / off |
 
+A ``PATH`` without a directory and without ``.zip`` that is not a file here names a policy
+shipped with the package (``agents/pretrained``, ``slung_env.resources.pretrained_dir``):
+``ppo:ppo_shielded_hover``, ``ppo:residual_gust``, ``marl:marl_hover`` work from any directory.
+
 The model's observation and action spaces are checked against the env's; a mismatch
 (e.g. a MARL model passed as ``ppo:``) raises ``ValueError`` saying which.
 With the shield, ``ControlOutput.diagnostics`` is the ``ProjectionInfo``, so the runner
@@ -43,7 +47,8 @@ from slung_env.model.params import SystemParams
 from slung_env.sim.state import SystemState
 
 __all__ = ["PolicyController", "ObsNormalizer", "load_policy", "make_policy_controller",
-           "evaluate_any", "POLICY_KINDS", "is_policy_spec"]
+           "make_controller_from_spec", "evaluate_any", "POLICY_KINDS", "is_policy_spec",
+           "resolve_policy_path", "shipped_policies"]
 
 POLICY_KINDS = ("ppo", "marl")
 _MIRROR_ACTION = np.array([-1.0, 1.0, 1.0])
@@ -199,18 +204,39 @@ class PolicyController:
                              diagnostics=diagnostics, thrust_rate_w=rate)
 
 
+def shipped_policies() -> tuple[str, ...]:
+    """Names of the policies shipped with the package (``ppo:NAME`` / ``marl:NAME``)."""
+    from slung_env.resources import pretrained_dir
+    return tuple(sorted(p.stem for p in pretrained_dir().glob("*.zip")))
+
+
+def resolve_policy_path(path: str | Path) -> Path:
+    """``path`` itself, or the shipped policy it names (a bare name that is not a file here)."""
+    p = Path(path)
+    local = artefact_paths(p)["model"]
+    if local.is_file() or len(p.parts) != 1 or p.suffix == ".zip":
+        return p
+    if p.name in shipped_policies():
+        from slung_env.resources import pretrained_file
+        return pretrained_file(f"{p.name}.zip")
+    return p
+
+
 def load_policy(path: str | Path, kind: str | None = None) -> tuple[Any, TrainingConfig,
                                                                       ObsNormalizer | None]:
     """(SB3 model, training config, observation normaliser) saved at ``path``.
+
+    ``path`` may name a shipped policy (``resolve_policy_path``).
 
     Raises:
         FileNotFoundError: the model or its config is missing (the message names the file).
         ValueError: the config's algo differs from ``kind`` or the spaces do not match.
     """
-    files = artefact_paths(path)
+    files = artefact_paths(resolve_policy_path(path))
     if not files["model"].is_file():
         raise FileNotFoundError(f"no saved policy at {files['model']} (train one with "
-                                "scripts/train_ppo.py or scripts/train_marl.py)")
+                                "scripts/train_ppo.py or scripts/train_marl.py; shipped "
+                                f"policies, by name: {', '.join(shipped_policies())})")
     if not files["config"].is_file():
         raise FileNotFoundError(f"the policy {files['model']} has no training config beside it "
                                 f"({files['config']}); it is needed to map actions to thrust")
@@ -257,12 +283,22 @@ def make_policy_controller(spec: str, params: SystemParams | None = None) -> Pol
     return PolicyController(model, cfg, kind, normalizer, params, shield, name=head)
 
 
+def make_controller_from_spec(spec: str, params: SystemParams | None = None) -> Any:
+    """A fresh ``Controller`` for a registered name (``at-dea``, ...) or a policy spec."""
+    params = params or SystemParams()
+    if is_policy_spec(spec):
+        return make_policy_controller(spec, params)
+    from slung_env.control.registry import make_controller
+    return make_controller(spec, params, None)
+
+
 def evaluate_any(controller: str, scenario: str, seed: int = 0,
                  params: SystemParams | None = None) -> tuple[dict[str, Any], Any]:
     """``slung_env.evaluation.evaluate`` that also takes policy specs (``ppo:PATH``, ...).
 
     Registered names go to ``evaluate`` unchanged; a policy spec runs the same closed loop
-    (same simulator, initial offset, seed and ``summarize``) with ``make_policy_controller``.
+    (same simulator, initial offset, seed and ``summarize``) with ``make_policy_controller``,
+    and the summary names the spec.
     """
     from slung_env.evaluation import evaluate
     if not is_policy_spec(controller):

@@ -1,45 +1,24 @@
 """Single-agent PPO (stable-baselines3) on ``SlungLoad-v0``, shielded by default.
 
-``train(cfg, out_dir)`` builds ``cfg.train.n_envs`` envs (``SubprocVecEnv`` or
-``DummyVecEnv``), each ``SafetyProjection(gymnasium.make("SlungLoad-v0", ...))`` (unless
-``cfg.env.shield`` is false) with a ``HardLimitMonitor`` after the shield, wraps them in
-``VecNormalize`` and trains. Written into ``out_dir``:
-
-| file | content |
-|---|---|
-| ``tb/PPO_1/`` | TensorBoard: SB3's scalars plus ``eval/rmse_*_m``, ``safety/*`` |
-| ``checkpoints/`` | ``model_<steps>_steps.zip`` + ``model_vecnormalize_<steps>_steps.pkl`` |
-| ``model.zip`` | final model; ``model.yaml`` (its config), ``model_obs_norm.npz``, |
-|  | ``model_vecnormalize.pkl``, ``model_summary.json`` (curve, violations, times) |
-| ``best_model.zip`` | the evaluation with the lowest hover RMS (same companion files) |
-
-Evaluation (every ``eval_freq`` steps) is the closed loop of ``scripts/evaluate.py``:
-``run_closed_loop`` + ``slung_env.metrics.summarize`` on ``eval_scenario`` with the current
-policy as a ``PolicyController``, so the curve's numbers are the ones evaluate.py reports.
-
-``train(..., resume=CHECKPOINT)`` continues from a checkpoint (model + VecNormalize stats)
-with ``reset_num_timesteps=False`` into the same TensorBoard run; ``total_timesteps`` is then
-the overall target, and the curve of the earlier run is kept (read from
-``model_summary.json`` / ``curve.json`` in ``out_dir``).
+This module only builds the envs: ``make_env`` gives one
+``SafetyProjection(gymnasium.make("SlungLoad-v0", ...))`` (unless ``cfg.env.shield`` is
+false) with a ``HardLimitMonitor`` after the shield, ``make_vec_env`` runs ``cfg.train.n_envs``
+of them in a ``SubprocVecEnv`` or ``DummyVecEnv``. ``train`` hands that vec env to
+``agents.training.run_training`` (model, VecNormalize, evaluation, checkpoints, files
+written; see there).
 """
 
 from __future__ import annotations
 
-import json
-import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-from stable_baselines3.common.callbacks import BaseCallback
+from agents.common import SlimInfo, install_monitor
+from agents.config import TrainingConfig
+from agents.training import run_training
 
-from agents.common import HARD_LIMIT_KINDS, SlimInfo, artefact_paths, install_monitor
-from agents.config import TrainingConfig, save_config
-from agents.policies import ObsNormalizer, PolicyController
-
-__all__ = ["make_env", "make_vec_env", "train", "ClosedLoopEval", "HardLimitCounter",
-           "evaluate_policy_rmse"]
+__all__ = ["make_env", "make_vec_env", "train"]
 
 
 def make_env(cfg: TrainingConfig, seed: int) -> Callable[[], Any]:
@@ -73,270 +52,9 @@ def make_vec_env(cfg: TrainingConfig, seed: int | None = None) -> Any:
     return VecMonitor(venv)
 
 
-def evaluate_policy_rmse(controller: PolicyController, scenario: str, seeds: tuple[int, ...]
-                         ) -> dict[str, Any]:
-    """Mean over ``seeds`` of the closed-loop summary (RMSE per axis and its norm, m)."""
-    from slung_env.metrics import summarize
-    from slung_env.runner import run_closed_loop
-    from slung_env.scenarios.scenario import load_scenario
-    from slung_env.sim.simulator import Simulator
-    spec = load_scenario(scenario)
-    params = controller.params
-    rows = []
-    for seed in seeds:
-        sim = Simulator(spec.sim_params(params), spec.disturbances)
-        log = run_closed_loop(controller, spec.make_reference(), sim, params,
-                              scenario=spec.name, seed=seed,
-                              initial_offset_m=spec.initial_offset_m)
-        rows.append(summarize(log, params))
-    rmse = {a: float(np.mean([r["rmse_m"][a] for r in rows])) for a in "xyz"}
-    return {"rmse_m": rmse, "rmse_max_axis_m": max(rmse.values()),
-            "rmse_3d_m": float(np.sqrt(sum(v * v for v in rmse.values()))),
-            "max_abs_error_m": {a: float(np.max([r["max_abs_error_m"][a] for r in rows]))
-                                for a in "xyz"},
-            "terminated": [r["terminated"] for r in rows]}
-
-
-class HardLimitCounter(BaseCallback):
-    """Counts steps whose applied command broke a hard limit (``info["hard_limit"]``).
-
-    Args:
-        agents_per_env: infos per env step (2 for the shared-parameter MARL vec env, whose
-            two agents share one info dict; only the first of each group is counted).
-        initial: counts carried over from a resumed run.
-    """
-
-    def __init__(self, agents_per_env: int = 1, initial: dict[str, int] | None = None) -> None:
-        super().__init__()
-        self.agents_per_env = agents_per_env
-        self.counts = {k: 0 for k in (*HARD_LIMIT_KINDS, "any", "steps", "shield_fallbacks",
-                                      "shield_corrections")}
-        if initial:
-            for k, v in initial.items():
-                if k in self.counts:
-                    self.counts[k] = int(v)
-
-    def _on_step(self) -> bool:
-        infos = self.locals.get("infos", [])
-        c = self.counts
-        for i in range(0, len(infos), self.agents_per_env):
-            hl = infos[i].get("hard_limit")
-            if hl is None:
-                continue
-            c["steps"] += 1
-            for k in (*HARD_LIMIT_KINDS, "any"):
-                c[k] += int(hl[k])
-            sf = infos[i].get("safety")
-            if sf is not None:
-                c["shield_fallbacks"] += int(sf["fallback"] is not None)
-                c["shield_corrections"] += int(sf["correction_norm_n"] > 1e-9)
-        if self.n_calls % 256 == 0:
-            for k, v in c.items():
-                self.logger.record(f"safety/{k}", v)
-        return True
-
-
-class ClosedLoopEval(BaseCallback):
-    """Every ``eval_freq`` env steps: closed-loop RMSE of the current policy; keeps the best.
-
-    Args:
-        cfg: training config (``eval_scenario``, ``eval_seeds``).
-        out_dir: where ``best_model.zip`` and ``curve.json`` go.
-        kind: ``"ppo"`` or ``"marl"``.
-        start_time: wall-clock origin of the curve (s, ``time.time()``).
-        curve: earlier points (resumed run).
-        elapsed_offset_s: training time of the earlier run(s) (s).
-    """
-
-    def __init__(self, cfg: TrainingConfig, out_dir: Path, kind: str, start_time: float,
-                 curve: list[dict[str, Any]] | None = None, elapsed_offset_s: float = 0.0,
-                 counter: HardLimitCounter | None = None) -> None:
-        super().__init__()
-        self.cfg, self.out_dir, self.kind = cfg, out_dir, kind
-        self.start_time = start_time
-        self.elapsed_offset_s = elapsed_offset_s
-        self.curve = list(curve or [])
-        self.best = min((p["rmse_max_axis_m"] for p in self.curve), default=float("inf"))
-        self.counter = counter
-        self._next = 0
-
-    def _init_callback(self) -> None:
-        freq = self.cfg.train.eval_freq
-        # self.num_timesteps is only set in on_step; a resumed model already has steps
-        self._next = (self.model.num_timesteps // freq + 1) * freq if freq else -1
-
-    def _on_step(self) -> bool:
-        if self._next > 0 and self.num_timesteps >= self._next:
-            self._next += self.cfg.train.eval_freq
-            self.evaluate()
-        return True
-
-    def _normalizer(self) -> ObsNormalizer | None:
-        from stable_baselines3.common.vec_env import VecNormalize
-        venv = self.model.get_env()
-        return ObsNormalizer.from_vecnormalize(venv) if isinstance(venv, VecNormalize) else None
-
-    def evaluate(self) -> dict[str, Any]:
-        t_eval = time.time()
-        ctrl = PolicyController(self.model, self.cfg, self.kind, self._normalizer())
-        res = evaluate_policy_rmse(ctrl, self.cfg.train.eval_scenario, self.cfg.train.eval_seeds)
-        elapsed = self.elapsed_offset_s + (t_eval - self.start_time)
-        point = {"timesteps": int(self.num_timesteps), "wall_s": round(elapsed, 1),
-                 **{f"rmse_{a}_m": round(res["rmse_m"][a], 4) for a in "xyz"},
-                 "rmse_max_axis_m": round(res["rmse_max_axis_m"], 4),
-                 "rmse_3d_m": round(res["rmse_3d_m"], 4),
-                 "terminated": any(t is not None for t in res["terminated"])}
-        ep = [e["r"] for e in self.model.ep_info_buffer] if self.model.ep_info_buffer else []
-        point["ep_rew_mean"] = round(float(np.mean(ep)), 2) if ep else None
-        if self.counter is not None:
-            point["hard_limit_steps"] = self.counter.counts["any"]
-        self.curve.append(point)
-        for a in "xyz":
-            self.logger.record(f"eval/rmse_{a}_m", res["rmse_m"][a])
-        self.logger.record("eval/rmse_max_axis_m", res["rmse_max_axis_m"])
-        self.logger.record("eval/wall_s", elapsed)
-        if res["rmse_max_axis_m"] < self.best and not point["terminated"]:
-            self.best = res["rmse_max_axis_m"]
-            save_artefacts(self.model, self.cfg, self.out_dir / "best_model.zip",
-                           summary={"eval": point})
-        (self.out_dir / "curve.json").write_text(json.dumps(self.curve, indent=1))
-        print(f"[eval] {point}", flush=True)
-        self.start_time += time.time() - t_eval  # evaluation time is not training time
-        return point
-
-
-def save_artefacts(model: Any, cfg: TrainingConfig, path: Path,
-                   summary: dict[str, Any] | None = None) -> dict[str, Path]:
-    """Save ``model`` and its companions (config, obs normalisation, VecNormalize, summary)."""
-    from stable_baselines3.common.vec_env import VecNormalize
-    files = artefact_paths(path)
-    files["model"].parent.mkdir(parents=True, exist_ok=True)
-    model.save(files["model"])
-    save_config(cfg, files["config"])
-    venv = model.get_env()
-    if isinstance(venv, VecNormalize):
-        norm = ObsNormalizer.from_vecnormalize(venv)
-        if norm is not None:
-            norm.save(files["obs_norm"])
-        venv.save(str(files["vecnormalize"]))
-    if summary is not None:
-        files["summary"].write_text(json.dumps(summary, indent=1))
-    return files
-
-
-def _vecnormalize_for(checkpoint: Path) -> Path | None:
-    """The VecNormalize pickle of a checkpoint or a saved model (None if there is none)."""
-    files = artefact_paths(checkpoint)
-    if files["vecnormalize"].is_file():
-        return files["vecnormalize"]
-    name = checkpoint.name
-    if name.endswith("_steps.zip"):  # CheckpointCallback: model_<n>_steps.zip
-        prefix, steps = name[: -len("_steps.zip")].rsplit("_", 1)
-        cand = checkpoint.with_name(f"{prefix}_vecnormalize_{steps}_steps.pkl")
-        if cand.is_file():
-            return cand
-    return None
-
-
-def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,
-                resume: Path | None = None) -> Any:
-    """A new PPO for ``cfg`` (or the one saved at ``resume``) on ``venv``."""
-    import torch
-    from stable_baselines3 import PPO
-    from stable_baselines3.common.utils import get_linear_fn
-    torch.set_num_threads(1)  # 2 cores: the envs need the other one; 64x64 nets gain nothing
-    if resume is not None:
-        return PPO.load(resume, env=venv, device=cfg.train.device,
-                        tensorboard_log=str(tb_dir) if tb_dir else None)
-    p = cfg.ppo
-    act = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}[p.activation]
-    policy_kwargs = {"net_arch": {"pi": list(p.net_arch), "vf": list(p.net_arch)},
-                     "activation_fn": act, "log_std_init": p.log_std_init}
-    # SB3 calls a schedule with the remaining progress, 1 -> 0 over total_timesteps.
-    lr = p.learning_rate if p.lr_schedule == "constant" else get_linear_fn(p.learning_rate,
-                                                                            0.0, 1.0)
-    return PPO("MlpPolicy", venv, learning_rate=lr, n_steps=p.n_steps,
-               batch_size=p.batch_size, n_epochs=p.n_epochs, gamma=p.gamma,
-               gae_lambda=p.gae_lambda, clip_range=p.clip_range, ent_coef=p.ent_coef,
-               vf_coef=p.vf_coef, max_grad_norm=p.max_grad_norm, target_kl=p.target_kl,
-               use_sde=p.use_sde, sde_sample_freq=p.sde_sample_freq,
-               policy_kwargs=policy_kwargs, tensorboard_log=str(tb_dir) if tb_dir else None,
-               seed=cfg.train.seed, device=cfg.train.device, verbose=0)
-
-
-def wrap_normalize(cfg: TrainingConfig, venv: Any, resume: Path | None) -> Any:
-    from stable_baselines3.common.vec_env import VecNormalize
-    t = cfg.train
-    if not (t.normalize_obs or t.normalize_reward):
-        return venv
-    if resume is not None:
-        pkl = _vecnormalize_for(resume)
-        if pkl is None:
-            raise FileNotFoundError(f"resuming from {resume}: its VecNormalize statistics "
-                                    "(*_vecnormalize*.pkl beside it) are missing")
-        venv = VecNormalize.load(str(pkl), venv)
-        venv.training = True
-        return venv
-    return VecNormalize(venv, norm_obs=t.normalize_obs, norm_reward=t.normalize_reward,
-                        clip_obs=t.clip_obs, gamma=cfg.ppo.gamma)
-
-
-def run_training(cfg: TrainingConfig, out_dir: str | Path, venv: Any, kind: str,
-                 agents_per_env: int = 1, resume: str | Path | None = None,
-                 progress_bar: bool = True, tb: bool = True) -> dict[str, Any]:
-    """The loop shared by PPO and MARL: callbacks, learn, save, summary."""
-    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    resume = Path(resume) if resume is not None else None
-    if resume is not None and not resume.is_file():
-        raise FileNotFoundError(f"checkpoint to resume from not found: {resume}")
-    prev: dict[str, Any] = {}
-    prev_file = artefact_paths(out_dir / "model.zip")["summary"]
-    if resume is not None and prev_file.is_file():
-        prev = json.loads(prev_file.read_text())
-    curve = prev.get("curve")
-    if resume is not None and curve is None and (out_dir / "curve.json").is_file():
-        curve = json.loads((out_dir / "curve.json").read_text())
-    venv = wrap_normalize(cfg, venv, resume)
-    tb_dir = out_dir / "tb" if tb else None
-    model = build_model(cfg, venv, tb_dir, resume)
-    save_config(cfg, out_dir / "config.yaml")
-    carried = prev.get("hard_limit_counts")
-    wall0 = prev.get("train_wall_s", 0.0)
-    if resume is not None and not prev and curve:  # interrupted run: only curve.json is left
-        wall0 = curve[-1]["wall_s"]
-        carried = {"any": curve[-1].get("hard_limit_steps", 0)}
-    counter = HardLimitCounter(agents_per_env, carried)
-    start = time.time()
-    evaluator = ClosedLoopEval(cfg, out_dir, kind, start, curve, wall0, counter)
-    cbs = [counter, evaluator]
-    if cfg.train.checkpoint_freq:
-        per_call = max(cfg.train.checkpoint_freq // venv.num_envs, 1)
-        cbs.append(CheckpointCallback(per_call, str(out_dir / "checkpoints"), "model",
-                                      save_vecnormalize=True))
-    remaining = cfg.train.total_timesteps - (model.num_timesteps if resume else 0)
-    if remaining > 0:
-        model.learn(remaining, callback=CallbackList(cbs), progress_bar=progress_bar,
-                    reset_num_timesteps=resume is None, tb_log_name=kind.upper())
-    train_wall = evaluator.elapsed_offset_s + (time.time() - evaluator.start_time)
-    final = None
-    if cfg.train.eval_freq:
-        last = evaluator.curve[-1] if evaluator.curve else None
-        same = last is not None and last["timesteps"] == model.num_timesteps
-        final = last if same else evaluator.evaluate()
-    summary = {"algo": kind, "timesteps": int(model.num_timesteps),
-               "train_wall_s": round(train_wall, 1), "final_eval": final,
-               "best_rmse_max_axis_m": evaluator.best,
-               "hard_limit_counts": counter.counts, "curve": evaluator.curve}
-    save_artefacts(model, cfg, out_dir / "model.zip", summary)
-    venv.close()
-    return summary
-
-
 def train(cfg: TrainingConfig, out_dir: str | Path, resume: str | Path | None = None,
           progress_bar: bool = True, tb: bool = True) -> dict[str, Any]:
-    """Train single-agent PPO per ``cfg`` into ``out_dir`` (see the module docstring).
+    """Train single-agent PPO per ``cfg`` into ``out_dir`` (files: ``agents.training``).
 
     Returns:
         The summary also written to ``out_dir/model_summary.json``: timesteps, training

@@ -28,8 +28,9 @@ import numpy as np
 from slung_env.control import dea_kernels
 from slung_env.control.dea import DEAController, load_dea_config
 from slung_env.model.params import SystemParams
+from slung_env.resources import config_file
 
-CONFIG = os.path.join(os.path.dirname(__file__), "..", "configs", "controllers", "dea.yaml")
+CONFIG = config_file("controllers/dea.yaml")
 
 _COLD = """
 import time

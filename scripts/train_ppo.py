@@ -5,17 +5,10 @@
         [--no-shield] [--resume runs/ppo_hover/checkpoints/model_250000_steps.zip]
         [--no-progress]
 
-Writes the model (model.zip + model.yaml + model_obs_norm.npz + model_vecnormalize.pkl),
-best_model.zip, checkpoints/, TensorBoard logs (tb/; `tensorboard --logdir OUT/tb`), the
-closed-loop learning curve (curve.json) and the hard-limit counts (model_summary.json) to
---out; see agents/ppo.py. --resume continues the same run (same --out) from a checkpoint.
+The same command as the installed ``slung-train-ppo`` (``agents.cli.train_ppo_main``).
 """
 
-from pathlib import Path
-
-from agents.config import cli
-
-ROOT = Path(__file__).resolve().parents[1]
+from agents.cli import train_ppo_main
 
 if __name__ == "__main__":
-    cli("ppo", __doc__, ROOT / "configs/training/ppo_shielded_hover.yaml", Path("runs/ppo_hover"))
+    train_ppo_main()

@@ -5,6 +5,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 SPEC12 = {
     "controller": None, "scenario": None, "cycles": None,
     "rmse_m": {"x", "y", "z"}, "max_abs_error_m": {"x", "y", "z"},
@@ -59,3 +61,17 @@ def test_mode_errors_are_named():
     r = subprocess.run(script + ["--compare", "dea", "--scenarios", "nowhere"],
                        capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2 and "unknown scenario(s) ['nowhere']" in r.stderr
+
+
+def test_evaluate_duration_and_label():
+    from slung_env.control.registry import make_controller
+    from slung_env.evaluation import evaluate
+    from slung_env.model.params import SystemParams
+    s, log = evaluate("hover-pd", "hover", duration_s=0.5)
+    assert s["cycles"] == 100 == log.cycles and s["controller"] == "hover-pd"
+    ctrl = make_controller("hover-pd", SystemParams())
+    s2, log2 = evaluate(ctrl, "hover", duration_s=0.5, label="mine")
+    assert s2["controller"] == "mine" == log2.controller
+    assert s2["rmse_m"] == s["rmse_m"]  # a name and the same controller built: one run
+    with pytest.raises(ValueError, match="controller_config"):
+        evaluate(ctrl, "hover", controller_config={}, duration_s=0.1)

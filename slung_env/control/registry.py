@@ -8,13 +8,14 @@ from typing import Any
 
 import yaml
 
+from slung_env import resources
 from slung_env.config import check_keys
 from slung_env.control.base import Controller
 from slung_env.model.params import SystemParams
 
 __all__ = ["CONTROLLER_NAMES", "make_controller", "load_controller_config", "CONFIG_DIR"]
 
-CONFIG_DIR = Path(__file__).resolve().parents[2] / "configs" / "controllers"
+CONFIG_DIR = resources.config_dir("controllers")
 
 
 def _hover_pd(params: SystemParams, config: Mapping[str, Any]) -> Controller:

@@ -23,6 +23,7 @@ from typing import Any
 
 import yaml
 
+from slung_env import resources
 from slung_env.config import check_keys, dataclass_from_mapping
 from slung_env.model.params import SystemParams
 from slung_env.scenarios.references import PayloadReference, make_reference
@@ -30,7 +31,7 @@ from slung_env.sim.disturbances import DisturbanceConfig, NoiseConfig, WindConfi
 
 __all__ = ["ScenarioSpec", "load_scenario", "scenario_names", "SCENARIO_DIR"]
 
-SCENARIO_DIR = Path(__file__).resolve().parents[2] / "configs" / "scenarios"
+SCENARIO_DIR = resources.config_dir("scenarios")
 
 
 @dataclasses.dataclass(frozen=True)

@@ -1,6 +1,5 @@
 """Training config: typed parsing, unknown / ill-typed keys named in the error."""
 
-from pathlib import Path
 
 import pytest
 
@@ -11,8 +10,9 @@ from agents.config import (
     load_config,
     parse_config,
 )
+from slung_env.resources import config_dir
 
-CONFIGS = sorted((Path(__file__).resolve().parents[2] / "configs/training").glob("*.yaml"))
+CONFIGS = sorted(config_dir("training").glob("*.yaml"))
 
 
 def test_defaults_parse():
@@ -74,7 +74,8 @@ def test_file_errors_name_the_file(tmp_path):
 def test_learning_rate_schedule_reaches_the_model(schedule, at_half):
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    from agents.ppo import build_model, make_env
+    from agents.ppo import make_env
+    from agents.training import build_model
     cfg = parse_config({"algo": "ppo", "ppo": {"learning_rate": 3e-4, "lr_schedule": schedule},
                         "env": {"shield": False}})
     model = build_model(cfg, DummyVecEnv([make_env(cfg, 0)]), None)

@@ -1,5 +1,6 @@
 """Policy adapters: the observation and thrust mapping are the env's; clear errors."""
 
+from pathlib import Path
 from types import SimpleNamespace
 
 import gymnasium
@@ -93,6 +94,26 @@ def test_missing_checkpoint_and_config(tmp_path):
     save_config(parse_config({"algo": "marl"}), tmp_path / "m.yaml")
     with pytest.raises(ValueError, match="'marl:' prefix"):
         make_policy_controller(f"ppo:{tmp_path / 'm.zip'}")
+
+
+def test_shipped_policies_by_name(tmp_path, monkeypatch):
+    from agents.policies import resolve_policy_path, shipped_policies
+    from slung_env.resources import pretrained_dir
+    names = shipped_policies()
+    assert {"ppo_shielded_hover", "marl_hover", "residual_gust"} <= set(names)
+    monkeypatch.chdir(tmp_path)
+    assert resolve_policy_path("marl_hover") == pretrained_dir() / "marl_hover.zip"
+    # a file of that name here, a directory or a .zip suffix: the path as given
+    for given in ("runs/marl_hover", "marl_hover.zip"):
+        assert resolve_policy_path(given) == Path(given)
+    (tmp_path / "marl_hover.zip").write_bytes(b"")
+    assert resolve_policy_path("marl_hover") == Path("marl_hover")
+    (tmp_path / "marl_hover.zip").unlink()
+    with pytest.raises(FileNotFoundError, match="shipped policies, by name: .*marl_hover"):
+        make_policy_controller("ppo:no_such_policy")
+    # the wrong kind for a shipped policy is the usual clear error
+    with pytest.raises(ValueError, match="'marl:' prefix"):
+        make_policy_controller("ppo:marl_hover")
 
 
 @pytest.mark.parametrize("spec", ["sac:x.zip", "x.zip", "ppo+safe:x.zip"])

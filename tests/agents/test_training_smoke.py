@@ -9,7 +9,7 @@ import pytest
 
 from agents.config import parse_config
 from agents.policies import make_policy_controller
-from agents.ppo import evaluate_policy_rmse
+from agents.training import evaluate_policy_rmse
 
 
 def _cfg(algo, **train):

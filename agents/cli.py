@@ -1,0 +1,230 @@
+"""Command lines of the installed package (console scripts) and of scripts/*.py.
+
+| console script | script | function |
+|---|---|---|
+| ``slung-evaluate`` | ``python scripts/evaluate.py`` | ``evaluate_main`` |
+| ``slung-train-ppo`` | ``python scripts/train_ppo.py`` | ``train_ppo_main`` |
+| ``slung-train-marl`` | ``python scripts/train_marl.py`` | ``train_marl_main`` |
+| ``slung-reproduce`` | ``python scripts/reproduce_paper.py`` | ``slung_env.reproduce.main`` |
+
+Both forms take the same arguments; the default training configs and the shipped policies
+are the package's data files (``slung_env.resources``), so they work from any directory.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shlex
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+__all__ = ["evaluate_main", "train_ppo_main", "train_marl_main", "format_summary",
+           "EVALUATE_DOC", "TRAIN_PPO_DOC", "TRAIN_MARL_DOC"]
+
+EVALUATE_DOC = """\
+Evaluate a controller on a scenario, or compare several over scenarios (SPEC 10 metrics).
+
+One run:
+
+    slung-evaluate --controller dea-nominal --scenario figure8 [--seed 0]
+        [--json OUT] [--plots DIR] [--video OUT.mp4]
+
+Comparison mode (one table for all entries x scenarios x seeds):
+
+    slung-evaluate --compare at-dea dea pd \\
+        ppo=ppo:agents/pretrained/ppo_shielded_hover.zip \\
+        marl=marl:agents/pretrained/marl_hover.zip \\
+        [--scenarios hover staircase ...] [--seeds 0 1] [--out results/comparison] [--no-plots]
+        [--videos]
+
+(``python scripts/evaluate.py`` takes the same arguments.)
+
+Controllers: see ``slung_env.control.registry``, or saved policies (``ppo:PATH``,
+``ppo+shield:PATH``, ``ppo-shield:PATH``, ``marl:PATH``, see ``agents.policies``); a PATH
+that is a bare name (``ppo:ppo_shielded_hover``, ``marl:marl_hover``) is a policy shipped
+with the package. Comparison entries may be labelled ``LABEL=SPEC``. Scenarios:
+configs/scenarios/*.yaml (comparison default: all). The comparison writes
+OUT/comparison.{md,csv,json}, OUT/plots/ and, with ``--videos``,
+OUT/videos/<scenario>_<label>.mp4 of the first seed (``agents.comparison``).
+Videos render offscreen: set ``MUJOCO_GL=egl`` on a machine without a display.
+"""
+
+TRAIN_PPO_DOC = """\
+Train shielded single-agent PPO on SlungLoad-v0.
+
+    slung-train-ppo [--config configs/training/ppo_shielded_hover.yaml]
+        [--out runs/ppo_hover] [--timesteps N] [--seed N] [--n-envs N] [--vec-env dummy]
+        [--no-shield] [--resume runs/ppo_hover/checkpoints/model_250000_steps.zip]
+        [--no-progress]
+
+(``python scripts/train_ppo.py`` takes the same arguments; the default --config is the
+shipped configs/training/ppo_shielded_hover.yaml.)
+
+Writes the model (model.zip + model.yaml + model_obs_norm.npz + model_vecnormalize.pkl),
+best_model.zip, checkpoints/, TensorBoard logs (tb/; `tensorboard --logdir OUT/tb`), the
+closed-loop learning curve (curve.json) and the hard-limit counts (model_summary.json) to
+--out; see agents/training.py. --resume continues the same run (same --out) from a checkpoint.
+"""
+
+TRAIN_MARL_DOC = """\
+Train one shared per-vehicle PPO policy on the PettingZoo env (SuperSuit parameter sharing).
+
+    slung-train-marl [--config configs/training/marl_hover.yaml]
+        [--out runs/marl_hover] [--timesteps N] [--seed N] [--n-envs N] [--no-shield]
+        [--resume runs/marl_hover/checkpoints/model_200000_steps.zip] [--no-progress]
+
+(``python scripts/train_marl.py`` takes the same arguments.)
+
+Timesteps count agent-steps (2 per env step); outputs as slung-train-ppo (agents/marl.py).
+"""
+
+
+# --------------------------------------------------------------------------- evaluate
+def format_summary(s: dict[str, Any]) -> str:
+    """The human-readable report of one ``slung_env.evaluation.evaluate`` summary."""
+    r, m = s["rmse_m"], s["max_abs_error_m"]
+    lines = [
+        f"{s['controller']} on {s['scenario']} (seed {s['seed']}, {s['cycles']} cycles"
+        + (f", TERMINATED: {s['terminated']}" if s["terminated"] else "") + ")",
+        "| axis | RMSE (m) | max abs error (m) |",
+        "|---|---|---|",
+        *(f"| {a} | {r[a]:.4f} | {m[a]:.4f} |" for a in ("x", "y", "z")),
+        f"tension (N): min {s['tension_n']['min']:.3f}, max {s['tension_n']['max']:.3f}; "
+        f"slack events {s['slack_events']}; outside [T_min, T_max] "
+        f"{s['tension_outside_time_s']:.2f} s",
+        f"swing from hover formation (deg): max {s['swing_deg']['max']:.2f}, rms "
+        f"{s['swing_deg']['rms']:.2f}; from reference formation: max "
+        f"{s['swing_from_reference_deg']['max']:.2f}",
+        f"thrust max {s['thrust_n']['max']:.2f} N, tilt max {s['tilt_deg']['max']:.1f} deg, "
+        f"saturation {100 * s['saturation_fraction']:.2f} %",
+        "controller time (us): mean {mean:.1f}, median {median:.1f}, p99 {p99:.1f}, "
+        "max {max:.1f}".format(**s["timing_us"]) + f"; 5 ms misses {s['deadline_misses']}",
+    ]
+    q = s["qp"]
+    if q["mean_us"] is not None:
+        lines.append(f"QP: mean {q['mean_us']:.1f} us, {q['mean_iterations']:.1f} iterations "
+                     f"mean, {q['max_iterations']} max, fallbacks {q['fallbacks']}, "
+                     f"active {100 * q['activation_rate']:.1f} % of cycles")
+    return "\n".join(lines)
+
+
+def _evaluate_one(args: argparse.Namespace) -> None:
+    from agents.policies import evaluate_any
+    summary, log = evaluate_any(args.controller, args.scenario, seed=args.seed)
+    print(format_summary(summary))
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(summary, indent=2))
+    if args.plots:
+        from slung_env.viz.plots import plot_all
+        for p in plot_all([log], args.plots, prefix=f"{args.scenario}_{args.controller}"):
+            print(f"wrote {p}")
+    if args.video:
+        from slung_env.viz.video import write_video
+        print(f"wrote {write_video(log, args.video)}")
+
+
+def _compare(args: argparse.Namespace, ap: argparse.ArgumentParser, command: str) -> None:
+    from agents.comparison import parse_entry, run_comparison
+    from slung_env.scenarios.scenario import scenario_names
+    scenarios = args.scenarios or list(scenario_names())
+    unknown = sorted(set(scenarios) - set(scenario_names()))
+    if unknown:
+        ap.error(f"unknown scenario(s) {unknown}; available: {', '.join(scenario_names())}")
+    t0 = time.perf_counter()
+    entries = [parse_entry(p) for p in args.compare]
+    run_comparison(entries, scenarios, args.seeds, args.out, plots=not args.no_plots,
+                   videos=args.videos, command=command)
+    print(f"wrote {args.out}/comparison.{{md,csv,json}} in {time.perf_counter() - t0:.0f} s")
+
+
+def evaluate_main(argv: Sequence[str] | None = None, command_name: str = "slung-evaluate"
+                  ) -> None:
+    """``slung-evaluate`` / scripts/evaluate.py.
+
+    Args:
+        argv: the arguments (default ``sys.argv[1:]``).
+        command_name: how the command was called, recorded in the comparison's
+            "Regenerate with" line.
+    """
+    from slung_env.control.registry import CONTROLLER_NAMES
+    from slung_env.scenarios.scenario import scenario_names
+    argv = list(sys.argv[1:] if argv is None else argv)
+    ap = argparse.ArgumentParser(description=EVALUATE_DOC,
+                                 formatter_class=argparse.RawTextHelpFormatter)
+    mode = ap.add_mutually_exclusive_group(required=True)
+    mode.add_argument("--controller",
+                      help=", ".join(CONTROLLER_NAMES) + ", or a saved policy: ppo:PATH, "
+                      "ppo+shield:PATH, ppo-shield:PATH (without the shield), marl:PATH")
+    mode.add_argument("--compare", nargs="+", metavar="[LABEL=]SPEC",
+                      help="comparison mode: controllers / policy specs to compare")
+    one = ap.add_argument_group("one run (--controller)")
+    one.add_argument("--scenario", help=", ".join(scenario_names()))
+    one.add_argument("--seed", type=int, default=0)
+    one.add_argument("--json", type=Path, default=None, help="write the summary here")
+    one.add_argument("--plots", type=Path, default=None, help="write figures to this folder")
+    one.add_argument("--video", type=Path, default=None, help="write an MP4 of the run here")
+    many = ap.add_argument_group("comparison mode (--compare)")
+    many.add_argument("--scenarios", nargs="+", default=None, help="default: all")
+    many.add_argument("--seeds", nargs="+", type=int, default=[0])
+    many.add_argument("--out", type=Path, default=Path("results/comparison"))
+    many.add_argument("--no-plots", action="store_true")
+    many.add_argument("--videos", action="store_true", help="one MP4 per scenario and entry")
+    args = ap.parse_args(argv)
+    if args.controller is not None:
+        if args.scenario is None:
+            ap.error("--controller needs --scenario")
+        _evaluate_one(args)
+    else:
+        if args.scenario is not None:
+            ap.error("--compare takes --scenarios (plural), not --scenario")
+        _compare(args, ap, f"{command_name} " + " ".join(shlex.quote(a) for a in argv))
+
+
+# --------------------------------------------------------------------------- train
+def _train_main(algo: str, doc: str, default_config: str, default_out: Path,
+                argv: Sequence[str] | None) -> None:
+    """The shared command line of the two trainers."""
+    from agents.config import apply_overrides, load_config
+    from slung_env import resources
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--config", type=Path, default=None,
+                    help=f"training YAML (default: the shipped configs/{default_config})")
+    ap.add_argument("--out", type=Path, default=default_out)
+    ap.add_argument("--timesteps", type=int, default=None, help="total (agent-)steps")
+    ap.add_argument("--seed", type=int, default=None)
+    ap.add_argument("--n-envs", type=int, default=None)
+    ap.add_argument("--vec-env", choices=("subproc", "dummy"), default=None)
+    ap.add_argument("--no-shield", action="store_true", help="train without SafetyProjection")
+    ap.add_argument("--resume", type=Path, default=None, help="checkpoint .zip to continue")
+    ap.add_argument("--no-progress", action="store_true", help="no progress bar")
+    args = ap.parse_args(argv)
+    config = args.config if args.config is not None else resources.config_file(default_config)
+    cfg = apply_overrides(load_config(config), total_timesteps=args.timesteps,
+                          seed=args.seed, n_envs=args.n_envs, vec_env=args.vec_env,
+                          shield=False if args.no_shield else None)
+    if cfg.algo != algo:
+        ap.error(f"{config} is an algo {cfg.algo!r} config; this script trains {algo!r}")
+    if algo == "ppo":
+        from agents.ppo import train
+    else:
+        from agents.marl import train
+    summary = train(cfg, args.out, resume=args.resume, progress_bar=not args.no_progress)
+    summary.pop("curve", None)
+    print(json.dumps(summary, indent=1))
+
+
+def train_ppo_main(argv: Sequence[str] | None = None) -> None:
+    """``slung-train-ppo`` / scripts/train_ppo.py."""
+    _train_main("ppo", TRAIN_PPO_DOC, "training/ppo_shielded_hover.yaml",
+                Path("runs/ppo_hover"), argv)
+
+
+def train_marl_main(argv: Sequence[str] | None = None) -> None:
+    """``slung-train-marl`` / scripts/train_marl.py."""
+    _train_main("marl", TRAIN_MARL_DOC, "training/marl_hover.yaml", Path("runs/marl_hover"),
+                argv)
