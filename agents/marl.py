@@ -6,7 +6,7 @@ SuperSuit turns the ``ParallelEnv`` into a vector env with one slot per agent
 (``pettingzoo_env_to_vec_env_v1``) and stacks ``n_envs`` copies
 (``concat_vec_envs_v1``), which SB3 PPO trains as a single-agent vec env of
 ``2 * n_envs`` slots, with time-limit ends flagged as truncations (SuperSuit's SB3 wrapper
-omits the flag; without it the default run stalled at 0.3-0.5 m z error). Each copy is
+omits the flag, which PPO needs to bootstrap them; see docs/agents.md). Each copy is
 shielded (``SafetyProjection`` on the parallel env: the projection is joint over both
 vehicles) and monitored (``HardLimitMonitor``).
 
