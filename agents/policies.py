@@ -231,6 +231,7 @@ def load_policy(path: str | Path, kind: str | None = None) -> tuple[Any, Trainin
     Raises:
         FileNotFoundError: the model or its config is missing (the message names the file).
         ValueError: the config's algo differs from ``kind`` or the spaces do not match.
+        ImportError: stable-baselines3 is not installed (the ``train`` extra).
     """
     files = artefact_paths(resolve_policy_path(path))
     if not files["model"].is_file():
@@ -245,7 +246,11 @@ def load_policy(path: str | Path, kind: str | None = None) -> tuple[Any, Trainin
     if cfg.algo != kind:
         raise ValueError(f"{files['model']} was trained with algo {cfg.algo!r}; use the "
                          f"'{cfg.algo}:' prefix, not '{kind}:'")
-    from stable_baselines3 import PPO
+    try:
+        from stable_baselines3 import PPO
+    except ImportError as e:
+        raise ImportError(f"loading the saved policy {files['model']} needs stable-baselines3 "
+                          "and torch: pip install 'slung-env[train]'") from e
     model = PPO.load(files["model"], device="cpu")
     check_spaces(model, kind, str(files["model"]))
     normalizer = ObsNormalizer.load(files["obs_norm"]) if files["obs_norm"].is_file() else None

@@ -116,6 +116,13 @@ def test_shipped_policies_by_name(tmp_path, monkeypatch):
         make_policy_controller("ppo:marl_hover")
 
 
+def test_policy_without_the_train_extra_names_it(monkeypatch):
+    import sys
+    monkeypatch.setitem(sys.modules, "stable_baselines3", None)  # import raises ImportError
+    with pytest.raises(ImportError, match=r"slung-env\[train\]"):
+        make_policy_controller("ppo:ppo_shielded_hover")
+
+
 @pytest.mark.parametrize("spec", ["sac:x.zip", "x.zip", "ppo+safe:x.zip"])
 def test_bad_spec(spec):
     with pytest.raises(ValueError, match="policy"):
