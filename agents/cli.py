@@ -186,6 +186,10 @@ def evaluate_main(argv: Sequence[str] | None = None, command_name: str = "slung-
 
 
 # --------------------------------------------------------------------------- train
+#: Top-level modules of the ``train`` extra the trainers import.
+_TRAIN_EXTRA = ("stable_baselines3", "torch", "supersuit", "tensorboard", "tqdm", "rich")
+
+
 def _train_main(algo: str, doc: str, default_config: str, default_out: Path,
                 argv: Sequence[str] | None) -> None:
     """The shared command line of the two trainers."""
@@ -209,10 +213,17 @@ def _train_main(algo: str, doc: str, default_config: str, default_out: Path,
                           shield=False if args.no_shield else None)
     if cfg.algo != algo:
         ap.error(f"{config} is an algo {cfg.algo!r} config; this script trains {algo!r}")
-    if algo == "ppo":
-        from agents.ppo import train
-    else:
-        from agents.marl import train
+    try:
+        if algo == "ppo":
+            from agents.ppo import train
+        else:
+            from agents.marl import train
+    except ImportError as e:
+        missing = (e.name or "").split(".")[0]
+        if missing not in _TRAIN_EXTRA:
+            raise
+        ap.error(f"training needs the train extra ({missing} is missing): "
+                 "pip install 'slung-env[train]'")
     summary = train(cfg, args.out, resume=args.resume, progress_bar=not args.no_progress)
     summary.pop("curve", None)
     print(json.dumps(summary, indent=1))
