@@ -41,7 +41,11 @@ repo = Path(__file__).resolve().parents[1]
 assert repo not in here.parents, f"slung_env imported from the repository ({here}), not the wheel"
 assert "site-packages" in here.parts, f"slung_env is not an installed package: {here}"
 assert resources.config_root() == here / resources.INSTALLED_CONFIG_DIR, resources.config_root()
-step(f"import slung_env from {here}", t0)
+shipped = {p.relative_to(resources.config_root()) for p in resources.config_root().rglob("*")
+           if p.is_file() and "__pycache__" not in p.parts}
+in_repo = {p.relative_to(repo / "configs") for p in (repo / "configs").rglob("*") if p.is_file()}
+assert shipped == in_repo, f"configs not in the wheel: {sorted(map(str, in_repo - shipped))}"
+step(f"import slung_env from {here}; its {len(shipped)} config files are the repo's", t0)
 
 t0 = time.perf_counter()
 names = scenario_names()

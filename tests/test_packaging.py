@@ -99,3 +99,13 @@ def test_missing_files_are_named():
         resources.config_dir("nowhere")
     with pytest.raises(FileNotFoundError, match="ppo_shielded_hover.zip"):
         resources.pretrained_file("nope.zip")
+
+
+def test_data_files_are_found_through_resources_only():
+    # A path built from __file__ (``Path(__file__).parents[2] / "configs"``) points into the
+    # source tree and breaks an installed wheel; slung_env.resources is the one way in.
+    offenders = [f"{p.relative_to(ROOT)}:{i}" for top in ("slung_env", "agents")
+                 for p in sorted((ROOT / top).rglob("*.py"))
+                 for i, line in enumerate(p.read_text().splitlines(), 1)
+                 if "__file__" in line]
+    assert offenders == [], "use slung_env.resources.config_file / config_dir instead"
