@@ -37,6 +37,7 @@ import yaml
 
 from slung_env.config import check_keys, dataclass_from_mapping
 from slung_env.model.params import SystemParams
+from slung_env.resources import config_file
 from slung_env.scenarios.scenario import ScenarioSpec
 from slung_env.sim.disturbances import DisturbanceConfig, NoiseConfig, WindConfig, mismatched
 
@@ -44,8 +45,7 @@ __all__ = ["NOISE_SCENARIO_UNIT", "DomainRandomization", "DomainSample",
            "RANDOMIZATION_CONFIG_FILE", "load_randomization_config"]
 
 #: The shipped configuration.
-RANDOMIZATION_CONFIG_FILE = (Path(__file__).resolve().parents[2] / "configs" / "tasks"
-                             / "randomization.yaml")
+RANDOMIZATION_CONFIG_FILE = config_file("tasks/randomization.yaml")
 
 #: Noise standard deviations of ``configs/scenarios/noise.yaml`` (a test keeps them equal).
 NOISE_SCENARIO_UNIT = NoiseConfig(position_m=0.003, velocity_m_s=0.01, cable_dir=0.002,

@@ -18,6 +18,7 @@ from typing import Any
 import yaml
 
 from slung_env.config import check_keys, dataclass_from_mapping
+from slung_env.resources import config_file
 from slung_env.scenarios.feasibility import FeasibilityEnvelope
 
 __all__ = [
@@ -35,7 +36,7 @@ __all__ = [
 FAMILIES = ("waypoints", "lissajous", "hover")
 
 #: The shipped configuration.
-TRACKING_CONFIG_FILE = Path(__file__).resolve().parents[2] / "configs" / "tasks" / "tracking.yaml"
+TRACKING_CONFIG_FILE = config_file("tasks/tracking.yaml")
 
 
 def _num(x: Any) -> bool:
