@@ -13,3 +13,10 @@ projection:
   cbf_k1_per_s: 30.0
 adaptation:
   period_cycles: 10
+# Vehicle-level thrust estimation (slung_env/control/thrust_estimation.py, robust.py): each
+# UAV's thrust gain from its accelerometer, the measured tension and its motor state; the
+# commands are divided by it and the QP's thrust cap follows it. Off for the paper's `dea`
+# and `at-dea`; the `at-dea-robust` controller turns it on.
+thrust_estimation:
+  enabled: false
+  time_constant_s: 0.1

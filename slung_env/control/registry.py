@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -32,22 +33,30 @@ def _pd(params: SystemParams, config: Mapping[str, Any]) -> Controller:
     return CascadedPD(params, PDGains.from_dict(config))
 
 
-def _fusion(params: SystemParams, config: Mapping[str, Any], adaptive: bool) -> Controller:
+def _fusion(params: SystemParams, config: Mapping[str, Any], adaptive: bool,
+            force_thrust_estimation: bool = False) -> Controller:
     from slung_env.control.adaptation import AdaptationConfig
     from slung_env.control.dea import DEAConfig
     from slung_env.control.fusion import FusionController
+    from slung_env.control.robust import RobustFusionController
+    from slung_env.control.thrust_estimation import ThrustEstimationConfig
     from slung_env.safety import ProjectionConfig
 
-    check_keys(config, ("dea", "projection", "adaptation"), "fusion config")
+    check_keys(config, ("dea", "projection", "adaptation", "thrust_estimation"),
+               "fusion config")
     adaptation = None
     if adaptive:
         adaptation = AdaptationConfig.from_dict(config.get("adaptation", {}) or {})
-    return FusionController(
+    fusion = FusionController(
         params,
         DEAConfig.from_dict(config["dea"]) if config.get("dea") else None,
         ProjectionConfig.from_dict(config["projection"]) if config.get("projection") else None,
         adaptation,
     )
+    estimation = ThrustEstimationConfig.from_dict(config.get("thrust_estimation", {}) or {})
+    if force_thrust_estimation:
+        estimation = dataclasses.replace(estimation, enabled=True)
+    return RobustFusionController(fusion, estimation) if estimation.enabled else fusion
 
 
 def _dea(params: SystemParams, config: Mapping[str, Any]) -> Controller:
@@ -58,16 +67,21 @@ def _at_dea(params: SystemParams, config: Mapping[str, Any]) -> Controller:
     return _fusion(params, config, adaptive=True)
 
 
+def _at_dea_robust(params: SystemParams, config: Mapping[str, Any]) -> Controller:
+    return _fusion(params, config, adaptive=True, force_thrust_estimation=True)
+
+
 _FACTORIES: dict[str, Callable[[SystemParams, Mapping[str, Any]], Controller]] = {
     "hover-pd": _hover_pd,
     "dea-nominal": _dea_nominal,
     "pd": _pd,
     "dea": _dea,
     "at-dea": _at_dea,
+    "at-dea-robust": _at_dea_robust,
 }
 # Config file of each controller under configs/controllers (None: no file).
 _CONFIG_FILES = {"hover-pd": None, "dea-nominal": "dea.yaml", "pd": "pd.yaml",
-                 "dea": "fusion.yaml", "at-dea": "fusion.yaml"}
+                 "dea": "fusion.yaml", "at-dea": "fusion.yaml", "at-dea-robust": "fusion.yaml"}
 
 CONTROLLER_NAMES: tuple[str, ...] = tuple(_FACTORIES)
 
@@ -83,8 +97,9 @@ def _read_yaml(path: Path) -> dict[str, Any]:
 def load_controller_config(name: str, path: str | Path | None = None) -> dict[str, Any]:
     """The controller's YAML config (``configs/controllers/...``), or {} if it has none.
 
-    The fusion controllers (``dea``, ``at-dea``) share ``fusion.yaml``; its ``dea`` entry
-    defaults to the content of ``dea.yaml`` so the DEA gains live in one file.
+    The fusion controllers (``dea``, ``at-dea``, ``at-dea-robust``) share ``fusion.yaml``;
+    its ``dea`` entry defaults to the content of ``dea.yaml`` so the DEA gains live in one
+    file.
     """
     if path is None:
         file = _CONFIG_FILES.get(name)
@@ -92,7 +107,7 @@ def load_controller_config(name: str, path: str | Path | None = None) -> dict[st
             return {}
         path = CONFIG_DIR / file
     data = _read_yaml(Path(path))
-    if name in ("dea", "at-dea") and "dea" not in data:
+    if name in ("dea", "at-dea", "at-dea-robust") and "dea" not in data:
         data["dea"] = _read_yaml(CONFIG_DIR / "dea.yaml")
     return data
 

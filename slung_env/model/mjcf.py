@@ -5,7 +5,9 @@ Layout (all names are stable; code accesses elements by these names):
 - bodies ``payload``, ``uav0``, ``uav1``, each with a free joint of the same name;
 - sites ``payload/attach``, ``uav{i}/attach`` (the UAV's centre of mass, so a cable
   exerts no torque, as in the payload-layer model), ``uav{i}/rotor{k}`` (k = 1..4),
-  ``uav{i}/imu``;
+  ``uav{i}/imu`` (at the centre of mass);
+- sensors ``uav{i}/accel``: accelerometer at ``uav{i}/imu``, the specific force
+  (acceleration minus gravity, m/s^2) in the body frame;
 - spatial tendons ``cable0``, ``cable1`` from the payload to each UAV, length-limited
   to [0, L_i]: taut they act as the inextensible cable of the model, shorter they
   are slack and exert no force;
@@ -88,6 +90,7 @@ def build_mjcf(params: SystemParams) -> str:
     uav_bodies = []
     tendons = []
     actuators = []
+    sensors = []
     for i, uav in enumerate(params.uavs):
         pos = p_l + (params.cable_length_m[i] + TAUT_STRETCH_M) * q_hover[i]
         quat = hover_uav_quat(u_hover[i])
@@ -120,6 +123,7 @@ def build_mjcf(params: SystemParams) -> str:
       <site site="payload/attach"/>
       <site site="uav{i}/attach"/>
     </spatial>""")
+        sensors.append(f'    <accelerometer name="uav{i}/accel" site="uav{i}/imu"/>')
         for k, sign in enumerate(rotor_yaw_signs()):
             actuators.append(
                 f'    <general name="uav{i}/thrust{k + 1}" site="uav{i}/rotor{k + 1}" '
@@ -172,6 +176,9 @@ def build_mjcf(params: SystemParams) -> str:
   <actuator>
 {chr(10).join(actuators)}
   </actuator>
+  <sensor>
+{chr(10).join(sensors)}
+  </sensor>
   <keyframe>
     <key name="hover" qpos="{_fmt(qpos)}" act="{_fmt(act)}" ctrl="{_fmt(act)}"/>
   </keyframe>

@@ -7,7 +7,7 @@
   lumped drag gain (N s/m); the bodies' own airspeed is neglected (slow flight).
 - Measurement noise: zero-mean Gaussian on the measured payload position/velocity,
   cable directions (re-normalised) and cable rates, UAV positions/velocities and body
-  rates, and measured tensions.
+  rates, measured tensions and the UAVs' accelerometers (specific force, body frame).
 - Rotor efficiency: per-UAV thrust factor in (0, 1] on all four rotors (1 = healthy);
   the inner loop does not know it.
 - Model mismatch (payload mass, cable length) is not a simulator disturbance: build the
@@ -65,7 +65,15 @@ class WindConfig:
 
 @dataclasses.dataclass(frozen=True)
 class NoiseConfig:
-    """Standard deviations of the measurement noise (0 disables each)."""
+    """Standard deviations of the measurement noise (0 disables each).
+
+    Attributes:
+        position_m, velocity_m_s: payload and UAV positions (m) and velocities (m/s).
+        cable_dir: cable direction components (unit vector, re-normalised after).
+        cable_rate_rad_s, body_rate_rad_s: cable and UAV body rates (rad/s).
+        tension_n: measured tensions (N), clipped at 0 after.
+        accelerometer_m_s2: each axis of each UAV's accelerometer (m/s^2).
+    """
 
     position_m: float = 0.0
     velocity_m_s: float = 0.0
@@ -73,6 +81,7 @@ class NoiseConfig:
     cable_rate_rad_s: float = 0.0
     body_rate_rad_s: float = 0.0
     tension_n: float = 0.0
+    accelerometer_m_s2: float = 0.0
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):

@@ -5,6 +5,11 @@ the control rate; each control step runs ``substeps`` physics steps, and before 
 physics step the inner loop (``slung_env.sim.inner_loop``) turns ``u`` into rotor
 commands. The state comes back as a ``SystemState``.
 
+Each UAV carries a MuJoCo accelerometer (``uav{i}/accel``, at its centre of mass): the
+state's ``uav_specific_force_b`` is its reading from the last physics step (computed by
+MuJoCo in that step's forward pass, i.e. for the state one physics step before the
+returned kinematics).
+
 Measured tension is the constraint force of each cable's tendon-limit row
 (``efc_force``), taken from the last physics step (so at most one physics step,
 1 ms by default, older than the returned kinematics).
@@ -166,6 +171,9 @@ class Simulator:
         if act_ids != list(range(8)):
             raise RuntimeError("actuator order must be uav0/thrust1..4, uav1/thrust1..4")
         self._hover_key = m.key("hover").id
+        self._accel_adr = np.array([m.sensor(f"uav{i}/accel").adr[0] for i in range(2)])
+        self._flags_sensor_on = int(m.opt.disableflags)
+        self._flags_sensor_off = self._flags_sensor_on | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
 
         uavs = params.uavs
         self._inertia = np.array([u.inertia_kg_m2 for u in uavs], dtype=float)
@@ -215,6 +223,9 @@ class Simulator:
                 d.qpos[adr:adr + 3] += shift
         self._yaw_ref[:] = 0.0
         self._rng = rng if rng is not None else np.random.default_rng()
+        # The accelerometer noise has its own stream (a child of rng: spawning draws nothing
+        # from rng), so enabling it leaves every other noise and gust sample unchanged.
+        self._accel_rng = self._rng.spawn(1)[0]
         wind = self.disturbances.wind
         self._wind = WindProcess(wind, self.control_dt_s, self._rng) if wind.active else None
         d.xfrc_applied[:] = 0.0
@@ -254,12 +265,18 @@ class Simulator:
         dt = self.physics_dt_s
         interpolate = thrust_rate_w is not None and self.body_rate_feedforward
         u_sub[:] = self._u
+        opt = m.opt
+        last = self.substeps - 1
         for k in range(self.substeps):
             if interpolate and k:
                 u_sub += self._du * dt
             attitude_control(qpos, qvel, self._uav_qadr, self._uav_vadr, u_sub, self._du,
                              self._yaw_ref, self._inertia, self._k_att, self._k_rate,
                              self._mixer, self._rotor_min, self._rotor_max, ctrl)
+            # Sensors only in the last substep: the accelerometer needs MuJoCo's
+            # post-constraint pass, which every substep would pay (measured: 14.1k ->
+            # 7.5k control steps/s in scripts/bench_sim.py); only the last one is read.
+            opt.disableflags = self._flags_sensor_on if k == last else self._flags_sensor_off
             mujoco.mj_step(m, d)
         self._ten[:] = self._measure_tensions()
         self._check_warnings()
@@ -275,7 +292,10 @@ class Simulator:
             self.state_valid = False
             if self.warning is None:
                 self.warning = "non-finite simulator state"
-        return self._unpack(self._buf.copy())
+        sd = d.sensordata
+        a0, a1 = self._accel_adr
+        accel = np.array([sd[a0:a0 + 3], sd[a1:a1 + 3]])
+        return self._unpack(self._buf.copy(), accel)
 
     def measured_state(self, state: SystemState | None = None) -> SystemState:
         """The state as sensors report it: ``state`` (default: true state) plus noise."""
@@ -295,9 +315,13 @@ class Simulator:
             uav_vel_w=s.uav_vel_w + r.normal(0.0, nz.velocity_m_s, (2, 3)),
             uav_omega_b=s.uav_omega_b + r.normal(0.0, nz.body_rate_rad_s, (2, 3)),
             tension_n=np.maximum(s.tension_n + r.normal(0.0, nz.tension_n, 2), 0.0),
+            uav_specific_force_b=(s.uav_specific_force_b
+                                  + self._accel_rng.normal(0.0, nz.accelerometer_m_s2, (2, 3))
+                                  if nz.accelerometer_m_s2 and s.uav_specific_force_b is not None
+                                  else s.uav_specific_force_b),
         )
 
-    def _unpack(self, b: np.ndarray) -> SystemState:
+    def _unpack(self, b: np.ndarray, accel_b: np.ndarray) -> SystemState:
         ten = b[54:56]
         return SystemState(
             time_s=float(self.data.time),
@@ -312,6 +336,7 @@ class Simulator:
             tension_n=ten,
             slack=ten <= self.params.cables.slack_threshold_n,
             rotor_thrust_n=b[56:64].reshape(2, 4),
+            uav_specific_force_b=accel_b,
         )
 
     def _measure_tensions(self) -> np.ndarray:

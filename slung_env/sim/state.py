@@ -26,7 +26,12 @@ class SystemState(NamedTuple):
         uav_omega_b: (2, 3) UAV body rates (rad/s, body frame).
         tension_n: (2,) measured cable tensions (N), >= 0.
         slack: (2,) True where a cable is slack.
-        rotor_thrust_n: (2, 4) current rotor thrusts after motor lag (N).
+        rotor_thrust_n: (2, 4) rotor thrust commands after the motor lag (N): the motor
+            state, i.e. what each rotor is driven to deliver; a rotor-efficiency loss
+            (``DisturbanceConfig.rotor_efficiency``) scales the thrust actually produced.
+        uav_specific_force_b: (2, 3) accelerometer reading of each UAV, body frame
+            (m/s^2): ``R_i^T (ddP_i + g e3)``, i.e. (thrust + cable + wind force) / m_i;
+            None where the source has no accelerometer.
     """
 
     time_s: float
@@ -41,3 +46,4 @@ class SystemState(NamedTuple):
     tension_n: np.ndarray
     slack: np.ndarray
     rotor_thrust_n: np.ndarray
+    uav_specific_force_b: np.ndarray | None = None
