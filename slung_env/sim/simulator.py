@@ -184,11 +184,7 @@ class Simulator:
             for u in uavs])
         self._rotor_min = np.array([u.rotor_thrust_min_n for u in uavs], dtype=float)
         self._rotor_max = np.array([u.rotor_thrust_max_n for u in uavs], dtype=float)
-        # Rotor efficiency as actuator gain: the inner loop does not see it.
-        eff = self.disturbances.rotor_efficiency
-        for i in range(2):
-            for k in range(4):
-                m.actuator_gainprm[4 * i + k, 0] = eff[i]
+        self.set_rotor_efficiency(self.disturbances.rotor_efficiency)
 
         self._yaw_ref = np.zeros(2)
         self._u = np.zeros((2, 3))
@@ -215,6 +211,7 @@ class Simulator:
         """
         m, d = self.model, self.data
         mujoco.mj_resetDataKeyframe(m, d, self._hover_key)
+        self.set_rotor_efficiency(self.disturbances.rotor_efficiency)
         if payload_pos_w is not None:
             p = np.asarray(payload_pos_w, dtype=float)
             self._check_finite("payload_pos_w", p, (3,))
@@ -281,6 +278,20 @@ class Simulator:
         self._ten[:] = self._measure_tensions()
         self._check_warnings()
         return self.state()
+
+    def set_rotor_efficiency(self, efficiency: tuple[float, float] | np.ndarray) -> None:
+        """Set each UAV's rotor efficiency (thrust factor in (0, 1] on its four rotors) from
+        now on, e.g. for a mid-run failure; ``reset`` restores the configured one.
+
+        It is the actuator gain: a rotor driven to thrust t (its motor state) delivers
+        ``efficiency * t``; the inner loop does not see it.
+        """
+        eff = np.asarray(efficiency, dtype=float)
+        if eff.shape != (2,) or not np.all((eff > 0) & (eff <= 1)):
+            raise SimulatorError(f"efficiency must be two numbers in (0, 1]; got {efficiency!r}")
+        for i in range(2):
+            self.model.actuator_gainprm[4 * i:4 * i + 4, 0] = eff[i]
+        self.rotor_efficiency = eff.copy()
 
     # --------------------------------------------------------------- read-out
     def state(self) -> SystemState:
