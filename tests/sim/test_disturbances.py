@@ -56,7 +56,8 @@ def test_steady_wind_force_on_each_body(params):
     mujoco.mj_forward(sim.model, d_calm)
     masses = sim.model.body_mass[_body_ids(sim)]
     dofs = [sim.model.jnt_dofadr[sim.model.body_jntadr[b]] for b in _body_ids(sim)]
-    dp = sum(m * (d_wind.qacc[a:a + 3] - d_calm.qacc[a:a + 3]) for m, a in zip(masses, dofs))
+    dp = sum(m * (d_wind.qacc[a:a + 3] - d_calm.qacc[a:a + 3])
+             for m, a in zip(masses, dofs, strict=True))
     np.testing.assert_allclose(dp, expected.sum(axis=0), rtol=1e-3, atol=1e-6)
 
 
