@@ -155,7 +155,8 @@ def run_closed_loop(controller: Controller, reference: PayloadReference, sim: Si
             log.qp_slack_n[k] = float(slack.max()) if slack.size else 0.0
             log.qp_fallback[k] = info.fallback is not None
         log.cycles = k + 1
-        state = sim.step(out.thrust_w, getattr(out, "thrust_rate_w", None))
+        state = sim.step(out.thrust_w, getattr(out, "thrust_rate_w", None),
+                         getattr(out, "thrust_gain", None))
         if sim.warning is not None:
             log.terminated = sim.warning
             break

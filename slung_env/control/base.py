@@ -22,6 +22,9 @@ class ControlOutput(NamedTuple):
         diagnostics: controller-specific typed record (e.g. projection info), or None.
         thrust_rate_w: optional (2, 3) du/dt (N/s) for the inner loop's body-rate
             feed-forward (the DEA's extended state provides it), or None.
+        thrust_gain: optional (2,) estimated thrust gain of each UAV (delivered / driven
+            thrust, ``at-dea-robust``): the inner loop scales its torque commands by its
+            inverse so the attitude loop keeps its designed bandwidth; None: as modelled.
     """
 
     thrust_w: np.ndarray
@@ -30,6 +33,7 @@ class ControlOutput(NamedTuple):
     message: str = ""
     diagnostics: Any = None
     thrust_rate_w: np.ndarray | None = None
+    thrust_gain: np.ndarray | None = None
 
 
 class Controller(Protocol):

@@ -10,7 +10,12 @@ turns every command ``u_i`` into ``eta_i u_i``. Each cycle this controller
    (the DEA's thrust-rate flow then predicts the thrust actually delivered) and, with
    ``follow_thrust_limit``, scales each UAV's QP thrust cap by ``min(eta_hat_i, 1)``;
 3. sends ``u_i / eta_hat_i`` (and the thrust rate likewise) to the inner loop, so the
-   delivered thrust is the planned one.
+   delivered thrust is the planned one, and (``attitude_compensation``) ``eta_hat`` itself
+   in ``ControlOutput.thrust_gain``, so the inner loop divides its torque commands by it
+   too: every rotor command is then scaled by 1 / eta_hat, as PX4 scales its mixer output
+   for battery sag, and the attitude loop keeps its designed bandwidth;
+4. while some UAV's gain is below ``hold_bandwidth_below_gain`` the AT-DEA tuner may not
+   raise the DEA bandwidth above its design (it still adapts H and may lower it).
 
 Why the uncorrected AT-DEA is fragile here (measured, docs/robustness.md): the DEA's
 cable outputs have no integral action, so a thrust shortfall on one UAV leaves a
@@ -22,6 +27,7 @@ constant offset as tracking energy and pins the bandwidth at its maximum.
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -95,6 +101,12 @@ class RobustFusionController:
         self._cap = ThrustCapScaler(fusion.projector) if self.config.follow_thrust_limit \
             else None
         self.name = f"{fusion.name}-robust"
+        tuner = fusion.tuner
+        self._tuner_configs = None
+        if tuner is not None and tuner.config.bandwidth_max > 1.0:
+            # (free, held): the tuner's own config, and the same capped at the design scale
+            self._tuner_configs = (tuner.config,
+                                   dataclasses.replace(tuner.config, bandwidth_max=1.0))
 
     @property
     def thrust_gain(self) -> np.ndarray:
@@ -105,6 +117,8 @@ class RobustFusionController:
         self.estimator.reset()
         if self._cap is not None:
             self._cap.set(np.ones(2))
+        if self._tuner_configs is not None:
+            self.fusion.tuner.config = self._tuner_configs[0]
         self.fusion.reset(state)
 
     def compute(self, t: float, state: SystemState, reference: Any) -> ControlOutput:
@@ -114,6 +128,9 @@ class RobustFusionController:
             cap = np.minimum(gain, 1.0)
             if np.max(np.abs(cap - self._cap.scale)) > 1e-3:
                 self._cap.set(cap)
+        if self._tuner_configs is not None:
+            held = bool(np.min(gain) < self.config.hold_bandwidth_below_gain)
+            self.fusion.tuner.config = self._tuner_configs[int(held)]
         seen = state._replace(rotor_thrust_n=np.asarray(state.rotor_thrust_n)
                               * gain[:, None])
         out = self.fusion.compute(t, seen, reference)
@@ -123,4 +140,4 @@ class RobustFusionController:
         return ControlOutput(out.thrust_w * inv, out.nominal_thrust_w * inv, out.ok,
                              out.message,
                              RobustDiagnostics(diag, getattr(diag, "projection", None), gain),
-                             rate)
+                             rate, gain if self.config.attitude_compensation else None)

@@ -71,14 +71,20 @@ class ThrustEstimationConfig:
     gain_min: float = 0.3
     gain_max: float = 1.2
     follow_thrust_limit: bool = True
+    attitude_compensation: bool = True
+    hold_bandwidth_below_gain: float = 0.9
 
     def __post_init__(self) -> None:
         o = "ThrustEstimationConfig"
-        for name in ("enabled", "follow_thrust_limit"):
+        for name in ("enabled", "follow_thrust_limit", "attitude_compensation"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{o}.{name} must be true or false; got {getattr(self, name)!r}")
         for name in ("time_constant_s", "prior_weight_s", "min_thrust_n", "gain_min", "gain_max"):
             _positive(o, name, getattr(self, name))
+        h = self.hold_bandwidth_below_gain
+        if not (isinstance(h, (int, float)) and 0.0 <= h <= 1.0):
+            raise ValueError(f"{o}.hold_bandwidth_below_gain must be a number in [0, 1]; "
+                             f"got {h!r}")
         if not self.gain_min < 1.0 < self.gain_max:
             raise ValueError(f"{o}.gain_min, gain_max must satisfy 0 < gain_min < 1 < gain_max; "
                              f"got {self.gain_min!r}, {self.gain_max!r}")

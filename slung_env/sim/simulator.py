@@ -234,13 +234,19 @@ class Simulator:
         return self.state()
 
     # ------------------------------------------------------------------- step
-    def step(self, thrust_w: np.ndarray, thrust_rate_w: np.ndarray | None = None) -> SystemState:
+    def step(self, thrust_w: np.ndarray, thrust_rate_w: np.ndarray | None = None,
+             thrust_gain: np.ndarray | None = None) -> SystemState:
         """Advance one control period holding the thrust command.
 
         Args:
             thrust_w: (2, 3) thrust vectors u_i, world frame (N). Must be finite.
             thrust_rate_w: optional (2, 3) du/dt (N/s) for body-rate feed-forward and
                 first-order interpolation of u across the substeps.
+            thrust_gain: optional (2,) estimated thrust gain of each UAV in (0, 2]: the
+                inner loop divides its torque commands by it (as PX4 scales its mixer
+                output for battery sag), so a weak vehicle keeps its attitude bandwidth.
+                The collective thrust is ``thrust_w`` as given (the payload layer has
+                already corrected it).
 
         Returns:
             The true state after the step (``measured_state()`` adds sensor noise).
@@ -254,6 +260,13 @@ class Simulator:
             self._du[:] = du
         else:
             self._du[:] = 0.0
+        inertia = self._inertia
+        if thrust_gain is not None:
+            gain = np.asarray(thrust_gain, dtype=float)
+            if gain.shape != (2,) or not np.all((gain > 0) & (gain <= 2)):
+                raise SimulatorError(f"thrust_gain must be two numbers in (0, 2]; got {gain!r}")
+            # tau = J (...) + w x J w is linear in J: scaling J scales the whole torque.
+            inertia = self._inertia / gain[:, None]
         m, d = self.model, self.data
         if self._wind is not None:
             d.xfrc_applied[self._body_ids, :3] = self._wind.step()
@@ -268,7 +281,7 @@ class Simulator:
             if interpolate and k:
                 u_sub += self._du * dt
             attitude_control(qpos, qvel, self._uav_qadr, self._uav_vadr, u_sub, self._du,
-                             self._yaw_ref, self._inertia, self._k_att, self._k_rate,
+                             self._yaw_ref, inertia, self._k_att, self._k_rate,
                              self._mixer, self._rotor_min, self._rotor_max, ctrl)
             # Sensors only in the last substep: the accelerometer needs MuJoCo's
             # post-constraint pass, which every substep would pay (measured: 14.1k ->

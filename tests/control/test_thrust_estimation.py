@@ -150,14 +150,36 @@ def test_robust_command_is_the_fusion_command_over_the_gain(params):
                                atol=1e-9)
 
 
-def test_robust_figure8_with_one_uav_at_80_percent(params):
-    """The issue's case: figure-eight, UAV 2 at 80 %: AT-DEA alone diverges, the robust
-    variant tracks within 0.05 m RMSE per axis without slack."""
+@pytest.mark.parametrize("efficiency, rmse_max_m", [
+    ((1.0, 0.8), 0.05), ((1.0, 0.7), 0.15), ((0.85, 0.85), 0.03)])
+def test_robust_figure8_under_rotor_loss(params, efficiency, rmse_max_m):
+    """The issue's cases on the figure-eight (AT-DEA alone diverges from 0.95 on one UAV):
+    one UAV at 80 % within 0.05 m RMSE per axis and no slack, at 70 % no divergence
+    (0.15 m), both at 85 % within 0.03 m."""
     from slung_env.evaluation import evaluate
     from slung_env.scenarios.scenario import scenario_from_dict
 
-    spec = scenario_from_dict("fig8-eff80", {"reference": {"name": "figure8"},
-                                             "disturbances": {"rotor_efficiency": [1.0, 0.8]}})
+    spec = scenario_from_dict("fig8-loss", {"reference": {"name": "figure8"},
+                                            "disturbances": {"rotor_efficiency": efficiency}})
     summary, _ = evaluate("at-dea-robust", spec, seed=0)
-    assert max(summary["rmse_m"].values()) <= 0.05
+    assert summary["terminated"] is None
+    assert max(summary["rmse_m"].values()) <= rmse_max_m, summary["rmse_m"]
     assert summary["slack_events"] == 0
+
+
+def test_bandwidth_is_held_on_a_weakened_vehicle(params):
+    robust = make_controller("at-dea-robust", params)
+    assert robust.fusion.tuner.config.bandwidth_max > 1.0
+    sim = Simulator(params, DisturbanceConfig(rotor_efficiency=(1.0, 0.8)))
+    ref = make_reference("hover")
+    state = sim.reset(rng=np.random.default_rng(0), payload_pos_w=ref.sample(0.0)[0])
+    robust.reset(state)
+    dt = params.rates.control_dt_s
+    for k in range(100):
+        out = robust.compute(k * dt, state, ref)
+        state = sim.step(out.thrust_w, out.thrust_rate_w, out.thrust_gain)
+    assert robust.thrust_gain[1] < 0.85
+    assert robust.fusion.tuner.config.bandwidth_max == 1.0
+    np.testing.assert_allclose(out.thrust_gain, robust.thrust_gain)
+    robust.reset(state)
+    assert robust.fusion.tuner.config.bandwidth_max > 1.0

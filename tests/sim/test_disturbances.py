@@ -211,3 +211,34 @@ def test_accelerometer_noise_leaves_other_noise_unchanged(params):
         np.testing.assert_array_equal(ma.payload_pos_w, mb.payload_pos_w)
         np.testing.assert_array_equal(ma.tension_n, mb.tension_n)
         assert not np.array_equal(ma.uav_specific_force_b, mb.uav_specific_force_b)
+
+
+def test_thrust_gain_makes_a_weak_vehicle_fly_like_a_healthy_one(params):
+    """With efficiency eta, commanding u / eta with thrust_gain = eta scales every rotor
+    command by 1 / eta (collective by the caller, torques by the inner loop): the delivered
+    forces and torques, hence the trajectory, are those of the healthy vehicle."""
+    eta = np.array([0.7, 0.85])
+    weak = Simulator(params, DisturbanceConfig(rotor_efficiency=tuple(eta)))
+    healthy = Simulator(params)
+    sw = weak.reset(rng=np.random.default_rng(0))
+    sh = healthy.reset(rng=np.random.default_rng(0))
+    # hover rotor states are the healthy ones: start the weak one's motors at 1 / eta
+    weak.data.act[:] = healthy.data.act / np.repeat(eta, 4)
+    u = params.hover_thrusts_w() + np.array([[0.3, -0.2, 0.5], [0.0, 0.3, -0.5]])
+    for _ in range(40):
+        assert weak.data.ctrl.max() < params.uavs[0].rotor_thrust_max_n  # no saturation
+        sw = weak.step(u / eta[:, None], thrust_gain=eta)
+        sh = healthy.step(u)
+    np.testing.assert_allclose(sw.uav_pos_w, sh.uav_pos_w, atol=1e-9)
+    np.testing.assert_allclose(sw.uav_rot_w, sh.uav_rot_w, atol=1e-9)
+    np.testing.assert_allclose(sw.payload_pos_w, sh.payload_pos_w, atol=1e-9)
+    # without the torque compensation the weak vehicle's attitude lags
+    weak.reset(rng=np.random.default_rng(0))
+    weak.data.act[:] = healthy.data.act / np.repeat(eta, 4)
+    healthy.reset(rng=np.random.default_rng(0))
+    for _ in range(40):
+        sw = weak.step(u / eta[:, None])
+        sh = healthy.step(u)
+    assert np.abs(sw.uav_rot_w - sh.uav_rot_w).max() > 1e-6
+    with pytest.raises(ValueError, match="thrust_gain"):
+        weak.step(u, thrust_gain=np.array([0.0, 1.0]))
