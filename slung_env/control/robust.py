@@ -123,13 +123,15 @@ class RobustFusionController:
 
     def compute(self, t: float, state: SystemState, reference: Any) -> ControlOutput:
         gain = self.estimator.update(state)
+        g0, g1 = float(gain[0]), float(gain[1])  # scalar logic: numpy costs ~1 us per call
         if self._cap is not None:
             # Changes below 1e-3 are not worth a rewrite of the rows every cycle.
-            cap = np.minimum(gain, 1.0)
-            if np.max(np.abs(cap - self._cap.scale)) > 1e-3:
-                self._cap.set(cap)
+            c0, c1 = min(g0, 1.0), min(g1, 1.0)
+            s0, s1 = self._cap.scale
+            if abs(c0 - s0) > 1e-3 or abs(c1 - s1) > 1e-3:
+                self._cap.set(np.array([c0, c1]))
         if self._tuner_configs is not None:
-            held = bool(np.min(gain) < self.config.hold_bandwidth_below_gain)
+            held = min(g0, g1) < self.config.hold_bandwidth_below_gain
             self.fusion.tuner.config = self._tuner_configs[int(held)]
         seen = state._replace(rotor_thrust_n=np.asarray(state.rotor_thrust_n)
                               * gain[:, None])

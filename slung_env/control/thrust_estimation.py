@@ -33,6 +33,7 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from slung_env.config import dataclass_from_mapping
 from slung_env.model.params import SystemParams
@@ -138,15 +139,33 @@ class ThrustGainEstimator:
                 + np.asarray(state.tension_n) * q_dot_b3)
 
     def update(self, state: SystemState) -> np.ndarray:
-        """Fold in one cycle's measurements; returns the gain estimate (2,) (a copy)."""
-        y = self.delivered_thrust(state, self._mass)
-        f = np.asarray(state.rotor_thrust_n).sum(axis=1)
-        if not (np.all(np.isfinite(y)) and np.all(np.isfinite(f))):
-            return self.gain.copy()  # hold through a bad sample
-        use = f >= self.config.min_thrust_n
-        lam = self._lambda
-        self._num = np.where(use, lam * self._num + y * f, self._num)
-        self._den = np.where(use, lam * self._den + f * f, self._den)
+        """Fold in one cycle's measurements; returns the gain estimate (2,) (a copy).
+
+        A non-finite sample leaves the estimate unchanged (held through a bad sample).
+        """
+        if state.uav_specific_force_b is None:
+            raise MissingSensorError("state.uav_specific_force_b is None: thrust estimation needs "
+                                     "each UAV's accelerometer")
         c = self.config
-        self.gain = np.clip(self._num / self._den, c.gain_min, c.gain_max)
+        _update(np.asarray(state.uav_specific_force_b, dtype=float),
+                np.asarray(state.uav_rot_w, dtype=float), np.asarray(state.cable_dir, dtype=float),
+                np.asarray(state.tension_n, dtype=float),
+                np.asarray(state.rotor_thrust_n, dtype=float), self._mass, self._lambda,
+                c.min_thrust_n, c.gain_min, c.gain_max, self._num, self._den, self.gain)
         return self.gain.copy()
+
+
+@njit(cache=True)
+def _update(accel_b, rot, q, tension, rotor, mass, lam, min_f, g_lo, g_hi, num, den,
+            gain):  # pragma: no cover - numba
+    """One least-squares step per UAV, in place (the per-cycle path: ~1 us vs ~15 us numpy)."""
+    for i in range(2):
+        f = rotor[i, 0] + rotor[i, 1] + rotor[i, 2] + rotor[i, 3]
+        qb3 = q[i, 0] * rot[i, 0, 2] + q[i, 1] * rot[i, 1, 2] + q[i, 2] * rot[i, 2, 2]
+        y = mass[i] * accel_b[i, 2] + tension[i] * qb3
+        if not (np.isfinite(y) and np.isfinite(f)) or f < min_f:
+            continue
+        num[i] = lam * num[i] + y * f
+        den[i] = lam * den[i] + f * f
+        g = num[i] / den[i]
+        gain[i] = g_lo if g < g_lo else (g_hi if g > g_hi else g)

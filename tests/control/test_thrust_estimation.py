@@ -183,3 +183,29 @@ def test_bandwidth_is_held_on_a_weakened_vehicle(params):
     np.testing.assert_allclose(out.thrust_gain, robust.thrust_gain)
     robust.reset(state)
     assert robust.fusion.tuner.config.bandwidth_max > 1.0
+
+
+def test_kernel_matches_the_least_squares_definition(params):
+    """The compiled update equals sum lambda^(n-k) y f / sum lambda^(n-k) f^2 with the prior,
+    y from the readable ``delivered_thrust``; samples below min_thrust_n are skipped."""
+    rng = np.random.default_rng(2)
+    cfg = ThrustEstimationConfig(enabled=True, gain_min=0.01, gain_max=10.0)
+    est = ThrustGainEstimator(params, cfg)
+    sim = Simulator(params)
+    base = sim.reset()
+    lam = np.exp(-est.dt_s / cfg.time_constant_s)
+    f_hover = np.linalg.norm(params.hover_thrusts_w(), axis=1)
+    num = f_hover**2 * cfg.prior_weight_s / est.dt_s
+    den = num.copy()
+    for k in range(60):
+        rotor = rng.uniform(0.0, 6.0, (2, 4))
+        if k % 7 == 0:
+            rotor[0] = 0.1  # f = 0.4 N < min_thrust_n: UAV 1 skips this sample
+        state = base._replace(rotor_thrust_n=rotor, tension_n=rng.uniform(1, 4, 2),
+                              uav_specific_force_b=rng.normal(0, 3, (2, 3)) + [0, 0, 9])
+        y = ThrustGainEstimator.delivered_thrust(state, params.uav_mass_kg)
+        f = rotor.sum(axis=1)
+        use = f >= cfg.min_thrust_n
+        num = np.where(use, lam * num + y * f, num)
+        den = np.where(use, lam * den + f * f, den)
+        np.testing.assert_allclose(est.update(state), num / den, rtol=1e-12)
