@@ -31,6 +31,7 @@ import dataclasses
 from typing import Any, NamedTuple
 
 import numpy as np
+from numba import njit
 
 from slung_env.control.base import ControlOutput
 from slung_env.control.fusion import FusionController
@@ -39,6 +40,20 @@ from slung_env.safety import ProjectionInfo, SafetyProjector
 from slung_env.sim.state import SystemState
 
 __all__ = ["RobustFusionController", "RobustDiagnostics", "ThrustCapScaler"]
+
+_ROTOR = SystemState._fields.index("rotor_thrust_n")
+
+
+@njit(cache=True)
+def _scaled_rows(a, gain, inverse):  # pragma: no cover - numba
+    """A new array: row i of a (2, n) times gain[i] (divided by it if inverse); one compiled
+    call instead of the ~1 us per numpy operation of the per-cycle path."""
+    out = np.empty_like(a)
+    for i in range(a.shape[0]):
+        g = 1.0 / gain[i] if inverse else gain[i]
+        for j in range(a.shape[1]):
+            out[i, j] = a[i, j] * g
+    return out
 
 
 class RobustDiagnostics(NamedTuple):
@@ -133,13 +148,14 @@ class RobustFusionController:
         if self._tuner_configs is not None:
             held = min(g0, g1) < self.config.hold_bandwidth_below_gain
             self.fusion.tuner.config = self._tuner_configs[int(held)]
-        seen = state._replace(rotor_thrust_n=np.asarray(state.rotor_thrust_n)
-                              * gain[:, None])
+        seen = SystemState._make((*state[:_ROTOR], _scaled_rows(state.rotor_thrust_n, gain, False),
+                                  *state[_ROTOR + 1:]))
         out = self.fusion.compute(t, seen, reference)
-        inv = (1.0 / gain)[:, None]
-        rate = out.thrust_rate_w * inv if out.thrust_rate_w is not None else None
+        rate = (_scaled_rows(out.thrust_rate_w, gain, True) if out.thrust_rate_w is not None
+                else None)
         diag = out.diagnostics
-        return ControlOutput(out.thrust_w * inv, out.nominal_thrust_w * inv, out.ok,
+        return ControlOutput(_scaled_rows(out.thrust_w, gain, True),
+                             _scaled_rows(out.nominal_thrust_w, gain, True), out.ok,
                              out.message,
                              RobustDiagnostics(diag, getattr(diag, "projection", None), gain),
                              rate, gain if self.config.attitude_compensation else None)
