@@ -14,8 +14,8 @@ turns every command ``u_i`` into ``eta_i u_i``. Each cycle this controller
    in ``ControlOutput.thrust_gain``, so the inner loop divides its torque commands by it
    too: every rotor command is then scaled by 1 / eta_hat, as PX4 scales its mixer output
    for battery sag, and the attitude loop keeps its designed bandwidth;
-4. while some UAV's gain is below ``hold_bandwidth_below_gain`` the AT-DEA tuner may not
-   raise the DEA bandwidth above its design (it still adapts H and may lower it).
+4. caps the AT-DEA tuner's bandwidth scale at ``tuner_bandwidth_max`` (1: no gain
+   increase; it still adapts H and may lower the bandwidth).
 
 Why the uncorrected AT-DEA is fragile here (measured, docs/robustness.md): the DEA's
 cable outputs have no integral action, so a thrust shortfall on one UAV leaves a
@@ -117,11 +117,9 @@ class RobustFusionController:
             else None
         self.name = f"{fusion.name}-robust"
         tuner = fusion.tuner
-        self._tuner_configs = None
-        if tuner is not None and tuner.config.bandwidth_max > 1.0:
-            # (free, held): the tuner's own config, and the same capped at the design scale
-            self._tuner_configs = (tuner.config,
-                                   dataclasses.replace(tuner.config, bandwidth_max=1.0))
+        if tuner is not None and tuner.config.bandwidth_max > self.config.tuner_bandwidth_max:
+            tuner.config = dataclasses.replace(tuner.config,
+                                               bandwidth_max=self.config.tuner_bandwidth_max)
 
     @property
     def thrust_gain(self) -> np.ndarray:
@@ -132,8 +130,6 @@ class RobustFusionController:
         self.estimator.reset()
         if self._cap is not None:
             self._cap.set(np.ones(2))
-        if self._tuner_configs is not None:
-            self.fusion.tuner.config = self._tuner_configs[0]
         self.fusion.reset(state)
 
     def compute(self, t: float, state: SystemState, reference: Any) -> ControlOutput:
@@ -145,9 +141,6 @@ class RobustFusionController:
             s0, s1 = self._cap.scale
             if abs(c0 - s0) > 1e-3 or abs(c1 - s1) > 1e-3:
                 self._cap.set(np.array([c0, c1]))
-        if self._tuner_configs is not None:
-            held = min(g0, g1) < self.config.hold_bandwidth_below_gain
-            self.fusion.tuner.config = self._tuner_configs[int(held)]
         seen = SystemState._make((*state[:_ROTOR], _scaled_rows(state.rotor_thrust_n, gain, False),
                                   *state[_ROTOR + 1:]))
         out = self.fusion.compute(t, seen, reference)

@@ -63,6 +63,13 @@ class ThrustEstimationConfig:
         gain_min, gain_max: the estimate is clipped to [gain_min, gain_max].
         follow_thrust_limit: scale each UAV's QP thrust limit by min(eta_i, 1), so the
             projection only asks for thrust the vehicle can deliver.
+        attitude_compensation: pass eta to the inner loop (``ControlOutput.thrust_gain``),
+            which divides its torque commands by it.
+        tuner_bandwidth_max: cap of the AT-DEA tuner's bandwidth scale while estimating
+            (AT-DEA's own cap is 1.2). On the figure-eight a scale above 1 diverged under
+            several persistent disturbances once the tuner reached it (one UAV at 70 %,
+            1 m/s wind with gusts, 0.45 kg payload; docs/robustness.md), and a weakened
+            vehicle has no actuator headroom for more loop gain; H still adapts.
     """
 
     enabled: bool = False
@@ -73,7 +80,7 @@ class ThrustEstimationConfig:
     gain_max: float = 1.2
     follow_thrust_limit: bool = True
     attitude_compensation: bool = True
-    hold_bandwidth_below_gain: float = 0.9
+    tuner_bandwidth_max: float = 1.0
 
     def __post_init__(self) -> None:
         o = "ThrustEstimationConfig"
@@ -82,9 +89,9 @@ class ThrustEstimationConfig:
                 raise ValueError(f"{o}.{name} must be true or false; got {getattr(self, name)!r}")
         for name in ("time_constant_s", "prior_weight_s", "min_thrust_n", "gain_min", "gain_max"):
             _positive(o, name, getattr(self, name))
-        h = self.hold_bandwidth_below_gain
-        if not (isinstance(h, (int, float)) and 0.0 <= h <= 1.0):
-            raise ValueError(f"{o}.hold_bandwidth_below_gain must be a number in [0, 1]; "
+        h = self.tuner_bandwidth_max
+        if not (isinstance(h, (int, float)) and math.isfinite(h) and h >= 1.0):
+            raise ValueError(f"{o}.tuner_bandwidth_max must be a finite number >= 1; "
                              f"got {h!r}")
         if not self.gain_min < 1.0 < self.gain_max:
             raise ValueError(f"{o}.gain_min, gain_max must satisfy 0 < gain_min < 1 < gain_max; "

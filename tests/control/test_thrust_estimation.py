@@ -167,22 +167,27 @@ def test_robust_figure8_under_rotor_loss(params, efficiency, rmse_max_m):
     assert summary["slack_events"] == 0
 
 
-def test_bandwidth_is_held_on_a_weakened_vehicle(params):
+def test_tuner_bandwidth_is_capped(params):
     robust = make_controller("at-dea-robust", params)
-    assert robust.fusion.tuner.config.bandwidth_max > 1.0
+    plain = make_controller("at-dea", params)
+    assert plain.tuner.config.bandwidth_max > 1.0
+    assert robust.fusion.tuner.config.bandwidth_max == robust.config.tuner_bandwidth_max == 1.0
+    # a persistent error that drives AT-DEA's bandwidth up leaves the robust one at <= 1
     sim = Simulator(params, DisturbanceConfig(rotor_efficiency=(1.0, 0.8)))
     ref = make_reference("hover")
-    state = sim.reset(rng=np.random.default_rng(0), payload_pos_w=ref.sample(0.0)[0])
-    robust.reset(state)
-    dt = params.rates.control_dt_s
-    for k in range(100):
-        out = robust.compute(k * dt, state, ref)
-        state = sim.step(out.thrust_w, out.thrust_rate_w, out.thrust_gain)
-    assert robust.thrust_gain[1] < 0.85
-    assert robust.fusion.tuner.config.bandwidth_max == 1.0
+    for ctrl in (plain, robust):
+        state = sim.reset(rng=np.random.default_rng(0), payload_pos_w=ref.sample(0.0)[0]
+                          + np.array([0.3, 0.0, 0.3]))
+        ctrl.reset(state)
+        dt = params.rates.control_dt_s
+        for k in range(400):
+            out = ctrl.compute(k * dt, state, ref)
+            state = sim.step(out.thrust_w, out.thrust_rate_w, out.thrust_gain)
+    assert plain.tuner.bandwidth > 1.05
+    assert robust.fusion.tuner.bandwidth <= 1.0
     np.testing.assert_allclose(out.thrust_gain, robust.thrust_gain)
-    robust.reset(state)
-    assert robust.fusion.tuner.config.bandwidth_max > 1.0
+    with pytest.raises(ValueError, match="tuner_bandwidth_max"):
+        ThrustEstimationConfig(tuner_bandwidth_max=0.9)
 
 
 def test_kernel_matches_the_least_squares_definition(params):
