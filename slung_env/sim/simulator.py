@@ -222,7 +222,8 @@ class Simulator:
         self._rng = rng if rng is not None else np.random.default_rng()
         # The accelerometer noise has its own stream (a child of rng: spawning draws nothing
         # from rng), so enabling it leaves every other noise and gust sample unchanged.
-        self._accel_rng = self._rng.spawn(1)[0]
+        self._accel_rng = (self._rng.spawn(1)[0] if self.disturbances.noise.accelerometer_m_s2
+                           else None)  # spawning costs ~60 us: only when it is needed
         wind = self.disturbances.wind
         self._wind = WindProcess(wind, self.control_dt_s, self._rng) if wind.active else None
         d.xfrc_applied[:] = 0.0
