@@ -5,6 +5,11 @@ the control rate; each control step runs ``substeps`` physics steps, and before 
 physics step the inner loop (``slung_env.sim.inner_loop``) turns ``u`` into rotor
 commands. The state comes back as a ``SystemState``.
 
+Each UAV carries a MuJoCo accelerometer (``uav{i}/accel``, at its centre of mass): the
+state's ``uav_specific_force_b`` is its reading from the last physics step (computed by
+MuJoCo in that step's forward pass, i.e. for the state one physics step before the
+returned kinematics).
+
 Measured tension is the constraint force of each cable's tendon-limit row
 (``efc_force``), taken from the last physics step (so at most one physics step,
 1 ms by default, older than the returned kinematics).
@@ -166,6 +171,9 @@ class Simulator:
         if act_ids != list(range(8)):
             raise RuntimeError("actuator order must be uav0/thrust1..4, uav1/thrust1..4")
         self._hover_key = m.key("hover").id
+        self._accel_adr = np.array([m.sensor(f"uav{i}/accel").adr[0] for i in range(2)])
+        self._flags_sensor_on = int(m.opt.disableflags)
+        self._flags_sensor_off = self._flags_sensor_on | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
 
         uavs = params.uavs
         self._inertia = np.array([u.inertia_kg_m2 for u in uavs], dtype=float)
@@ -176,11 +184,7 @@ class Simulator:
             for u in uavs])
         self._rotor_min = np.array([u.rotor_thrust_min_n for u in uavs], dtype=float)
         self._rotor_max = np.array([u.rotor_thrust_max_n for u in uavs], dtype=float)
-        # Rotor efficiency as actuator gain: the inner loop does not see it.
-        eff = self.disturbances.rotor_efficiency
-        for i in range(2):
-            for k in range(4):
-                m.actuator_gainprm[4 * i + k, 0] = eff[i]
+        self.set_rotor_efficiency(self.disturbances.rotor_efficiency)
 
         self._yaw_ref = np.zeros(2)
         self._u = np.zeros((2, 3))
@@ -207,6 +211,7 @@ class Simulator:
         """
         m, d = self.model, self.data
         mujoco.mj_resetDataKeyframe(m, d, self._hover_key)
+        self.set_rotor_efficiency(self.disturbances.rotor_efficiency)
         if payload_pos_w is not None:
             p = np.asarray(payload_pos_w, dtype=float)
             self._check_finite("payload_pos_w", p, (3,))
@@ -215,6 +220,10 @@ class Simulator:
                 d.qpos[adr:adr + 3] += shift
         self._yaw_ref[:] = 0.0
         self._rng = rng if rng is not None else np.random.default_rng()
+        # The accelerometer noise has its own stream (a child of rng: spawning draws nothing
+        # from rng), so enabling it leaves every other noise and gust sample unchanged.
+        self._accel_rng = (self._rng.spawn(1)[0] if self.disturbances.noise.accelerometer_m_s2
+                           else None)  # spawning costs ~60 us: only when it is needed
         wind = self.disturbances.wind
         self._wind = WindProcess(wind, self.control_dt_s, self._rng) if wind.active else None
         d.xfrc_applied[:] = 0.0
@@ -226,13 +235,19 @@ class Simulator:
         return self.state()
 
     # ------------------------------------------------------------------- step
-    def step(self, thrust_w: np.ndarray, thrust_rate_w: np.ndarray | None = None) -> SystemState:
+    def step(self, thrust_w: np.ndarray, thrust_rate_w: np.ndarray | None = None,
+             thrust_gain: np.ndarray | None = None) -> SystemState:
         """Advance one control period holding the thrust command.
 
         Args:
             thrust_w: (2, 3) thrust vectors u_i, world frame (N). Must be finite.
             thrust_rate_w: optional (2, 3) du/dt (N/s) for body-rate feed-forward and
                 first-order interpolation of u across the substeps.
+            thrust_gain: optional (2,) estimated thrust gain of each UAV in (0, 2]: the
+                inner loop divides its torque commands by it (as PX4 scales its mixer
+                output for battery sag), so a weak vehicle keeps its attitude bandwidth.
+                The collective thrust is ``thrust_w`` as given (the payload layer has
+                already corrected it).
 
         Returns:
             The true state after the step (``measured_state()`` adds sensor noise).
@@ -246,6 +261,13 @@ class Simulator:
             self._du[:] = du
         else:
             self._du[:] = 0.0
+        inertia = self._inertia
+        if thrust_gain is not None:
+            gain = np.asarray(thrust_gain, dtype=float)
+            if gain.shape != (2,) or not np.all((gain > 0) & (gain <= 2)):
+                raise SimulatorError(f"thrust_gain must be two numbers in (0, 2]; got {gain!r}")
+            # tau = J (...) + w x J w is linear in J: scaling J scales the whole torque.
+            inertia = self._inertia / gain[:, None]
         m, d = self.model, self.data
         if self._wind is not None:
             d.xfrc_applied[self._body_ids, :3] = self._wind.step()
@@ -254,16 +276,36 @@ class Simulator:
         dt = self.physics_dt_s
         interpolate = thrust_rate_w is not None and self.body_rate_feedforward
         u_sub[:] = self._u
+        opt = m.opt
+        last = self.substeps - 1
         for k in range(self.substeps):
             if interpolate and k:
                 u_sub += self._du * dt
             attitude_control(qpos, qvel, self._uav_qadr, self._uav_vadr, u_sub, self._du,
-                             self._yaw_ref, self._inertia, self._k_att, self._k_rate,
+                             self._yaw_ref, inertia, self._k_att, self._k_rate,
                              self._mixer, self._rotor_min, self._rotor_max, ctrl)
+            # Sensors only in the last substep: the accelerometer needs MuJoCo's
+            # post-constraint pass, which every substep would pay (measured: 14.1k ->
+            # 7.5k control steps/s in scripts/bench_sim.py); only the last one is read.
+            opt.disableflags = self._flags_sensor_on if k == last else self._flags_sensor_off
             mujoco.mj_step(m, d)
         self._ten[:] = self._measure_tensions()
         self._check_warnings()
         return self.state()
+
+    def set_rotor_efficiency(self, efficiency: tuple[float, float] | np.ndarray) -> None:
+        """Set each UAV's rotor efficiency (thrust factor in (0, 1] on its four rotors) from
+        now on, e.g. for a mid-run failure; ``reset`` restores the configured one.
+
+        It is the actuator gain: a rotor driven to thrust t (its motor state) delivers
+        ``efficiency * t``; the inner loop does not see it.
+        """
+        eff = np.asarray(efficiency, dtype=float)
+        if eff.shape != (2,) or not np.all((eff > 0) & (eff <= 1)):
+            raise SimulatorError(f"efficiency must be two numbers in (0, 1]; got {efficiency!r}")
+        for i in range(2):
+            self.model.actuator_gainprm[4 * i:4 * i + 4, 0] = eff[i]
+        self.rotor_efficiency = eff.copy()
 
     # --------------------------------------------------------------- read-out
     def state(self) -> SystemState:
@@ -275,7 +317,10 @@ class Simulator:
             self.state_valid = False
             if self.warning is None:
                 self.warning = "non-finite simulator state"
-        return self._unpack(self._buf.copy())
+        sd = d.sensordata
+        a0, a1 = self._accel_adr
+        accel = np.array([sd[a0:a0 + 3], sd[a1:a1 + 3]])
+        return self._unpack(self._buf.copy(), accel)
 
     def measured_state(self, state: SystemState | None = None) -> SystemState:
         """The state as sensors report it: ``state`` (default: true state) plus noise."""
@@ -295,9 +340,13 @@ class Simulator:
             uav_vel_w=s.uav_vel_w + r.normal(0.0, nz.velocity_m_s, (2, 3)),
             uav_omega_b=s.uav_omega_b + r.normal(0.0, nz.body_rate_rad_s, (2, 3)),
             tension_n=np.maximum(s.tension_n + r.normal(0.0, nz.tension_n, 2), 0.0),
+            uav_specific_force_b=(s.uav_specific_force_b
+                                  + self._accel_rng.normal(0.0, nz.accelerometer_m_s2, (2, 3))
+                                  if nz.accelerometer_m_s2 and s.uav_specific_force_b is not None
+                                  else s.uav_specific_force_b),
         )
 
-    def _unpack(self, b: np.ndarray) -> SystemState:
+    def _unpack(self, b: np.ndarray, accel_b: np.ndarray) -> SystemState:
         ten = b[54:56]
         return SystemState(
             time_s=float(self.data.time),
@@ -312,6 +361,7 @@ class Simulator:
             tension_n=ten,
             slack=ten <= self.params.cables.slack_threshold_n,
             rotor_thrust_n=b[56:64].reshape(2, 4),
+            uav_specific_force_b=accel_b,
         )
 
     def _measure_tensions(self) -> np.ndarray:
