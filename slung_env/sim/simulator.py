@@ -284,9 +284,8 @@ class Simulator:
             attitude_control(qpos, qvel, self._uav_qadr, self._uav_vadr, u_sub, self._du,
                              self._yaw_ref, inertia, self._k_att, self._k_rate,
                              self._mixer, self._rotor_min, self._rotor_max, ctrl)
-            # Sensors only in the last substep: the accelerometer needs MuJoCo's
-            # post-constraint pass, which every substep would pay (measured: 14.1k ->
-            # 7.5k control steps/s in scripts/bench_sim.py); only the last one is read.
+            # Sensors only in the last substep, the only one read: the accelerometer
+            # needs MuJoCo's post-constraint pass, which every substep would otherwise pay.
             opt.disableflags = self._flags_sensor_on if k == last else self._flags_sensor_off
             mujoco.mj_step(m, d)
         self._ten[:] = self._measure_tensions()
