@@ -8,6 +8,6 @@ gust_std_m_s: [0.0, 1.5]           # gust scenarios 1.5
 gust_time_constant_s: [0.3, 1.0]   # gust scenarios 0.5
 noise_scale: [0.0, 1.5]            # times noise_unit; the noise scenario is 1.0
 noise_unit: {position_m: 0.003, velocity_m_s: 0.01, cable_dir: 0.002, cable_rate_rad_s: 0.01,
-             body_rate_rad_s: 0.01, tension_n: 0.05}
+             body_rate_rad_s: 0.01, tension_n: 0.05, accelerometer_m_s2: 0.1}
 rotor_efficiency: [0.75, 1.0]      # one random UAV; rotor-loss flies 0.85
 initial_offset_m: [0.3, 0.3, 0.3]  # half-widths (m); the hover scenario starts 0.2 off

@@ -49,7 +49,8 @@ RANDOMIZATION_CONFIG_FILE = config_file("tasks/randomization.yaml")
 
 #: Noise standard deviations of ``configs/scenarios/noise.yaml`` (a test keeps them equal).
 NOISE_SCENARIO_UNIT = NoiseConfig(position_m=0.003, velocity_m_s=0.01, cable_dir=0.002,
-                                  cable_rate_rad_s=0.01, body_rate_rad_s=0.01, tension_n=0.05)
+                                  cable_rate_rad_s=0.01, body_rate_rad_s=0.01, tension_n=0.05,
+                                  accelerometer_m_s2=0.1)
 
 _RANGES = {  # field: (lowest allowed low, highest allowed high, unit)
     "payload_mass_kg": (1e-3, 100.0, "kg"),
