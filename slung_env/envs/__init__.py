@@ -1,7 +1,8 @@
 """Gymnasium and PettingZoo environments of the dual-quadrotor slung load.
 
 ``register_envs()`` registers ``SlungLoad-v0`` with Gymnasium (idempotent; called by
-``import slung_env``). Importing this package is cheap: the env modules (MuJoCo, numba
+``import slung_env``), with the native vector env (``slung_env.vector``) as its
+``vector_entry_point``. Importing this package is cheap: the env modules (MuJoCo, numba
 kernels) load only when an env is made.
 """
 
@@ -22,4 +23,5 @@ def register_envs() -> None:
     if ENV_ID in gymnasium.registry:
         return
     gymnasium.register(id=ENV_ID, entry_point="slung_env.envs.single_agent:SlungLoadEnv",
+                       vector_entry_point="slung_env.vector.env:SlungLoadVectorEnv",
                        max_episode_steps=MAX_EPISODE_STEPS)

@@ -1,0 +1,25 @@
+"""Native vector env of the slung load on MuJoCo's threaded batch (``mujoco.batch``).
+
+``gymnasium.make_vec("SlungLoad-v0", num_envs=N, vectorization_mode="vector_entry_point")``
+returns a ``SlungLoadVectorEnv``; ``VectorSafetyProjection`` shields it, ``SB3VecEnv`` adapts
+it to stable-baselines3. The modules load MuJoCo and numba only when used.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+__all__ = ["SlungLoadVectorEnv", "VectorSafetyProjection", "SB3VecEnv"]
+
+
+def __getattr__(name: str) -> Any:
+    if name == "SlungLoadVectorEnv":
+        from slung_env.vector.env import SlungLoadVectorEnv
+        return SlungLoadVectorEnv
+    if name == "VectorSafetyProjection":
+        from slung_env.vector.safety import VectorSafetyProjection
+        return VectorSafetyProjection
+    if name == "SB3VecEnv":
+        from slung_env.vector.sb3 import SB3VecEnv
+        return SB3VecEnv
+    raise AttributeError(f"module 'slung_env.vector' has no attribute {name!r}")

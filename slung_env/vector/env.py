@@ -1,0 +1,583 @@
+"""``SlungLoadVectorEnv``: N slung-load simulations stepped together on ``mujoco.batch``.
+
+``gymnasium.make_vec("SlungLoad-v0", num_envs=N, vectorization_mode="vector_entry_point")``
+builds it. Sub-env k is ``SlungLoad-v0`` seeded with ``seed + k``: same observations,
+rewards, terminations and info (tested to 1e-9 against Gymnasium's ``SyncVectorEnv`` of
+single envs, ``tests/vector``).
+
+How a step runs (no Python per simulation unless a feature needs it, see below):
+
+1. ``kernels.check_and_clip_actions`` / ``map_thrusts``: the (N, 6) actions -> (N, 2, 3)
+   thrust commands (``u = u_hover + thrust_scale_n a``).
+2. For each of the ``substeps`` physics steps: ``kernels.inner_loop_all`` writes the rotor
+   commands of all N into the batch's bound ``ctrl`` from its bound ``qpos``/``qvel``, then
+   one ``Batch.step()`` advances all N on ``num_threads`` threads (GIL released).
+3. ``kernels.cable_tensions`` and ``kernels.read_states``: the state of all N; the batch's
+   warning counters and contact counts are compared in numpy.
+4. ``kernels.evaluate_all``: observation, reward terms, violations, cost and termination of
+   all N with the single env's ``task.evaluate``; ``kernels.sum_rewards``.
+
+Per-simulation Python runs only for: resets (``SlungLoadCore.reset`` of that sub-env, so
+domain randomisation is the single env's, then its integration state is copied into the
+batch row), wind (each sub-env's gust process draws from its own generator), sensor noise
+(likewise), command hooks (the safety projection: one QP per sub-env), a sub-env in contact
+(its tension is read from its ``efc_force``) and a sub-env whose MuJoCo warning counters rose.
+
+Each sub-env keeps a ``SlungLoadCore`` (``env.cores[k]``): it owns that sub-env's model (the
+batch runs each simulation on its core's model, so per-env payload mass and cable lengths
+are the single env's in-place edits), reference and randomisation; its own ``MjData`` is used
+for resets only.
+
+Autoreset: ``metadata["autoreset_mode"]`` is ``AutoresetMode.NEXT_STEP`` (Gymnasium's
+default) unless ``autoreset_mode="same_step"`` is passed (then ``info["final_obs"]`` /
+``info["final_info"]`` carry the end of the episode, as in ``SyncVectorEnv``; the SB3
+adapter uses this mode). ``reset(options={"reset_mask": mask})`` resets a subset.
+
+Supported: ``action_mode="thrust"`` (the default). ``"residual"`` needs a Python controller
+per sub-env and raises ``ValueError`` here (use ``vectorization_mode="sync"``).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from typing import Any
+
+import mujoco
+import mujoco.batch
+import numpy as np
+from gymnasium import spaces
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from slung_env.envs import MAX_EPISODE_STEPS
+from slung_env.envs.core import (
+    ACTION_SIZE,
+    OBS_SIZE,
+    REWARD_TERMS,
+    TERMINATION_REASONS,
+    VIOLATION_NAMES,
+    CommandHook,
+    SlungLoadCore,
+    TerminationReason,
+    _warn_unknown_options,
+)
+from slung_env.envs.task import _N_OUT, _O_ALIVE, _O_COST, _O_POS_ERR, _O_TERMS, _O_VIOL
+from slung_env.sim.simulator import _N_BUF, _tendon_limit_forces
+from slung_env.sim.state import SystemState
+from slung_env.vector import kernels as K
+
+__all__ = ["SlungLoadVectorEnv", "AUTORESET_MODES"]
+
+#: Accepted ``autoreset_mode`` values (strings or ``AutoresetMode``).
+AUTORESET_MODES = (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
+
+_INTEGRATION = mujoco.mjtState.mjSTATE_INTEGRATION
+_T_NONE = int(TerminationReason.NONE)
+_T_WARNING = int(TerminationReason.SIMULATOR_WARNING)
+_T_COLLISION = int(TerminationReason.COLLISION)
+_REASONS = np.array(TERMINATION_REASONS, dtype=object)
+_N_TERMS = len(REWARD_TERMS)
+_N_VIOL = len(VIOLATION_NAMES)
+
+
+def _autoreset_mode(value: Any) -> AutoresetMode:
+    for mode in AUTORESET_MODES:
+        if value == mode or value == mode.value or (
+                isinstance(value, str) and value.lower().replace("-", "_") ==
+                mode.name.lower()):
+            return mode
+    raise ValueError(f"autoreset_mode must be one of {[m.name.lower() for m in AUTORESET_MODES]}"
+                     f"; got {value!r}")
+
+
+def _masked(values: dict[str, Any], mask: np.ndarray) -> dict[str, Any]:
+    """Vector info of the envs in ``mask`` (Gymnasium's convention: ``_key`` masks, zeros /
+    None elsewhere), from full (N, ...) arrays and nested dicts of them."""
+    out: dict[str, Any] = {}
+    if not mask.any():
+        return out
+    full = bool(mask.all())
+    for key, v in values.items():
+        if isinstance(v, dict):
+            sub = _masked(v, mask)
+            if sub:
+                out[key] = sub
+                out[f"_{key}"] = mask.copy()
+            continue
+        arr = v.copy()
+        if not full:
+            arr[~mask] = None if arr.dtype == object else 0
+        out[key] = arr
+        out[f"_{key}"] = mask.copy()
+    return out
+
+
+class SlungLoadVectorEnv(VectorEnv):
+    """N ``SlungLoad-v0`` simulations in one ``mujoco.batch.Batch``.
+
+    Args:
+        num_envs: N >= 1.
+        num_threads: batch threads (default: the CPUs this process may use).
+        autoreset_mode: ``"next_step"`` (default) or ``"same_step"``.
+        max_episode_steps: the ``TimeLimit`` that ``gymnasium.make`` adds to the single env
+            (``make_vec`` passes the registered 13,000); an episode is truncated at the
+            earlier of it and ``episode_length_s``.
+        render_mode: only None (rendering a sub-env: ``env.cores[k].sim``).
+        **env_kwargs: the keyword arguments of ``SlungLoadEnv`` (scenario, params,
+            thrust_scale_n, reward_weights, cost_weights, termination, randomization,
+            episode_length_s), validated by the same code.
+
+    Spaces: ``single_action_space`` ``Box(-1, 1, (6,), float32)``,
+    ``single_observation_space`` ``Box(-inf, inf, (47,), float32)``; the batched spaces have
+    a leading N axis. Actions are (N, 6); a wrong shape or a non-finite element raises
+    ``ValueError`` naming the env index and the element.
+
+    Raises:
+        ValueError: bad ``num_envs`` / ``num_threads`` / ``autoreset_mode``, a
+            ``render_mode``, ``action_mode="residual"``, or any invalid env argument.
+        TypeError: unknown keyword arguments.
+    """
+
+    def __init__(self, num_envs: int = 1, *, num_threads: int | None = None,
+                 autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
+                 max_episode_steps: int | None = MAX_EPISODE_STEPS,
+                 render_mode: str | None = None, **env_kwargs: Any) -> None:
+        if not (isinstance(num_envs, (int, np.integer)) and not isinstance(num_envs, bool)
+                and num_envs >= 1):
+            raise ValueError(f"num_envs must be an integer >= 1; got {num_envs!r}")
+        if num_threads is None:
+            num_threads = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") \
+                else (os.cpu_count() or 1)
+        if not (isinstance(num_threads, (int, np.integer)) and not isinstance(num_threads, bool)
+                and num_threads >= 1):
+            raise ValueError(f"num_threads must be an integer >= 1; got {num_threads!r}")
+        if render_mode is not None:
+            raise ValueError(f"render_mode must be None for the vector env; got {render_mode!r}"
+                             " (render a sub-env through env.cores[k].sim)")
+        if max_episode_steps is not None and not (
+                isinstance(max_episode_steps, (int, np.integer)) and max_episode_steps >= 1):
+            raise ValueError(f"max_episode_steps must be an integer >= 1 or None; got "
+                             f"{max_episode_steps!r}")
+        if env_kwargs.get("action_mode", "thrust") != "thrust":
+            raise ValueError("action_mode must be 'thrust' for the native vector env; got "
+                             f"{env_kwargs['action_mode']!r} (residual mode runs a Python "
+                             "controller per env: use vectorization_mode='sync')")
+        allowed = {"scenario", "params", "action_mode", "thrust_scale_n", "residual_scale_n",
+                   "reward_weights", "cost_weights", "termination", "randomization",
+                   "episode_length_s"}
+        unknown = sorted(set(env_kwargs) - allowed)
+        if unknown:
+            raise TypeError(f"unknown keyword argument(s) {unknown}; allowed: "
+                            f"{sorted(allowed | {'num_envs', 'num_threads', 'autoreset_mode'})}")
+        n = int(num_envs)
+        self.num_envs = n
+        self.autoreset_mode = _autoreset_mode(autoreset_mode)
+        self.metadata = {"autoreset_mode": self.autoreset_mode, "render_modes": []}
+        self.render_mode = None
+        self.cores = [SlungLoadCore(**env_kwargs) for _ in range(n)]
+        core = self.cores[0]
+        self.params = core.params
+        self.dt = core.dt
+        self.max_steps = core.max_steps if max_episode_steps is None else \
+            min(core.max_steps, int(max_episode_steps))
+
+        self.single_action_space = spaces.Box(-1.0, 1.0, (ACTION_SIZE,), np.float32)
+        self.single_observation_space = spaces.Box(-np.inf, np.inf, (OBS_SIZE,), np.float32)
+        self.action_space = batch_space(self.single_action_space, n)
+        self.observation_space = batch_space(self.single_observation_space, n)
+
+        # ---------------------------------------------------------------- the batch
+        sim = core.sim
+        self._models = [c.sim.model for c in self.cores]
+        self.batch = mujoco.batch.Batch(sim.model, n, nthread=int(num_threads),
+                                        persistent=True)
+        self.batch.set_models(self._models)
+        b = self.batch
+        self._qpos, self._qvel, self._act = b.bind("qpos"), b.bind("qvel"), b.bind("act")
+        self._ctrl, self._xfrc, self._time = b.bind("ctrl"), b.bind("xfrc_applied"), \
+            b.bind("time")
+        self._qfrc_c, self._ten_j, self._ncon = (b.bind("qfrc_constraint"), b.bind("ten_J"),
+                                                 b.bind("ncon"))
+        m = sim.model
+        self._j_rowadr = np.array(m.ten_J_rowadr[:2], np.int64)
+        self._j_rownnz = np.array(m.ten_J_rownnz[:2], np.int64)
+        self._j_colind = np.array(m.ten_J_colind, np.int64)
+        tids = [m.tendon(f"cable{i}").id for i in range(2)]
+        if tids != [0, 1]:
+            raise RuntimeError("the cables must be tendons 0 and 1 (sparsity rows)")
+        self._tendon_ids = sim._tendon_ids
+        self._payload_qadr, self._payload_vadr = sim._payload_qadr, sim._payload_vadr
+        self._uav_qadr, self._uav_vadr = sim._uav_qadr, sim._uav_vadr
+        self._body_ids = sim._body_ids
+        self._inertia, self._k_att, self._k_rate = sim._inertia, sim._k_att, sim._k_rate
+        self._mixer, self._rotor_min, self._rotor_max = (sim._mixer, sim._rotor_min,
+                                                          sim._rotor_max)
+        self._substeps = sim.substeps
+        self._warn_base = np.zeros((n, len(sim.data.warning)), np.int64)
+        self._scratch = mujoco.MjData(sim.model)
+
+        # ---------------------------------------------------------------- task constants
+        self._u_hover = np.ascontiguousarray(core._u_hover, dtype=np.float64)
+        self._scale = core._scale
+        self._k = core._k
+        self._on_contact = core.termination.on_contact
+        self._ref_table = np.ascontiguousarray(
+            np.stack([core.reference.sample(s * self.dt) for s in range(core.max_steps + 1)]),
+            dtype=np.float64)
+
+        # ---------------------------------------------------------------- work arrays
+        self._buf = np.zeros((n, _N_BUF))
+        self._mbuf = self._buf  # measured state: the true one unless noise is on
+        self._noise = any(c._noise for c in self.cores)
+        if self._noise:
+            self._mbuf = np.zeros((n, _N_BUF))
+        self._state_ok = np.ones(n, dtype=np.bool_)
+        self._ten = np.zeros((n, 2))
+        self._a = np.zeros((n, ACTION_SIZE))
+        self._a_prev = np.zeros((n, ACTION_SIZE))
+        self._clip = np.zeros(n)
+        self._u = np.zeros((n, 2, 3))
+        self._du = np.zeros((n, 2, 3))
+        self._yaw = np.zeros((n, 2))
+        self._obs = np.zeros((n, OBS_SIZE), np.float32)
+        self._out = np.zeros((n, _N_OUT))
+        self._codes = np.zeros(n, np.int64)
+        self._steps = np.zeros(n, np.int64)
+        self._reward = np.zeros(n)
+        self._autoreset = np.zeros(n, dtype=np.bool_)
+        self._rngs: list[np.random.Generator] = [np.random.default_rng() for _ in range(n)]
+        self._seeds: list[int | None] = [None] * n
+        self._measured: list[SystemState | None] = [None] * n
+        self._hooks: list[list[CommandHook]] = [[] for _ in range(n)]
+        self._started = False
+
+    # ------------------------------------------------------------------ state views
+    @staticmethod
+    def _views(buf: np.ndarray) -> tuple[np.ndarray, ...]:
+        """(pos, vel, q, w, uav_pos, rot, omega_b, tension) views of an (N, 64) state buffer
+        (layout of ``Simulator._unpack``)."""
+        n = buf.shape[0]
+        return (buf[:, 0:3], buf[:, 3:6], buf[:, 6:12].reshape(n, 2, 3),
+                buf[:, 12:18].reshape(n, 2, 3), buf[:, 18:24].reshape(n, 2, 3),
+                buf[:, 30:48].reshape(n, 2, 3, 3), buf[:, 48:54].reshape(n, 2, 3),
+                buf[:, 54:56])
+
+    def _state_of(self, k: int) -> SystemState:
+        """Sub-env k's true state as the single env's ``Simulator.state()`` returns it."""
+        s = self.cores[k].sim._unpack(self._buf[k].copy())
+        return s._replace(time_s=float(self._time[k]))
+
+    # ------------------------------------------------------------------ hooks
+    def add_command_hook(self, k: int, hook: CommandHook) -> None:
+        """Install ``hook`` on sub-env k (called after the action mapping, in order)."""
+        if not callable(hook):
+            raise TypeError(f"hook must be callable; got {type(hook).__name__}")
+        self._hooks[k].append(hook)
+
+    def remove_command_hook(self, k: int, hook: CommandHook) -> None:
+        if hook in self._hooks[k]:
+            self._hooks[k].remove(hook)
+
+    # ------------------------------------------------------------------ reset
+    def reset(self, *, seed: int | Sequence[int | None] | None = None,
+              options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
+        """Reset all sub-envs (or those in ``options["reset_mask"]``).
+
+        Args:
+            seed: int s seeds sub-env k with s + k; a sequence gives one seed (or None) per
+                sub-env; None keeps each sub-env's generator (fresh ones at the first reset).
+            options: ``initial_offset_m`` ((3,) for all reset sub-envs, as the single env),
+                ``reset_mask`` ((N,) bool).
+
+        Returns:
+            (observations (N, 47) float32, vector info of the reset sub-envs).
+        """
+        options = dict(options or {})
+        mask = options.pop("reset_mask", None)
+        if mask is None:
+            mask = np.ones(self.num_envs, dtype=np.bool_)
+        else:
+            mask = np.asarray(mask)
+            if mask.shape != (self.num_envs,) or mask.dtype != np.bool_ or not mask.any():
+                raise ValueError(f"options['reset_mask'] must be a ({self.num_envs},) bool "
+                                 f"array with a True entry; got {mask!r}")
+        if seed is None:
+            seeds: list[int | None] = [None] * self.num_envs
+        elif isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+            seeds = [int(seed) + k for k in range(self.num_envs)]
+        else:
+            seeds = list(seed)
+            if len(seeds) != self.num_envs:
+                raise ValueError(f"seed must be an int, None or {self.num_envs} seeds; got "
+                                 f"{len(seeds)}")
+        _warn_unknown_options(options)
+        infos: dict[str, Any] = {}
+        ids = np.flatnonzero(mask)
+        for k in ids:
+            if seeds[k] is not None or not self._started:
+                self._rngs[k], self._seeds[k] = seeding.np_random(seeds[k])
+            obs_k, info_k = self._reset_one(int(k), options.get("initial_offset_m"))
+            self._obs[k] = obs_k
+            infos = self._add_info(infos, info_k, int(k))
+        self._started = True
+        self._finish_resets()
+        self._autoreset[ids] = False
+        return self._obs.copy(), infos
+
+    def _reset_one(self, k: int, offset: Any = None) -> tuple[np.ndarray, dict[str, Any]]:
+        core = self.cores[k]
+        obs, info = core.reset(self._rngs[k], offset)
+        mujoco.mj_getState(core.sim.model, core.sim.data, self.batch.state[k], _INTEGRATION)
+        self._warn_base[k] = self.batch.warning[k, :, 1]
+        self._a[k] = 0.0
+        self._a_prev[k] = 0.0
+        self._steps[k] = 0
+        self._measured[k] = core.measured
+        if core.randomization.physical:
+            self._models_dirty = True
+        return obs, info
+
+    def _finish_resets(self) -> None:
+        if getattr(self, "_models_dirty", False):
+            self.batch.set_models(self._models)  # edited in place: the batch re-reads them
+            self._models_dirty = False
+
+    # ------------------------------------------------------------------ step
+    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                          dict[str, Any]]:
+        """Advance every sub-env one control period (see the module docstring).
+
+        Args:
+            actions: (N, 6) world-frame actions in [-1, 1] (outside: clipped and reported).
+
+        Returns:
+            (obs (N, 47) float32, rewards (N,), terminated (N,), truncated (N,), info).
+
+        Raises:
+            ValueError: wrong shape, or a non-finite element (names env index and element).
+            RuntimeError: ``step`` before ``reset``.
+        """
+        if not self._started:
+            raise RuntimeError("call reset() before step()")
+        a_in = np.asarray(actions, dtype=np.float64)
+        if a_in.shape != (self.num_envs, ACTION_SIZE):
+            raise ValueError(f"actions must have shape ({self.num_envs}, {ACTION_SIZE}) (env, "
+                             f"element); got {a_in.shape}")
+        new_a = np.empty_like(self._a)
+        bad_env, bad_elem = K.check_and_clip_actions(a_in, new_a, self._clip)
+        if bad_env >= 0:
+            raise ValueError(f"actions[{bad_env}, {bad_elem}] (env {bad_env}, element "
+                             f"{bad_elem}) must be finite; got {a_in[bad_env, bad_elem]}")
+        resetting = self._autoreset if self.autoreset_mode == AutoresetMode.NEXT_STEP else \
+            np.zeros(self.num_envs, dtype=np.bool_)
+        any_resetting = bool(resetting.any())
+        self._a_prev[:] = self._a
+        self._a[:] = new_a
+        u = self._u
+        K.map_thrusts(self._u_hover, self._scale, self._a, u)
+
+        # command hooks (the safety projection), per sub-env
+        hook_infos: list[dict[str, Any] | None] = [None] * self.num_envs
+        hook_terms: dict[str, np.ndarray] = {}
+        if any(self._hooks):
+            for k in range(self.num_envs):
+                if resetting[k] or not self._hooks[k]:
+                    continue
+                info_k: dict[str, Any] = {}
+                for hook in self._hooks[k]:
+                    res = hook(self._measured[k], u[k])
+                    u[k] = np.asarray(res.thrust_w, dtype=np.float64).reshape(2, 3)
+                    if res.info:
+                        info_k.update(res.info)
+                    for name, value in (res.reward_terms or {}).items():
+                        hook_terms.setdefault(name, np.zeros(self.num_envs))[k] = float(value)
+                hook_infos[k] = info_k
+            if not np.isfinite(u).all():
+                k, i, j = (int(x) for x in np.argwhere(~np.isfinite(u))[0])
+                raise ValueError(f"thrust_w[{i}, {j}] of env {k} (from a command hook) must be "
+                                 f"finite; got {u[k, i, j]}")
+
+        # wind: each sub-env's gust process, from its own generator
+        for k, core in enumerate(self.cores):
+            wind = core.sim._wind
+            if wind is not None and not resetting[k]:
+                self._xfrc[k, self._body_ids, :3] = wind.step()
+
+        # physics: inner loop over all N, then one batch step, per substep
+        ids = np.flatnonzero(~resetting) if any_resetting else None
+        for _ in range(self._substeps):
+            K.inner_loop_all(self._qpos, self._qvel, self._uav_qadr, self._uav_vadr, u,
+                             self._du, self._yaw, self._inertia, self._k_att, self._k_rate,
+                             self._mixer, self._rotor_min, self._rotor_max, self._ctrl)
+            if ids is None:
+                self.batch.step()
+            elif ids.size:
+                self.batch.step(ids)
+
+        # read-out: tensions, state, warnings, contacts
+        K.cable_tensions(self._qfrc_c, self._ten_j, self._j_rowadr, self._j_rownnz,
+                         self._j_colind, self._uav_vadr, self._ten)
+        ncon = self._ncon
+        if ncon.any():
+            for k in np.flatnonzero(ncon):
+                d = self.batch.get_data(int(k), self._scratch)
+                _tendon_limit_forces(d.efc_type, d.efc_id, d.efc_force, self._tendon_ids,
+                                     self._ten[k])
+        K.read_states(self._qpos, self._qvel, self._act, self._payload_qadr,
+                      self._payload_vadr, self._uav_qadr, self._uav_vadr, self._ten, self._buf,
+                      self._state_ok)
+        warnings_k = self._simulator_warnings(resetting)
+        stepped = ~resetting
+        self._steps[stepped] += 1
+
+        # measured state (sensor noise from each sub-env's generator)
+        if self._noise:
+            self._mbuf[:] = self._buf
+        need_states = any(self._hooks) or self._noise
+        if need_states:
+            for k in range(self.num_envs):
+                if resetting[k]:
+                    continue
+                core = self.cores[k]
+                state = self._state_of(k)
+                measured = core.sim.measured_state(state) if core._noise else state
+                self._measured[k] = measured
+                if core._noise:
+                    self._write_measured(k, measured)
+
+        # task: observation, reward terms, violations, cost, termination
+        m = self._views(self._mbuf)
+        t = self._views(self._buf)
+        out = self._out
+        codes = self._codes
+        K.evaluate_all(m[0], m[1], m[2], m[3], m[5], m[6], m[7],
+                       t[0], t[1], t[2], t[4], t[5], t[7],
+                       self._ref_table, self._steps, u, self._a, self._a_prev, self._k,
+                       self._obs, out, codes)
+        none = codes == _T_NONE
+        if warnings_k:
+            for k in warnings_k:
+                if none[k]:
+                    codes[k] = _T_WARNING
+        if self._on_contact:
+            codes[none & (ncon > 0) & (codes == _T_NONE)] = _T_COLLISION
+        terminated = codes != _T_NONE
+        out[terminated, _O_ALIVE] = 0.0
+        terms = out[:, _O_TERMS:_O_TERMS + _N_TERMS]
+        extra = np.stack(list(hook_terms.values()), axis=1) if hook_terms else \
+            np.zeros((self.num_envs, 0))
+        K.sum_rewards(terms, extra, self._reward)
+        truncated = ~terminated & (self._steps >= self.max_steps)
+
+        step_values: dict[str, Any] = {
+            "reward_terms": {**{name: out[:, _O_TERMS + j].copy()
+                                for j, name in enumerate(REWARD_TERMS)}, **hook_terms},
+            "cost": out[:, _O_COST].copy(),
+            "constraint_violation": {name: out[:, _O_VIOL + j].copy()
+                                     for j, name in enumerate(VIOLATION_NAMES)},
+            "tension_n": t[7].copy(),
+            "termination_reason": _REASONS[codes],
+            "action_clipped": self._clip > 0.0,
+            "action_clip_amount": self._clip.copy(),
+            "thrust_w": u.copy(),
+            "time_s": self._steps * self.dt,
+            "position_error_m": out[:, _O_POS_ERR].copy(),
+        }
+        warn_arr = None
+        if warnings_k:
+            warn_arr = np.full(self.num_envs, None, dtype=object)
+            for k, msg in warnings_k.items():
+                warn_arr[k] = msg
+
+        obs = self._obs
+        rewards = self._reward.copy()
+        done = terminated | truncated
+        if self.autoreset_mode == AutoresetMode.NEXT_STEP:
+            infos = self._step_infos(step_values, stepped, warn_arr, hook_infos)
+            for k in np.flatnonzero(resetting):
+                obs_k, info_k = self._reset_one(int(k))
+                obs[k] = obs_k
+                rewards[k] = 0.0
+                terminated[k] = False
+                truncated[k] = False
+                infos = self._add_info(infos, info_k, int(k))
+            self._finish_resets()
+            self._autoreset = terminated | truncated
+        else:  # SAME_STEP
+            keep = ~done
+            infos = self._step_infos(step_values, keep, warn_arr, hook_infos)
+            if done.any():
+                final_info = self._step_infos(step_values, done, warn_arr, hook_infos)
+                final_obs = np.full(self.num_envs, None, dtype=object)
+                for k in np.flatnonzero(done):
+                    final_obs[k] = obs[k].copy()
+                infos["final_obs"] = final_obs
+                infos["_final_obs"] = done.copy()
+                infos["final_info"] = final_info
+                infos["_final_info"] = done.copy()
+                for k in np.flatnonzero(done):
+                    obs_k, info_k = self._reset_one(int(k))
+                    obs[k] = obs_k
+                    infos = self._add_info(infos, info_k, int(k))
+                self._finish_resets()
+        return obs.copy(), rewards, terminated, truncated, infos
+
+    def _step_infos(self, values: dict[str, Any], mask: np.ndarray,
+                    warn_arr: np.ndarray | None,
+                    hook_infos: list[dict[str, Any] | None]) -> dict[str, Any]:
+        infos = _masked(values, mask)
+        if warn_arr is not None:
+            has = mask & np.array([w is not None for w in warn_arr])
+            if has.any():
+                arr = warn_arr.copy()
+                arr[~has] = None
+                infos["simulator_warning"] = arr
+                infos["_simulator_warning"] = has
+        for k in np.flatnonzero(mask):
+            if hook_infos[k]:
+                infos = self._add_info(infos, hook_infos[k], int(k))
+        return infos
+
+    def _simulator_warnings(self, resetting: np.ndarray) -> dict[int, str]:
+        """Sub-envs whose MuJoCo warning counters rose (or whose state is non-finite), with
+        the single env's message; their baselines are updated."""
+        counts = self.batch.warning[:, :, 1]
+        changed = (counts != self._warn_base).any(axis=1) & ~resetting
+        bad = ~self._state_ok & ~resetting
+        out: dict[int, str] = {}
+        if changed.any():
+            for k in np.flatnonzero(changed):
+                names = [mujoco.mjtWarning(j).name
+                         for j in np.flatnonzero(counts[k] != self._warn_base[k])]
+                self._warn_base[k] = counts[k]
+                out[int(k)] = (f"MuJoCo warning: {', '.join(names)} at "
+                               f"t={float(self._time[k]):.3f} s")
+        if bad.any():
+            for k in np.flatnonzero(bad):
+                out.setdefault(int(k), "non-finite simulator state")
+        return out
+
+    def _write_measured(self, k: int, s: SystemState) -> None:
+        b = self._mbuf[k]
+        b[0:3] = s.payload_pos_w
+        b[3:6] = s.payload_vel_w
+        b[6:12] = s.cable_dir.ravel()
+        b[12:18] = s.cable_omega_w.ravel()
+        b[18:24] = s.uav_pos_w.ravel()
+        b[24:30] = s.uav_vel_w.ravel()
+        b[30:48] = s.uav_rot_w.ravel()
+        b[48:54] = s.uav_omega_b.ravel()
+        b[54:56] = s.tension_n
+
+    # ------------------------------------------------------------------ misc
+    @property
+    def np_random_seeds(self) -> tuple[int | None, ...]:
+        """The seed each sub-env's generator was last seeded with."""
+        return tuple(self._seeds)
+
+    def close_extras(self, **kwargs: Any) -> None:
+        self.cores = []
+        self._models = []
+
