@@ -1,0 +1,180 @@
+"""stable-baselines3 ``VecEnv`` over the native vector env (``vec_env: native`` in training).
+
+SB3 resets a finished env in the same step and hands back the last observation in
+``infos[k]["terminal_observation"]``: that is Gymnasium's ``SAME_STEP`` autoreset, so the
+adapter needs the vector env built with ``autoreset_mode="same_step"`` (``make_sb3_vec_env``
+does it). Per-env info dicts are what SB3 expects; building them is the one per-env loop of
+a step here, so ``info_keys`` can restrict them to what a trainer reads.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import gymnasium
+import numpy as np
+from gymnasium.vector import AutoresetMode
+from stable_baselines3.common.vec_env.base_vec_env import (
+    VecEnv,
+    VecEnvIndices,
+    VecEnvObs,
+    VecEnvStepReturn,
+)
+
+from slung_env.vector.env import SlungLoadVectorEnv
+
+__all__ = ["SB3VecEnv", "unbatch_info", "make_sb3_vec_env"]
+
+#: Keys of the SAME_STEP autoreset (the finished episode), not part of any sub-env's info.
+_AUTORESET_KEYS = ("final_obs", "final_info")
+
+
+def unbatch_info(info: dict[str, Any], k: int, keys: Sequence[str] | None = None
+                 ) -> dict[str, Any]:
+    """Sub-env k's info dict from a Gymnasium vector info (``_key`` masks), without the
+    autoreset entries ``final_obs`` / ``final_info``.
+
+    Args:
+        info: the vector info; k: the sub-env; keys: top-level keys to keep (None: all).
+    """
+    out: dict[str, Any] = {}
+    for key in (info if keys is None else keys):
+        if key.startswith("_") or key in _AUTORESET_KEYS or key not in info:
+            continue
+        mask = info.get(f"_{key}")
+        if mask is None or not mask[k]:
+            continue
+        v = info[key]
+        if isinstance(v, dict):
+            out[key] = unbatch_info(v, k)
+        else:
+            x = v[k]
+            out[key] = x.item() if isinstance(x, np.generic) else x
+    return out
+
+
+class SB3VecEnv(VecEnv):
+    """An SB3 ``VecEnv`` of a ``SlungLoadVectorEnv`` (optionally wrapped, e.g. shielded).
+
+    Args:
+        venv: the vector env, built with ``autoreset_mode="same_step"``.
+        info_keys: top-level info keys copied into each per-env info dict (None: all).
+        info_filter: optional function applied to each per-env info dict (e.g. a trainer's
+            ``slim_info``), after ``info_keys``.
+
+    Raises:
+        TypeError: ``venv`` is not the native slung-load vector env.
+        ValueError: its autoreset mode is not ``SAME_STEP``.
+    """
+
+    def __init__(self, venv: gymnasium.vector.VectorEnv, info_keys: Sequence[str] | None = None,
+                 info_filter: Callable[[dict[str, Any]], dict[str, Any]] | None = None) -> None:
+        base = getattr(venv, "unwrapped", venv)
+        if not isinstance(base, SlungLoadVectorEnv):
+            raise TypeError(f"SB3VecEnv adapts slung_env's native vector env; got "
+                            f"{type(venv).__name__}")
+        if base.autoreset_mode != AutoresetMode.SAME_STEP:
+            raise ValueError("SB3VecEnv needs the vector env built with autoreset_mode="
+                             f"'same_step'; got {base.autoreset_mode}")
+        self.venv = venv
+        self.base = base
+        self.info_keys = None if info_keys is None else tuple(info_keys)
+        self.info_filter = info_filter
+        self._actions: np.ndarray | None = None
+        super().__init__(base.num_envs, base.single_observation_space, base.single_action_space)
+
+    def _info(self, info: dict[str, Any], k: int) -> dict[str, Any]:
+        d = unbatch_info(info, k, self.info_keys)
+        return self.info_filter(d) if self.info_filter is not None else d
+
+    def reset(self) -> VecEnvObs:
+        seeds = self._seeds
+        options = self._options
+        if any(o != options[0] for o in options):
+            raise ValueError("SB3VecEnv: per-env reset options must be equal (the vector env "
+                             "takes one options dict)")
+        seed = None if all(s is None for s in seeds) else list(seeds)
+        obs, info = self.venv.reset(seed=seed, options=dict(options[0]) or None)
+        self.reset_infos = [self._info(info, k) for k in range(self.num_envs)]
+        self._reset_seeds()
+        self._reset_options()
+        return obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = actions
+
+    def step_wait(self) -> VecEnvStepReturn:
+        obs, rewards, terminated, truncated, info = self.venv.step(self._actions)
+        dones = terminated | truncated
+        infos: list[dict[str, Any]] = []
+        final_info = info.get("final_info", {})
+        for k in range(self.num_envs):
+            if dones[k]:
+                d = self._info(final_info, k)
+                d["terminal_observation"] = info["final_obs"][k]
+                self.reset_infos[k] = self._info(info, k)
+            else:
+                d = self._info(info, k)
+            d["TimeLimit.truncated"] = bool(truncated[k] and not terminated[k])
+            infos.append(d)
+        return obs, rewards.astype(np.float32), dones, infos
+
+    def close(self) -> None:
+        self.venv.close()
+
+    def get_attr(self, attr_name: str, indices: VecEnvIndices = None) -> list[Any]:
+        """The attribute of each sub-env's core if it has one, else of the vector env."""
+        idx = list(self._get_indices(indices))
+        if self.base.cores and hasattr(self.base.cores[0], attr_name):
+            return [getattr(self.base.cores[k], attr_name) for k in idx]
+        return [getattr(self.base, attr_name)] * len(idx)
+
+    def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        for k in self._get_indices(indices):
+            setattr(self.base.cores[k], attr_name, value)
+
+    def env_method(self, method_name: str, *method_args: Any, indices: VecEnvIndices = None,
+                   **method_kwargs: Any) -> list[Any]:
+        return [getattr(self.base.cores[k], method_name)(*method_args, **method_kwargs)
+                for k in self._get_indices(indices)]
+
+    def env_is_wrapped(self, wrapper_class: type[gymnasium.Wrapper],
+                       indices: VecEnvIndices = None) -> list[bool]:
+        return [False for _ in self._get_indices(indices)]
+
+    def get_images(self) -> Sequence[np.ndarray | None]:
+        return [None] * self.num_envs
+
+
+def make_sb3_vec_env(env_kwargs: dict[str, Any], num_envs: int, seed: int | None = None, *,
+                     shield: bool = False, shield_penalty_per_n: float = 0.0,
+                     hook_factories: Sequence[Callable[[Any], Any]] = (),
+                     num_threads: int | None = None, info_keys: Sequence[str] | None = None,
+                     info_filter: Callable[[dict[str, Any]], dict[str, Any]] | None = None
+                     ) -> SB3VecEnv:
+    """The trainers' native vec env: ``num_envs`` sub-envs, shielded if ``shield``.
+
+    Args:
+        env_kwargs: ``SlungLoad-v0`` keyword arguments.
+        num_envs: N; seed: sub-env k is seeded ``seed + k`` at the first reset.
+        shield, shield_penalty_per_n: ``VectorSafetyProjection`` and its penalty.
+        hook_factories: each is called with sub-env k's core and returns a command hook
+            installed after the shield (e.g. a hard-limit monitor).
+        num_threads: batch threads (default: all CPUs of the process).
+        info_keys, info_filter: as ``SB3VecEnv``.
+    """
+    from slung_env.vector.safety import VectorSafetyProjection
+
+    venv: Any = SlungLoadVectorEnv(num_envs, num_threads=num_threads,
+                                   autoreset_mode=AutoresetMode.SAME_STEP, **env_kwargs)
+    if shield:
+        venv = VectorSafetyProjection(venv, penalty_per_n=shield_penalty_per_n)
+    base = venv.unwrapped
+    for factory in hook_factories:
+        for k, core in enumerate(base.cores):
+            base.add_command_hook(k, factory(core))
+    out = SB3VecEnv(venv, info_keys=info_keys, info_filter=info_filter)
+    if seed is not None:
+        out.seed(seed)
+    return out
