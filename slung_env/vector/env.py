@@ -307,6 +307,7 @@ class SlungLoadVectorEnv(VectorEnv):
             seeds: list[int | None] = [None] * self.num_envs
         elif isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
             seeds = [int(seed) + k for k in range(self.num_envs)]
+            super().reset(seed=int(seed))  # the vector env's own np_random (unused here)
         else:
             seeds = list(seed)
             if len(seeds) != self.num_envs:
