@@ -11,17 +11,29 @@ Measures env steps/s (median over repeats) of
   dea-nominal, at-dea, ...); ``residual_steps_per_s`` is the env's default base (the best
   registered one that can be built), whose own cost is included,
 - ``multi_agent``: the PettingZoo parallel env,
+- ``vector``: the native vector env (``gymnasium.make_vec(..., vectorization_mode=
+  "vector_entry_point")``, N = 16 sub-envs, ``mujoco.batch`` on all CPUs), raw and shielded
+  (``VectorSafetyProjection``), in env steps/s summed over the sub-envs;
+  ``vector_speedup`` = vector / raw. Raw and vector are timed in alternating rounds of
+  the same run (the machine may be shared: a load change then hits both alike); the vector
+  figure includes its autoresets (it resets inside ``step``), the raw one does not;
+  ``vector_scaling`` gives N = 1..64 on 1 thread and on all threads, and
+  ``vector_physics_thread_ratio`` the batch physics alone (``Batch.step``, N = 16) on all
+  threads over 1 thread,
 
 plus ``reset()`` times (plain, and with payload-mass / cable-length randomisation, which
 edits the compiled model in place). Actions are drawn up front from a seeded generator,
 so the figures are env cost only; episodes that end are reset outside the timed steps
 (``*_with_resets`` includes them). Never asserted in tests (SPEC 11).
+
+``--only vector`` runs just raw, the vector figures and the scaling table.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import statistics
 import time
@@ -39,6 +51,131 @@ from slung_env.wrappers import SafetyProjection
 
 TARGETS = {"raw_steps_per_s": 6000.0, "shielded_steps_per_s": 4000.0,
            "residual_steps_per_s": 3000.0}
+#: Issue 12: vector / raw on this 2-core machine.
+VECTOR_SPEEDUP_TARGET = 2.5
+VECTOR_N = 16
+SCALING_N = (1, 2, 4, 8, 16, 32, 64)
+
+
+def _cpus() -> int:
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else \
+        (os.cpu_count() or 1)
+
+
+def _make_vector(n: int, threads: int | None = None, shield: bool = False) -> Any:
+    from slung_env.vector.safety import VectorSafetyProjection
+    env = gym.make_vec("SlungLoad-v0", num_envs=n, vectorization_mode="vector_entry_point",
+                       num_threads=threads)
+    return VectorSafetyProjection(env) if shield else env
+
+
+class _SingleChunks:
+    """A single env timed in chunks of ``steps`` random-action steps (resets untimed)."""
+
+    def __init__(self, env: gym.Env, seed: int = 0) -> None:
+        self.env = env
+        self.rng = np.random.default_rng(seed)
+        self.shape = env.action_space.shape
+        env.reset(seed=seed)
+        for _ in range(50):  # warm-up: numba dispatch, solver set-up
+            env.step(self.rng.uniform(-1, 1, self.shape).astype(np.float32))
+
+    def rate(self, steps: int) -> float:
+        env = self.env
+        actions = self.rng.uniform(-1, 1, (steps, *self.shape)).astype(np.float32)
+        step_time = 0.0
+        for k in range(steps):
+            t0 = time.perf_counter()
+            _, _, terminated, truncated, _ = env.step(actions[k])
+            step_time += time.perf_counter() - t0
+            if terminated or truncated:
+                env.reset()
+        return steps / step_time
+
+
+class _VectorChunks:
+    """A vector env timed in chunks; env steps/s summed over its sub-envs (autoresets
+    included, they happen inside ``step``)."""
+
+    def __init__(self, env: Any, seed: int = 0) -> None:
+        self.env = env
+        self.rng = np.random.default_rng(seed)
+        self.shape = env.action_space.shape
+        env.reset(seed=seed)
+        for _ in range(20):
+            env.step(self.rng.uniform(-1, 1, self.shape).astype(np.float32))
+
+    def rate(self, env_steps: int) -> float:
+        n = self.shape[0]
+        steps = max(1, env_steps // n)
+        actions = self.rng.uniform(-1, 1, (steps, *self.shape)).astype(np.float32)
+        t0 = time.perf_counter()
+        for k in range(steps):
+            self.env.step(actions[k])
+        return steps * n / (time.perf_counter() - t0)
+
+
+def _physics_thread_ratio(n: int, repeats: int, calls: int = 200) -> dict[str, float]:
+    """``Batch.step`` alone on N sims (hover keyframe): all threads vs 1 thread."""
+    import mujoco
+    import mujoco.batch
+
+    from slung_env.model.params import SystemParams
+    from slung_env.sim.simulator import Simulator
+    sim = Simulator(SystemParams())
+    row = np.empty(mujoco.mj_stateSize(sim.model, mujoco.mjtState.mjSTATE_INTEGRATION))
+    mujoco.mj_getState(sim.model, sim.data, row, mujoco.mjtState.mjSTATE_INTEGRATION)
+    batches = {}
+    for threads in (1, _cpus()):
+        b = mujoco.batch.Batch(sim.model, n, nthread=threads, persistent=True)
+        b.state[:] = row
+        b.step()
+        batches[threads] = b
+    rates: dict[int, list[float]] = {t: [] for t in batches}
+    for _ in range(repeats):
+        for threads, b in batches.items():
+            b.state[:] = row
+            t0 = time.perf_counter()
+            for _ in range(calls):
+                b.step()
+            rates[threads].append(n * calls / (time.perf_counter() - t0))
+    med = {t: statistics.median(r) for t, r in rates.items()}
+    return {"mj_steps_per_s_1_thread": med[1], f"mj_steps_per_s_{_cpus()}_threads": med[_cpus()],
+            "ratio": med[_cpus()] / med[1]}
+
+
+def bench_vector(steps: int, repeats: int, scaling: bool = True) -> dict[str, Any]:
+    """Raw single env and the native vector env (N = 16, all CPUs), alternating rounds."""
+    out: dict[str, Any] = {}
+    single = _SingleChunks(gym.make("SlungLoad-v0"))
+    vec = _VectorChunks(_make_vector(VECTOR_N))
+    shielded = _VectorChunks(_make_vector(VECTOR_N, shield=True))
+    raw, vr, vs = [], [], []
+    for _ in range(repeats):
+        raw.append(single.rate(steps))
+        vr.append(vec.rate(steps))
+        vs.append(shielded.rate(steps // 2))
+    out["raw_steps_per_s"] = statistics.median(raw)
+    out["vector_steps_per_s"] = statistics.median(vr)
+    out["vector_shielded_steps_per_s"] = statistics.median(vs)
+    out["vector_speedup"] = out["vector_steps_per_s"] / out["raw_steps_per_s"]
+    out["vector_speedup_per_round"] = [v / r for v, r in zip(vr, raw, strict=True)]
+    out["vector_num_envs"] = VECTOR_N
+    out["vector_threads"] = _cpus()
+    out["vector_all_runs"] = {"raw": raw, "vector": vr, "vector_shielded": vs}
+    out["vector_physics_thread_ratio"] = _physics_thread_ratio(VECTOR_N, repeats)
+    if scaling:
+        table: dict[str, dict[str, float]] = {}
+        for threads in sorted({1, _cpus()}):
+            row = {}
+            for n in SCALING_N:
+                env = _VectorChunks(_make_vector(n, threads))
+                row[str(n)] = statistics.median(env.rate(steps) for _ in range(max(1, repeats
+                                                                                   // 2)))
+                env.env.close()
+            table[f"{threads}_threads"] = row
+        out["vector_scaling"] = table
+    return out
 
 
 def _time_gym(make: Callable[[], gym.Env], steps: int, repeats: int, seed: int = 0
@@ -108,10 +245,16 @@ def _time_resets(make: Callable[[], gym.Env], n: int = 2000) -> float:
     return 1e3 * statistics.median(times)
 
 
-def bench(steps: int, repeats: int) -> dict[str, Any]:
+def bench(steps: int, repeats: int, only: str | None = None) -> dict[str, Any]:
     out: dict[str, Any] = {}
+    out.update(bench_vector(steps, repeats))
+    if only == "vector":
+        out.update(steps=steps, repeats=repeats, python=platform.python_version(),
+                   machine=platform.machine(), targets={"vector_speedup":
+                                                        VECTOR_SPEEDUP_TARGET})
+        return out
     raw = _time_gym(lambda: gym.make("SlungLoad-v0"), steps, repeats)
-    out["raw_steps_per_s"] = raw["steps_per_s"]
+    out["raw_steps_per_s_separate_run"] = raw["steps_per_s"]
     shielded = _time_gym(lambda: SafetyProjection(gym.make("SlungLoad-v0")), steps, repeats)
     out["shielded_steps_per_s"] = shielded["steps_per_s"]
     shielded_daqp = _time_gym(lambda: SafetyProjection(gym.make("SlungLoad-v0"),
@@ -164,12 +307,26 @@ def bench(steps: int, repeats: int) -> dict[str, Any]:
     out["shielded_steps_per_s_with_resets"] = shielded["steps_per_s_with_resets"]
     out["all_runs"] = {"raw": raw["all_runs_steps_per_s"],
                        "shielded": shielded["all_runs_steps_per_s"]}
-    out["targets"] = TARGETS
+    out["targets"] = {**TARGETS, "vector_speedup": VECTOR_SPEEDUP_TARGET}
     out["steps"] = steps
     out["repeats"] = repeats
     out["python"] = platform.python_version()
     out["machine"] = platform.machine()
     return out
+
+
+def _print_vector(r: dict[str, Any]) -> None:
+    print(f"{'raw_steps_per_s':24s} {r['raw_steps_per_s']:>8,.0f}  (alternating with vector)")
+    print(f"{'vector_steps_per_s':24s} {r['vector_steps_per_s']:>8,.0f}  "
+          f"(N = {r['vector_num_envs']}, {r['vector_threads']} threads)")
+    print(f"{'vector_shielded':24s} {r['vector_shielded_steps_per_s']:>8,.0f}")
+    print(f"{'vector_speedup':24s} {r['vector_speedup']:>8.2f}  (target >= "
+          f"{VECTOR_SPEEDUP_TARGET}; per round "
+          + ", ".join(f"{x:.2f}" for x in r["vector_speedup_per_round"]) + ")")
+    p = r["vector_physics_thread_ratio"]
+    print(f"{'batch physics threads':24s} {p['ratio']:>8.2f}  (all threads / 1 thread)")
+    for threads, row in r.get("vector_scaling", {}).items():
+        print(f"  {threads:10s} " + "  ".join(f"N={n}: {v:,.0f}" for n, v in row.items()))
 
 
 def main() -> None:
@@ -178,8 +335,16 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=4000)
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--json", type=str, default=None, help="write the figures to this file")
+    ap.add_argument("--only", choices=["vector"], default=None,
+                    help="only raw, the vector env and its scaling")
     args = ap.parse_args()
-    r = bench(args.steps, args.repeats)
+    r = bench(args.steps, args.repeats, args.only)
+    _print_vector(r)
+    if args.only == "vector":
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(r, f, indent=2)
+        return
     for key, target in TARGETS.items():
         v = r[key]
         shown = "n/a" if v is None else f"{v:,.0f}"

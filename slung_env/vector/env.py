@@ -106,8 +106,10 @@ def _masked(values: dict[str, Any], mask: np.ndarray) -> dict[str, Any]:
                 out[key] = sub
                 out[f"_{key}"] = mask.copy()
             continue
-        arr = v.copy()
-        if not full:
+        if full:  # the values are fresh arrays of this step: no copy needed
+            arr = v
+        else:
+            arr = v.copy()
             arr[~mask] = None if arr.dtype == object else 0
         out[key] = arr
         out[f"_{key}"] = mask.copy()
@@ -252,6 +254,10 @@ class SlungLoadVectorEnv(VectorEnv):
         self._measured: list[SystemState | None] = [None] * n
         self._hooks: list[list[CommandHook]] = [[] for _ in range(n)]
         self._started = False
+        self._has_hooks = False
+        self._wind_envs: list[int] = []  # sub-envs whose episode has a wind process
+        self._tviews = self._views(self._buf)
+        self._mviews = self._views(self._mbuf)
 
     # ------------------------------------------------------------------ state views
     @staticmethod
@@ -275,10 +281,12 @@ class SlungLoadVectorEnv(VectorEnv):
         if not callable(hook):
             raise TypeError(f"hook must be callable; got {type(hook).__name__}")
         self._hooks[k].append(hook)
+        self._has_hooks = True
 
     def remove_command_hook(self, k: int, hook: CommandHook) -> None:
         if hook in self._hooks[k]:
             self._hooks[k].remove(hook)
+        self._has_hooks = any(self._hooks)
 
     # ------------------------------------------------------------------ reset
     def reset(self, *, seed: int | Sequence[int | None] | None = None,
@@ -338,6 +346,9 @@ class SlungLoadVectorEnv(VectorEnv):
         self._measured[k] = core.measured
         if core.randomization.physical:
             self._models_dirty = True
+        has_wind = core.sim._wind is not None
+        if has_wind != (k in self._wind_envs):
+            self._wind_envs = sorted(set(self._wind_envs) ^ {k})
         return obs, info
 
     def _finish_resets(self) -> None:
@@ -382,7 +393,7 @@ class SlungLoadVectorEnv(VectorEnv):
         # command hooks (the safety projection), per sub-env
         hook_infos: list[dict[str, Any] | None] = [None] * self.num_envs
         hook_terms: dict[str, np.ndarray] = {}
-        if any(self._hooks):
+        if self._has_hooks:
             for k in range(self.num_envs):
                 if resetting[k] or not self._hooks[k]:
                     continue
@@ -401,10 +412,9 @@ class SlungLoadVectorEnv(VectorEnv):
                                  f"finite; got {u[k, i, j]}")
 
         # wind: each sub-env's gust process, from its own generator
-        for k, core in enumerate(self.cores):
-            wind = core.sim._wind
-            if wind is not None and not resetting[k]:
-                self._xfrc[k, self._body_ids, :3] = wind.step()
+        for k in self._wind_envs:
+            if not resetting[k]:
+                self._xfrc[k, self._body_ids, :3] = self.cores[k].sim._wind.step()
 
         # physics: inner loop over all N, then one batch step, per substep
         ids = np.flatnonzero(~resetting) if any_resetting else None
@@ -436,7 +446,7 @@ class SlungLoadVectorEnv(VectorEnv):
         # measured state (sensor noise from each sub-env's generator)
         if self._noise:
             self._mbuf[:] = self._buf
-        need_states = any(self._hooks) or self._noise
+        need_states = self._has_hooks or self._noise
         if need_states:
             for k in range(self.num_envs):
                 if resetting[k]:
@@ -449,8 +459,8 @@ class SlungLoadVectorEnv(VectorEnv):
                     self._write_measured(k, measured)
 
         # task: observation, reward terms, violations, cost, termination
-        m = self._views(self._mbuf)
-        t = self._views(self._buf)
+        m = self._mviews
+        t = self._tviews
         out = self._out
         codes = self._codes
         K.evaluate_all(m[0], m[1], m[2], m[3], m[5], m[6], m[7],
@@ -472,11 +482,12 @@ class SlungLoadVectorEnv(VectorEnv):
         K.sum_rewards(terms, extra, self._reward)
         truncated = ~terminated & (self._steps >= self.max_steps)
 
+        cols = out.T.copy()  # one fresh array; each info entry is a row of it
         step_values: dict[str, Any] = {
-            "reward_terms": {**{name: out[:, _O_TERMS + j].copy()
+            "reward_terms": {**{name: cols[_O_TERMS + j]
                                 for j, name in enumerate(REWARD_TERMS)}, **hook_terms},
-            "cost": out[:, _O_COST].copy(),
-            "constraint_violation": {name: out[:, _O_VIOL + j].copy()
+            "cost": cols[_O_COST],
+            "constraint_violation": {name: cols[_O_VIOL + j]
                                      for j, name in enumerate(VIOLATION_NAMES)},
             "tension_n": t[7].copy(),
             "termination_reason": _REASONS[codes],
@@ -484,7 +495,7 @@ class SlungLoadVectorEnv(VectorEnv):
             "action_clip_amount": self._clip.copy(),
             "thrust_w": u.copy(),
             "time_s": self._steps * self.dt,
-            "position_error_m": out[:, _O_POS_ERR].copy(),
+            "position_error_m": cols[_O_POS_ERR],
         }
         warn_arr = None
         if warnings_k:
@@ -544,10 +555,12 @@ class SlungLoadVectorEnv(VectorEnv):
     def _simulator_warnings(self, resetting: np.ndarray) -> dict[int, str]:
         """Sub-envs whose MuJoCo warning counters rose (or whose state is non-finite), with
         the single env's message; their baselines are updated."""
+        out: dict[int, str] = {}
+        if not K.any_warning(self.batch.warning, self._warn_base, self._state_ok, resetting):
+            return out
         counts = self.batch.warning[:, :, 1]
         changed = (counts != self._warn_base).any(axis=1) & ~resetting
         bad = ~self._state_ok & ~resetting
-        out: dict[int, str] = {}
         if changed.any():
             for k in np.flatnonzero(changed):
                 names = [mujoco.mjtWarning(j).name

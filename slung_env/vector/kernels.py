@@ -23,7 +23,7 @@ from slung_env.sim.inner_loop import attitude_control
 from slung_env.sim.simulator import _read_state
 
 __all__ = ["check_and_clip_actions", "map_thrusts", "inner_loop_all", "cable_tensions",
-           "read_states", "evaluate_all", "sum_rewards"]
+           "read_states", "evaluate_all", "sum_rewards", "any_warning"]
 
 
 @njit(cache=True)
@@ -146,3 +146,19 @@ def sum_rewards(terms, extra, reward):  # pragma: no cover - numba
             r += extra[e, j]
         reward[e] = r
 
+
+
+@njit(cache=True)
+def any_warning(warning, base, state_ok, skip):  # pragma: no cover - numba
+    """True if a simulation not in ``skip`` (N,) has a MuJoCo warning count (``warning``
+    (N, nwarning, 2): lastinfo, number) above its baseline ``base`` (N, nwarning) or a
+    non-finite state (``state_ok`` False)."""
+    for k in range(warning.shape[0]):
+        if skip[k]:
+            continue
+        if not state_ok[k]:
+            return True
+        for j in range(warning.shape[1]):
+            if warning[k, j, 1] != base[k, j]:
+                return True
+    return False
