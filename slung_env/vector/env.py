@@ -7,15 +7,15 @@ single envs, ``tests/vector``).
 
 How a step runs (no Python per simulation unless a feature needs it, see below):
 
-1. ``kernels.check_and_clip_actions`` / ``map_thrusts``: the (N, 6) actions -> (N, 2, 3)
-   thrust commands (``u = u_hover + thrust_scale_n a``).
+1. ``kernels.prepare_actions``: the (N, 6) actions -> (N, 2, 3) thrust commands
+   (``u = u_hover + thrust_scale_n a``), after checking all of them.
 2. For each of the ``substeps`` physics steps: ``kernels.inner_loop_all`` writes the rotor
    commands of all N into the batch's bound ``ctrl`` from its bound ``qpos``/``qvel``, then
    one ``Batch.step()`` advances all N on ``num_threads`` threads (GIL released).
-3. ``kernels.cable_tensions`` and ``kernels.read_states``: the state of all N; the batch's
-   warning counters and contact counts are compared in numpy.
-4. ``kernels.evaluate_all``: observation, reward terms, violations, cost and termination of
-   all N with the single env's ``task.evaluate``; ``kernels.sum_rewards``.
+3. ``kernels.read_all``: cable tensions and the state of all N; ``kernels.any_warning``
+   compares the batch's MuJoCo warning counters with their values at reset.
+4. ``kernels.evaluate_all``: observation, reward terms, violations, cost, termination,
+   reward and truncation of all N with the single env's ``task.evaluate``.
 
 Per-simulation Python runs only for: resets (``SlungLoadCore.reset`` of that sub-env, so
 domain randomisation is the single env's, then its integration state is copied into the
@@ -60,7 +60,6 @@ from slung_env.envs.core import (
     VIOLATION_NAMES,
     CommandHook,
     SlungLoadCore,
-    TerminationReason,
     _warn_unknown_options,
 )
 from slung_env.envs.task import _N_OUT, _O_ALIVE, _O_COST, _O_POS_ERR, _O_TERMS, _O_VIOL
@@ -74,12 +73,8 @@ __all__ = ["SlungLoadVectorEnv", "AUTORESET_MODES"]
 AUTORESET_MODES = (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
 
 _INTEGRATION = mujoco.mjtState.mjSTATE_INTEGRATION
-_T_NONE = int(TerminationReason.NONE)
-_T_WARNING = int(TerminationReason.SIMULATOR_WARNING)
-_T_COLLISION = int(TerminationReason.COLLISION)
 _REASONS = np.array(TERMINATION_REASONS, dtype=object)
 _N_TERMS = len(REWARD_TERMS)
-_N_VIOL = len(VIOLATION_NAMES)
 
 
 def _autoreset_mode(value: Any) -> AutoresetMode:
@@ -255,6 +250,8 @@ class SlungLoadVectorEnv(VectorEnv):
         self._hooks: list[list[CommandHook]] = [[] for _ in range(n)]
         self._started = False
         self._has_hooks = False
+        self._no_reset = np.zeros(n, dtype=np.bool_)  # read-only "none" mask
+        self._no_extra = np.zeros((n, 0))
         self._wind_envs: list[int] = []  # sub-envs whose episode has a wind process
         self._tviews = self._views(self._buf)
         self._mviews = self._views(self._mbuf)
@@ -377,18 +374,15 @@ class SlungLoadVectorEnv(VectorEnv):
         if a_in.shape != (self.num_envs, ACTION_SIZE):
             raise ValueError(f"actions must have shape ({self.num_envs}, {ACTION_SIZE}) (env, "
                              f"element); got {a_in.shape}")
-        new_a = np.empty_like(self._a)
-        bad_env, bad_elem = K.check_and_clip_actions(a_in, new_a, self._clip)
+        u = self._u
+        bad_env, bad_elem = K.prepare_actions(a_in, self._a, self._a_prev, self._clip,
+                                              self._u_hover, self._scale, u)
         if bad_env >= 0:
             raise ValueError(f"actions[{bad_env}, {bad_elem}] (env {bad_env}, element "
                              f"{bad_elem}) must be finite; got {a_in[bad_env, bad_elem]}")
         resetting = self._autoreset if self.autoreset_mode == AutoresetMode.NEXT_STEP else \
-            np.zeros(self.num_envs, dtype=np.bool_)
+            self._no_reset
         any_resetting = bool(resetting.any())
-        self._a_prev[:] = self._a
-        self._a[:] = new_a
-        u = self._u
-        K.map_thrusts(self._u_hover, self._scale, self._a, u)
 
         # command hooks (the safety projection), per sub-env
         hook_infos: list[dict[str, Any] | None] = [None] * self.num_envs
@@ -428,20 +422,25 @@ class SlungLoadVectorEnv(VectorEnv):
                 self.batch.step(ids)
 
         # read-out: tensions, state, warnings, contacts
-        K.cable_tensions(self._qfrc_c, self._ten_j, self._j_rowadr, self._j_rownnz,
-                         self._j_colind, self._uav_vadr, self._ten)
         ncon = self._ncon
-        if ncon.any():
+        if K.read_all(self._qpos, self._qvel, self._act, self._qfrc_c, self._ten_j,
+                      self._j_rowadr, self._j_rownnz, self._j_colind, self._payload_qadr,
+                      self._payload_vadr, self._uav_qadr, self._uav_vadr, ncon, self._ten,
+                      self._buf, self._state_ok):
+            # contacts add constraint rows on the UAVs: read those tensions from efc_force
             for k in np.flatnonzero(ncon):
                 d = self.batch.get_data(int(k), self._scratch)
                 _tendon_limit_forces(d.efc_type, d.efc_id, d.efc_force, self._tendon_ids,
                                      self._ten[k])
-        K.read_states(self._qpos, self._qvel, self._act, self._payload_qadr,
-                      self._payload_vadr, self._uav_qadr, self._uav_vadr, self._ten, self._buf,
-                      self._state_ok)
+            K.read_states(self._qpos, self._qvel, self._act, self._payload_qadr,
+                          self._payload_vadr, self._uav_qadr, self._uav_vadr, self._ten,
+                          self._buf, self._state_ok)
         warnings_k = self._simulator_warnings(resetting)
+        warned = self._no_reset
+        if warnings_k:
+            warned = np.zeros(self.num_envs, dtype=np.bool_)
+            warned[list(warnings_k)] = True
         stepped = ~resetting
-        self._steps[stepped] += 1
 
         # measured state (sensor noise from each sub-env's generator)
         if self._noise:
@@ -463,24 +462,15 @@ class SlungLoadVectorEnv(VectorEnv):
         t = self._tviews
         out = self._out
         codes = self._codes
+        extra = np.stack(list(hook_terms.values()), axis=1) if hook_terms else self._no_extra
+        terminated = np.zeros(self.num_envs, dtype=np.bool_)
+        truncated = np.zeros(self.num_envs, dtype=np.bool_)
         K.evaluate_all(m[0], m[1], m[2], m[3], m[5], m[6], m[7],
                        t[0], t[1], t[2], t[4], t[5], t[7],
                        self._ref_table, self._steps, u, self._a, self._a_prev, self._k,
-                       self._obs, out, codes)
-        none = codes == _T_NONE
-        if warnings_k:
-            for k in warnings_k:
-                if none[k]:
-                    codes[k] = _T_WARNING
-        if self._on_contact:
-            codes[none & (ncon > 0) & (codes == _T_NONE)] = _T_COLLISION
-        terminated = codes != _T_NONE
-        out[terminated, _O_ALIVE] = 0.0
-        terms = out[:, _O_TERMS:_O_TERMS + _N_TERMS]
-        extra = np.stack(list(hook_terms.values()), axis=1) if hook_terms else \
-            np.zeros((self.num_envs, 0))
-        K.sum_rewards(terms, extra, self._reward)
-        truncated = ~terminated & (self._steps >= self.max_steps)
+                       self._obs, out, codes, resetting, warned, ncon, self._on_contact,
+                       _O_ALIVE, _O_TERMS, _N_TERMS, extra, self.max_steps, self._reward,
+                       terminated, truncated)
 
         cols = out.T.copy()  # one fresh array; each info entry is a row of it
         step_values: dict[str, Any] = {

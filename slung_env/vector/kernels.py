@@ -3,10 +3,12 @@
 No physics or task formula is written here: the loops call ``inner_loop.attitude_control``
 (the inner attitude loop), ``simulator._read_state`` (state read-out), ``actions.clip_action``
 / ``actions.map_thrust`` (action mapping) and ``task.evaluate`` (observation, reward terms,
-violations, cost, termination) once per simulation, so sub-env k computes exactly what the
-single env computes. The only new arithmetic is ``cable_tensions``, which recovers the
-tendon-limit force from joint-space quantities the batch can export (the ``efc_*`` arena
-cannot be bound).
+violations, cost, termination) once per simulation, and repeat ``SlungLoadCore.step``'s few
+lines after ``evaluate`` (warning / contact codes, alive bonus, reward sum) in its order, so
+sub-env k computes exactly what the single env computes. A step makes 3 + substeps kernel
+calls (``prepare_actions``, ``inner_loop_all`` per substep, ``read_all``, ``evaluate_all``).
+The only new arithmetic is ``cable_tensions``, which recovers the tendon-limit force from
+joint-space quantities the batch can export (the ``efc_*`` arena cannot be bound).
 
 Array conventions: a leading axis of N simulations; float64 unless stated.
 """
@@ -19,38 +21,16 @@ from numba import njit
 
 from slung_env.envs.actions import clip_action, map_thrust
 from slung_env.envs.task import evaluate
+from slung_env.envs.termination import TerminationReason
 from slung_env.sim.inner_loop import attitude_control
 from slung_env.sim.simulator import _read_state
 
-__all__ = ["check_and_clip_actions", "map_thrusts", "inner_loop_all", "cable_tensions",
-           "read_states", "evaluate_all", "sum_rewards", "any_warning"]
+__all__ = ["prepare_actions", "inner_loop_all",
+           "cable_tensions", "read_states", "read_all", "evaluate_all", "any_warning"]
 
-
-@njit(cache=True)
-def check_and_clip_actions(a_in, a_out, clip_out):  # pragma: no cover - numba
-    """Clip (N, 6) actions into ``a_out`` and their clip amounts into ``clip_out`` (N,).
-
-    Every row is checked before any is written, so a bad batch leaves ``a_out`` untouched.
-
-    Returns:
-        (env index, element index) of the first non-finite entry, or (-1, -1).
-    """
-    n = a_in.shape[0]
-    for k in range(n):
-        for j in range(a_in.shape[1]):
-            if not math.isfinite(a_in[k, j]):
-                return k, j
-    for k in range(n):
-        _, clip = clip_action(a_in[k], a_out[k])
-        clip_out[k] = clip
-    return -1, -1
-
-
-@njit(cache=True)
-def map_thrusts(u_base, scale, a, u_out):  # pragma: no cover - numba
-    """u_k = u_base + scale a_k for all N: u_base (2, 3), a (N, 6), u_out (N, 2, 3) (N)."""
-    for k in range(a.shape[0]):
-        map_thrust(u_base, scale, a[k], u_out[k])
+_T_NONE = int(TerminationReason.NONE)
+_T_WARNING = int(TerminationReason.SIMULATOR_WARNING)
+_T_COLLISION = int(TerminationReason.COLLISION)
 
 
 @njit(cache=True)
@@ -115,37 +95,90 @@ def read_states(qpos, qvel, act, payload_qadr, payload_vadr, uav_qadr, uav_vadr,
 @njit(cache=True)
 def evaluate_all(m_pos, m_vel, m_q, m_w, m_rot, m_omb, m_ten,
                  t_pos, t_vel, t_q, t_uav, t_rot, t_ten,
-                 ref_table, steps, u, a, a_prev, k, obs, out, codes):  # pragma: no cover
-    """``task.evaluate`` of every simulation.
+                 ref_table, steps, u, a, a_prev, k, obs, out, codes,
+                 skip, warned, ncon, on_contact, o_alive, o_terms, n_terms, extra, max_steps,
+                 reward, terminated, truncated):  # pragma: no cover - numba
+    """The single env's end of a step for every simulation not in ``skip``.
+
+    Per simulation: step count + 1, ``task.evaluate``, then as ``SlungLoadCore.step``: a
+    MuJoCo warning (``warned``) and then a contact (``ncon`` > 0, if ``on_contact``) end a
+    running episode; no alive bonus on a terminating step; reward = the terms in order
+    from 0.0, then the hook terms ``extra`` (N, m), as Python's ``sum`` over the single
+    env's term dict (so the float is the same bit for bit); truncated at ``max_steps``.
 
     Args:
         m_*, t_*: measured and true state blocks with a leading N axis (as ``evaluate``).
-        ref_table: (S + 1, 5, 3) reference derivatives at step s; steps: (N,) int64 step of
-            each simulation (its row of ``ref_table``).
+        ref_table: (S + 1, 5, 3) reference derivatives at step s; steps: (N,) int64 steps.
         u: (N, 2, 3) applied commands; a, a_prev: (N, 6); k: the task constants.
         obs: (N, OBS_SIZE) float32; out: (N, TASK_OUT.size); codes: (N,) int64 outputs.
+        skip, warned: (N,) bool; ncon: (N,) contact counts; o_alive, o_terms, n_terms: where
+            the alive term and the reward terms are in ``out``.
+        reward, terminated, truncated: (N,) outputs.
     """
     for e in range(m_pos.shape[0]):
-        codes[e] = evaluate(m_pos[e], m_vel[e], m_q[e], m_w[e], m_rot[e], m_omb[e], m_ten[e],
-                            t_pos[e], t_vel[e], t_q[e], t_uav[e], t_rot[e], t_ten[e],
-                            ref_table[steps[e]], u[e], a[e], a_prev[e], k, obs[e], out[e])
-
-
-@njit(cache=True)
-def sum_rewards(terms, extra, reward):  # pragma: no cover - numba
-    """reward_k = sum of its terms in order, then of the hook terms (N, m) in order.
-
-    Left to right from 0.0, as Python's ``sum`` over the single env's term dict, so the
-    float result is the same bit for bit.
-    """
-    for e in range(terms.shape[0]):
+        if skip[e]:
+            continue
+        steps[e] += 1
+        code = evaluate(m_pos[e], m_vel[e], m_q[e], m_w[e], m_rot[e], m_omb[e], m_ten[e],
+                        t_pos[e], t_vel[e], t_q[e], t_uav[e], t_rot[e], t_ten[e],
+                        ref_table[steps[e]], u[e], a[e], a_prev[e], k, obs[e], out[e])
+        if code == _T_NONE:
+            if warned[e]:
+                code = _T_WARNING
+            elif on_contact and ncon[e] > 0:
+                code = _T_COLLISION
+        codes[e] = code
+        terminated[e] = code != _T_NONE
+        if terminated[e]:  # the alive bonus is for surviving steps only
+            out[e, o_alive] = 0.0
         r = 0.0
-        for j in range(terms.shape[1]):
-            r += terms[e, j]
+        for j in range(n_terms):
+            r += out[e, o_terms + j]
         for j in range(extra.shape[1]):
             r += extra[e, j]
         reward[e] = r
+        truncated[e] = (not terminated[e]) and steps[e] >= max_steps
 
+
+@njit(cache=True)
+def read_all(qpos, qvel, act, qfrc_constraint, ten_j, j_rowadr, j_rownnz, j_colind,
+             payload_qadr, payload_vadr, uav_qadr, uav_vadr, ncon, tensions, buf,
+             ok):  # pragma: no cover - numba
+    """``cable_tensions`` then ``read_states`` of every simulation.
+
+    Returns:
+        True if some simulation has contacts (its tension must then be read from
+        ``efc_force`` and its state read again).
+    """
+    cable_tensions(qfrc_constraint, ten_j, j_rowadr, j_rownnz, j_colind, uav_vadr, tensions)
+    read_states(qpos, qvel, act, payload_qadr, payload_vadr, uav_qadr, uav_vadr, tensions,
+                buf, ok)
+    for e in range(ncon.shape[0]):
+        if ncon[e] > 0:
+            return True
+    return False
+
+
+@njit(cache=True)
+def prepare_actions(a_in, a, a_prev, clip, u_base, scale, u):  # pragma: no cover - numba
+    """Check and clip (N, 6) actions, shift ``a`` into ``a_prev``, map to thrust ``u``.
+
+    Nothing is written when an entry is non-finite.
+
+    Returns:
+        (env index, element index) of the first non-finite entry, or (-1, -1).
+    """
+    for e in range(a_in.shape[0]):
+        for j in range(a_in.shape[1]):
+            if not math.isfinite(a_in[e, j]):
+                return e, j
+    for e in range(a_in.shape[0]):
+        for j in range(a.shape[1]):
+            a_prev[e, j] = a[e, j]
+        _, c = clip_action(a_in[e], a[e])
+        clip[e] = c
+        map_thrust(u_base, scale, a[e], u[e])
+    return -1, -1
 
 
 @njit(cache=True)

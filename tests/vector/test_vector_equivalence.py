@@ -95,3 +95,23 @@ def test_thread_count_does_not_change_results():
         env.reset(seed=1)
         outs.append([env.step(a)[0] for a in actions])
     assert np.array_equal(np.array(outs[0]), np.array(outs[1]))
+
+
+@pytest.mark.parametrize("on_contact", [True, False])
+def test_floor_contact_matches_single_envs(on_contact):
+    """Env 0 falls onto the floor (ground termination moved out of the way): a contact ends
+    the episode (``"collision"``) or, with ``on_contact`` off, the sub-env keeps running in
+    contact, where its tensions come from ``efc_force`` instead of the joint forces."""
+    termination = {"floor_height_m": -5.0, "on_contact": on_contact,
+                   "max_position_error_m": 50.0}
+    native, sync = make_pair(2, episode_length_s=2.0, termination=termination)
+    a = np.zeros((260, 2, 6), np.float32)
+    a[:, 0, 2] = a[:, 0, 5] = -1.0
+    contact_steps = 0
+    native.reset(seed=0)
+    for t in range(260):
+        native.step(a[t])
+        contact_steps += int(native.unwrapped._ncon[0] > 0)
+    assert contact_steps >= (1 if on_contact else 20)
+    seen = run_both(native, sync, a, seed=0)
+    assert (seen["terminated"] >= 1) == on_contact
