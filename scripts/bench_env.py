@@ -17,6 +17,7 @@ Measures env steps/s (median over repeats) of
   ``vector_speedup`` = vector / raw. Raw and vector are timed in alternating rounds of
   the same run (the machine may be shared: a load change then hits both alike); the vector
   figure includes its autoresets (it resets inside ``step``), the raw one does not;
+  ``vector_1_thread_*`` is the same N = 16 env on one thread (same rounds),
   ``vector_scaling`` gives N = 1..64 on 1 thread and on all threads, and
   ``vector_physics_thread_ratio`` the batch physics alone (``Batch.step``, N = 16) on all
   threads over 1 thread,
@@ -149,20 +150,25 @@ def bench_vector(steps: int, repeats: int, scaling: bool = True) -> dict[str, An
     out: dict[str, Any] = {}
     single = _SingleChunks(gym.make("SlungLoad-v0"))
     vec = _VectorChunks(_make_vector(VECTOR_N))
+    vec1 = _VectorChunks(_make_vector(VECTOR_N, threads=1))
     shielded = _VectorChunks(_make_vector(VECTOR_N, shield=True))
-    raw, vr, vs = [], [], []
+    raw, vr, v1, vs = [], [], [], []
     for _ in range(repeats):
         raw.append(single.rate(steps))
         vr.append(vec.rate(steps))
+        v1.append(vec1.rate(steps))
         vs.append(shielded.rate(steps // 2))
     out["raw_steps_per_s"] = statistics.median(raw)
     out["vector_steps_per_s"] = statistics.median(vr)
     out["vector_shielded_steps_per_s"] = statistics.median(vs)
     out["vector_speedup"] = out["vector_steps_per_s"] / out["raw_steps_per_s"]
     out["vector_speedup_per_round"] = [v / r for v, r in zip(vr, raw, strict=True)]
+    out["vector_1_thread_steps_per_s"] = statistics.median(v1)
+    out["vector_1_thread_speedup"] = out["vector_1_thread_steps_per_s"] / out["raw_steps_per_s"]
     out["vector_num_envs"] = VECTOR_N
     out["vector_threads"] = _cpus()
-    out["vector_all_runs"] = {"raw": raw, "vector": vr, "vector_shielded": vs}
+    out["vector_all_runs"] = {"raw": raw, "vector": vr, "vector_1_thread": v1,
+                              "vector_shielded": vs}
     out["vector_physics_thread_ratio"] = _physics_thread_ratio(VECTOR_N, repeats)
     if scaling:
         table: dict[str, dict[str, float]] = {}
@@ -323,6 +329,8 @@ def _print_vector(r: dict[str, Any]) -> None:
     print(f"{'vector_speedup':24s} {r['vector_speedup']:>8.2f}  (target >= "
           f"{VECTOR_SPEEDUP_TARGET}; per round "
           + ", ".join(f"{x:.2f}" for x in r["vector_speedup_per_round"]) + ")")
+    print(f"{'vector, 1 thread':24s} {r['vector_1_thread_steps_per_s']:>8,.0f}  (speedup "
+          f"{r['vector_1_thread_speedup']:.2f})")
     p = r["vector_physics_thread_ratio"]
     print(f"{'batch physics threads':24s} {p['ratio']:>8.2f}  (all threads / 1 thread)")
     for threads, row in r.get("vector_scaling", {}).items():

@@ -32,12 +32,15 @@ def test_make_vec_returns_the_native_vector_env_with_batched_spaces():
     assert same.metadata["autoreset_mode"] == AutoresetMode.SAME_STEP
 
 
-@pytest.mark.parametrize(("check", "n"), [(env_checker.check_reset_seed_determinism, 3),
-                                          (env_checker.check_reset_options, 3),
-                                          (env_checker.check_reset_return_type, 3),
-                                          # tests `if terminated or truncated`: one env
-                                          (env_checker.check_returned_data_not_reused, 1)])
-def test_gymnasium_checker_functions_pass(check, n):
+@pytest.mark.parametrize(("name", "n"), [("check_reset_seed_determinism", 3),
+                                         ("check_reset_options", 3),
+                                         ("check_reset_return_type", 3),
+                                         # tests `if terminated or truncated`: one env
+                                         ("check_returned_data_not_reused", 1)])
+def test_gymnasium_checker_functions_pass(name, n):
+    check = getattr(env_checker, name, None)
+    if check is None:  # not in every Gymnasium 1.x (e.g. 1.2.x, which Ray pins)
+        pytest.skip(f"gymnasium {gymnasium.__version__} has no env_checker.{name}")
     check(_make(n))
 
 
