@@ -39,7 +39,6 @@ per sub-env and raises ``ValueError`` here (use ``vectorization_mode="sync"``).
 
 from __future__ import annotations
 
-import os
 from collections.abc import Sequence
 from typing import Any
 
@@ -66,49 +65,15 @@ from slung_env.envs.task import _N_OUT, _O_ALIVE, _O_COST, _O_POS_ERR, _O_TERMS,
 from slung_env.sim.simulator import _N_BUF, _tendon_limit_forces
 from slung_env.sim.state import SystemState
 from slung_env.vector import kernels as K
+from slung_env.vector.arguments import AUTORESET_MODES, check_arguments
+from slung_env.vector.buffers import state_views, write_state
+from slung_env.vector.info import step_infos
 
 __all__ = ["SlungLoadVectorEnv", "AUTORESET_MODES"]
-
-#: Accepted ``autoreset_mode`` values (strings or ``AutoresetMode``).
-AUTORESET_MODES = (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
 
 _INTEGRATION = mujoco.mjtState.mjSTATE_INTEGRATION
 _REASONS = np.array(TERMINATION_REASONS, dtype=object)
 _N_TERMS = len(REWARD_TERMS)
-
-
-def _autoreset_mode(value: Any) -> AutoresetMode:
-    for mode in AUTORESET_MODES:
-        if value == mode or value == mode.value or (
-                isinstance(value, str) and value.lower().replace("-", "_") ==
-                mode.name.lower()):
-            return mode
-    raise ValueError(f"autoreset_mode must be one of {[m.name.lower() for m in AUTORESET_MODES]}"
-                     f"; got {value!r}")
-
-
-def _masked(values: dict[str, Any], mask: np.ndarray) -> dict[str, Any]:
-    """Vector info of the envs in ``mask`` (Gymnasium's convention: ``_key`` masks, zeros /
-    None elsewhere), from full (N, ...) arrays and nested dicts of them."""
-    out: dict[str, Any] = {}
-    if not mask.any():
-        return out
-    full = bool(mask.all())
-    for key, v in values.items():
-        if isinstance(v, dict):
-            sub = _masked(v, mask)
-            if sub:
-                out[key] = sub
-                out[f"_{key}"] = mask.copy()
-            continue
-        if full:  # the values are fresh arrays of this step: no copy needed
-            arr = v
-        else:
-            arr = v.copy()
-            arr[~mask] = None if arr.dtype == object else 0
-        out[key] = arr
-        out[f"_{key}"] = mask.copy()
-    return out
 
 
 class SlungLoadVectorEnv(VectorEnv):
@@ -141,36 +106,10 @@ class SlungLoadVectorEnv(VectorEnv):
                  autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
                  max_episode_steps: int | None = MAX_EPISODE_STEPS,
                  render_mode: str | None = None, **env_kwargs: Any) -> None:
-        if not (isinstance(num_envs, (int, np.integer)) and not isinstance(num_envs, bool)
-                and num_envs >= 1):
-            raise ValueError(f"num_envs must be an integer >= 1; got {num_envs!r}")
-        if num_threads is None:
-            num_threads = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") \
-                else (os.cpu_count() or 1)
-        if not (isinstance(num_threads, (int, np.integer)) and not isinstance(num_threads, bool)
-                and num_threads >= 1):
-            raise ValueError(f"num_threads must be an integer >= 1; got {num_threads!r}")
-        if render_mode is not None:
-            raise ValueError(f"render_mode must be None for the vector env; got {render_mode!r}"
-                             " (render a sub-env through env.cores[k].sim)")
-        if max_episode_steps is not None and not (
-                isinstance(max_episode_steps, (int, np.integer)) and max_episode_steps >= 1):
-            raise ValueError(f"max_episode_steps must be an integer >= 1 or None; got "
-                             f"{max_episode_steps!r}")
-        if env_kwargs.get("action_mode", "thrust") != "thrust":
-            raise ValueError("action_mode must be 'thrust' for the native vector env; got "
-                             f"{env_kwargs['action_mode']!r} (residual mode runs a Python "
-                             "controller per env: use vectorization_mode='sync')")
-        allowed = {"scenario", "params", "action_mode", "thrust_scale_n", "residual_scale_n",
-                   "reward_weights", "cost_weights", "termination", "randomization",
-                   "episode_length_s"}
-        unknown = sorted(set(env_kwargs) - allowed)
-        if unknown:
-            raise TypeError(f"unknown keyword argument(s) {unknown}; allowed: "
-                            f"{sorted(allowed | {'num_envs', 'num_threads', 'autoreset_mode'})}")
-        n = int(num_envs)
+        n, num_threads, mode = check_arguments(num_envs, num_threads, autoreset_mode,
+                                               max_episode_steps, render_mode, env_kwargs)
         self.num_envs = n
-        self.autoreset_mode = _autoreset_mode(autoreset_mode)
+        self.autoreset_mode = mode
         self.metadata = {"autoreset_mode": self.autoreset_mode, "render_modes": []}
         self.render_mode = None
         self.cores = [SlungLoadCore(**env_kwargs) for _ in range(n)]
@@ -188,8 +127,7 @@ class SlungLoadVectorEnv(VectorEnv):
         # ---------------------------------------------------------------- the batch
         sim = core.sim
         self._models = [c.sim.model for c in self.cores]
-        self.batch = mujoco.batch.Batch(sim.model, n, nthread=int(num_threads),
-                                        persistent=True)
+        self.batch = mujoco.batch.Batch(sim.model, n, nthread=num_threads, persistent=True)
         self.batch.set_models(self._models)
         b = self.batch
         self._qpos, self._qvel, self._act = b.bind("qpos"), b.bind("qvel"), b.bind("act")
@@ -253,20 +191,10 @@ class SlungLoadVectorEnv(VectorEnv):
         self._no_reset = np.zeros(n, dtype=np.bool_)  # read-only "none" mask
         self._no_extra = np.zeros((n, 0))
         self._wind_envs: list[int] = []  # sub-envs whose episode has a wind process
-        self._tviews = self._views(self._buf)
-        self._mviews = self._views(self._mbuf)
+        self._tviews = state_views(self._buf)
+        self._mviews = state_views(self._mbuf)
 
     # ------------------------------------------------------------------ state views
-    @staticmethod
-    def _views(buf: np.ndarray) -> tuple[np.ndarray, ...]:
-        """(pos, vel, q, w, uav_pos, rot, omega_b, tension) views of an (N, 64) state buffer
-        (layout of ``Simulator._unpack``)."""
-        n = buf.shape[0]
-        return (buf[:, 0:3], buf[:, 3:6], buf[:, 6:12].reshape(n, 2, 3),
-                buf[:, 12:18].reshape(n, 2, 3), buf[:, 18:24].reshape(n, 2, 3),
-                buf[:, 30:48].reshape(n, 2, 3, 3), buf[:, 48:54].reshape(n, 2, 3),
-                buf[:, 54:56])
-
     def _state_of(self, k: int) -> SystemState:
         """Sub-env k's true state as the single env's ``Simulator.state()`` returns it."""
         s = self.cores[k].sim._unpack(self._buf[k].copy())
@@ -455,7 +383,7 @@ class SlungLoadVectorEnv(VectorEnv):
                 measured = core.sim.measured_state(state) if core._noise else state
                 self._measured[k] = measured
                 if core._noise:
-                    self._write_measured(k, measured)
+                    write_state(self._mbuf[k], measured)
 
         # task: observation, reward terms, violations, cost, termination
         m = self._mviews
@@ -497,7 +425,7 @@ class SlungLoadVectorEnv(VectorEnv):
         rewards = self._reward.copy()
         done = terminated | truncated
         if self.autoreset_mode == AutoresetMode.NEXT_STEP:
-            infos = self._step_infos(step_values, stepped, warn_arr, hook_infos)
+            infos = step_infos(self, step_values, stepped, warn_arr, hook_infos)
             for k in np.flatnonzero(resetting):
                 obs_k, info_k = self._reset_one(int(k))
                 obs[k] = obs_k
@@ -509,9 +437,9 @@ class SlungLoadVectorEnv(VectorEnv):
             self._autoreset = terminated | truncated
         else:  # SAME_STEP
             keep = ~done
-            infos = self._step_infos(step_values, keep, warn_arr, hook_infos)
+            infos = step_infos(self, step_values, keep, warn_arr, hook_infos)
             if done.any():
-                final_info = self._step_infos(step_values, done, warn_arr, hook_infos)
+                final_info = step_infos(self, step_values, done, warn_arr, hook_infos)
                 final_obs = np.full(self.num_envs, None, dtype=object)
                 for k in np.flatnonzero(done):
                     final_obs[k] = obs[k].copy()
@@ -525,22 +453,6 @@ class SlungLoadVectorEnv(VectorEnv):
                     infos = self._add_info(infos, info_k, int(k))
                 self._finish_resets()
         return obs.copy(), rewards, terminated, truncated, infos
-
-    def _step_infos(self, values: dict[str, Any], mask: np.ndarray,
-                    warn_arr: np.ndarray | None,
-                    hook_infos: list[dict[str, Any] | None]) -> dict[str, Any]:
-        infos = _masked(values, mask)
-        if warn_arr is not None:
-            has = mask & np.array([w is not None for w in warn_arr])
-            if has.any():
-                arr = warn_arr.copy()
-                arr[~has] = None
-                infos["simulator_warning"] = arr
-                infos["_simulator_warning"] = has
-        for k in np.flatnonzero(mask):
-            if hook_infos[k]:
-                infos = self._add_info(infos, hook_infos[k], int(k))
-        return infos
 
     def _simulator_warnings(self, resetting: np.ndarray) -> dict[int, str]:
         """Sub-envs whose MuJoCo warning counters rose (or whose state is non-finite), with
@@ -562,18 +474,6 @@ class SlungLoadVectorEnv(VectorEnv):
             for k in np.flatnonzero(bad):
                 out.setdefault(int(k), "non-finite simulator state")
         return out
-
-    def _write_measured(self, k: int, s: SystemState) -> None:
-        b = self._mbuf[k]
-        b[0:3] = s.payload_pos_w
-        b[3:6] = s.payload_vel_w
-        b[6:12] = s.cable_dir.ravel()
-        b[12:18] = s.cable_omega_w.ravel()
-        b[18:24] = s.uav_pos_w.ravel()
-        b[24:30] = s.uav_vel_w.ravel()
-        b[30:48] = s.uav_rot_w.ravel()
-        b[48:54] = s.uav_omega_b.ravel()
-        b[54:56] = s.tension_n
 
     # ------------------------------------------------------------------ misc
     @property
