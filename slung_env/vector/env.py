@@ -43,7 +43,6 @@ from collections.abc import Sequence
 from typing import Any
 
 import mujoco
-import mujoco.batch
 import numpy as np
 from gymnasium import spaces
 from gymnasium.utils import seeding
@@ -62,16 +61,16 @@ from slung_env.envs.core import (
     _warn_unknown_options,
 )
 from slung_env.envs.task import _N_OUT, _O_ALIVE, _O_COST, _O_POS_ERR, _O_TERMS, _O_VIOL
-from slung_env.sim.simulator import _N_BUF, _tendon_limit_forces
+from slung_env.sim.simulator import _N_BUF
 from slung_env.sim.state import SystemState
 from slung_env.vector import kernels as K
 from slung_env.vector.arguments import AUTORESET_MODES, check_arguments
 from slung_env.vector.buffers import state_views, write_state
 from slung_env.vector.info import step_infos
+from slung_env.vector.physics import BatchedPhysics
 
 __all__ = ["SlungLoadVectorEnv", "AUTORESET_MODES"]
 
-_INTEGRATION = mujoco.mjtState.mjSTATE_INTEGRATION
 _REASONS = np.array(TERMINATION_REASONS, dtype=object)
 _N_TERMS = len(REWARD_TERMS)
 
@@ -81,7 +80,10 @@ class SlungLoadVectorEnv(VectorEnv):
 
     Args:
         num_envs: N >= 1.
-        num_threads: batch threads (default: the CPUs this process may use).
+        num_threads: threads T (default: the CPUs this process may use).
+        threading: ``"partition"`` (default: T single-thread batches, one Python thread
+            each, meeting once per control step) or ``"batch"`` (one T-thread batch, a
+            barrier per substep); ``slung_env.vector.physics``.
         autoreset_mode: ``"next_step"`` (default) or ``"same_step"``.
         max_episode_steps: the ``TimeLimit`` that ``gymnasium.make`` adds to the single env
             (``make_vec`` passes the registered 13,000); an episode is truncated at the
@@ -105,6 +107,7 @@ class SlungLoadVectorEnv(VectorEnv):
     def __init__(self, num_envs: int = 1, *, num_threads: int | None = None,
                  autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
                  max_episode_steps: int | None = MAX_EPISODE_STEPS,
+                 threading: str = "partition",
                  render_mode: str | None = None, **env_kwargs: Any) -> None:
         n, num_threads, mode = check_arguments(num_envs, num_threads, autoreset_mode,
                                                max_episode_steps, render_mode, env_kwargs)
@@ -124,34 +127,10 @@ class SlungLoadVectorEnv(VectorEnv):
         self.action_space = batch_space(self.single_action_space, n)
         self.observation_space = batch_space(self.single_observation_space, n)
 
-        # ---------------------------------------------------------------- the batch
-        sim = core.sim
-        self._models = [c.sim.model for c in self.cores]
-        self.batch = mujoco.batch.Batch(sim.model, n, nthread=num_threads, persistent=True)
-        self.batch.set_models(self._models)
-        b = self.batch
-        self._qpos, self._qvel, self._act = b.bind("qpos"), b.bind("qvel"), b.bind("act")
-        self._ctrl, self._xfrc, self._time = b.bind("ctrl"), b.bind("xfrc_applied"), \
-            b.bind("time")
-        self._qfrc_c, self._ten_j, self._ncon = (b.bind("qfrc_constraint"), b.bind("ten_J"),
-                                                 b.bind("ncon"))
-        m = sim.model
-        self._j_rowadr = np.array(m.ten_J_rowadr[:2], np.int64)
-        self._j_rownnz = np.array(m.ten_J_rownnz[:2], np.int64)
-        self._j_colind = np.array(m.ten_J_colind, np.int64)
-        tids = [m.tendon(f"cable{i}").id for i in range(2)]
-        if tids != [0, 1]:
-            raise RuntimeError("the cables must be tendons 0 and 1 (sparsity rows)")
-        self._tendon_ids = sim._tendon_ids
-        self._payload_qadr, self._payload_vadr = sim._payload_qadr, sim._payload_vadr
-        self._uav_qadr, self._uav_vadr = sim._uav_qadr, sim._uav_vadr
-        self._body_ids = sim._body_ids
-        self._inertia, self._k_att, self._k_rate = sim._inertia, sim._k_att, sim._k_rate
-        self._mixer, self._rotor_min, self._rotor_max = (sim._mixer, sim._rotor_min,
-                                                          sim._rotor_max)
-        self._substeps = sim.substeps
-        self._warn_base = np.zeros((n, len(sim.data.warning)), np.int64)
-        self._scratch = mujoco.MjData(sim.model)
+        # ---------------------------------------------------------------- the physics
+        self.physics = BatchedPhysics([c.sim for c in self.cores], num_threads, threading)
+        self._models = self.physics.models
+        self._warn_base = np.zeros((n, len(core.sim.data.warning)), np.int64)
 
         # ---------------------------------------------------------------- task constants
         self._u_hover = np.ascontiguousarray(core._u_hover, dtype=np.float64)
@@ -198,7 +177,7 @@ class SlungLoadVectorEnv(VectorEnv):
     def _state_of(self, k: int) -> SystemState:
         """Sub-env k's true state as the single env's ``Simulator.state()`` returns it."""
         s = self.cores[k].sim._unpack(self._buf[k].copy())
-        return s._replace(time_s=float(self._time[k]))
+        return s._replace(time_s=self.physics.time(k))
 
     # ------------------------------------------------------------------ hooks
     def add_command_hook(self, k: int, hook: CommandHook) -> None:
@@ -263,8 +242,8 @@ class SlungLoadVectorEnv(VectorEnv):
     def _reset_one(self, k: int, offset: Any = None) -> tuple[np.ndarray, dict[str, Any]]:
         core = self.cores[k]
         obs, info = core.reset(self._rngs[k], offset)
-        mujoco.mj_getState(core.sim.model, core.sim.data, self.batch.state[k], _INTEGRATION)
-        self._warn_base[k] = self.batch.warning[k, :, 1]
+        self.physics.load(k, core.sim.model, core.sim.data)
+        self._warn_base[k] = self.physics.warning_counts(k)
         self._a[k] = 0.0
         self._a_prev[k] = 0.0
         self._steps[k] = 0
@@ -278,7 +257,7 @@ class SlungLoadVectorEnv(VectorEnv):
 
     def _finish_resets(self) -> None:
         if getattr(self, "_models_dirty", False):
-            self.batch.set_models(self._models)  # edited in place: the batch re-reads them
+            self.physics.set_models()  # edited in place: the batches re-read them
             self._models_dirty = False
 
     # ------------------------------------------------------------------ step
@@ -336,33 +315,12 @@ class SlungLoadVectorEnv(VectorEnv):
         # wind: each sub-env's gust process, from its own generator
         for k in self._wind_envs:
             if not resetting[k]:
-                self._xfrc[k, self._body_ids, :3] = self.cores[k].sim._wind.step()
+                self.physics.set_wind(k, self.cores[k].sim._wind.step())
 
-        # physics: inner loop over all N, then one batch step, per substep
-        ids = np.flatnonzero(~resetting) if any_resetting else None
-        for _ in range(self._substeps):
-            K.inner_loop_all(self._qpos, self._qvel, self._uav_qadr, self._uav_vadr, u,
-                             self._du, self._yaw, self._inertia, self._k_att, self._k_rate,
-                             self._mixer, self._rotor_min, self._rotor_max, self._ctrl)
-            if ids is None:
-                self.batch.step()
-            elif ids.size:
-                self.batch.step(ids)
-
-        # read-out: tensions, state, warnings, contacts
-        ncon = self._ncon
-        if K.read_all(self._qpos, self._qvel, self._act, self._qfrc_c, self._ten_j,
-                      self._j_rowadr, self._j_rownnz, self._j_colind, self._payload_qadr,
-                      self._payload_vadr, self._uav_qadr, self._uav_vadr, ncon, self._ten,
-                      self._buf, self._state_ok):
-            # contacts add constraint rows on the UAVs: read those tensions from efc_force
-            for k in np.flatnonzero(ncon):
-                d = self.batch.get_data(int(k), self._scratch)
-                _tendon_limit_forces(d.efc_type, d.efc_id, d.efc_force, self._tendon_ids,
-                                     self._ten[k])
-            K.read_states(self._qpos, self._qvel, self._act, self._payload_qadr,
-                          self._payload_vadr, self._uav_qadr, self._uav_vadr, self._ten,
-                          self._buf, self._state_ok)
+        # physics: substeps x (inner loop, batch step) of all N, then the state read-out
+        self.physics.step(u, self._du, self._yaw, resetting if any_resetting else None,
+                          self._ten, self._buf, self._state_ok)
+        ncon = self.physics.ncon
         warnings_k = self._simulator_warnings(resetting)
         warned = self._no_reset
         if warnings_k:
@@ -458,9 +416,9 @@ class SlungLoadVectorEnv(VectorEnv):
         """Sub-envs whose MuJoCo warning counters rose (or whose state is non-finite), with
         the single env's message; their baselines are updated."""
         out: dict[int, str] = {}
-        if not K.any_warning(self.batch.warning, self._warn_base, self._state_ok, resetting):
+        if not self.physics.any_warning(self._warn_base, self._state_ok, resetting):
             return out
-        counts = self.batch.warning[:, :, 1]
+        counts = self.physics.warning_counts_all()
         changed = (counts != self._warn_base).any(axis=1) & ~resetting
         bad = ~self._state_ok & ~resetting
         if changed.any():
@@ -469,7 +427,7 @@ class SlungLoadVectorEnv(VectorEnv):
                          for j in np.flatnonzero(counts[k] != self._warn_base[k])]
                 self._warn_base[k] = counts[k]
                 out[int(k)] = (f"MuJoCo warning: {', '.join(names)} at "
-                               f"t={float(self._time[k]):.3f} s")
+                               f"t={self.physics.time(int(k)):.3f} s")
         if bad.any():
             for k in np.flatnonzero(bad):
                 out.setdefault(int(k), "non-finite simulator state")
@@ -482,6 +440,7 @@ class SlungLoadVectorEnv(VectorEnv):
         return tuple(self._seeds)
 
     def close_extras(self, **kwargs: Any) -> None:
+        self.physics.close()
         self.cores = []
         self._models = []
 

@@ -33,7 +33,7 @@ _T_WARNING = int(TerminationReason.SIMULATOR_WARNING)
 _T_COLLISION = int(TerminationReason.COLLISION)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def inner_loop_all(qpos, qvel, qpos_adr, qvel_adr, thrust_w, thrust_rate_w, yaw_ref,
                    inertia, k_att, k_rate, mixer, rotor_min, rotor_max,
                    ctrl):  # pragma: no cover - numba
@@ -50,7 +50,7 @@ def inner_loop_all(qpos, qvel, qpos_adr, qvel_adr, thrust_w, thrust_rate_w, yaw_
                          ctrl[k])
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def cable_tensions(qfrc_constraint, ten_j, j_rowadr, j_rownnz, j_colind, uav_vadr,
                    out):  # pragma: no cover - numba
     """Tension of each cable's tendon-limit row from the joint-space constraint force.
@@ -82,7 +82,7 @@ def cable_tensions(qfrc_constraint, ten_j, j_rowadr, j_rownnz, j_colind, uav_vad
             out[k, i] = num / den if den > 0.0 else 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def read_states(qpos, qvel, act, payload_qadr, payload_vadr, uav_qadr, uav_vadr, tensions,
                 buf, ok):  # pragma: no cover - numba
     """``Simulator``'s state read-out of every simulation into ``buf`` (N, 64); ``ok`` (N,)
@@ -140,7 +140,7 @@ def evaluate_all(m_pos, m_vel, m_q, m_w, m_rot, m_omb, m_ten,
         truncated[e] = (not terminated[e]) and steps[e] >= max_steps
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def read_all(qpos, qvel, act, qfrc_constraint, ten_j, j_rowadr, j_rownnz, j_colind,
              payload_qadr, payload_vadr, uav_qadr, uav_vadr, ncon, tensions, buf,
              ok):  # pragma: no cover - numba

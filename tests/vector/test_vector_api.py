@@ -138,6 +138,8 @@ def test_bad_construction_arguments_raise():
         SlungLoadVectorEnv(0)
     with pytest.raises(ValueError, match="num_threads"):
         SlungLoadVectorEnv(2, num_threads=0)
+    with pytest.raises(ValueError, match="threading"):
+        SlungLoadVectorEnv(2, threading="processes")
     with pytest.raises(ValueError, match="autoreset_mode"):
         SlungLoadVectorEnv(2, autoreset_mode="disabled")
     with pytest.raises(ValueError, match="action_mode"):

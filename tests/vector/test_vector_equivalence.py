@@ -85,16 +85,21 @@ def test_sub_env_k_is_the_single_env_seeded_seed_plus_k():
         assert_same(info["tension_n"][2], i["tension_n"], f"tension {t}")
 
 
-def test_thread_count_does_not_change_results():
-    """mujoco.batch is bit-identical at any thread count; so is the env."""
+def test_threads_and_threading_mode_do_not_change_results():
+    """mujoco.batch is bit-identical at any thread count; so is the env, partitioned into
+    per-thread batches or in one multi-thread batch."""
     outs = []
-    actions = np.random.default_rng(3).uniform(-1, 1, (40, 4, 6)).astype(np.float32)
-    for threads in (1, 2):
-        env = gymnasium.make_vec("SlungLoad-v0", num_envs=4,
-                                 vectorization_mode="vector_entry_point", num_threads=threads)
+    actions = np.random.default_rng(3).uniform(-1, 1, (40, 5, 6)).astype(np.float32)
+    for threads, mode in ((1, "partition"), (2, "partition"), (3, "partition"),
+                          (2, "batch")):
+        env = gymnasium.make_vec("SlungLoad-v0", num_envs=5,
+                                 vectorization_mode="vector_entry_point", num_threads=threads,
+                                 threading=mode)
+        assert len(env.unwrapped.physics.parts) == (threads if mode == "partition" else 1)
         env.reset(seed=1)
         outs.append([env.step(a)[0] for a in actions])
-    assert np.array_equal(np.array(outs[0]), np.array(outs[1]))
+    for out in outs[1:]:
+        assert np.array_equal(np.array(outs[0]), np.array(out))
 
 
 @pytest.mark.parametrize("on_contact", [True, False])
@@ -111,7 +116,7 @@ def test_floor_contact_matches_single_envs(on_contact):
     native.reset(seed=0)
     for t in range(260):
         native.step(a[t])
-        contact_steps += int(native.unwrapped._ncon[0] > 0)
+        contact_steps += int(native.unwrapped.physics.ncon[0] > 0)
     assert contact_steps >= (1 if on_contact else 20)
     seen = run_both(native, sync, a, seed=0)
     assert (seen["terminated"] >= 1) == on_contact
