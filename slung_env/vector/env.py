@@ -10,8 +10,9 @@ How a step runs (no Python per simulation unless a feature needs it, see below):
 1. ``kernels.prepare_actions``: the (N, 6) actions -> (N, 2, 3) thrust commands
    (``u = u_hover + thrust_scale_n a``), after checking all of them.
 2. For each of the ``substeps`` physics steps: ``kernels.inner_loop_all`` writes the rotor
-   commands of all N into the batch's bound ``ctrl`` from its bound ``qpos``/``qvel``, then
-   one ``Batch.step()`` advances all N on ``num_threads`` threads (GIL released).
+   commands into the batch's bound ``ctrl`` from its bound ``qpos``/``qvel``, then
+   ``Batch.step()`` advances the simulations (``physics.BatchedPhysics``: by default one
+   single-thread batch per thread, each on its own Python thread, GIL released).
 3. ``kernels.read_all``: cable tensions and the state of all N; ``kernels.any_warning``
    compares the batch's MuJoCo warning counters with their values at reset.
 4. ``kernels.evaluate_all``: observation, reward terms, violations, cost, termination,
@@ -76,7 +77,7 @@ _N_TERMS = len(REWARD_TERMS)
 
 
 class SlungLoadVectorEnv(VectorEnv):
-    """N ``SlungLoad-v0`` simulations in one ``mujoco.batch.Batch``.
+    """N ``SlungLoad-v0`` simulations stepped together by ``mujoco.batch``.
 
     Args:
         num_envs: N >= 1.
