@@ -1,0 +1,447 @@
+"""``SlungLoadVectorEnv``: N slung-load simulations stepped together on ``mujoco.batch``.
+
+``gymnasium.make_vec("SlungLoad-v0", num_envs=N, vectorization_mode="vector_entry_point")``
+builds it. Sub-env k is ``SlungLoad-v0`` seeded with ``seed + k``: same observations,
+rewards, terminations and info (tested to 1e-9 against Gymnasium's ``SyncVectorEnv`` of
+single envs, ``tests/vector``).
+
+How a step runs (no Python per simulation unless a feature needs it, see below):
+
+1. ``kernels.prepare_actions``: the (N, 6) actions -> (N, 2, 3) thrust commands
+   (``u = u_hover + thrust_scale_n a``), after checking all of them.
+2. For each of the ``substeps`` physics steps: ``kernels.inner_loop_all`` writes the rotor
+   commands into the batch's bound ``ctrl`` from its bound ``qpos``/``qvel``, then
+   ``Batch.step()`` advances the simulations (``physics.BatchedPhysics``: by default one
+   single-thread batch per thread, each on its own Python thread, GIL released).
+3. ``kernels.read_all``: cable tensions and the state of all N; ``kernels.any_warning``
+   compares the batch's MuJoCo warning counters with their values at reset.
+4. ``kernels.evaluate_all``: observation, reward terms, violations, cost, termination,
+   reward and truncation of all N with the single env's ``task.evaluate``.
+
+Per-simulation Python runs only for: resets (``SlungLoadCore.reset`` of that sub-env, so
+domain randomisation is the single env's, then its integration state is copied into the
+batch row), wind (each sub-env's gust process draws from its own generator), sensor noise
+(likewise), command hooks (the safety projection: one QP per sub-env), a sub-env in contact
+(its tension is read from its ``efc_force``) and a sub-env whose MuJoCo warning counters rose.
+
+Each sub-env keeps a ``SlungLoadCore`` (``env.cores[k]``): it owns that sub-env's model (the
+batch runs each simulation on its core's model, so per-env payload mass and cable lengths
+are the single env's in-place edits), reference and randomisation; its own ``MjData`` is used
+for resets only.
+
+Autoreset: ``metadata["autoreset_mode"]`` is ``AutoresetMode.NEXT_STEP`` (Gymnasium's
+default) unless ``autoreset_mode="same_step"`` is passed (then ``info["final_obs"]`` /
+``info["final_info"]`` carry the end of the episode, as in ``SyncVectorEnv``; the SB3
+adapter uses this mode). ``reset(options={"reset_mask": mask})`` resets a subset.
+
+Supported: ``action_mode="thrust"`` (the default). ``"residual"`` needs a Python controller
+per sub-env and raises ``ValueError`` here (use ``vectorization_mode="sync"``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import mujoco
+import numpy as np
+from gymnasium import spaces
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from slung_env.envs import MAX_EPISODE_STEPS
+from slung_env.envs.core import (
+    ACTION_SIZE,
+    OBS_SIZE,
+    REWARD_TERMS,
+    TERMINATION_REASONS,
+    VIOLATION_NAMES,
+    CommandHook,
+    SlungLoadCore,
+    _warn_unknown_options,
+)
+from slung_env.envs.task import _N_OUT, _O_ALIVE, _O_COST, _O_POS_ERR, _O_TERMS, _O_VIOL
+from slung_env.sim.simulator import _N_BUF
+from slung_env.sim.state import SystemState
+from slung_env.vector import kernels as K
+from slung_env.vector.arguments import AUTORESET_MODES, check_arguments
+from slung_env.vector.buffers import state_views, write_state
+from slung_env.vector.info import step_infos
+from slung_env.vector.physics import BatchedPhysics
+
+__all__ = ["SlungLoadVectorEnv", "AUTORESET_MODES"]
+
+_REASONS = np.array(TERMINATION_REASONS, dtype=object)
+_N_TERMS = len(REWARD_TERMS)
+
+
+class SlungLoadVectorEnv(VectorEnv):
+    """N ``SlungLoad-v0`` simulations stepped together by ``mujoco.batch``.
+
+    Args:
+        num_envs: N >= 1.
+        num_threads: threads T (default: the CPUs this process may use).
+        threading: ``"partition"`` (default: T single-thread batches, one Python thread
+            each, meeting once per control step) or ``"batch"`` (one T-thread batch, a
+            barrier per substep); ``slung_env.vector.physics``.
+        autoreset_mode: ``"next_step"`` (default) or ``"same_step"``.
+        max_episode_steps: the ``TimeLimit`` that ``gymnasium.make`` adds to the single env
+            (``make_vec`` passes the registered 13,000); an episode is truncated at the
+            earlier of it and ``episode_length_s``.
+        render_mode: only None (rendering a sub-env: ``env.cores[k].sim``).
+        **env_kwargs: the keyword arguments of ``SlungLoadEnv`` (scenario, params,
+            thrust_scale_n, reward_weights, cost_weights, termination, randomization,
+            episode_length_s), validated by the same code.
+
+    Spaces: ``single_action_space`` ``Box(-1, 1, (6,), float32)``,
+    ``single_observation_space`` ``Box(-inf, inf, (47,), float32)``; the batched spaces have
+    a leading N axis. Actions are (N, 6); a wrong shape or a non-finite element raises
+    ``ValueError`` naming the env index and the element.
+
+    Raises:
+        ValueError: bad ``num_envs`` / ``num_threads`` / ``autoreset_mode``, a
+            ``render_mode``, ``action_mode="residual"``, or any invalid env argument.
+        TypeError: unknown keyword arguments.
+    """
+
+    def __init__(self, num_envs: int = 1, *, num_threads: int | None = None,
+                 autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
+                 max_episode_steps: int | None = MAX_EPISODE_STEPS,
+                 threading: str = "partition",
+                 render_mode: str | None = None, **env_kwargs: Any) -> None:
+        n, num_threads, mode = check_arguments(num_envs, num_threads, autoreset_mode,
+                                               max_episode_steps, render_mode, env_kwargs)
+        self.num_envs = n
+        self.autoreset_mode = mode
+        self.metadata = {"autoreset_mode": self.autoreset_mode, "render_modes": []}
+        self.render_mode = None
+        self.cores = [SlungLoadCore(**env_kwargs) for _ in range(n)]
+        core = self.cores[0]
+        self.params = core.params
+        self.dt = core.dt
+        self.max_steps = core.max_steps if max_episode_steps is None else \
+            min(core.max_steps, int(max_episode_steps))
+
+        self.single_action_space = spaces.Box(-1.0, 1.0, (ACTION_SIZE,), np.float32)
+        self.single_observation_space = spaces.Box(-np.inf, np.inf, (OBS_SIZE,), np.float32)
+        self.action_space = batch_space(self.single_action_space, n)
+        self.observation_space = batch_space(self.single_observation_space, n)
+
+        # ---------------------------------------------------------------- the physics
+        self.physics = BatchedPhysics([c.sim for c in self.cores], num_threads, threading)
+        self._models = self.physics.models
+        self._warn_base = np.zeros((n, len(core.sim.data.warning)), np.int64)
+
+        # ---------------------------------------------------------------- task constants
+        self._u_hover = np.ascontiguousarray(core._u_hover, dtype=np.float64)
+        self._scale = core._scale
+        self._k = core._k
+        self._on_contact = core.termination.on_contact
+        self._ref_table = np.ascontiguousarray(
+            np.stack([core.reference.sample(s * self.dt) for s in range(core.max_steps + 1)]),
+            dtype=np.float64)
+
+        # ---------------------------------------------------------------- work arrays
+        self._buf = np.zeros((n, _N_BUF))
+        self._mbuf = self._buf  # measured state: the true one unless noise is on
+        self._noise = any(c._noise for c in self.cores)
+        if self._noise:
+            self._mbuf = np.zeros((n, _N_BUF))
+        self._state_ok = np.ones(n, dtype=np.bool_)
+        self._ten = np.zeros((n, 2))
+        self._a = np.zeros((n, ACTION_SIZE))
+        self._a_prev = np.zeros((n, ACTION_SIZE))
+        self._clip = np.zeros(n)
+        self._u = np.zeros((n, 2, 3))
+        self._du = np.zeros((n, 2, 3))
+        self._yaw = np.zeros((n, 2))
+        self._obs = np.zeros((n, OBS_SIZE), np.float32)
+        self._out = np.zeros((n, _N_OUT))
+        self._codes = np.zeros(n, np.int64)
+        self._steps = np.zeros(n, np.int64)
+        self._reward = np.zeros(n)
+        self._autoreset = np.zeros(n, dtype=np.bool_)
+        self._rngs: list[np.random.Generator] = [np.random.default_rng() for _ in range(n)]
+        self._seeds: list[int | None] = [None] * n
+        self._measured: list[SystemState | None] = [None] * n
+        self._hooks: list[list[CommandHook]] = [[] for _ in range(n)]
+        self._started = False
+        self._has_hooks = False
+        self._no_reset = np.zeros(n, dtype=np.bool_)  # read-only "none" mask
+        self._no_extra = np.zeros((n, 0))
+        self._wind_envs: list[int] = []  # sub-envs whose episode has a wind process
+        self._tviews = state_views(self._buf)
+        self._mviews = state_views(self._mbuf)
+
+    # ------------------------------------------------------------------ state views
+    def _state_of(self, k: int) -> SystemState:
+        """Sub-env k's true state as the single env's ``Simulator.state()`` returns it."""
+        s = self.cores[k].sim._unpack(self._buf[k].copy())
+        return s._replace(time_s=self.physics.time(k))
+
+    # ------------------------------------------------------------------ hooks
+    def add_command_hook(self, k: int, hook: CommandHook) -> None:
+        """Install ``hook`` on sub-env k (called after the action mapping, in order)."""
+        if not callable(hook):
+            raise TypeError(f"hook must be callable; got {type(hook).__name__}")
+        self._hooks[k].append(hook)
+        self._has_hooks = True
+
+    def remove_command_hook(self, k: int, hook: CommandHook) -> None:
+        if hook in self._hooks[k]:
+            self._hooks[k].remove(hook)
+        self._has_hooks = any(self._hooks)
+
+    # ------------------------------------------------------------------ reset
+    def reset(self, *, seed: int | Sequence[int | None] | None = None,
+              options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
+        """Reset all sub-envs (or those in ``options["reset_mask"]``).
+
+        Args:
+            seed: int s seeds sub-env k with s + k; a sequence gives one seed (or None) per
+                sub-env; None keeps each sub-env's generator (fresh ones at the first reset).
+            options: ``initial_offset_m`` ((3,) for all reset sub-envs, as the single env),
+                ``reset_mask`` ((N,) bool).
+
+        Returns:
+            (observations (N, 47) float32, vector info of the reset sub-envs).
+        """
+        options = dict(options or {})
+        mask = options.pop("reset_mask", None)
+        if mask is None:
+            mask = np.ones(self.num_envs, dtype=np.bool_)
+        else:
+            mask = np.asarray(mask)
+            if mask.shape != (self.num_envs,) or mask.dtype != np.bool_ or not mask.any():
+                raise ValueError(f"options['reset_mask'] must be a ({self.num_envs},) bool "
+                                 f"array with a True entry; got {mask!r}")
+        if seed is None:
+            seeds: list[int | None] = [None] * self.num_envs
+        elif isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+            seeds = [int(seed) + k for k in range(self.num_envs)]
+            super().reset(seed=int(seed))  # the vector env's own np_random (unused here)
+        else:
+            seeds = list(seed)
+            if len(seeds) != self.num_envs:
+                raise ValueError(f"seed must be an int, None or {self.num_envs} seeds; got "
+                                 f"{len(seeds)}")
+        _warn_unknown_options(options)
+        infos: dict[str, Any] = {}
+        ids = np.flatnonzero(mask)
+        for k in ids:
+            if seeds[k] is not None or not self._started:
+                self._rngs[k], self._seeds[k] = seeding.np_random(seeds[k])
+            obs_k, info_k = self._reset_one(int(k), options.get("initial_offset_m"))
+            self._obs[k] = obs_k
+            infos = self._add_info(infos, info_k, int(k))
+        self._started = True
+        self._finish_resets()
+        self._autoreset[ids] = False
+        return self._obs.copy(), infos
+
+    def _reset_one(self, k: int, offset: Any = None) -> tuple[np.ndarray, dict[str, Any]]:
+        core = self.cores[k]
+        obs, info = core.reset(self._rngs[k], offset)
+        self.physics.load(k, core.sim.model, core.sim.data)
+        self._warn_base[k] = self.physics.warning_counts(k)
+        self._a[k] = 0.0
+        self._a_prev[k] = 0.0
+        self._steps[k] = 0
+        self._measured[k] = core.measured
+        if core.randomization.physical:
+            self._models_dirty = True
+        has_wind = core.sim._wind is not None
+        if has_wind != (k in self._wind_envs):
+            self._wind_envs = sorted(set(self._wind_envs) ^ {k})
+        return obs, info
+
+    def _finish_resets(self) -> None:
+        if getattr(self, "_models_dirty", False):
+            self.physics.set_models()  # edited in place: the batches re-read them
+            self._models_dirty = False
+
+    # ------------------------------------------------------------------ step
+    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                          dict[str, Any]]:
+        """Advance every sub-env one control period (see the module docstring).
+
+        Args:
+            actions: (N, 6) world-frame actions in [-1, 1] (outside: clipped and reported).
+
+        Returns:
+            (obs (N, 47) float32, rewards (N,), terminated (N,), truncated (N,), info).
+
+        Raises:
+            ValueError: wrong shape, or a non-finite element (names env index and element).
+            RuntimeError: ``step`` before ``reset``.
+        """
+        if not self._started:
+            raise RuntimeError("call reset() before step()")
+        a_in = np.asarray(actions, dtype=np.float64)
+        if a_in.shape != (self.num_envs, ACTION_SIZE):
+            raise ValueError(f"actions must have shape ({self.num_envs}, {ACTION_SIZE}) (env, "
+                             f"element); got {a_in.shape}")
+        u = self._u
+        bad_env, bad_elem = K.prepare_actions(a_in, self._a, self._a_prev, self._clip,
+                                              self._u_hover, self._scale, u)
+        if bad_env >= 0:
+            raise ValueError(f"actions[{bad_env}, {bad_elem}] (env {bad_env}, element "
+                             f"{bad_elem}) must be finite; got {a_in[bad_env, bad_elem]}")
+        resetting = self._autoreset if self.autoreset_mode == AutoresetMode.NEXT_STEP else \
+            self._no_reset
+        any_resetting = bool(resetting.any())
+
+        # command hooks (the safety projection), per sub-env
+        hook_infos: list[dict[str, Any] | None] = [None] * self.num_envs
+        hook_terms: dict[str, np.ndarray] = {}
+        if self._has_hooks:
+            for k in range(self.num_envs):
+                if resetting[k] or not self._hooks[k]:
+                    continue
+                info_k: dict[str, Any] = {}
+                for hook in self._hooks[k]:
+                    res = hook(self._measured[k], u[k])
+                    u[k] = np.asarray(res.thrust_w, dtype=np.float64).reshape(2, 3)
+                    if res.info:
+                        info_k.update(res.info)
+                    for name, value in (res.reward_terms or {}).items():
+                        hook_terms.setdefault(name, np.zeros(self.num_envs))[k] = float(value)
+                hook_infos[k] = info_k
+            if not np.isfinite(u).all():
+                k, i, j = (int(x) for x in np.argwhere(~np.isfinite(u))[0])
+                raise ValueError(f"thrust_w[{i}, {j}] of env {k} (from a command hook) must be "
+                                 f"finite; got {u[k, i, j]}")
+
+        # wind: each sub-env's gust process, from its own generator
+        for k in self._wind_envs:
+            if not resetting[k]:
+                self.physics.set_wind(k, self.cores[k].sim._wind.step())
+
+        # physics: substeps x (inner loop, batch step) of all N, then the state read-out
+        self.physics.step(u, self._du, self._yaw, resetting if any_resetting else None,
+                          self._ten, self._buf, self._state_ok)
+        ncon = self.physics.ncon
+        warnings_k = self._simulator_warnings(resetting)
+        warned = self._no_reset
+        if warnings_k:
+            warned = np.zeros(self.num_envs, dtype=np.bool_)
+            warned[list(warnings_k)] = True
+        stepped = ~resetting
+
+        # measured state (sensor noise from each sub-env's generator)
+        if self._noise:
+            self._mbuf[:] = self._buf
+        need_states = self._has_hooks or self._noise
+        if need_states:
+            for k in range(self.num_envs):
+                if resetting[k]:
+                    continue
+                core = self.cores[k]
+                state = self._state_of(k)
+                measured = core.sim.measured_state(state) if core._noise else state
+                self._measured[k] = measured
+                if core._noise:
+                    write_state(self._mbuf[k], measured)
+
+        # task: observation, reward terms, violations, cost, termination
+        m = self._mviews
+        t = self._tviews
+        out = self._out
+        codes = self._codes
+        extra = np.stack(list(hook_terms.values()), axis=1) if hook_terms else self._no_extra
+        terminated = np.zeros(self.num_envs, dtype=np.bool_)
+        truncated = np.zeros(self.num_envs, dtype=np.bool_)
+        K.evaluate_all(m[0], m[1], m[2], m[3], m[5], m[6], m[7],
+                       t[0], t[1], t[2], t[4], t[5], t[7],
+                       self._ref_table, self._steps, u, self._a, self._a_prev, self._k,
+                       self._obs, out, codes, resetting, warned, ncon, self._on_contact,
+                       _O_ALIVE, _O_TERMS, _N_TERMS, extra, self.max_steps, self._reward,
+                       terminated, truncated)
+
+        cols = out.T.copy()  # one fresh array; each info entry is a row of it
+        step_values: dict[str, Any] = {
+            "reward_terms": {**{name: cols[_O_TERMS + j]
+                                for j, name in enumerate(REWARD_TERMS)}, **hook_terms},
+            "cost": cols[_O_COST],
+            "constraint_violation": {name: cols[_O_VIOL + j]
+                                     for j, name in enumerate(VIOLATION_NAMES)},
+            "tension_n": t[7].copy(),
+            "termination_reason": _REASONS[codes],
+            "action_clipped": self._clip > 0.0,
+            "action_clip_amount": self._clip.copy(),
+            "thrust_w": u.copy(),
+            "time_s": self._steps * self.dt,
+            "position_error_m": cols[_O_POS_ERR],
+        }
+        warn_arr = None
+        if warnings_k:
+            warn_arr = np.full(self.num_envs, None, dtype=object)
+            for k, msg in warnings_k.items():
+                warn_arr[k] = msg
+
+        obs = self._obs
+        rewards = self._reward.copy()
+        done = terminated | truncated
+        if self.autoreset_mode == AutoresetMode.NEXT_STEP:
+            infos = step_infos(self, step_values, stepped, warn_arr, hook_infos)
+            for k in np.flatnonzero(resetting):
+                obs_k, info_k = self._reset_one(int(k))
+                obs[k] = obs_k
+                rewards[k] = 0.0
+                terminated[k] = False
+                truncated[k] = False
+                infos = self._add_info(infos, info_k, int(k))
+            self._finish_resets()
+            self._autoreset = terminated | truncated
+        else:  # SAME_STEP
+            keep = ~done
+            infos = step_infos(self, step_values, keep, warn_arr, hook_infos)
+            if done.any():
+                final_info = step_infos(self, step_values, done, warn_arr, hook_infos)
+                final_obs = np.full(self.num_envs, None, dtype=object)
+                for k in np.flatnonzero(done):
+                    final_obs[k] = obs[k].copy()
+                infos["final_obs"] = final_obs
+                infos["_final_obs"] = done.copy()
+                infos["final_info"] = final_info
+                infos["_final_info"] = done.copy()
+                for k in np.flatnonzero(done):
+                    obs_k, info_k = self._reset_one(int(k))
+                    obs[k] = obs_k
+                    infos = self._add_info(infos, info_k, int(k))
+                self._finish_resets()
+        return obs.copy(), rewards, terminated, truncated, infos
+
+    def _simulator_warnings(self, resetting: np.ndarray) -> dict[int, str]:
+        """Sub-envs whose MuJoCo warning counters rose (or whose state is non-finite), with
+        the single env's message; their baselines are updated."""
+        out: dict[int, str] = {}
+        if not self.physics.any_warning(self._warn_base, self._state_ok, resetting):
+            return out
+        counts = self.physics.warning_counts_all()
+        changed = (counts != self._warn_base).any(axis=1) & ~resetting
+        bad = ~self._state_ok & ~resetting
+        if changed.any():
+            for k in np.flatnonzero(changed):
+                names = [mujoco.mjtWarning(j).name
+                         for j in np.flatnonzero(counts[k] != self._warn_base[k])]
+                self._warn_base[k] = counts[k]
+                out[int(k)] = (f"MuJoCo warning: {', '.join(names)} at "
+                               f"t={self.physics.time(int(k)):.3f} s")
+        if bad.any():
+            for k in np.flatnonzero(bad):
+                out.setdefault(int(k), "non-finite simulator state")
+        return out
+
+    # ------------------------------------------------------------------ misc
+    @property
+    def np_random_seeds(self) -> tuple[int | None, ...]:
+        """The seed each sub-env's generator was last seeded with."""
+        return tuple(self._seeds)
+
+    def close_extras(self, **kwargs: Any) -> None:
+        self.physics.close()
+        self.cores = []
+        self._models = []
+
