@@ -198,7 +198,7 @@ def _train_main(algo: str, doc: str, default_config: str, default_out: Path,
     ap.add_argument("--timesteps", type=int, default=None, help="total (agent-)steps")
     ap.add_argument("--seed", type=int, default=None)
     ap.add_argument("--n-envs", type=int, default=None)
-    ap.add_argument("--vec-env", choices=("subproc", "dummy"), default=None)
+    ap.add_argument("--vec-env", choices=("subproc", "dummy", "native"), default=None)
     ap.add_argument("--no-shield", action="store_true", help="train without SafetyProjection")
     ap.add_argument("--resume", type=Path, default=None, help="checkpoint .zip to continue")
     ap.add_argument("--no-progress", action="store_true", help="no progress bar")

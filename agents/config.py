@@ -144,8 +144,10 @@ class TrainConfig:
     Attributes:
         total_timesteps: env steps (summed over envs; per agent-step for MARL).
         n_envs: parallel envs.
-        vec_env: ``"subproc"`` (one process per env) or ``"dummy"`` (in-process); single-agent
-            only: MARL runs its copies in-process (the shield's solvers cannot be pickled).
+        vec_env: ``"subproc"`` (one process per env), ``"dummy"`` (in-process) or
+            ``"native"`` (``slung_env.vector``: all envs in one ``mujoco.batch``, thrust
+            mode); single-agent only: MARL runs its copies in-process (the shield's solvers
+            cannot be pickled).
         seed: seeds PPO and the envs (env k gets seed + k).
         normalize_obs, normalize_reward: ``VecNormalize`` switches.
         clip_obs: VecNormalize observation clip.
@@ -158,7 +160,7 @@ class TrainConfig:
 
     total_timesteps: int = 1_000_000
     n_envs: int = 2
-    vec_env: Literal["subproc", "dummy"] = "subproc"
+    vec_env: Literal["subproc", "dummy", "native"] = "subproc"
     seed: int = 0
     normalize_obs: bool = True
     normalize_reward: bool = True

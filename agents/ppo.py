@@ -40,9 +40,19 @@ def make_env(cfg: TrainingConfig, seed: int) -> Callable[[], Any]:
 
 
 def make_vec_env(cfg: TrainingConfig, seed: int | None = None) -> Any:
-    """``n_envs`` envs in a Subproc/DummyVecEnv (env k seeded ``seed + k``), with a Monitor."""
+    """``n_envs`` envs in a Subproc/DummyVecEnv or the native vector env (``vec_env:
+    native``: the same shielded, monitored envs, slimmed info), env k seeded ``seed + k``,
+    with a Monitor."""
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor
     seed = cfg.train.seed if seed is None else seed
+    if cfg.train.vec_env == "native":
+        from slung_env.vector.sb3 import make_sb3_vec_env
+
+        from agents.common import KEPT_INFO, HardLimitMonitor, slim_info
+        return VecMonitor(make_sb3_vec_env(
+            cfg.env.env_kwargs(), cfg.train.n_envs, seed, shield=cfg.env.shield,
+            shield_penalty_per_n=cfg.env.shield_penalty_per_n, hook_factories=(HardLimitMonitor,),
+            info_keys=(*KEPT_INFO, "safety"), info_filter=slim_info))
     fns = [make_env(cfg, seed + k) for k in range(cfg.train.n_envs)]
     if cfg.train.vec_env == "subproc" and cfg.train.n_envs > 1:
         venv = SubprocVecEnv(fns, start_method="fork")

@@ -40,9 +40,11 @@ def _check_run(out, algo, steps):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("algo, vec_env", [("ppo", "dummy"), ("ppo", "subproc"),
-                                           ("marl", "dummy")])
+                                           ("ppo", "native"), ("marl", "dummy")])
 def test_train_save_reload_evaluate_resume(tmp_path, algo, vec_env):
     # subproc: the shield and the hard-limit counts live in the worker processes.
+    if vec_env == "native":
+        pytest.importorskip("slung_env.vector.sb3")
     if algo == "ppo":
         from agents.ppo import train
     else:

@@ -1,0 +1,44 @@
+"""``vec_env: native``: the trainer's native vector env reproduces its DummyVecEnv
+(observations, rewards, dones and the slimmed infos the trainer reads), shielded and
+monitored alike."""
+
+import numpy as np
+import pytest
+
+from agents.config import parse_config
+
+pytest.importorskip("slung_env.vector.sb3")
+
+
+def _cfg(vec_env):
+    return parse_config({
+        "algo": "ppo",
+        "env": {"episode_length_s": 0.5, "thrust_scale_n": 8.0,
+                "randomization": {"initial_offset_m": [0.3, 0.3, 0.3]}},
+        "train": {"n_envs": 3, "vec_env": vec_env, "seed": 5},
+    })
+
+
+def test_native_vec_env_matches_dummy_vec_env():
+    from agents.ppo import make_vec_env
+    native, dummy = make_vec_env(_cfg("native")), make_vec_env(_cfg("dummy"))
+    np.testing.assert_allclose(native.reset(), dummy.reset(), rtol=0, atol=1e-9)
+    rng = np.random.default_rng(0)
+    dones = 0
+    for _ in range(220):
+        a = rng.uniform(-1, 1, (3, 6)).astype(np.float32)
+        o1, r1, d1, i1 = native.step(a)
+        o2, r2, d2, i2 = dummy.step(a)
+        np.testing.assert_allclose(o1, o2, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(r1, r2, rtol=0, atol=1e-9)
+        assert np.array_equal(d1, d2)
+        for x, y in zip(i1, i2, strict=True):
+            assert x.keys() == y.keys()
+            assert x["hard_limit"] == y["hard_limit"] and x["safety"] == y["safety"]
+            assert x["termination_reason"] == y["termination_reason"]
+            assert abs(x["cost"] - y["cost"]) <= 1e-9
+            if "terminal_observation" in x:
+                np.testing.assert_allclose(x["terminal_observation"],
+                                           y["terminal_observation"], rtol=0, atol=1e-9)
+        dones += int(d1.sum())
+    assert dones >= 3  # episode ends and their monitor entries were compared too
