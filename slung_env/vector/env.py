@@ -176,8 +176,12 @@ class SlungLoadVectorEnv(VectorEnv):
 
     # ------------------------------------------------------------------ state views
     def _state_of(self, k: int) -> SystemState:
-        """Sub-env k's true state as the single env's ``Simulator.state()`` returns it."""
-        s = self.cores[k].sim._unpack(self._buf[k].copy())
+        """Sub-env k's true state as the single env's ``Simulator.state()`` returns it.
+
+        Without the accelerometer reading (``uav_specific_force_b`` is None): ``mujoco.batch``
+        does not export ``sensordata``, and nothing the vector env computes reads it.
+        """
+        s = self.cores[k].sim._unpack(self._buf[k].copy(), None)
         return s._replace(time_s=self.physics.time(k))
 
     # ------------------------------------------------------------------ hooks
