@@ -134,7 +134,11 @@ class PiqpBackend(_Rebuildable):
         st.eps_duality_gap_rel = cfg.eps_gap
         st.max_iter = cfg.max_iter
         st.preconditioner_iter = 0  # rows are scaled by us (docs/safety.md)
-        st.tau = 0.999  # fraction-to-boundary: fewer iterations on this small QP (docs)
+        # Fraction-to-boundary: piqp's default 0.99. With 0.999 the iterates can jam
+        # against a row that is inactive at the optimum but close to it (d_step ~0.03,
+        # a 6-iteration cycle until max_iter), even for a strictly feasible u_nom
+        # (docs/safety.md; tests/safety/test_solver_regressions.py).
+        st.tau = 0.99
         self._sense = np.zeros(h_u.size, dtype=np.int32)
         self._daqp = _DaqpModel(p, c, g, h_l, h_u, cfg) if cfg.refine == "daqp" else None
         self._s.setup(np.asfortranarray(p), c, None, None, g, h_l, h_u)
