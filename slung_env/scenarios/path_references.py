@@ -22,9 +22,8 @@ from collections.abc import Sequence
 from typing import ClassVar
 
 import numpy as np
-from numba import njit
 
-from slung_env.scenarios.polynomials import SIGMA_COEFS, sigma_derivatives, sigma_integral
+from slung_env.scenarios.polynomials import SIGMA_COEFS
 from slung_env.scenarios.references import (
     MAX_AMPLITUDE_M,
     MIN_TIME_SCALE_S,
@@ -33,6 +32,8 @@ from slung_env.scenarios.references import (
     _check_time,
     _check_times,
     _finite_number,
+    _lissajous_sample,
+    _lissajous_sample_many,
     _piecewise_sample,
     _piecewise_sample_many,
     _points,
@@ -55,68 +56,6 @@ SIGMA_PEAK_ACCELERATION: float = _sigma_peak_acceleration()
 
 
 # --------------------------------------------------------------------------- kernels
-@njit("float64[:, ::1](float64, float64[::1])", cache=True)
-def _lissajous_sample(t: float, c: np.ndarray) -> np.ndarray:
-    """Sample the warped Lissajous path.
-
-    Args:
-        t: time (s).
-        c: (13,) [amplitude (3) m, angular frequency (3) rad/s, phase (3) rad, centre (3) m,
-            ramp_s].
-
-    Returns:
-        (5, 3) position and derivatives.
-    """
-    ramp = c[12]
-    # Phase s = phi(t) and its derivatives p1..p4 (the figure-eight's warp).
-    if t >= ramp or ramp <= 0.0:
-        p0 = t
-        p1 = 1.0
-        p2 = 0.0
-        p3 = 0.0
-        p4 = 0.0
-    else:
-        tau = t / ramp
-        s0, s1, s2, s3, _ = sigma_derivatives(tau)
-        inv = 1.0 / ramp
-        p0 = ramp * (0.5 + sigma_integral(tau))
-        p1 = s0
-        p2 = s1 * inv
-        p3 = s2 * inv * inv
-        p4 = s3 * inv * inv * inv
-    out = np.zeros((5, 3))
-    # Faa di Bruno for g(phi(t)) up to 4th order (Bell-polynomial weights (1), (1, 1),
-    # (1, 3, 1), (1, 6, 3, 4, 1)), g = A sin(W s + phase).
-    p1s = p1 * p1
-    b3 = p1s * p1
-    b4 = b3 * p1
-    for j in range(3):
-        amp = c[j]
-        om = c[3 + j]
-        arg = om * p0 + c[6 + j]
-        sn = math.sin(arg)
-        cs = math.cos(arg)
-        g1 = amp * om * cs
-        g2 = -amp * om * om * sn
-        g3 = -amp * om * om * om * cs
-        g4 = amp * om * om * om * om * sn
-        out[0, j] = c[9 + j] + amp * sn
-        out[1, j] = g1 * p1
-        out[2, j] = g2 * p1s + g1 * p2
-        out[3, j] = g3 * b3 + 3.0 * g2 * p1 * p2 + g1 * p3
-        out[4, j] = g4 * b4 + 6.0 * g3 * p1s * p2 + g2 * (3.0 * p2 * p2 + 4.0 * p1 * p3) + g1 * p4
-    return out
-
-
-@njit("float64[:, :, ::1](float64[::1], float64[::1])", cache=True)
-def _lissajous_sample_many(times: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """(N, 5, 3) ``_lissajous_sample`` at each of the N times (s)."""
-    out = np.empty((times.size, 5, 3))
-    for k in range(times.size):
-        out[k] = _lissajous_sample(times[k], c)
-    return out
-
-
 def _durations(owner: str, name: str, value: object, count: int, lower: float) -> tuple:
     """Validate ``count`` finite durations >= lower (s); return a float tuple."""
     try:

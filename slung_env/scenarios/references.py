@@ -156,24 +156,19 @@ def _piecewise_sample(t: float, table: np.ndarray) -> np.ndarray:
 
 
 @njit("float64[:, ::1](float64, float64[::1])", cache=True)
-def _figure8_sample(t: float, c: np.ndarray) -> np.ndarray:
-    """Sample the warped figure-eight.
+def _lissajous_sample(t: float, c: np.ndarray) -> np.ndarray:
+    """Sample the warped Lissajous path.
 
     Args:
         t: time (s).
-        c: (7,) [amplitude_x, amplitude_y, center x, y, z, omega_x (rad/s), ramp_s]; the y
-            frequency is 2 omega_x, which makes the figure-eight.
+        c: (13,) [amplitude (3) m, angular frequency (3) rad/s, phase (3) rad, centre (3) m,
+            ramp_s].
 
     Returns:
         (5, 3) position and derivatives.
     """
-    ax = c[0]
-    ay = c[1]
-    w = c[5]
-    ramp = c[6]
-    # Phase s = phi(t) and its derivatives p1..p4. During the ramp phi' = sigma(t / T_r),
-    # starting from phi(0) = T_r / 2 so that phi(t) = t exactly once the ramp is over.
-    # Without a ramp the closed form holds at every t.
+    ramp = c[12]
+    # Phase s = phi(t) and its derivatives p1..p4 (the figure-eight's warp).
     if t >= ramp or ramp <= 0.0:
         p0 = t
         p1 = 1.0
@@ -190,27 +185,35 @@ def _figure8_sample(t: float, c: np.ndarray) -> np.ndarray:
         p3 = s2 * inv * inv
         p4 = s3 * inv * inv * inv
     out = np.zeros((5, 3))
-    out[0, 2] = c[4]
-    # Faa di Bruno for g(phi(t)) up to 4th order, with g^(k) of A sin(W s) evaluated at
-    # the phase; Bell-polynomial weights (1), (1, 1), (1, 3, 1), (1, 6, 3, 4, 1).
+    # Faa di Bruno for g(phi(t)) up to 4th order (Bell-polynomial weights (1), (1, 1),
+    # (1, 3, 1), (1, 6, 3, 4, 1)), g = A sin(W s + phase).
     p1s = p1 * p1
-    b2 = p1s
     b3 = p1s * p1
     b4 = b3 * p1
-    for j in range(2):
-        amp = ax if j == 0 else ay
-        om = w if j == 0 else 2.0 * w
-        sn = math.sin(om * p0)
-        cs = math.cos(om * p0)
+    for j in range(3):
+        amp = c[j]
+        om = c[3 + j]
+        arg = om * p0 + c[6 + j]
+        sn = math.sin(arg)
+        cs = math.cos(arg)
         g1 = amp * om * cs
         g2 = -amp * om * om * sn
         g3 = -amp * om * om * om * cs
         g4 = amp * om * om * om * om * sn
-        out[0, j] = c[2 + j] + amp * sn
+        out[0, j] = c[9 + j] + amp * sn
         out[1, j] = g1 * p1
-        out[2, j] = g2 * b2 + g1 * p2
+        out[2, j] = g2 * p1s + g1 * p2
         out[3, j] = g3 * b3 + 3.0 * g2 * p1 * p2 + g1 * p3
         out[4, j] = g4 * b4 + 6.0 * g3 * p1s * p2 + g2 * (3.0 * p2 * p2 + 4.0 * p1 * p3) + g1 * p4
+    return out
+
+
+@njit("float64[:, :, ::1](float64[::1], float64[::1])", cache=True)
+def _lissajous_sample_many(times: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """(N, 5, 3) ``_lissajous_sample`` at each of the N times (s)."""
+    out = np.empty((times.size, 5, 3))
+    for k in range(times.size):
+        out[k] = _lissajous_sample(times[k], c)
     return out
 
 
@@ -220,15 +223,6 @@ def _piecewise_sample_many(times: np.ndarray, table: np.ndarray) -> np.ndarray:
     out = np.empty((times.size, 5, 3))
     for k in range(times.size):
         out[k] = _piecewise_sample(times[k], table)
-    return out
-
-
-@njit("float64[:, :, ::1](float64[::1], float64[::1])", cache=True)
-def _figure8_sample_many(times: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """(N, 5, 3) ``_figure8_sample`` at each of the N times (s)."""
-    out = np.empty((times.size, 5, 3))
-    for k in range(times.size):
-        out[k] = _figure8_sample(times[k], c)
     return out
 
 
@@ -426,8 +420,10 @@ class Figure8Reference(PayloadReference):
             object.__setattr__(self, f, v)
         object.__setattr__(self, "center_m", _points(o, "center_m", self.center_m,
                                                      single=True))
-        coefs = np.array([self.amplitude_x_m, self.amplitude_y_m, *self.center_m,
-                          2.0 * math.pi / self.period_s, self.ramp_s])
+        # The Lissajous kernel with y at twice the x frequency and z still.
+        w = 2.0 * math.pi / self.period_s
+        coefs = np.array([self.amplitude_x_m, self.amplitude_y_m, 0.0, w, 2.0 * w, w,
+                          0.0, 0.0, 0.0, *self.center_m, self.ramp_s])
         object.__setattr__(self, "_coefs", coefs)
 
     @property
@@ -439,10 +435,10 @@ class Figure8Reference(PayloadReference):
         return self.ramp_s
 
     def sample(self, t: float) -> np.ndarray:
-        return _figure8_sample(_check_time(t), self._coefs)
+        return _lissajous_sample(_check_time(t), self._coefs)
 
     def sample_many(self, times_s: Sequence[float] | np.ndarray) -> np.ndarray:
-        return _figure8_sample_many(_check_times(times_s), self._coefs)
+        return _lissajous_sample_many(_check_times(times_s), self._coefs)
 
 
 # --------------------------------------------------------------------------- factory
