@@ -156,6 +156,17 @@ def test_projection_is_the_qp_optimum(backend, data):
     assume(ok)
     j = qp_objective(u, info.slack_n, u_nom, hh, proj.config.rho)
     assert j <= j_ref + 1e-7 * (1.0 + abs(j_ref))
+    # The projector's point must be feasible; if it is also strictly better than the
+    # oracle's, the oracle is inexact (the QP is strictly convex: its optimum is unique),
+    # so the draw is skipped and counted, not passed.
+    ah, bh = stack(ref, True)
+    as_, bs = stack(ref, False)
+    slack = np.asarray(info.slack_n)
+    assert (ah @ u.ravel() - bh).max() <= 1e-6
+    assert (as_ @ u.ravel() - bs - slack).max() <= 1e-6 and slack.min() >= -1e-9
+    oracle_beaten = j < j_ref - 1e-6 * (1.0 + abs(j_ref))
+    event(f"oracle {'beaten by a feasible point (skipped)' if oracle_beaten else 'optimal'}")
+    assume(not oracle_beaten)
     np.testing.assert_allclose(u.ravel(), u_ref, atol=1e-4)
     np.testing.assert_allclose(info.slack_n, s_ref, atol=1e-4)
 
