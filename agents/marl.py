@@ -6,13 +6,13 @@ SuperSuit turns the ``ParallelEnv`` into a vector env with one slot per agent
 (``pettingzoo_env_to_vec_env_v1``) and stacks ``n_envs`` copies
 (``concat_vec_envs_v1``), which SB3 PPO trains as a single-agent vec env of
 ``2 * n_envs`` slots, with time-limit ends flagged as truncations (SuperSuit's SB3 wrapper
-omits the flag; without it the default run stalled at 0.3-0.5 m z error). Each copy is
+omits the flag, which PPO needs to bootstrap them; see docs/agents.md). Each copy is
 shielded (``SafetyProjection`` on the parallel env: the projection is joint over both
 vehicles) and monitored (``HardLimitMonitor``).
 
 Everything else (VecNormalize, closed-loop evaluation with ``PolicyController(kind="marl")``,
-checkpoints, resume, summary files) is ``agents.ppo.run_training``. ``total_timesteps``
-counts agent-steps (two per env step), as SB3 sees them.
+checkpoints, resume, summary files) is ``agents.training.run_training``, as for single-agent
+PPO. ``total_timesteps`` counts agent-steps (two per env step), as SB3 sees them.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from pettingzoo.utils.wrappers import BaseParallelWrapper
 
 from agents.common import install_monitor, slim_info
 from agents.config import TrainingConfig
-from agents.ppo import run_training
+from agents.training import run_training
 
 __all__ = ["make_parallel_env", "make_vec_env", "train", "SlimParallelInfo"]
 
