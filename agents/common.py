@@ -140,7 +140,7 @@ def artefact_paths(model_path: str | Path) -> dict[str, Path]:
 #: Info entries the trainers read; the rest (arrays of the shield, reward terms) is dropped
 #: in the training envs, because SB3 deep-copies (DummyVecEnv) or pickles (SubprocVecEnv)
 #: every info dict: ~100 us a step for the full one.
-KEPT_INFO = ("hard_limit", "termination_reason", "position_error_m", "cost")
+KEPT_INFO = ("hard_limit", "termination_reason", "position_error_m", "cost", "expert_action")
 
 
 def slim_info(info: dict[str, Any]) -> dict[str, Any]:

@@ -28,10 +28,11 @@ import yaml
 
 from slung_env.envs.config import RESIDUAL_SCALE_N, THRUST_SCALE_N
 
-__all__ = ["EnvConfig", "PPOConfig", "TrainConfig", "TrainingConfig", "load_config",
+__all__ = ["EnvConfig", "PPOConfig", "TrainConfig", "BCConfig", "TrainingConfig", "load_config",
            "parse_config", "config_to_dict", "save_config", "apply_overrides"]
 
 ALGOS = ("ppo", "marl")
+ENV_IDS = ("SlungLoad-v0", "SlungLoad-v1")
 
 
 def _positive(name: str, v: float) -> None:
@@ -42,11 +43,13 @@ def _positive(name: str, v: float) -> None:
 
 @dataclasses.dataclass(frozen=True)
 class EnvConfig:
-    """How the training env is built (keyword arguments of ``SlungLoad-v0`` plus the shield).
+    """How the training env is built (keyword arguments of the env plus the shield).
 
     Attributes:
-        scenario: scenario name in ``configs/scenarios``.
-        action_mode: ``"thrust"`` or ``"residual"``.
+        env_id: ``"SlungLoad-v0"`` (hover-centred task) or ``"SlungLoad-v1"`` (tracking task,
+            lookahead observation; ``slung_env.envs.tracking_env``).
+        scenario: scenario name in ``configs/scenarios`` (v1: only with ``tracking`` off).
+        action_mode: ``"thrust"``, ``"residual"`` or (v1) ``"feedforward"``.
         thrust_scale_n: N per unit action (thrust mode); default: the env's
             (``slung_env.envs.config.THRUST_SCALE_N``).
         residual_scale_n: N per unit action (residual mode); default: the env's.
@@ -56,10 +59,14 @@ class EnvConfig:
         reward_weights: mapping of ``RewardWeights`` fields (None: defaults).
         shield: wrap the env in ``SafetyProjection``.
         shield_penalty_per_n: the projection reward term's weight (1/N).
+        tracking: v1: mapping of ``TrackingConfig`` fields (None: the shipped distribution).
+        domain_randomization: v1: the shipped randomisation config on (true) or off.
+        expert: v1: AT-DEA's action in ``info["expert_action"]``.
     """
 
+    env_id: Literal["SlungLoad-v0", "SlungLoad-v1"] = "SlungLoad-v0"
     scenario: str = "hover"
-    action_mode: Literal["thrust", "residual"] = "thrust"
+    action_mode: Literal["thrust", "residual", "feedforward"] = "thrust"
     thrust_scale_n: float = THRUST_SCALE_N
     residual_scale_n: float = RESIDUAL_SCALE_N
     base_controller: str | None = None
@@ -68,8 +75,19 @@ class EnvConfig:
     reward_weights: dict[str, Any] | None = None
     shield: bool = True
     shield_penalty_per_n: float = 0.0
+    tracking: dict[str, Any] | None = None
+    domain_randomization: bool = True
+    expert: bool = False
 
     def __post_init__(self) -> None:
+        if self.env_id == "SlungLoad-v0":
+            for name, default in (("tracking", None), ("domain_randomization", True),
+                                  ("expert", False)):
+                if getattr(self, name) != default:
+                    raise ValueError(f"env.{name} needs env.env_id SlungLoad-v1; got "
+                                     f"{getattr(self, name)!r} with SlungLoad-v0")
+            if self.action_mode == "feedforward":
+                raise ValueError("env.action_mode 'feedforward' needs env.env_id SlungLoad-v1")
         _positive("env.thrust_scale_n", self.thrust_scale_n)
         _positive("env.residual_scale_n", self.residual_scale_n)
         if self.episode_length_s is not None:
@@ -91,6 +109,10 @@ class EnvConfig:
             kw["randomization"] = self.randomization
         if self.reward_weights is not None:
             kw["reward_weights"] = self.reward_weights
+        if self.env_id == "SlungLoad-v1":
+            kw["tracking"] = self.tracking
+            kw["domain_randomization"] = self.domain_randomization
+            kw["expert"] = self.expert
         return kw
 
 
@@ -184,13 +206,56 @@ class TrainConfig:
 
 
 @dataclasses.dataclass(frozen=True)
+class BCConfig:
+    """Behaviour-cloning warm start from the env's expert (``agents.imitation``), then PPO.
+
+    Round 0 rolls out the expert; round k > 0 (DAgger) rolls out the current policy, taking
+    the expert's action instead with probability ``beta ** k``; every round's states are
+    labelled with the expert's action and the policy's action mean is fitted to all labels
+    so far (mean squared error).
+
+    Attributes:
+        rounds: data-collection rounds (1 = plain BC).
+        steps_per_round: env steps collected per round (over ``collect_envs`` envs).
+        collect_envs: envs stepped side by side while collecting.
+        beta: expert-mixing base of DAgger.
+        epochs: passes over the aggregated data after each round.
+        batch_size: BC minibatch size.
+        learning_rate: Adam step size of the BC fit.
+        critic_warmup_steps: PPO env steps with the policy frozen (only the value function
+            learns) before fine-tuning starts; 0: none.
+    """
+
+    rounds: int = 3
+    steps_per_round: int = 60_000
+    collect_envs: int = 4
+    beta: float = 0.5
+    epochs: int = 10
+    batch_size: int = 256
+    learning_rate: float = 1e-3
+    critic_warmup_steps: int = 0
+
+    def __post_init__(self) -> None:
+        for name in ("rounds", "steps_per_round", "collect_envs", "epochs", "batch_size"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"bc.{name} must be an integer >= 1; got {getattr(self, name)}")
+        if not 0.0 <= self.beta <= 1.0:
+            raise ValueError(f"bc.beta must be in [0, 1]; got {self.beta}")
+        _positive("bc.learning_rate", self.learning_rate)
+        if self.critic_warmup_steps < 0:
+            raise ValueError("bc.critic_warmup_steps must be >= 0; got "
+                             f"{self.critic_warmup_steps}")
+
+
+@dataclasses.dataclass(frozen=True)
 class TrainingConfig:
-    """A whole training YAML."""
+    """A whole training YAML (``bc``: optional behaviour-cloning warm start, SlungLoad-v1)."""
 
     algo: Literal["ppo", "marl"] = "ppo"
     env: EnvConfig = dataclasses.field(default_factory=EnvConfig)
     ppo: PPOConfig = dataclasses.field(default_factory=PPOConfig)
     train: TrainConfig = dataclasses.field(default_factory=TrainConfig)
+    bc: BCConfig | None = None
     notes: str = ""
 
 

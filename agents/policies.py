@@ -39,9 +39,16 @@ from agents.config import TrainingConfig, load_config
 from slung_env.control.base import ControlOutput
 from slung_env.envs.core import (
     ACTION_SIZE,
+    OBS_LAYOUT,
     OBS_SIZE,
     SlungLoadCore,
     mirror_permutation,
+)
+from slung_env.envs.tracking import (
+    TRACKING_OBS_LAYOUT,
+    TRACKING_OBS_SIZE,
+    feedforward_thrust_w,
+    tracking_observation,
 )
 from slung_env.model.params import SystemParams
 from slung_env.safety.feedforward import corrected_thrust_rate
@@ -88,19 +95,21 @@ class ObsNormalizer:
             return cls(d["mean"], d["var"], float(d["clip_obs"]), float(d["epsilon"]))
 
 
-def expected_spaces(kind: str) -> tuple[spaces.Box, spaces.Box]:
+def expected_spaces(kind: str, env_id: str = "SlungLoad-v0") -> tuple[spaces.Box, spaces.Box]:
     """(observation, action) spaces of the env a ``kind`` policy acts in."""
     if kind not in POLICY_KINDS:
         raise ValueError(f"policy kind must be one of {POLICY_KINDS}; got {kind!r}")
     act = ACTION_SIZE if kind == "ppo" else 3
-    return (spaces.Box(-np.inf, np.inf, (OBS_SIZE,), np.float32),
+    size = TRACKING_OBS_SIZE if env_id == "SlungLoad-v1" else OBS_SIZE
+    return (spaces.Box(-np.inf, np.inf, (size,), np.float32),
             spaces.Box(-1.0, 1.0, (act,), np.float32))
 
 
-def check_spaces(model: Any, kind: str, where: str = "model") -> None:
+def check_spaces(model: Any, kind: str, where: str = "model",
+                 env_id: str = "SlungLoad-v0") -> None:
     """Raise ``ValueError`` if ``model``'s spaces differ from the env's for ``kind``."""
-    obs_space, act_space = expected_spaces(kind)
-    env_name = "SlungLoad-v0" if kind == "ppo" else "the PettingZoo env (per agent)"
+    obs_space, act_space = expected_spaces(kind, env_id)
+    env_name = env_id if kind == "ppo" else f"the PettingZoo env (per agent, {env_id})"
     mo, ma = model.observation_space, model.action_space
     if not isinstance(mo, spaces.Box) or mo.shape != obs_space.shape:
         raise ValueError(f"{where}: observation space {mo} does not match {env_name}'s "
@@ -132,25 +141,35 @@ class PolicyController:
     def __init__(self, model: Any, config: TrainingConfig, kind: str = "ppo",
                  normalizer: ObsNormalizer | None = None, params: SystemParams | None = None,
                  shield: bool | None = None, name: str = "") -> None:
-        check_spaces(model, kind)
+        env = config.env
+        check_spaces(model, kind, env_id=env.env_id)
         self.model = model
         self.kind = kind
         self.config = config
         self.normalizer = normalizer
         self.params = params or SystemParams()
-        env = config.env
         # The core gives the observation constants, u_hover and (residual mode) the base
         # controller exactly as the training env had them; its simulator is not stepped.
         kw = env.env_kwargs()
         kw.pop("randomization", None)
         kw.pop("episode_length_s", None)
-        self._core = SlungLoadCore(params=self.params, **kw)
+        self._tracking = env.env_id == "SlungLoad-v1"
+        self._feedforward = env.action_mode == "feedforward"
+        if self._tracking:
+            from slung_env.envs.tracking_env import SlungLoadTrackingEnv
+            for key in ("tracking", "domain_randomization", "expert"):
+                kw.pop(key, None)
+            self._core = SlungLoadTrackingEnv(params=self.params, tracking=False,
+                                              domain_randomization=False, **kw).core
+        else:
+            self._core = SlungLoadCore(params=self.params, **kw)
         self.shield = env.shield if shield is None else bool(shield)
         self._projector = None
         if self.shield:
             from slung_env.safety.projection import SafetyProjector
             self._projector = SafetyProjector(self.params)
-        self._perm, self._sign = mirror_permutation()
+        self._perm, self._sign = mirror_permutation(TRACKING_OBS_LAYOUT if self._tracking
+                                                    else OBS_LAYOUT)
         self._a = np.zeros(ACTION_SIZE)
         self._a_prev = np.zeros(ACTION_SIZE)
         self._u_prev = self.params.hover_thrusts_w()
@@ -164,9 +183,13 @@ class PolicyController:
             self._core.controller.reset(state)
 
     def observation(self, t: float, state: SystemState, reference: Any) -> np.ndarray:
-        """The env's (47,) float32 world-frame observation of ``state`` at time ``t``."""
-        return self._core.observe(state, reference.sample(t), self._u_prev, self._a,
-                                  self._a_prev)
+        """The env's world-frame observation of ``state`` at time ``t`` (float32; 47 entries
+        for SlungLoad-v0, 62 for v1)."""
+        obs = self._core.observe(state, reference.sample(t), self._u_prev, self._a,
+                                 self._a_prev)
+        if self._tracking:
+            obs = tracking_observation(self._core, obs, reference, t, state.payload_pos_w)
+        return obs
 
     def _act(self, obs: np.ndarray) -> np.ndarray:
         """World-frame (6,) action in [-1, 1] for the world-frame observation."""
@@ -189,6 +212,9 @@ class PolicyController:
             base = self._core.controller.compute(t, state, reference)
             u_base, rate = np.asarray(base.thrust_w, dtype=float), base.thrust_rate_w
             scale = self._core.residual_scale_n
+        elif self._feedforward:
+            u_base = feedforward_thrust_w(reference.sample(t), self.params)
+            scale = self._core.thrust_scale_n
         else:
             u_base, scale = self._core.hover_thrust_w, self._core.thrust_scale_n
         u_nom = u_base + scale * a.reshape(2, 3)
@@ -247,7 +273,7 @@ def load_policy(path: str | Path, kind: str | None = None) -> tuple[Any, Trainin
                          f"'{cfg.algo}:' prefix, not '{kind}:'")
     from stable_baselines3 import PPO
     model = PPO.load(files["model"], device="cpu")
-    check_spaces(model, kind, str(files["model"]))
+    check_spaces(model, kind, str(files["model"]), cfg.env.env_id)
     normalizer = ObsNormalizer.load(files["obs_norm"]) if files["obs_norm"].is_file() else None
     if normalizer is None and cfg.train.normalize_obs:
         raise FileNotFoundError(f"{files['model']} was trained with normalize_obs but "

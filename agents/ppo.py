@@ -22,13 +22,13 @@ __all__ = ["make_env", "make_vec_env", "train"]
 
 
 def make_env(cfg: TrainingConfig, seed: int) -> Callable[[], Any]:
-    """A thunk building one (shielded, monitored) ``SlungLoad-v0`` env for ``cfg``."""
+    """A thunk building one (shielded, monitored) ``cfg.env.env_id`` env for ``cfg``."""
     def thunk() -> Any:
         import gymnasium
 
         import slung_env  # noqa: F401  (registers SlungLoad-v0)
         from slung_env.wrappers import SafetyProjection
-        env = gymnasium.make("SlungLoad-v0", **cfg.env.env_kwargs())
+        env = gymnasium.make(cfg.env.env_id, **cfg.env.env_kwargs())
         if cfg.env.shield:
             env = SafetyProjection(env, penalty_per_n=cfg.env.shield_penalty_per_n)
         install_monitor(env)

@@ -252,8 +252,14 @@ def wrap_normalize(cfg: TrainingConfig, venv: Any, resume: Path | None) -> Any:
 
 def run_training(cfg: TrainingConfig, out_dir: str | Path, venv: Any, kind: str,
                  agents_per_env: int = 1, resume: str | Path | None = None,
-                 progress_bar: bool = True, tb: bool = True) -> dict[str, Any]:
-    """The loop shared by PPO and MARL: callbacks, learn, save, summary."""
+                 progress_bar: bool = True, tb: bool = True,
+                 extra_callbacks: list[BaseCallback] | None = None,
+                 wall_offset_s: float = 0.0) -> dict[str, Any]:
+    """The loop shared by PPO and MARL: callbacks, learn, save, summary.
+
+    ``extra_callbacks`` run after the counters; ``wall_offset_s`` is training time spent
+    before this run (e.g. a behaviour-cloning warm start), added to the curve's wall times.
+    """
     from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -272,14 +278,14 @@ def run_training(cfg: TrainingConfig, out_dir: str | Path, venv: Any, kind: str,
     model = build_model(cfg, venv, tb_dir, resume)
     save_config(cfg, out_dir / "config.yaml")
     carried = prev.get("hard_limit_counts")
-    wall0 = prev.get("train_wall_s", 0.0)
+    wall0 = prev.get("train_wall_s", 0.0) + wall_offset_s
     if resume is not None and not prev and curve:  # interrupted run: only curve.json is left
         wall0 = curve[-1]["wall_s"]
         carried = {"any": curve[-1].get("hard_limit_steps", 0)}
     counter = HardLimitCounter(agents_per_env, carried)
     start = time.time()
     evaluator = ClosedLoopEval(cfg, out_dir, kind, start, curve, wall0, counter)
-    cbs = [counter, evaluator]
+    cbs = [counter, evaluator, *(extra_callbacks or [])]
     if cfg.train.checkpoint_freq:
         per_call = max(cfg.train.checkpoint_freq // venv.num_envs, 1)
         cbs.append(CheckpointCallback(per_call, str(out_dir / "checkpoints"), "model",

@@ -7,19 +7,24 @@ kernels) load only when an env is made.
 
 from __future__ import annotations
 
-__all__ = ["ENV_ID", "MAX_EPISODE_STEPS", "register_envs"]
+__all__ = ["ENV_ID", "TRACKING_ENV_ID", "MAX_EPISODE_STEPS", "register_envs"]
 
 ENV_ID = "SlungLoad-v0"
+#: The tracking task (SPEC 13): lookahead observation, feed-forward action, randomisation.
+TRACKING_ENV_ID = "SlungLoad-v1"
 #: TimeLimit applied by ``gymnasium.make``: 65 s at 200 Hz, the longest built-in scenario
 #: (staircase). The env truncates itself at ``episode_length_s``; this is a safety net.
 MAX_EPISODE_STEPS = 13_000
 
 
 def register_envs() -> None:
-    """Register ``SlungLoad-v0`` with Gymnasium (no-op if already registered)."""
+    """Register ``SlungLoad-v0`` and ``SlungLoad-v1`` with Gymnasium (no-op if registered)."""
     import gymnasium
 
-    if ENV_ID in gymnasium.registry:
-        return
-    gymnasium.register(id=ENV_ID, entry_point="slung_env.envs.single_agent:SlungLoadEnv",
-                       max_episode_steps=MAX_EPISODE_STEPS)
+    if ENV_ID not in gymnasium.registry:
+        gymnasium.register(id=ENV_ID, entry_point="slung_env.envs.single_agent:SlungLoadEnv",
+                           max_episode_steps=MAX_EPISODE_STEPS)
+    if TRACKING_ENV_ID not in gymnasium.registry:
+        gymnasium.register(id=TRACKING_ENV_ID,
+                           entry_point="slung_env.envs.tracking_env:SlungLoadTrackingEnv",
+                           max_episode_steps=MAX_EPISODE_STEPS)

@@ -381,7 +381,8 @@ def _evaluate(m_pos, m_vel, m_q, m_w, m_rot, m_omb, m_ten,
 
 
 # --------------------------------------------------------------------------- mirror
-def mirror_permutation() -> tuple[np.ndarray, np.ndarray]:
+def mirror_permutation(layout: tuple[tuple[int, int, str, str], ...] = OBS_LAYOUT
+                       ) -> tuple[np.ndarray, np.ndarray]:
     """Index and sign arrays that turn the world-frame observation into UAV 1's view.
 
     UAV 1 sees the system reflected through the y-z plane (``M = diag(-1, 1, 1)``), which
@@ -390,13 +391,17 @@ def mirror_permutation() -> tuple[np.ndarray, np.ndarray]:
     reflected attitude is ``M R M``) ``-M v``, and the index-0 / index-1 blocks swap so that
     "own" always comes first. ``obs_1 = obs[perm] * sign``.
 
+    Args:
+        layout: the observation layout (default: v0's ``OBS_LAYOUT``).
+
     Returns:
-        (perm (OBS_SIZE,) int, sign (OBS_SIZE,) float32).
+        (perm (n,) int, sign (n,) float32), n = the layout's size.
     """
-    perm = np.arange(OBS_SIZE)
-    sign = np.ones(OBS_SIZE, dtype=np.float32)
-    by_name = {name: (lo, hi) for lo, hi, name, _ in OBS_LAYOUT}
-    for lo, hi, name, kind in OBS_LAYOUT:
+    size = max(hi for _, hi, _, _ in layout)
+    perm = np.arange(size)
+    sign = np.ones(size, dtype=np.float32)
+    by_name = {name: (lo, hi) for lo, hi, name, _ in layout}
+    for lo, hi, name, kind in layout:
         if name.endswith(("_0", "_1")):
             other = name[:-1] + ("1" if name.endswith("_0") else "0")
             olo, ohi = by_name[other]
@@ -665,6 +670,28 @@ class SlungLoadCore:
         k[_K_COS_A] = math.cos(half)
         return k
 
+    # ------------------------------------------------------------------ task hooks
+    def set_episode(self, reference: PayloadReference | None = None,
+                    true_params: SystemParams | None = None,
+                    disturbances: Any = None) -> None:
+        """Replace, for the episodes from the next ``reset`` on, the reference, the simulator's
+        true parameters (payload mass, cable lengths) and its disturbances; None keeps one.
+
+        Used by per-episode tasks (``slung_env.envs.tracking``); call it before ``reset``.
+        """
+        if reference is not None:
+            self.reference = reference
+        if true_params is not None:
+            self._randomizer.apply(true_params)
+        if disturbances is not None:
+            self.sim.disturbances = disturbances
+
+    def set_base_command(self, command: Any) -> None:
+        """Replace the action origin: ``command()`` -> (u_base (2, 3) N, thrust rate or None,
+        info entries or None), called once per step at the current time and state."""
+        check(callable(command), "command", "a callable", command)
+        self._base_command = command
+
     # ------------------------------------------------------------------ hooks
     def add_command_hook(self, hook: CommandHook) -> None:
         """Install ``hook`` after the action mapping (hooks run in installation order)."""
@@ -743,6 +770,7 @@ class SlungLoadCore:
 
         start = self.reference.sample(0.0)[0] + offset
         self._steps = 0
+        self._noise = self.sim.disturbances.noise.active  # set_episode may change the noise
         self.state = self.sim.reset(rng=rng, payload_pos_w=start)
         self.measured = self.sim.measured_state(self.state) if self._noise else self.state
         if self.controller is not None:

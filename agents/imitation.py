@@ -1,0 +1,243 @@
+"""Behaviour cloning / DAgger of the env's expert (AT-DEA), then PPO fine-tuning.
+
+``SlungLoad-v1`` with ``expert=True`` puts AT-DEA's command, expressed as an action of the
+env's action mode, in ``info["expert_action"]`` for the state of every observation.
+``train_with_bc`` (config section ``bc``, ``agents.config.BCConfig``):
+
+1. round 0 steps ``collect_envs`` shielded training envs with the expert's actions; round
+   k > 0 steps them with the current policy's deterministic action, replaced by the expert's
+   with probability ``beta ** k`` (DAgger); every visited state is labelled with the
+   expert's action;
+2. after each round the observation normalisation is set from all states so far and the SB3
+   policy's action mean is fitted to the labels (mean squared error, Adam);
+3. the cloned model (and its ``VecNormalize`` statistics) is saved as ``bc_model.zip`` and
+   ``agents.training.run_training`` continues from it with PPO (optionally with the policy
+   frozen for ``critic_warmup_steps`` so the value function catches up first).
+
+The held-out evaluation of each round (``train.eval_scenario``) only records the curve.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
+
+from agents.config import TrainingConfig
+from agents.policies import ObsNormalizer, PolicyController
+from agents.training import build_model, evaluate_policy_rmse, run_training, save_artefacts
+
+__all__ = ["collect", "fit_policy", "CriticWarmup", "train_with_bc", "validation_rmse"]
+
+
+def _policy_action(model: Any, normalizer: ObsNormalizer, obs: np.ndarray) -> np.ndarray:
+    a, _ = model.predict(normalizer(obs), deterministic=True)
+    return np.clip(np.asarray(a, dtype=np.float64), -1.0, 1.0)
+
+
+def collect(envs: list[Any], steps: int, rng: np.random.Generator, model: Any = None,
+            normalizer: ObsNormalizer | None = None, expert_prob: float = 1.0
+            ) -> tuple[np.ndarray, np.ndarray, dict[str, int]]:
+    """Roll out ``envs`` for ``steps`` env steps in total; label every state with the expert.
+
+    Args:
+        envs: Gymnasium envs with ``expert=True`` (already reset once; they continue).
+        steps: total env steps (split evenly over the envs).
+        rng: draws the expert/policy choice per step.
+        model, normalizer: the policy (None: expert only).
+        expert_prob: probability of sending the expert's action instead of the policy's.
+
+    Returns:
+        (observations (N, obs) float32, expert actions (N, 6) float32, counts of episode
+        ends by termination reason).
+    """
+    obs_list, act_list = [], []
+    ends: dict[str, int] = {}
+    state = [getattr(e, "_bc_last", None) for e in envs]
+    for k, env in enumerate(envs):
+        if state[k] is None:
+            obs, info = env.reset()
+            state[k] = (obs, info["expert_action"])
+    for _ in range(max(1, steps // len(envs))):
+        obs_now = np.stack([s[0] for s in state])
+        labels = np.stack([s[1] for s in state])
+        obs_list.append(obs_now)
+        act_list.append(labels)
+        if model is None:
+            actions = labels.astype(np.float64)
+        else:
+            actions = _policy_action(model, normalizer, obs_now)
+            use_expert = rng.random(len(envs)) < expert_prob
+            actions[use_expert] = labels[use_expert]
+        for k, env in enumerate(envs):
+            obs, _, term, trunc, info = env.step(actions[k])
+            if term or trunc:
+                reason = info.get("termination_reason") or "time_limit"
+                ends[reason] = ends.get(reason, 0) + 1
+                obs, info = env.reset()
+            state[k] = (obs, info["expert_action"])
+    for k, env in enumerate(envs):
+        env._bc_last = state[k]
+    return (np.concatenate(obs_list).astype(np.float32),
+            np.concatenate(act_list).astype(np.float32), ends)
+
+
+def fit_policy(model: Any, obs_n: np.ndarray, actions: np.ndarray, epochs: int,
+               batch_size: int, learning_rate: float, seed: int = 0) -> float:
+    """Fit the SB3 policy's action mean to ``actions`` on normalised observations ``obs_n``.
+
+    Returns:
+        Mean squared error of the last epoch (action units^2).
+    """
+    import torch
+    policy = model.policy
+    params = [*policy.mlp_extractor.policy_net.parameters(), *policy.action_net.parameters()]
+    opt = torch.optim.Adam(params, lr=learning_rate)
+    x = torch.as_tensor(obs_n, dtype=torch.float32)
+    y = torch.as_tensor(actions, dtype=torch.float32)
+    gen = torch.Generator().manual_seed(seed)
+    loss_sum = 0.0
+    policy.train()
+    for _ in range(epochs):
+        perm = torch.randperm(x.shape[0], generator=gen)
+        loss_sum, batches = 0.0, 0
+        for lo in range(0, x.shape[0], batch_size):
+            idx = perm[lo:lo + batch_size]
+            mean = policy.get_distribution(x[idx]).distribution.mean
+            loss = torch.mean((mean - y[idx]) ** 2)
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            loss_sum += float(loss)
+            batches += 1
+        loss_sum /= max(batches, 1)
+    policy.eval()
+    return loss_sum
+
+
+class CriticWarmup(BaseCallback):
+    """Freezes the policy (actor and log-std) for the first ``steps`` env steps of PPO."""
+
+    def __init__(self, steps: int) -> None:
+        super().__init__()
+        self.steps = steps
+        self.frozen = False
+
+    def _actor_params(self) -> list[Any]:
+        p = self.model.policy
+        return [*p.mlp_extractor.policy_net.parameters(), *p.action_net.parameters(), p.log_std]
+
+    def _set(self, trainable: bool) -> None:
+        for param in self._actor_params():
+            param.requires_grad_(trainable)
+        self.frozen = not trainable
+
+    def _on_training_start(self) -> None:
+        if self.steps > 0:
+            self._set(False)
+
+    def _on_step(self) -> bool:
+        if self.frozen and self.num_timesteps >= self.steps:
+            self._set(True)
+        return True
+
+
+def validation_rmse(model: Any, normalizer: ObsNormalizer, cfg: TrainingConfig,
+                    seeds: tuple[int, ...] = (1000, 1001, 1002, 1003)) -> dict[str, Any]:
+    """RMS payload position error (m) of the deterministic policy on training-distribution
+    episodes (env seeds ``seeds``, shielded as in training): the tuning signal."""
+    from agents.ppo import make_env
+    vcfg = dataclasses.replace(cfg, env=dataclasses.replace(cfg.env, expert=False))
+    errs, ends = [], []
+    for seed in seeds:
+        env = make_env(vcfg, seed)()
+        obs, _ = env.reset(seed=seed)
+        e, reason = [], None
+        while True:
+            obs, _, term, trunc, info = env.step(_policy_action(model, normalizer, obs))
+            e.append(info["position_error_m"])
+            if term or trunc:
+                reason = info.get("termination_reason")
+                break
+        errs.append(float(np.sqrt(np.mean(np.square(e)))))
+        ends.append(reason)
+        env.close()
+    return {"rmse_m": float(np.mean(errs)), "per_episode_m": [round(v, 4) for v in errs],
+            "terminations": ends}
+
+
+def _set_obs_rms(venv: Any, obs: np.ndarray) -> ObsNormalizer:
+    venv.obs_rms.mean = obs.mean(axis=0).astype(np.float64)
+    venv.obs_rms.var = obs.var(axis=0).astype(np.float64)
+    venv.obs_rms.count = float(obs.shape[0])
+    return ObsNormalizer.from_vecnormalize(venv)
+
+
+def train_with_bc(cfg: TrainingConfig, out_dir: str | Path, progress_bar: bool = False,
+                  tb: bool = True) -> dict[str, Any]:
+    """BC / DAgger per ``cfg.bc``, then PPO per ``cfg.ppo`` / ``cfg.train`` (``run_training``).
+
+    Writes ``bc_model.zip`` (+ companions) and ``bc_curve.json`` besides ``run_training``'s
+    files; the summary gains ``bc`` (per-round losses, validation and held-out RMSE, wall s).
+    """
+    from agents.ppo import make_env, make_vec_env
+    from agents.training import wrap_normalize
+    if cfg.bc is None:
+        raise ValueError("train_with_bc needs a `bc` section in the training config")
+    if cfg.env.env_id != "SlungLoad-v1":
+        raise ValueError("behaviour cloning needs env.env_id SlungLoad-v1 (the expert labels)")
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    bc = cfg.bc
+    t0 = time.time()
+    venv = wrap_normalize(cfg, make_vec_env(cfg), None)
+    model = build_model(cfg, venv, None)
+    ecfg = dataclasses.replace(cfg, env=dataclasses.replace(cfg.env, expert=True))
+    envs = [make_env(ecfg, cfg.train.seed + 100 + k)() for k in range(bc.collect_envs)]
+    rng = np.random.default_rng(cfg.train.seed)
+    all_obs, all_act, curve = [], [], []
+    eval_s = 0.0
+    normalizer = None
+    for rnd in range(bc.rounds):
+        prob = 1.0 if rnd == 0 else bc.beta ** rnd
+        obs, act, ends = collect(envs, bc.steps_per_round, rng,
+                                 None if rnd == 0 else model, normalizer, prob)
+        all_obs.append(obs)
+        all_act.append(act)
+        data_obs = np.concatenate(all_obs)
+        normalizer = _set_obs_rms(venv, data_obs)
+        loss = fit_policy(model, normalizer(data_obs), np.concatenate(all_act), bc.epochs,
+                          bc.batch_size, bc.learning_rate, cfg.train.seed + rnd)
+        t_eval = time.time()
+        val = validation_rmse(model, normalizer, cfg)
+        held = evaluate_policy_rmse(PolicyController(model, cfg, "ppo", normalizer),
+                                    cfg.train.eval_scenario, cfg.train.eval_seeds)
+        eval_s += time.time() - t_eval
+        point = {"round": rnd, "expert_prob": prob, "samples": int(data_obs.shape[0]),
+                 "bc_mse": round(loss, 5), "episode_ends": ends,
+                 "validation_rmse_m": round(val["rmse_m"], 4),
+                 "validation_terminations": val["terminations"],
+                 **{f"heldout_rmse_{a}_m": round(held["rmse_m"][a], 4) for a in "xyz"},
+                 "heldout_terminated": any(t is not None for t in held["terminated"]),
+                 "wall_s": round(time.time() - t0 - eval_s, 1)}
+        curve.append(point)
+        print(f"[bc] {point}", flush=True)
+        (out_dir / "bc_curve.json").write_text(json.dumps(curve, indent=1))
+    for env in envs:
+        env.close()
+    bc_wall = time.time() - t0 - eval_s
+    save_artefacts(model, cfg, out_dir / "bc_model.zip", summary={"bc": curve})
+    venv.close()
+    summary: dict[str, Any] = {"bc": curve, "bc_wall_s": round(bc_wall, 1)}
+    if cfg.train.total_timesteps > 1:
+        extra = [CriticWarmup(bc.critic_warmup_steps)] if bc.critic_warmup_steps else []
+        summary.update(run_training(cfg, out_dir, make_vec_env(cfg), "ppo", 1,
+                                    out_dir / "bc_model.zip", progress_bar, tb,
+                                    extra_callbacks=extra, wall_offset_s=bc_wall))
+    (out_dir / "bc_summary.json").write_text(json.dumps(summary, indent=1))
+    return summary

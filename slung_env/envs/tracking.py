@@ -1,0 +1,228 @@
+"""The tracking task of ``SlungLoad-v1`` (SPEC 13): per-episode references, domain
+randomisation, the lookahead observation, the feed-forward action origin and the expert.
+
+Pieces (each used by the single-agent env, the PettingZoo env and the policy adapters):
+
+- ``lookahead_features(reference, t, payload_pos_w)``: the (15,) observation extension,
+  reference positions minus the payload position at ``t + LOOKAHEAD_S`` (/ 1 m) and the
+  reference velocity at ``t`` (/ 2 m/s); the reference acceleration (/ g) is already in the
+  v0 observation (entries 6-8).
+- ``feedforward_thrust_w(derivs, params)``: the quasi-static formation thrusts of the
+  reference, ``u_i = m_i (a_ref + g e3) + T q_i*`` with ``q_i*`` the formation of SPEC 5.4
+  and ``T = m_L |a_ref + g e3| / (2 cos alpha)`` (so ``sum_i T q_i* = m_L (a_ref + g e3)``):
+  the command whose zero residual would carry a point-mass payload along the reference.
+- ``TrackingTask``: draws one episode's reference (``TrackingSampler``) and domain
+  (``DomainRandomization``) from the env's ``np_random`` and hands them to the core.
+- ``ExpertLabeler``: AT-DEA's command for the current measured state, as an action of the
+  env's action mode (for behaviour cloning / DAgger).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from slung_env.envs.config import OBSERVATION_SCALES
+from slung_env.envs.core import OBS_LAYOUT, OBS_SIZE, SlungLoadCore
+from slung_env.model.params import SystemParams
+from slung_env.scenarios.formation import formation_reference
+from slung_env.scenarios.randomization import (
+    DomainRandomization,
+    DomainSample,
+    load_randomization_config,
+)
+from slung_env.scenarios.references import PayloadReference
+from slung_env.scenarios.tracking import TrackingDraw, TrackingSampler
+from slung_env.scenarios.tracking_config import TrackingConfig, load_tracking_config
+
+__all__ = ["LOOKAHEAD_S", "TRACKING_OBS_LAYOUT", "TRACKING_OBS_SIZE", "LOOKAHEAD_SIZE",
+           "lookahead_features", "feedforward_thrust_w", "TrackingTask", "ExpertLabeler",
+           "tracking_observation", "EXPERT_CONTROLLER"]
+
+#: Lookahead horizons (s) of the reference positions in the observation.
+LOOKAHEAD_S = (0.1, 0.25, 0.5, 1.0)
+LOOKAHEAD_SIZE = 3 * len(LOOKAHEAD_S) + 3
+TRACKING_OBS_SIZE = OBS_SIZE + LOOKAHEAD_SIZE
+#: v1 layout: the v0 layout, then the lookahead (same ``kind`` convention as ``OBS_LAYOUT``).
+TRACKING_OBS_LAYOUT: tuple[tuple[int, int, str, str], ...] = (
+    *OBS_LAYOUT,
+    *((OBS_SIZE + 3 * k, OBS_SIZE + 3 * k + 3, f"lookahead_{h:g}s", "vector")
+      for k, h in enumerate(LOOKAHEAD_S)),
+    (TRACKING_OBS_SIZE - 3, TRACKING_OBS_SIZE, "reference_vel", "vector"),
+)
+#: The expert the env can carry (``expert=True``).
+EXPERT_CONTROLLER = "at-dea"
+
+_TIMES = np.array((0.0, *LOOKAHEAD_S))
+
+
+def lookahead_features(reference: PayloadReference, t: float, payload_pos_w: np.ndarray,
+                       out: np.ndarray | None = None) -> np.ndarray:
+    """(LOOKAHEAD_SIZE,) float32: ``(P_ref(t + h) - P_L) / 1 m`` per horizon, ``dP_ref(t) / 2 m/s``.
+
+    Args:
+        reference: the episode's payload reference.
+        t: current time (s).
+        payload_pos_w: (3,) measured payload position (m).
+        out: optional (LOOKAHEAD_SIZE,) float32 array to write into.
+    """
+    d = reference.sample_many(t + _TIMES)
+    if out is None:
+        out = np.empty(LOOKAHEAD_SIZE, dtype=np.float32)
+    n = len(LOOKAHEAD_S)
+    out[:3 * n] = ((d[1:, 0] - np.asarray(payload_pos_w)) / OBSERVATION_SCALES.position_m
+                   ).ravel()
+    out[3 * n:] = d[0, 1] / OBSERVATION_SCALES.velocity_m_s
+    return out
+
+
+def tracking_observation(core: SlungLoadCore, obs_v0: np.ndarray, reference: PayloadReference,
+                         t: float, payload_pos_w: np.ndarray) -> np.ndarray:
+    """The (TRACKING_OBS_SIZE,) float32 v1 observation: ``obs_v0`` then the lookahead."""
+    obs = np.empty(TRACKING_OBS_SIZE, dtype=np.float32)
+    obs[:OBS_SIZE] = obs_v0
+    lookahead_features(reference, t, payload_pos_w, obs[OBS_SIZE:])
+    if not np.isfinite(obs[OBS_SIZE:]).all():  # keep a terminal observation inside the space
+        obs[OBS_SIZE:][~np.isfinite(obs[OBS_SIZE:])] = 0.0
+    return obs
+
+
+def feedforward_thrust_w(derivs: np.ndarray, params: SystemParams) -> np.ndarray:
+    """(2, 3) quasi-static formation thrusts (N, world) for the reference sample ``derivs``.
+
+    ``u_i = m_i f + T q_i*``, ``f = a_ref + g e3``, ``T = m_L |f| / (2 cos alpha)``: equal to
+    ``params.hover_thrusts_w()`` at rest (tested).
+
+    Raises:
+        ValueError: from ``formation_reference`` (free fall, F pointing down).
+    """
+    d = np.asarray(derivs, dtype=np.float64)
+    q = formation_reference(d, params)[0]
+    f = d[2].copy()
+    f[2] += params.gravity_m_s2
+    tension = params.payload.mass_kg * float(np.linalg.norm(f)) / (
+        2.0 * math.cos(math.radians(params.formation_half_angle_deg)))
+    return params.uav_mass_kg[:, None] * f[None, :] + tension * q
+
+
+def _tracking_config(tracking: TrackingConfig | Mapping[str, Any] | str | Path | None
+                     ) -> TrackingConfig:
+    if tracking is None:
+        return load_tracking_config()
+    if isinstance(tracking, TrackingConfig):
+        return tracking
+    if isinstance(tracking, (str, Path)):
+        return load_tracking_config(tracking)
+    if isinstance(tracking, Mapping):  # overrides of the shipped YAML, merged per section
+        import yaml
+
+        from slung_env.scenarios.tracking_config import TRACKING_CONFIG_FILE
+        base = yaml.safe_load(Path(TRACKING_CONFIG_FILE).read_text()) or {}
+        for key, value in tracking.items():
+            if isinstance(value, Mapping) and isinstance(base.get(key), Mapping):
+                base[key] = {**base[key], **value}
+            else:
+                base[key] = value
+        return TrackingConfig.from_mapping(base, "tracking")
+    raise ValueError(f"tracking must be a TrackingConfig, a mapping, a YAML path or None; got "
+                     f"{tracking!r}")
+
+
+def _randomization(value: DomainRandomization | Mapping[str, Any] | str | Path | bool | None
+                   ) -> DomainRandomization | None:
+    if value is None or value is True:
+        return load_randomization_config()
+    if value is False:
+        return None
+    if isinstance(value, DomainRandomization):
+        return value
+    if isinstance(value, (str, Path)):
+        return load_randomization_config(value)
+    if isinstance(value, Mapping):
+        return DomainRandomization.from_mapping(value, "domain_randomization")
+    raise ValueError("domain_randomization must be a DomainRandomization, a mapping, a YAML "
+                     f"path, True/None (the shipped config) or False (off); got {value!r}")
+
+
+class TrackingTask:
+    """One episode's reference and domain, drawn from the env's ``np_random``.
+
+    Args:
+        core: the env core the draws are handed to (``SlungLoadCore.set_episode``).
+        tracking: reference distribution (None: ``configs/tasks/tracking.yaml``); ``False``
+            keeps the core's scenario reference (a scripted scenario, e.g. for evaluation).
+        domain_randomization: ranges (None / True: ``configs/tasks/randomization.yaml``;
+            False: off, the scenario's disturbances and model).
+    """
+
+    def __init__(self, core: SlungLoadCore,
+                 tracking: TrackingConfig | Mapping[str, Any] | str | Path | bool | None = None,
+                 domain_randomization: DomainRandomization | Mapping[str, Any] | str | Path
+                 | bool | None = None) -> None:
+        self.core = core
+        self.sampler = (None if tracking is False
+                        else TrackingSampler(_tracking_config(tracking), core.params))
+        self.randomization = _randomization(domain_randomization)
+        self.draw: TrackingDraw | None = None
+        self.domain: DomainSample | None = None
+
+    def reset(self, rng: np.random.Generator) -> np.ndarray | None:
+        """Draw and install the next episode; returns the initial payload offset (m) or None
+        (the core's own offset rule)."""
+        offset = None
+        reference = None
+        if self.sampler is not None:
+            self.draw = self.sampler.sample(rng)
+            reference = self.draw.reference
+            offset = np.asarray(self.draw.initial_offset_m, dtype=float)
+        self.domain = None
+        true_params = disturbances = None
+        if self.randomization is not None:
+            self.domain = self.randomization.sample(rng, self.core.params)
+            true_params = self.domain.sim_params(self.core.scenario.sim_params(self.core.params))
+            disturbances = self.domain.disturbances
+            extra = np.asarray(self.domain.initial_offset_m, dtype=float)
+            offset = extra if offset is None else offset + extra
+        self.core.set_episode(reference=reference, true_params=true_params,
+                              disturbances=disturbances)
+        return offset
+
+    def info(self) -> dict[str, Any]:
+        """Entries for the reset info: the family and the rotor efficiencies drawn."""
+        out: dict[str, Any] = {}
+        if self.draw is not None:
+            out["reference_family"] = self.draw.family
+        if self.domain is not None:
+            out["rotor_efficiency"] = tuple(self.domain.disturbances.rotor_efficiency)
+            out["noise_scale"] = self.domain.disturbances.noise.position_m / max(
+                self.randomization.noise_unit.position_m, 1e-12)
+        return out
+
+
+class ExpertLabeler:
+    """AT-DEA's command at the core's current measured state, as an action of the env.
+
+    ``action(base_w, scale)`` is ``clip((u_expert - base_w) / scale, -1, 1)``: what the
+    agent would have to output to send the expert's command, for the base command
+    ``base_w`` (2, 3) the env adds the action to. The controller keeps its own state
+    (adaptation, filters), so it must see every step: call ``reset`` with the episode and
+    ``action`` once per control cycle.
+    """
+
+    def __init__(self, params: SystemParams, name: str = EXPERT_CONTROLLER) -> None:
+        from slung_env.control.registry import make_controller
+        self.controller = make_controller(name, params, None)
+        self.thrust_w = np.zeros((2, 3))
+
+    def reset(self, core: SlungLoadCore) -> None:
+        self.controller.reset(core.measured)
+
+    def action(self, core: SlungLoadCore, base_w: np.ndarray, scale: float) -> np.ndarray:
+        out = self.controller.compute(core.time_s, core.measured, core.reference)
+        self.thrust_w = np.asarray(out.thrust_w, dtype=float)
+        a = (self.thrust_w - base_w).ravel() / scale
+        return np.clip(a, -1.0, 1.0).astype(np.float32)
