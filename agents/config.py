@@ -60,8 +60,11 @@ class EnvConfig:
         shield: wrap the env in ``SafetyProjection``.
         shield_penalty_per_n: the projection reward term's weight (1/N).
         tracking: v1: mapping of ``TrackingConfig`` fields (None: the shipped distribution).
-        domain_randomization: v1: the shipped randomisation config on (true) or off.
+        domain_randomization: v1: the shipped randomisation config on (true) or off, or a
+            mapping of ``DomainRandomization`` fields replacing the shipped ones.
         expert: v1: AT-DEA's action in ``info["expert_action"]``.
+        command_rate: v1: thrust-rate feed-forward of the command (``"finite_difference"``:
+            backward difference, ``slung_env.envs.tracking.CommandRate``; ``"none"``).
     """
 
     env_id: Literal["SlungLoad-v0", "SlungLoad-v1"] = "SlungLoad-v0"
@@ -76,13 +79,14 @@ class EnvConfig:
     shield: bool = True
     shield_penalty_per_n: float = 0.0
     tracking: dict[str, Any] | None = None
-    domain_randomization: bool = True
+    domain_randomization: bool | dict[str, Any] = True
     expert: bool = False
+    command_rate: Literal["finite_difference", "none"] = "finite_difference"
 
     def __post_init__(self) -> None:
         if self.env_id == "SlungLoad-v0":
             for name, default in (("tracking", None), ("domain_randomization", True),
-                                  ("expert", False)):
+                                  ("expert", False), ("command_rate", "finite_difference")):
                 if getattr(self, name) != default:
                     raise ValueError(f"env.{name} needs env.env_id SlungLoad-v1; got "
                                      f"{getattr(self, name)!r} with SlungLoad-v0")
@@ -113,6 +117,7 @@ class EnvConfig:
             kw["tracking"] = self.tracking
             kw["domain_randomization"] = self.domain_randomization
             kw["expert"] = self.expert
+            kw["command_rate"] = self.command_rate
         return kw
 
 

@@ -113,7 +113,7 @@ def fit_policy(model: Any, obs_n: np.ndarray, actions: np.ndarray, epochs: int,
             opt.zero_grad()
             loss.backward()
             opt.step()
-            loss_sum += float(loss)
+            loss_sum += loss.item()
             batches += 1
         loss_sum /= max(batches, 1)
     policy.eval()

@@ -46,6 +46,7 @@ from slung_env.envs.core import (
 )
 from slung_env.envs.tracking import (
     TRACKING_OBS_LAYOUT,
+    CommandRate,
     TRACKING_OBS_SIZE,
     feedforward_thrust_w,
     tracking_observation,
@@ -173,12 +174,18 @@ class PolicyController:
         self._a = np.zeros(ACTION_SIZE)
         self._a_prev = np.zeros(ACTION_SIZE)
         self._u_prev = self.params.hover_thrusts_w()
+        # v1 sends the backward-difference rate of the nominal command (as the env does)
+        self._command_rate = (CommandRate(self.params.rates.control_dt_s)
+                              if self._tracking and env.command_rate == "finite_difference"
+                              and env.action_mode != "residual" else None)
         self.name = name or f"{kind}{'+shield' if self.shield else ''}"
 
     def reset(self, state: SystemState | None = None) -> None:
         self._a[:] = 0.0
         self._a_prev[:] = 0.0
         self._u_prev = self.params.hover_thrusts_w()
+        if self._command_rate is not None:
+            self._command_rate.reset()
         if self._core.controller is not None:
             self._core.controller.reset(state)
 
@@ -218,6 +225,8 @@ class PolicyController:
         else:
             u_base, scale = self._core.hover_thrust_w, self._core.thrust_scale_n
         u_nom = u_base + scale * a.reshape(2, 3)
+        if self._command_rate is not None:
+            rate = self._command_rate(u_nom, rate)
         diagnostics = None
         u = u_nom
         if self._projector is not None:

@@ -577,6 +577,7 @@ class SlungLoadCore:
             self._base_command = self._residual_command
         self._k = self._pack_constants()
         self._hooks: list[CommandHook] = []
+        self._rate_rule: Any = None
 
         self._a = np.zeros(ACTION_SIZE)
         self._a_prev = np.zeros(ACTION_SIZE)
@@ -691,6 +692,14 @@ class SlungLoadCore:
         info entries or None), called once per step at the current time and state."""
         check(callable(command), "command", "a callable", command)
         self._base_command = command
+
+    def set_command_rate(self, rule: Any) -> None:
+        """Replace the thrust-rate feed-forward sent with the command:
+        ``rule(u_nominal (2, 3) N, base_rate or None) -> rate (2, 3) N/s or None``, called once
+        per step after the action mapping (before the command hooks); None: the base
+        command's rate (the default)."""
+        check(rule is None or callable(rule), "rule", "None or a callable", rule)
+        self._rate_rule = rule
 
     # ------------------------------------------------------------------ hooks
     def add_command_hook(self, hook: CommandHook) -> None:
@@ -829,6 +838,8 @@ class SlungLoadCore:
         u_base, rate, extra = self._base_command()
         u = np.empty((2, 3))
         _map_thrust(np.asarray(u_base, dtype=np.float64), self._scale, self._a, u)
+        if self._rate_rule is not None:
+            rate = self._rate_rule(u, rate)
 
         info: dict[str, Any] = {}
         hook_terms: dict[str, float] = {}

@@ -7,10 +7,12 @@ Pieces (each used by the single-agent env, the PettingZoo env and the policy ada
   reference positions minus the payload position at ``t + LOOKAHEAD_S`` (/ 1 m) and the
   reference velocity at ``t`` (/ 2 m/s); the reference acceleration (/ g) is already in the
   v0 observation (entries 6-8).
-- ``feedforward_thrust_w(derivs, params)``: the quasi-static formation thrusts of the
-  reference, ``u_i = m_i (a_ref + g e3) + T q_i*`` with ``q_i*`` the formation of SPEC 5.4
-  and ``T = m_L |a_ref + g e3| / (2 cos alpha)`` (so ``sum_i T q_i* = m_L (a_ref + g e3)``):
-  the command whose zero residual would carry a point-mass payload along the reference.
+- ``feedforward_thrust_w(derivs, params)``: the formation thrusts of the reference,
+  ``u_i = m_i (a_ref + L_i ddq_i* + g e3) + T q_i*`` with ``q_i*`` the quasi-static formation
+  of SPEC 5.4 and ``T = m_L |a_ref + g e3| / (2 cos alpha)`` (so ``sum_i T q_i* = m_L (a_ref +
+  g e3)``): the command whose zero residual carries a point-mass payload along the reference
+  with each UAV riding its formation direction (``L_i ddq_i*`` is the UAV's acceleration
+  relative to the payload).
 - ``TrackingTask``: draws one episode's reference (``TrackingSampler``) and domain
   (``DomainRandomization``) from the env's ``np_random`` and hands them to the core.
 - ``ExpertLabeler``: AT-DEA's command for the current measured state, as an action of the
@@ -41,7 +43,7 @@ from slung_env.scenarios.tracking_config import TrackingConfig, load_tracking_co
 
 __all__ = ["LOOKAHEAD_S", "TRACKING_OBS_LAYOUT", "TRACKING_OBS_SIZE", "LOOKAHEAD_SIZE",
            "lookahead_features", "feedforward_thrust_w", "TrackingTask", "ExpertLabeler",
-           "tracking_observation", "EXPERT_CONTROLLER"]
+           "tracking_observation", "EXPERT_CONTROLLER", "CommandRate"]
 
 #: Lookahead horizons (s) of the reference positions in the observation.
 LOOKAHEAD_S = (0.1, 0.25, 0.5, 1.0)
@@ -92,21 +94,26 @@ def tracking_observation(core: SlungLoadCore, obs_v0: np.ndarray, reference: Pay
 
 
 def feedforward_thrust_w(derivs: np.ndarray, params: SystemParams) -> np.ndarray:
-    """(2, 3) quasi-static formation thrusts (N, world) for the reference sample ``derivs``.
+    """(2, 3) formation thrusts (N, world) for the reference sample ``derivs`` (5, 3).
 
-    ``u_i = m_i f + T q_i*``, ``f = a_ref + g e3``, ``T = m_L |f| / (2 cos alpha)``: equal to
-    ``params.hover_thrusts_w()`` at rest (tested).
+    ``u_i = m_i (f + L_i ddq_i*) + T q_i*``, ``f = a_ref + g e3``, ``T = m_L |f| / (2 cos
+    alpha)``, ``q_i*`` and ``ddq_i*`` from ``formation_reference``: equal to
+    ``params.hover_thrusts_w()`` at rest (tested). The ``L_i ddq_i*`` term matters: on
+    figure8 AT-DEA's command differs from the formula without it by up to 7 N (std 4.8 N
+    in y), with it by std <= 0.5 N per axis (measured along AT-DEA's own flight).
 
     Raises:
         ValueError: from ``formation_reference`` (free fall, F pointing down).
     """
     d = np.asarray(derivs, dtype=np.float64)
-    q = formation_reference(d, params)[0]
+    form = formation_reference(d, params)
     f = d[2].copy()
     f[2] += params.gravity_m_s2
     tension = params.payload.mass_kg * float(np.linalg.norm(f)) / (
         2.0 * math.cos(math.radians(params.formation_half_angle_deg)))
-    return params.uav_mass_kg[:, None] * f[None, :] + tension * q
+    m = params.uav_mass_kg[:, None]
+    lengths = np.asarray(params.cable_length_m, dtype=float)[:, None]
+    return m * (f[None, :] + lengths * form[2]) + tension * form[0]
 
 
 def _tracking_config(tracking: TrackingConfig | Mapping[str, Any] | str | Path | None
@@ -142,8 +149,12 @@ def _randomization(value: DomainRandomization | Mapping[str, Any] | str | Path |
         return value
     if isinstance(value, (str, Path)):
         return load_randomization_config(value)
-    if isinstance(value, Mapping):
-        return DomainRandomization.from_mapping(value, "domain_randomization")
+    if isinstance(value, Mapping):  # overrides of the shipped YAML
+        import yaml
+
+        from slung_env.scenarios.randomization import RANDOMIZATION_CONFIG_FILE
+        base = yaml.safe_load(Path(RANDOMIZATION_CONFIG_FILE).read_text()) or {}
+        return DomainRandomization.from_mapping({**base, **value}, "domain_randomization")
     raise ValueError("domain_randomization must be a DomainRandomization, a mapping, a YAML "
                      f"path, True/None (the shipped config) or False (off); got {value!r}")
 
@@ -201,6 +212,31 @@ class TrackingTask:
             out["noise_scale"] = self.domain.disturbances.noise.position_m / max(
                 self.randomization.noise_unit.position_m, 1e-12)
         return out
+
+
+class CommandRate:
+    """Thrust-rate feed-forward of a policy's command: ``(u_t - u_{t-1}) / dt`` (N/s).
+
+    The inner loop turns du/dt into body-rate feed-forward and interpolates u across the
+    physics substeps; without it a 200 Hz command lags (measured on figure8, AT-DEA's
+    command: 0.007 / 0.012 / 0.007 m RMSE with its analytic rate, 0.61 / 0.19 / 0.29 m with
+    none, 0.019 / 0.018 / 0.021 m with this backward difference). None on the first cycle.
+    Callable as a ``SlungLoadCore.set_command_rate`` rule.
+    """
+
+    def __init__(self, dt: float) -> None:
+        self.dt = float(dt)
+        self._prev: np.ndarray | None = None
+
+    def reset(self) -> None:
+        self._prev = None
+
+    def __call__(self, u_nominal: np.ndarray, base_rate: np.ndarray | None = None
+                 ) -> np.ndarray | None:
+        u = np.array(u_nominal, dtype=float)
+        rate = None if self._prev is None else (u - self._prev) / self.dt
+        self._prev = u
+        return rate
 
 
 class ExpertLabeler:

@@ -12,6 +12,7 @@ from slung_env.envs.core import _warn_unknown_options
 from slung_env.envs.single_agent import SlungLoadEnv
 from slung_env.envs.tracking import (
     TRACKING_OBS_SIZE,
+    CommandRate,
     ExpertLabeler,
     TrackingTask,
     feedforward_thrust_w,
@@ -22,6 +23,7 @@ from slung_env.scenarios.scenario import ScenarioSpec
 __all__ = ["SlungLoadTrackingEnv", "V1_ACTION_MODES", "V1_EPISODE_LENGTH_S"]
 
 V1_ACTION_MODES = ("feedforward", "thrust", "residual")
+COMMAND_RATES = ("finite_difference", "none")
 #: Default episode length (s): the tracking distribution's reference duration.
 V1_EPISODE_LENGTH_S = 20.0
 
@@ -80,10 +82,13 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
                  thrust_scale_n: float = THRUST_SCALE_N,
                  tracking: Any = None, domain_randomization: Any = None,
                  expert: bool = False, episode_length_s: float | None = V1_EPISODE_LENGTH_S,
-                 **kwargs: Any) -> None:
+                 command_rate: str = "finite_difference", **kwargs: Any) -> None:
         if action_mode not in V1_ACTION_MODES:
             raise ValueError(f"action_mode must be one of {V1_ACTION_MODES}; got "
                              f"{action_mode!r}")
+        if command_rate not in COMMAND_RATES:
+            raise ValueError(f"command_rate must be one of {COMMAND_RATES}; got "
+                             f"{command_rate!r}")
         if not isinstance(expert, bool):
             raise ValueError(f"expert must be a bool; got {expert!r}")
         super().__init__(scenario=scenario, thrust_scale_n=thrust_scale_n,
@@ -95,6 +100,9 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
         if action_mode == "feedforward":
             core.set_base_command(self._feedforward_command)
         self._u_ff = core.hover_thrust_w
+        self._rate = CommandRate(core.dt)
+        if command_rate == "finite_difference" and action_mode != "residual":
+            core.set_command_rate(self._rate)
         self.expert = ExpertLabeler(core.params) if expert else None
         self.observation_space = spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,), np.float32)
 
@@ -143,6 +151,7 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
         if options.get("initial_offset_m") is not None:
             offset = options["initial_offset_m"]
         obs, info = self.core.reset(self.np_random, offset)
+        self._rate.reset()
         info.update(self.task.info())
         if self.expert is not None:
             self.expert.reset(self.core)

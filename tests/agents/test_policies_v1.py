@@ -1,0 +1,64 @@
+"""Policy adapter for SlungLoad-v1: observation, feed-forward command and its rate are the env's."""
+
+import gymnasium
+import numpy as np
+import pytest
+from gymnasium import spaces
+
+import slung_env  # noqa: F401
+from agents.config import parse_config
+from agents.policies import PolicyController
+from slung_env.envs.tracking import TRACKING_OBS_SIZE
+
+
+class ScriptedModel:
+    """Stands in for an SB3 model: v1 spaces, smooth pseudo-random actions."""
+
+    def __init__(self, seed=0):
+        self.observation_space = spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,), np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, (6,), np.float32)
+        self.rng = np.random.default_rng(seed)
+        self.seen = []
+
+    def predict(self, obs, deterministic=True):
+        self.seen.append(np.array(obs))
+        return self.rng.uniform(-0.2, 0.2, 6).astype(np.float32), None
+
+
+@pytest.mark.parametrize("mode", ["feedforward", "thrust"])
+def test_v1_observation_command_and_rate_match_the_env(mode):
+    cfg = parse_config({"algo": "ppo", "env": {
+        "env_id": "SlungLoad-v1", "action_mode": mode, "shield": False,
+        "episode_length_s": 1.0, "domain_randomization": False, "thrust_scale_n": 4.0}})
+    env = gymnasium.make("SlungLoad-v1", **cfg.env.env_kwargs())
+    model = ScriptedModel()
+    ctrl = PolicyController(model, cfg, "ppo")
+    obs, _ = env.reset(seed=4)
+    core = env.unwrapped.core
+    ctrl.reset(core.measured)
+    sent = []
+    orig_step = core.sim.step
+
+    def spy(u, rate=None, *args, **kwargs):
+        sent.append(None if rate is None else np.array(rate))
+        return orig_step(u, rate, *args, **kwargs)
+
+    core.sim.step = spy
+    for _ in range(30):
+        out = ctrl.compute(core.time_s, core.measured, core.reference)
+        np.testing.assert_allclose(model.seen[-1], obs, atol=1e-6)
+        obs, _, term, _, info = env.step(ctrl._a)
+        np.testing.assert_allclose(out.thrust_w, info["thrust_w"], atol=1e-9)
+        if out.thrust_rate_w is None:
+            assert sent[-1] is None
+        else:
+            np.testing.assert_allclose(out.thrust_rate_w, sent[-1], atol=1e-6)
+        assert not term
+    assert sent[0] is None and sent[-1] is not None
+
+
+def test_v0_options_rejected_with_v1_keys():
+    with pytest.raises(ValueError, match="feedforward"):
+        parse_config({"algo": "ppo", "env": {"action_mode": "feedforward"}})
+    with pytest.raises(ValueError, match="env.expert"):
+        parse_config({"algo": "ppo", "env": {"expert": True}})
