@@ -32,6 +32,9 @@ from agents.config import TrainingConfig
 from agents.policies import ObsNormalizer, PolicyController
 from agents.training import build_model, evaluate_policy_rmse, run_training, save_artefacts
 
+#: Smallest variance of an observation entry in the normalisation set from BC data.
+VAR_FLOOR = 1e-4
+
 __all__ = ["collect", "fit_policy", "CriticWarmup", "train_with_bc", "validation_rmse"]
 
 
@@ -173,7 +176,8 @@ def validation_rmse(model: Any, normalizer: ObsNormalizer, cfg: TrainingConfig,
 
 def _set_obs_rms(venv: Any, obs: np.ndarray) -> ObsNormalizer:
     venv.obs_rms.mean = obs.mean(axis=0).astype(np.float64)
-    venv.obs_rms.var = obs.var(axis=0).astype(np.float64)
+    # floor: an entry that hardly varies in the data must not blow up when it does at test
+    venv.obs_rms.var = np.maximum(obs.var(axis=0), VAR_FLOOR).astype(np.float64)
     venv.obs_rms.count = float(obs.shape[0])
     return ObsNormalizer.from_vecnormalize(venv)
 

@@ -126,7 +126,7 @@ class SlungLoadParallelEnv(ParallelEnv):
             self.np_random, _ = seeding.np_random(seed)
         options = options or {}
         _warn_unknown_options(options)
-        obs, info = self.core.reset(self.np_random, options.get("initial_offset_m"))
+        obs, info = self._core_reset(options.get("initial_offset_m"))
         self.agents = list(AGENTS)
         if self.render_mode == "human":
             self._rendering.render()
@@ -151,7 +151,7 @@ class SlungLoadParallelEnv(ParallelEnv):
             if bad.size:
                 raise ValueError(f"actions[{agent!r}][{bad[0]}] must be finite; got {a[bad[0]]}")
             act[3 * i:3 * i + 3] = a if i == 0 else a * _MIRROR_ACTION
-        r = self.core.step(act)
+        r = self._core_step(act)
         if self.render_mode == "human":
             self._rendering.render()
         obs = self._split(r.obs)
@@ -162,6 +162,13 @@ class SlungLoadParallelEnv(ParallelEnv):
         if r.terminated or r.truncated:
             self.agents = []
         return obs, rewards, terminations, truncations, infos
+
+    # Task hooks (a subclass with another task, e.g. the v1 tracking env, replaces them).
+    def _core_reset(self, initial_offset_m: Any) -> tuple[np.ndarray, dict[str, Any]]:
+        return self.core.reset(self.np_random, initial_offset_m)
+
+    def _core_step(self, action: np.ndarray) -> Any:
+        return self.core.step(action)
 
     def state(self) -> np.ndarray:
         """World-frame observation (OBS_SIZE,) float32 for a centralised critic."""
