@@ -64,7 +64,9 @@ class EnvConfig:
             mapping of ``DomainRandomization`` fields replacing the shipped ones.
         expert: v1: AT-DEA's action in ``info["expert_action"]``.
         command_rate: v1: thrust-rate feed-forward of the command (``"finite_difference"``:
-            backward difference, ``slung_env.envs.tracking.CommandRate``; ``"none"``).
+            backward difference, ``slung_env.envs.tracking.CommandRate``; ``"none"``;
+            ``"action"``: six more action entries set it, ``TrackingAdapter``).
+        rate_scale_n_s: v1, ``command_rate: action``: N/s per unit of the rate entries.
     """
 
     env_id: Literal["SlungLoad-v0", "SlungLoad-v1"] = "SlungLoad-v0"
@@ -81,12 +83,14 @@ class EnvConfig:
     tracking: dict[str, Any] | None = None
     domain_randomization: bool | dict[str, Any] = True
     expert: bool = False
-    command_rate: Literal["finite_difference", "none"] = "finite_difference"
+    command_rate: Literal["finite_difference", "none", "action"] = "finite_difference"
+    rate_scale_n_s: float = 40.0
 
     def __post_init__(self) -> None:
         if self.env_id == "SlungLoad-v0":
             for name, default in (("tracking", None), ("domain_randomization", True),
-                                  ("expert", False), ("command_rate", "finite_difference")):
+                                  ("expert", False), ("command_rate", "finite_difference"),
+                                  ("rate_scale_n_s", 40.0)):
                 if getattr(self, name) != default:
                     raise ValueError(f"env.{name} needs env.env_id SlungLoad-v1; got "
                                      f"{getattr(self, name)!r} with SlungLoad-v0")
@@ -118,6 +122,7 @@ class EnvConfig:
             kw["domain_randomization"] = self.domain_randomization
             kw["expert"] = self.expert
             kw["command_rate"] = self.command_rate
+            kw["rate_scale_n_s"] = self.rate_scale_n_s
         return kw
 
 

@@ -46,8 +46,9 @@ from slung_env.envs.core import (
 )
 from slung_env.envs.tracking import (
     TRACKING_OBS_LAYOUT,
-    CommandRate,
     TRACKING_OBS_SIZE,
+    CommandRate,
+    feedforward_rate_w,
     feedforward_thrust_w,
     tracking_observation,
 )
@@ -96,20 +97,21 @@ class ObsNormalizer:
             return cls(d["mean"], d["var"], float(d["clip_obs"]), float(d["epsilon"]))
 
 
-def expected_spaces(kind: str, env_id: str = "SlungLoad-v0") -> tuple[spaces.Box, spaces.Box]:
+def expected_spaces(kind: str, env_id: str = "SlungLoad-v0", rate_action: bool = False
+                    ) -> tuple[spaces.Box, spaces.Box]:
     """(observation, action) spaces of the env a ``kind`` policy acts in."""
     if kind not in POLICY_KINDS:
         raise ValueError(f"policy kind must be one of {POLICY_KINDS}; got {kind!r}")
-    act = ACTION_SIZE if kind == "ppo" else 3
+    act = (2 * ACTION_SIZE if rate_action else ACTION_SIZE) if kind == "ppo" else 3
     size = TRACKING_OBS_SIZE if env_id == "SlungLoad-v1" else OBS_SIZE
     return (spaces.Box(-np.inf, np.inf, (size,), np.float32),
             spaces.Box(-1.0, 1.0, (act,), np.float32))
 
 
 def check_spaces(model: Any, kind: str, where: str = "model",
-                 env_id: str = "SlungLoad-v0") -> None:
+                 env_id: str = "SlungLoad-v0", rate_action: bool = False) -> None:
     """Raise ``ValueError`` if ``model``'s spaces differ from the env's for ``kind``."""
-    obs_space, act_space = expected_spaces(kind, env_id)
+    obs_space, act_space = expected_spaces(kind, env_id, rate_action)
     env_name = env_id if kind == "ppo" else f"the PettingZoo env (per agent, {env_id})"
     mo, ma = model.observation_space, model.action_space
     if not isinstance(mo, spaces.Box) or mo.shape != obs_space.shape:
@@ -143,7 +145,8 @@ class PolicyController:
                  normalizer: ObsNormalizer | None = None, params: SystemParams | None = None,
                  shield: bool | None = None, name: str = "") -> None:
         env = config.env
-        check_spaces(model, kind, env_id=env.env_id)
+        self._rate_action = env.env_id == "SlungLoad-v1" and env.command_rate == "action"
+        check_spaces(model, kind, env_id=env.env_id, rate_action=self._rate_action)
         self.model = model
         self.kind = kind
         self.config = config
@@ -178,6 +181,7 @@ class PolicyController:
         self._command_rate = (CommandRate(self.params.rates.control_dt_s)
                               if self._tracking and env.command_rate == "finite_difference"
                               and env.action_mode != "residual" else None)
+        self._rate_a = np.zeros(ACTION_SIZE)
         self.name = name or f"{kind}{'+shield' if self.shield else ''}"
 
     def reset(self, state: SystemState | None = None) -> None:
@@ -203,7 +207,10 @@ class PolicyController:
         if self.kind == "ppo":
             x = obs if self.normalizer is None else self.normalizer(obs)
             a, _ = self.model.predict(x, deterministic=True)
-            return np.clip(np.asarray(a, dtype=float).reshape(ACTION_SIZE), -1.0, 1.0)
+            a = np.clip(np.asarray(a, dtype=float).ravel(), -1.0, 1.0)
+            if self._rate_action:
+                self._rate_a = a[ACTION_SIZE:]
+            return a[:ACTION_SIZE]
         per_agent = np.stack([obs, obs[self._perm] * self._sign])
         if self.normalizer is not None:
             per_agent = self.normalizer(per_agent)
@@ -212,6 +219,7 @@ class PolicyController:
         return np.concatenate([a[0], a[1] * _MIRROR_ACTION])
 
     def compute(self, t: float, state: SystemState, reference: Any) -> ControlOutput:
+        env = self.config.env
         obs = self.observation(t, state, reference)
         a = self._act(obs)
         rate = None
@@ -227,6 +235,10 @@ class PolicyController:
         u_nom = u_base + scale * a.reshape(2, 3)
         if self._command_rate is not None:
             rate = self._command_rate(u_nom, rate)
+        elif self._rate_action:
+            base_rate = (feedforward_rate_w(reference, t, self.params) if self._feedforward
+                         else np.zeros((2, 3)))
+            rate = base_rate + env.rate_scale_n_s * self._rate_a.reshape(2, 3)
         diagnostics = None
         u = u_nom
         if self._projector is not None:
@@ -282,7 +294,8 @@ def load_policy(path: str | Path, kind: str | None = None) -> tuple[Any, Trainin
                          f"'{cfg.algo}:' prefix, not '{kind}:'")
     from stable_baselines3 import PPO
     model = PPO.load(files["model"], device="cpu")
-    check_spaces(model, kind, str(files["model"]), cfg.env.env_id)
+    check_spaces(model, kind, str(files["model"]), cfg.env.env_id,
+                 cfg.env.env_id == "SlungLoad-v1" and cfg.env.command_rate == "action")
     normalizer = ObsNormalizer.load(files["obs_norm"]) if files["obs_norm"].is_file() else None
     if normalizer is None and cfg.train.normalize_obs:
         raise FileNotFoundError(f"{files['model']} was trained with normalize_obs but "

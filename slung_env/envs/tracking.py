@@ -43,7 +43,8 @@ from slung_env.scenarios.tracking_config import TrackingConfig, load_tracking_co
 
 __all__ = ["LOOKAHEAD_S", "TRACKING_OBS_LAYOUT", "TRACKING_OBS_SIZE", "LOOKAHEAD_SIZE",
            "lookahead_features", "feedforward_thrust_w", "TrackingTask", "ExpertLabeler",
-           "tracking_observation", "EXPERT_CONTROLLER", "CommandRate"]
+           "tracking_observation", "EXPERT_CONTROLLER", "CommandRate", "feedforward_rate_w",
+           "RATE_ACTION_SCALE_N_S"]
 
 #: Lookahead horizons (s) of the reference positions in the observation.
 LOOKAHEAD_S = (0.1, 0.25, 0.5, 1.0)
@@ -56,6 +57,8 @@ TRACKING_OBS_LAYOUT: tuple[tuple[int, int, str, str], ...] = (
       for k, h in enumerate(LOOKAHEAD_S)),
     (TRACKING_OBS_SIZE - 3, TRACKING_OBS_SIZE, "reference_vel", "vector"),
 )
+#: Default N/s per unit of the rate half of the action (``command_rate="action"``).
+RATE_ACTION_SCALE_N_S = 40.0
 #: The expert the env can carry (``expert=True``).
 EXPERT_CONTROLLER = "at-dea"
 
@@ -114,6 +117,16 @@ def feedforward_thrust_w(derivs: np.ndarray, params: SystemParams) -> np.ndarray
     m = params.uav_mass_kg[:, None]
     lengths = np.asarray(params.cable_length_m, dtype=float)[:, None]
     return m * (f[None, :] + lengths * form[2]) + tension * form[0]
+
+
+def feedforward_rate_w(reference: PayloadReference, t: float, params: SystemParams,
+                       step_s: float = 1e-4) -> np.ndarray:
+    """(2, 3) time derivative of ``feedforward_thrust_w`` along ``reference`` at ``t`` (N/s):
+    central difference over +-``step_s`` of the analytic reference (one-sided at t < step_s)."""
+    lo = max(t - step_s, 0.0)
+    hi = t + step_s
+    return (feedforward_thrust_w(reference.sample(hi), params)
+            - feedforward_thrust_w(reference.sample(lo), params)) / (hi - lo)
 
 
 def _tracking_config(tracking: TrackingConfig | Mapping[str, Any] | str | Path | None
@@ -253,6 +266,7 @@ class ExpertLabeler:
         from slung_env.control.registry import make_controller
         self.controller = make_controller(name, params, None)
         self.thrust_w = np.zeros((2, 3))
+        self.thrust_rate_w = np.zeros((2, 3))
 
     def reset(self, core: SlungLoadCore) -> None:
         self.controller.reset(core.measured)
@@ -260,5 +274,13 @@ class ExpertLabeler:
     def action(self, core: SlungLoadCore, base_w: np.ndarray, scale: float) -> np.ndarray:
         out = self.controller.compute(core.time_s, core.measured, core.reference)
         self.thrust_w = np.asarray(out.thrust_w, dtype=float)
+        rate = out.thrust_rate_w
+        self.thrust_rate_w = np.zeros((2, 3)) if rate is None else np.asarray(rate, dtype=float)
         a = (self.thrust_w - base_w).ravel() / scale
+        return np.clip(a, -1.0, 1.0).astype(np.float32)
+
+    def rate_action(self, base_rate_w: np.ndarray, scale: float) -> np.ndarray:
+        """The expert's thrust rate of the last ``action`` call as the rate half of an action:
+        ``clip((du_expert - base_rate_w) / scale, -1, 1)``."""
+        a = (self.thrust_rate_w - base_rate_w).ravel() / scale
         return np.clip(a, -1.0, 1.0).astype(np.float32)

@@ -14,10 +14,13 @@ from typing import Any
 import numpy as np
 
 from slung_env.envs.core import SlungLoadCore, StepResult
+from slung_env.envs.core import ACTION_SIZE
 from slung_env.envs.tracking import (
+    RATE_ACTION_SCALE_N_S,
     CommandRate,
     ExpertLabeler,
     TrackingTask,
+    feedforward_rate_w,
     feedforward_thrust_w,
     tracking_observation,
 )
@@ -25,7 +28,7 @@ from slung_env.envs.tracking import (
 __all__ = ["TrackingAdapter", "V1_ACTION_MODES", "COMMAND_RATES", "core_action_mode"]
 
 V1_ACTION_MODES = ("feedforward", "thrust", "residual")
-COMMAND_RATES = ("finite_difference", "none")
+COMMAND_RATES = ("finite_difference", "none", "action")
 
 
 def core_action_mode(action_mode: str) -> str:
@@ -47,13 +50,18 @@ class TrackingAdapter:
         action_mode: ``"feedforward"``, ``"thrust"`` or ``"residual"``.
         tracking, domain_randomization: see ``TrackingTask``.
         expert: label every observation with AT-DEA's action (``info["expert_action"]``).
-        command_rate: ``"finite_difference"`` (``CommandRate``; not in residual mode, where
-            the base controller's rate is kept) or ``"none"``.
+        command_rate: the thrust-rate feed-forward sent with the command (not in residual
+            mode, where the base controller's rate is kept): ``"finite_difference"``
+            (``CommandRate``), ``"none"``, or ``"action"``: the action gains six entries
+            (12 in all), ``du = du_base + rate_scale_n_s a[6:12]`` with ``du_base`` the
+            feed-forward's analytic rate (feedforward mode) or 0 (thrust mode).
+        rate_scale_n_s: N/s per unit of the rate half of the action.
     """
 
     def __init__(self, core: SlungLoadCore, action_mode: str = "feedforward",
                  tracking: Any = None, domain_randomization: Any = None, expert: bool = False,
-                 command_rate: str = "finite_difference") -> None:
+                 command_rate: str = "finite_difference",
+                 rate_scale_n_s: float = RATE_ACTION_SCALE_N_S) -> None:
         core_action_mode(action_mode)
         if command_rate not in COMMAND_RATES:
             raise ValueError(f"command_rate must be one of {COMMAND_RATES}; got "
@@ -68,9 +76,21 @@ class TrackingAdapter:
         self.task = TrackingTask(core, tracking, domain_randomization)
         if action_mode == "feedforward":
             core.set_base_command(self._feedforward_command)
+        if command_rate == "action" and action_mode == "residual":
+            raise ValueError("command_rate 'action' needs action_mode 'feedforward' or 'thrust'")
+        if not (np.isfinite(rate_scale_n_s) and rate_scale_n_s > 0):
+            raise ValueError(f"rate_scale_n_s must be a finite number > 0 (N/s); got "
+                             f"{rate_scale_n_s!r}")
+        self.command_rate = command_rate
+        self.rate_scale_n_s = float(rate_scale_n_s)
+        self.action_size = 2 * ACTION_SIZE if command_rate == "action" else ACTION_SIZE
+        self._rate_a = np.zeros(ACTION_SIZE)
         self.rate = CommandRate(core.dt)
-        if command_rate == "finite_difference" and action_mode != "residual":
-            core.set_command_rate(self.rate)
+        if action_mode != "residual":
+            if command_rate == "finite_difference":
+                core.set_command_rate(self.rate)
+            elif command_rate == "action":
+                core.set_command_rate(self._action_rate)
         self.expert = ExpertLabeler(core.params) if expert else None
 
     def _feedforward_command(self) -> tuple[np.ndarray, None, None]:
@@ -87,6 +107,16 @@ class TrackingAdapter:
         out = core.controller.compute(core.time_s, core.measured, core.reference)
         return np.asarray(out.thrust_w, dtype=float)
 
+    def base_rate_w(self) -> np.ndarray:
+        """(2, 3) the thrust rate a zero rate action sends (N/s)."""
+        core = self.core
+        if self.action_mode == "feedforward":
+            return feedforward_rate_w(core.reference, core.time_s, core.params)
+        return np.zeros((2, 3))
+
+    def _action_rate(self, u_nominal: np.ndarray, base_rate: Any = None) -> np.ndarray:
+        return self.base_rate_w() + self.rate_scale_n_s * self._rate_a.reshape(2, 3)
+
     @property
     def action_scale_n(self) -> float:
         """N per unit action of this mode."""
@@ -100,9 +130,13 @@ class TrackingAdapter:
 
     def _label(self, info: dict[str, Any]) -> None:
         if self.expert is not None:
-            info["expert_action"] = self.expert.action(self.core, self.base_command_w(),
-                                                       self.action_scale_n)
+            a = self.expert.action(self.core, self.base_command_w(), self.action_scale_n)
+            if self.command_rate == "action":
+                a = np.concatenate([a, self.expert.rate_action(self.base_rate_w(),
+                                                               self.rate_scale_n_s)])
+            info["expert_action"] = a
             info["expert_thrust_w"] = self.expert.thrust_w.copy()
+            info["expert_thrust_rate_w"] = self.expert.thrust_rate_w.copy()
 
     def reset(self, rng: np.random.Generator, initial_offset_m: Any = None
               ) -> tuple[np.ndarray, dict[str, Any]]:
@@ -120,7 +154,20 @@ class TrackingAdapter:
         return self._observation(obs), info
 
     def step(self, action: Any) -> StepResult:
-        """One core step with the v1 observation (and the expert's label unless terminated)."""
+        """One core step with the v1 observation (and the expert's label unless terminated).
+
+        Raises:
+            ValueError: wrong action shape or a non-finite entry (named).
+        """
+        if self.command_rate == "action":
+            a = np.asarray(action, dtype=np.float64)
+            if a.shape != (self.action_size,):
+                raise ValueError(f"action must have shape ({self.action_size},); got {a.shape}")
+            bad = np.flatnonzero(~np.isfinite(a))
+            if bad.size:
+                raise ValueError(f"action[{bad[0]}] must be finite; got {a[bad[0]]}")
+            self._rate_a[:] = np.clip(a[ACTION_SIZE:], -1.0, 1.0)
+            action = a[:ACTION_SIZE]
         r = self.core.step(action)
         if not r.terminated:
             self._label(r.info)

@@ -10,7 +10,7 @@ from gymnasium import spaces
 from slung_env.envs.config import THRUST_SCALE_N
 from slung_env.envs.core import _warn_unknown_options
 from slung_env.envs.single_agent import SlungLoadEnv
-from slung_env.envs.tracking import TRACKING_OBS_SIZE, TrackingTask
+from slung_env.envs.tracking import RATE_ACTION_SCALE_N_S, TRACKING_OBS_SIZE, TrackingTask
 from slung_env.envs.tracking_adapter import (
     COMMAND_RATES,
     V1_ACTION_MODES,
@@ -40,7 +40,8 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     ``scenario``'s reference; ``domain_randomization=False`` keeps its disturbances.
 
     ## Action space
-    ``Box(-1, 1, (6,))`` as in v0. Modes:
+    ``Box(-1, 1, (6,))`` as in v0 (``(12,)`` with ``command_rate="action"``: the last six
+    set the thrust-rate feed-forward, ``TrackingAdapter``). Modes:
 
     | action_mode | command (N) |
     |---|---|
@@ -68,7 +69,8 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     Those of ``SlungLoadEnv`` (``scenario`` default ``"hover"`` only supplies the model
     mismatch-free base when ``tracking`` is on), plus ``tracking`` (TrackingConfig, mapping,
     YAML path, None = shipped, False = off), ``domain_randomization`` (same forms, False =
-    off), ``expert`` (bool). ``episode_length_s`` defaults to 20 s.
+    off), ``expert`` (bool), ``command_rate`` (``"finite_difference"``, ``"none"``,
+    ``"action"``), ``rate_scale_n_s``. ``episode_length_s`` defaults to 20 s.
 
     ## Version history
     - v1: tracking task, lookahead observation, feed-forward action mode, expert labels.
@@ -79,12 +81,14 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
                  thrust_scale_n: float = THRUST_SCALE_N,
                  tracking: Any = None, domain_randomization: Any = None,
                  expert: bool = False, episode_length_s: float | None = V1_EPISODE_LENGTH_S,
-                 command_rate: str = "finite_difference", **kwargs: Any) -> None:
+                 command_rate: str = "finite_difference",
+                 rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, **kwargs: Any) -> None:
         super().__init__(scenario=scenario, thrust_scale_n=thrust_scale_n,
                          action_mode=core_action_mode(action_mode),
                          episode_length_s=episode_length_s, **kwargs)
         self.v1 = TrackingAdapter(self.core, action_mode, tracking, domain_randomization,
-                                  expert, command_rate)
+                                  expert, command_rate, rate_scale_n_s)
+        self.action_space = spaces.Box(-1.0, 1.0, (self.v1.action_size,), np.float32)
         self.action_mode = action_mode
         self.observation_space = spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,), np.float32)
 

@@ -41,6 +41,8 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
                  command_rate: str = "finite_difference",
                  episode_length_s: float | None = V1_EPISODE_LENGTH_S,
                  thrust_scale_n: float = THRUST_SCALE_N, **kwargs: Any) -> None:
+        if command_rate == "action":
+            raise ValueError("command_rate 'action' is single-agent only (SlungLoad-v1)")
         super().__init__(action_mode=core_action_mode(action_mode),
                          episode_length_s=episode_length_s, thrust_scale_n=thrust_scale_n,
                          **kwargs)

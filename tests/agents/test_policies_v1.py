@@ -14,24 +14,26 @@ from slung_env.envs.tracking import TRACKING_OBS_SIZE
 class ScriptedModel:
     """Stands in for an SB3 model: v1 spaces, smooth pseudo-random actions."""
 
-    def __init__(self, seed=0):
+    def __init__(self, seed=0, n_act=6):
         self.observation_space = spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,), np.float32)
-        self.action_space = spaces.Box(-1.0, 1.0, (6,), np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, (n_act,), np.float32)
         self.rng = np.random.default_rng(seed)
         self.seen = []
 
     def predict(self, obs, deterministic=True):
         self.seen.append(np.array(obs))
-        return self.rng.uniform(-0.2, 0.2, 6).astype(np.float32), None
+        return self.rng.uniform(-0.2, 0.2, self.action_space.shape[0]).astype(np.float32), None
 
 
-@pytest.mark.parametrize("mode", ["feedforward", "thrust"])
-def test_v1_observation_command_and_rate_match_the_env(mode):
+@pytest.mark.parametrize("mode,rate", [("feedforward", "finite_difference"),
+                                       ("thrust", "finite_difference"),
+                                       ("feedforward", "action")])
+def test_v1_observation_command_and_rate_match_the_env(mode, rate):
     cfg = parse_config({"algo": "ppo", "env": {
-        "env_id": "SlungLoad-v1", "action_mode": mode, "shield": False,
+        "env_id": "SlungLoad-v1", "action_mode": mode, "shield": False, "command_rate": rate,
         "episode_length_s": 1.0, "domain_randomization": False, "thrust_scale_n": 4.0}})
     env = gymnasium.make("SlungLoad-v1", **cfg.env.env_kwargs())
-    model = ScriptedModel()
+    model = ScriptedModel(n_act=env.action_space.shape[0])
     ctrl = PolicyController(model, cfg, "ppo")
     obs, _ = env.reset(seed=4)
     core = env.unwrapped.core
@@ -47,14 +49,15 @@ def test_v1_observation_command_and_rate_match_the_env(mode):
     for _ in range(30):
         out = ctrl.compute(core.time_s, core.measured, core.reference)
         np.testing.assert_allclose(model.seen[-1], obs, atol=1e-6)
-        obs, _, term, _, info = env.step(ctrl._a)
+        action = ctrl._a if rate != "action" else np.concatenate([ctrl._a, ctrl._rate_a])
+        obs, _, term, _, info = env.step(action)
         np.testing.assert_allclose(out.thrust_w, info["thrust_w"], atol=1e-9)
         if out.thrust_rate_w is None:
             assert sent[-1] is None
         else:
             np.testing.assert_allclose(out.thrust_rate_w, sent[-1], atol=1e-6)
         assert not term
-    assert sent[0] is None and sent[-1] is not None
+    assert (sent[0] is None) == (rate != "action") and sent[-1] is not None
 
 
 def test_v0_options_rejected_with_v1_keys():

@@ -147,3 +147,27 @@ def test_bad_arguments_are_named() -> None:
         gymnasium.make("SlungLoad-v1", command_rate="central")
     with pytest.raises(ValueError, match="domain_randomization"):
         gymnasium.make("SlungLoad-v1", domain_randomization=3)
+
+
+def test_rate_action_sends_the_expert_rate_and_reproduces_at_dea():
+    """command_rate='action': the expert's 12-entry label sends AT-DEA's command and thrust
+    rate; flown on figure8 it tracks like AT-DEA (SPEC's 0.007 / 0.013 / 0.007 m)."""
+    env = gymnasium.make("SlungLoad-v1", expert=True, thrust_scale_n=8.0, tracking=False,
+                         domain_randomization=False, scenario="figure8", command_rate="action",
+                         episode_length_s=12.0)
+    assert env.action_space.shape == (12,)
+    _, info = env.reset(seed=0)
+    core = env.unwrapped.core
+    sent = []
+    orig = core.sim.step
+    core.sim.step = lambda u, rate=None, *a, **k: (sent.append(rate), orig(u, rate, *a, **k))[1]
+    err = []
+    for k in range(2400):
+        rate = info["expert_thrust_rate_w"]
+        _, _, term, trunc, info = env.step(info["expert_action"])
+        if k < 50:
+            np.testing.assert_allclose(sent[-1], rate, atol=1e-4)
+        err.append(core.state.payload_pos_w - core.reference.sample(core.time_s)[0])
+        assert not term
+    rmse = np.sqrt(np.mean(np.square(err[400:]), axis=0))
+    assert rmse.max() < 0.02
