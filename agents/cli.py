@@ -54,12 +54,16 @@ Videos render offscreen: set ``MUJOCO_GL=egl`` on a machine without a display.
 """
 
 TRAIN_PPO_DOC = """\
-Train shielded single-agent PPO on SlungLoad-v0.
+Train shielded single-agent PPO on SlungLoad-v0 or SlungLoad-v1.
 
     slung-train-ppo [--config configs/training/ppo_shielded_hover.yaml]
         [--out runs/ppo_hover] [--timesteps N] [--seed N] [--n-envs N] [--vec-env dummy]
         [--no-shield] [--resume runs/ppo_hover/checkpoints/model_250000_steps.zip]
-        [--no-progress]
+        [--no-progress] [--no-bc]
+
+A config with a ``bc`` section (e.g. configs/training/ppo_track.yaml) first clones the env's
+expert (AT-DEA) by BC / DAgger, then fine-tunes with PPO (agents/imitation.py); --no-bc
+trains the same config by PPO alone.
 
 (``python scripts/train_ppo.py`` takes the same arguments; the default --config is the
 shipped configs/training/ppo_shielded_hover.yaml.)
@@ -202,6 +206,9 @@ def _train_main(algo: str, doc: str, default_config: str, default_out: Path,
     ap.add_argument("--no-shield", action="store_true", help="train without SafetyProjection")
     ap.add_argument("--resume", type=Path, default=None, help="checkpoint .zip to continue")
     ap.add_argument("--no-progress", action="store_true", help="no progress bar")
+    if algo == "ppo":
+        ap.add_argument("--no-bc", action="store_true",
+                        help="ignore the config's behaviour-cloning warm start (pure RL)")
     args = ap.parse_args(argv)
     config = args.config if args.config is not None else resources.config_file(default_config)
     cfg = apply_overrides(load_config(config), total_timesteps=args.timesteps,
@@ -209,6 +216,15 @@ def _train_main(algo: str, doc: str, default_config: str, default_out: Path,
                           shield=False if args.no_shield else None)
     if cfg.algo != algo:
         ap.error(f"{config} is an algo {cfg.algo!r} config; this script trains {algo!r}")
+    if algo == "ppo" and cfg.bc is not None and args.no_bc:
+        import dataclasses
+        cfg = dataclasses.replace(cfg, bc=None)
+    if algo == "ppo" and cfg.bc is not None and args.resume is None:
+        from agents.imitation import train_with_bc
+        summary = train_with_bc(cfg, args.out, progress_bar=not args.no_progress)
+        summary.pop("curve", None)
+        print(json.dumps(summary, indent=1))
+        return
     if algo == "ppo":
         from agents.ppo import train
     else:

@@ -135,6 +135,8 @@ class PPOConfig:
     Gaussian noise is low-pass filtered away by the motor lag and the inertia, so the return
     hardly depends on it; temporally correlated noise is what makes exploration visible.
 
+    ``zero_init_action``: start with the action mean's last layer at zero, so the initial
+    deterministic policy sends the action origin (in residual mode: the base controller).
     ``lr_schedule``: ``"constant"`` or ``"linear"`` (from ``learning_rate`` down to 0 at
     ``train.total_timesteps``; SB3's progress counter, so a resumed run continues the ramp).
     """
@@ -156,6 +158,7 @@ class PPOConfig:
     log_std_init: float = -0.5
     use_sde: bool = False
     sde_sample_freq: int = -1
+    zero_init_action: bool = False
 
     def __post_init__(self) -> None:
         _positive("ppo.learning_rate", self.learning_rate)
@@ -234,6 +237,9 @@ class BCConfig:
         learning_rate: Adam step size of the BC fit.
         critic_warmup_steps: PPO env steps with the policy frozen (only the value function
             learns) before fine-tuning starts; 0: none.
+        hide_last_action: give the last-action observation entries a huge normalisation
+            variance, so the cloned policy cannot copy its previous action (the copycat
+            failure of BC with action history). VecNormalize keeps updating them in PPO.
     """
 
     rounds: int = 3
@@ -244,6 +250,7 @@ class BCConfig:
     batch_size: int = 256
     learning_rate: float = 1e-3
     critic_warmup_steps: int = 0
+    hide_last_action: bool = False
 
     def __post_init__(self) -> None:
         for name in ("rounds", "steps_per_round", "collect_envs", "epochs", "batch_size"):

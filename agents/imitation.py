@@ -34,6 +34,10 @@ from agents.training import build_model, evaluate_policy_rmse, run_training, sav
 
 #: Smallest variance of an observation entry in the normalisation set from BC data.
 VAR_FLOOR = 1e-4
+#: Variance given to hidden entries (``bc.hide_last_action``): normalised values ~1e-4 a.
+HIDDEN_VAR = 1e8
+#: The last-action entries of the observation (v0 layout 41-46).
+LAST_ACTION = slice(41, 47)
 
 __all__ = ["collect", "fit_policy", "CriticWarmup", "train_with_bc", "validation_rmse"]
 
@@ -174,10 +178,13 @@ def validation_rmse(model: Any, normalizer: ObsNormalizer, cfg: TrainingConfig,
             "terminations": ends}
 
 
-def _set_obs_rms(venv: Any, obs: np.ndarray) -> ObsNormalizer:
+def _set_obs_rms(venv: Any, obs: np.ndarray, hide: slice | None = None) -> ObsNormalizer:
     venv.obs_rms.mean = obs.mean(axis=0).astype(np.float64)
     # floor: an entry that hardly varies in the data must not blow up when it does at test
     venv.obs_rms.var = np.maximum(obs.var(axis=0), VAR_FLOOR).astype(np.float64)
+    if hide is not None:  # normalised to ~0: the policy cannot lean on these entries
+        venv.obs_rms.mean[hide] = 0.0
+        venv.obs_rms.var[hide] = HIDDEN_VAR
     venv.obs_rms.count = float(obs.shape[0])
     return ObsNormalizer.from_vecnormalize(venv)
 
@@ -214,7 +221,7 @@ def train_with_bc(cfg: TrainingConfig, out_dir: str | Path, progress_bar: bool =
         all_obs.append(obs)
         all_act.append(act)
         data_obs = np.concatenate(all_obs)
-        normalizer = _set_obs_rms(venv, data_obs)
+        normalizer = _set_obs_rms(venv, data_obs, LAST_ACTION if bc.hide_last_action else None)
         loss = fit_policy(model, normalizer(data_obs), np.concatenate(all_act), bc.epochs,
                           bc.batch_size, bc.learning_rate, cfg.train.seed + rnd)
         t_eval = time.time()

@@ -224,13 +224,18 @@ def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,
     # SB3 calls a schedule with the remaining progress, 1 -> 0 over total_timesteps.
     lr = p.learning_rate if p.lr_schedule == "constant" else get_linear_fn(p.learning_rate,
                                                                             0.0, 1.0)
-    return PPO("MlpPolicy", venv, learning_rate=lr, n_steps=p.n_steps,
+    model = PPO("MlpPolicy", venv, learning_rate=lr, n_steps=p.n_steps,
                batch_size=p.batch_size, n_epochs=p.n_epochs, gamma=p.gamma,
                gae_lambda=p.gae_lambda, clip_range=p.clip_range, ent_coef=p.ent_coef,
                vf_coef=p.vf_coef, max_grad_norm=p.max_grad_norm, target_kl=p.target_kl,
                use_sde=p.use_sde, sde_sample_freq=p.sde_sample_freq,
                policy_kwargs=policy_kwargs, tensorboard_log=str(tb_dir) if tb_dir else None,
                seed=cfg.train.seed, device=cfg.train.device, verbose=0)
+    if p.zero_init_action:
+        with torch.no_grad():
+            model.policy.action_net.weight.zero_()
+            model.policy.action_net.bias.zero_()
+    return model
 
 
 def wrap_normalize(cfg: TrainingConfig, venv: Any, resume: Path | None) -> Any:
