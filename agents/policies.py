@@ -43,7 +43,15 @@ from slung_env.envs.core import (
     SlungLoadCore,
     mirror_permutation,
 )
-from slung_env.envs.observation import ObservationBuilder
+from slung_env.envs.observation import OBS, ObservationBuilder
+from slung_env.envs.tracking import (
+    TRACKING_OBS,
+    TRACKING_OBS_SIZE,
+    CommandRate,
+    feedforward_rate_w,
+    feedforward_thrust_w,
+    tracking_observation,
+)
 from slung_env.model.params import SystemParams
 from slung_env.safety.feedforward import corrected_thrust_rate
 from slung_env.sim.state import SystemState
@@ -89,19 +97,22 @@ class ObsNormalizer:
             return cls(d["mean"], d["var"], float(d["clip_obs"]), float(d["epsilon"]))
 
 
-def expected_spaces(kind: str) -> tuple[spaces.Box, spaces.Box]:
+def expected_spaces(kind: str, env_id: str = "SlungLoad-v0", rate_action: bool = False
+                    ) -> tuple[spaces.Box, spaces.Box]:
     """(observation, action) spaces of the env a ``kind`` policy acts in."""
     if kind not in POLICY_KINDS:
         raise ValueError(f"policy kind must be one of {POLICY_KINDS}; got {kind!r}")
-    act = ACTION_SIZE if kind == "ppo" else 3
-    return (spaces.Box(-np.inf, np.inf, (OBS_SIZE,), np.float32),
+    act = (2 * ACTION_SIZE if rate_action else ACTION_SIZE) if kind == "ppo" else 3
+    size = TRACKING_OBS_SIZE if env_id == "SlungLoad-v1" else OBS_SIZE
+    return (spaces.Box(-np.inf, np.inf, (size,), np.float32),
             spaces.Box(-1.0, 1.0, (act,), np.float32))
 
 
-def check_spaces(model: Any, kind: str, where: str = "model") -> None:
+def check_spaces(model: Any, kind: str, where: str = "model",
+                 env_id: str = "SlungLoad-v0", rate_action: bool = False) -> None:
     """Raise ``ValueError`` if ``model``'s spaces differ from the env's for ``kind``."""
-    obs_space, act_space = expected_spaces(kind)
-    env_name = "SlungLoad-v0" if kind == "ppo" else "the PettingZoo env (per agent)"
+    obs_space, act_space = expected_spaces(kind, env_id, rate_action)
+    env_name = env_id if kind == "ppo" else f"the PettingZoo env (per agent, {env_id})"
     mo, ma = model.observation_space, model.action_space
     if not isinstance(mo, spaces.Box) or mo.shape != obs_space.shape:
         raise ValueError(f"{where}: observation space {mo} does not match {env_name}'s "
@@ -133,48 +144,72 @@ class PolicyController:
     def __init__(self, model: Any, config: TrainingConfig, kind: str = "ppo",
                  normalizer: ObsNormalizer | None = None, params: SystemParams | None = None,
                  shield: bool | None = None, name: str = "") -> None:
-        check_spaces(model, kind)
+        env = config.env
+        self._rate_action = env.env_id == "SlungLoad-v1" and env.command_rate == "action"
+        check_spaces(model, kind, env_id=env.env_id, rate_action=self._rate_action)
         self.model = model
         self.kind = kind
         self.config = config
         self.normalizer = normalizer
         self.params = params or SystemParams()
-        env = config.env
         # The core gives the observation constants, u_hover and (residual mode) the base
         # controller exactly as the training env had them; its simulator is not stepped.
         kw = env.env_kwargs()
         kw.pop("randomization", None)
         kw.pop("episode_length_s", None)
-        self._core = SlungLoadCore(params=self.params, **kw)
+        self._tracking = env.env_id == "SlungLoad-v1"
+        self._feedforward = env.action_mode == "feedforward"
+        if self._tracking:
+            from slung_env.envs.tracking_env import SlungLoadTrackingEnv
+            for key in ("tracking", "domain_randomization", "expert"):
+                kw.pop(key, None)
+            self._core = SlungLoadTrackingEnv(params=self.params, tracking=False,
+                                              domain_randomization=False, **kw).core
+        else:
+            self._core = SlungLoadCore(params=self.params, **kw)
         self.shield = env.shield if shield is None else bool(shield)
         self._projector = None
         if self.shield:
             from slung_env.safety.projection import SafetyProjector
             self._projector = SafetyProjector(self.params)
         self._observe = ObservationBuilder(self.params)
-        self._perm, self._sign = mirror_permutation()
+        self._perm, self._sign = mirror_permutation(TRACKING_OBS if self._tracking else OBS)
         self._a = np.zeros(ACTION_SIZE)
         self._a_prev = np.zeros(ACTION_SIZE)
         self._u_prev = self.params.hover_thrusts_w()
+        # v1 sends the backward-difference rate of the nominal command (as the env does)
+        self._command_rate = (CommandRate(self.params.rates.control_dt_s)
+                              if self._tracking and env.command_rate == "finite_difference"
+                              and env.action_mode != "residual" else None)
+        self._rate_a = np.zeros(ACTION_SIZE)
         self.name = name or f"{kind}{'+shield' if self.shield else ''}"
 
     def reset(self, state: SystemState | None = None) -> None:
         self._a[:] = 0.0
         self._a_prev[:] = 0.0
         self._u_prev = self.params.hover_thrusts_w()
+        if self._command_rate is not None:
+            self._command_rate.reset()
         if self._core.controller is not None:
             self._core.controller.reset(state)
 
     def observation(self, t: float, state: SystemState, reference: Any) -> np.ndarray:
-        """The env's (47,) float32 world-frame observation of ``state`` at time ``t``."""
-        return self._observe(state, reference.sample(t), self._a)
+        """The env's world-frame observation of ``state`` at time ``t`` (float32; 47 entries
+        for SlungLoad-v0, 62 for v1)."""
+        obs = self._observe(state, reference.sample(t), self._a)
+        if self._tracking:
+            obs = tracking_observation(self._core, obs, reference, t, state.payload_pos_w)
+        return obs
 
     def _act(self, obs: np.ndarray) -> np.ndarray:
         """World-frame (6,) action in [-1, 1] for the world-frame observation."""
         if self.kind == "ppo":
             x = obs if self.normalizer is None else self.normalizer(obs)
             a, _ = self.model.predict(x, deterministic=True)
-            return np.clip(np.asarray(a, dtype=float).reshape(ACTION_SIZE), -1.0, 1.0)
+            a = np.clip(np.asarray(a, dtype=float).ravel(), -1.0, 1.0)
+            if self._rate_action:
+                self._rate_a = a[ACTION_SIZE:]
+            return a[:ACTION_SIZE]
         per_agent = np.stack([obs, obs[self._perm] * self._sign])
         if self.normalizer is not None:
             per_agent = self.normalizer(per_agent)
@@ -183,6 +218,7 @@ class PolicyController:
         return np.concatenate([a[0], a[1] * _MIRROR_ACTION])
 
     def compute(self, t: float, state: SystemState, reference: Any) -> ControlOutput:
+        env = self.config.env
         obs = self.observation(t, state, reference)
         a = self._act(obs)
         rate = None
@@ -190,9 +226,18 @@ class PolicyController:
             base = self._core.controller.compute(t, state, reference)
             u_base, rate = np.asarray(base.thrust_w, dtype=float), base.thrust_rate_w
             scale = self._core.residual_scale_n
+        elif self._feedforward:
+            u_base = feedforward_thrust_w(reference.sample(t), self.params)
+            scale = self._core.thrust_scale_n
         else:
             u_base, scale = self._core.hover_thrust_w, self._core.thrust_scale_n
         u_nom = u_base + scale * a.reshape(2, 3)
+        if self._command_rate is not None:
+            rate = self._command_rate(u_nom, rate)
+        elif self._rate_action:
+            base_rate = (feedforward_rate_w(reference, t, self.params) if self._feedforward
+                         else np.zeros((2, 3)))
+            rate = base_rate + env.rate_scale_n_s * self._rate_a.reshape(2, 3)
         diagnostics = None
         u = u_nom
         if self._projector is not None:
@@ -253,7 +298,8 @@ def load_policy(path: str | Path, kind: str | None = None) -> tuple[Any, Trainin
         raise ImportError(f"loading the saved policy {files['model']} needs stable-baselines3 "
                           "and torch: pip install 'slung-env[train]'") from e
     model = PPO.load(files["model"], device="cpu")
-    check_spaces(model, kind, str(files["model"]))
+    check_spaces(model, kind, str(files["model"]), cfg.env.env_id,
+                 cfg.env.env_id == "SlungLoad-v1" and cfg.env.command_rate == "action")
     normalizer = ObsNormalizer.load(files["obs_norm"]) if files["obs_norm"].is_file() else None
     if normalizer is None and cfg.train.normalize_obs:
         raise FileNotFoundError(f"{files['model']} was trained with normalize_obs but "

@@ -28,12 +28,13 @@ adapters use it); the envs call the same kernel inside their one-pass task kerne
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from numba import njit
 
 from slung_env.envs.config import OBSERVATION_SCALES, ObservationScales
-from slung_env.envs.layout import FlatLayout
+from slung_env.envs.layout import Field, FlatLayout
 from slung_env.model.params import SystemParams
 from slung_env.sim.state import SystemState
 
@@ -134,7 +135,8 @@ def write_observation(m_pos, m_vel, m_q, m_w, m_rot, m_omb, m_ten, ref, a, c,
     return finite
 
 
-def mirror_permutation() -> tuple[np.ndarray, np.ndarray]:
+def mirror_permutation(layout: FlatLayout | Sequence[tuple[int, int, str, str]] = OBS
+                       ) -> tuple[np.ndarray, np.ndarray]:
     """Index and sign arrays that turn the world-frame observation into UAV 1's view.
 
     UAV 1 sees the system reflected through the y-z plane (``M = diag(-1, 1, 1)``), which
@@ -143,14 +145,22 @@ def mirror_permutation() -> tuple[np.ndarray, np.ndarray]:
     reflected attitude is ``M R M``) ``-M v``, and the index-0 / index-1 blocks swap so that
     "own" always comes first. ``obs_1 = obs[perm] * sign``.
 
+    Args:
+        layout: the observation layout, a ``FlatLayout`` or ``(start, stop, name, kind)``
+            tuples (default: v0's ``OBS``; ``SlungLoad-v1`` passes its longer layout).
+
     Returns:
-        (perm (OBS_SIZE,) int, sign (OBS_SIZE,) float32).
+        (perm (n,) int, sign (n,) float32), n = the layout's size.
     """
-    perm = np.arange(OBS_SIZE)
-    sign = np.ones(OBS_SIZE, dtype=np.float32)
-    for f in OBS.fields:
+    fields = (layout.fields if isinstance(layout, FlatLayout)
+              else tuple(Field(name, lo, hi, kind) for lo, hi, name, kind in layout))
+    size = max(f.stop for f in fields)
+    by_name = {f.name: f for f in fields}
+    perm = np.arange(size)
+    sign = np.ones(size, dtype=np.float32)
+    for f in fields:
         if f.name.endswith(("_0", "_1")):
-            other = OBS[f.name[:-1] + ("1" if f.name.endswith("_0") else "0")]
+            other = by_name[f.name[:-1] + ("1" if f.name.endswith("_0") else "0")]
             perm[f.start:f.stop] = np.arange(other.start, other.stop)
         if f.kind == "vector":
             sign[f.start] = -1.0
