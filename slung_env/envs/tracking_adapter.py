@@ -13,8 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from slung_env.envs.core import SlungLoadCore, StepResult
-from slung_env.envs.core import ACTION_SIZE
+from slung_env.envs.core import ACTION_SIZE, SlungLoadCore, StepResult
 from slung_env.envs.tracking import (
     RATE_ACTION_SCALE_N_S,
     CommandRate,

@@ -84,8 +84,10 @@ def test_critic_warmup_freezes_only_the_actor():
     actor = [p.detach().clone() for p in model.policy.action_net.parameters()]
     critic = [p.detach().clone() for p in model.policy.value_net.parameters()]
     model.learn(128, callback=cb)
-    assert all(torch_equal(a, b) for a, b in zip(actor, model.policy.action_net.parameters()))
-    assert not all(torch_equal(a, b) for a, b in zip(critic, model.policy.value_net.parameters()))
+    assert all(torch_equal(a, b) for a, b in
+               zip(actor, model.policy.action_net.parameters(), strict=True))
+    assert not all(torch_equal(a, b) for a, b in
+                   zip(critic, model.policy.value_net.parameters(), strict=True))
 
 
 def torch_equal(a, b):
