@@ -182,8 +182,9 @@ class TrainConfig:
     Attributes:
         total_timesteps: env steps (summed over envs; per agent-step for MARL).
         n_envs: parallel envs.
-        vec_env: ``"subproc"`` (one process per env) or ``"dummy"`` (in-process), for the
-            single-agent and the MARL vec env alike.
+        vec_env: ``"subproc"`` (one process per env), ``"dummy"`` (in-process) or
+            ``"native"`` (``slung_env.vector``: all envs in one ``mujoco.batch``, thrust
+            mode; single-agent only).
         seed: seeds PPO and the envs (env k gets seed + k).
         normalize_obs, normalize_reward: ``VecNormalize`` switches.
         clip_obs: VecNormalize observation clip.
@@ -196,7 +197,7 @@ class TrainConfig:
 
     total_timesteps: int = 1_000_000
     n_envs: int = 2
-    vec_env: Literal["subproc", "dummy"] = "subproc"
+    vec_env: Literal["subproc", "dummy", "native"] = "subproc"
     seed: int = 0
     normalize_obs: bool = True
     normalize_reward: bool = True

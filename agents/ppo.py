@@ -1,10 +1,11 @@
-"""Single-agent PPO (stable-baselines3) on ``SlungLoad-v0``, shielded by default.
+"""Single-agent PPO (stable-baselines3) on ``SlungLoad-v0`` or ``-v1``, shielded by default.
 
 The envs come from ``agents.common`` (re-exported here; the BC warm start of
 ``agents.imitation`` builds the same ones): ``make_env`` gives one
 ``SafetyProjection(gymnasium.make(cfg.env.env_id, ...))`` (unless ``cfg.env.shield`` is
 false) with a ``HardLimitMonitor`` after the shield, ``make_vec_env`` runs ``cfg.train.n_envs``
-of them in a ``SubprocVecEnv`` or ``DummyVecEnv``. ``train`` hands that vec env to
+of them in a ``SubprocVecEnv`` or ``DummyVecEnv`` (or, ``vec_env: native``, as one
+``slung_env.vector`` env). ``train`` hands that vec env to
 ``agents.training.run_training`` (model, VecNormalize, evaluation, checkpoints, files
 written; see there).
 """

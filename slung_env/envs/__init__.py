@@ -1,8 +1,10 @@
 """Gymnasium and PettingZoo environments of the dual-quadrotor slung load.
 
 ``register_envs()`` registers ``SlungLoad-v0`` with Gymnasium (idempotent; called by
-``import slung_env``). Importing this package is cheap: the env modules (MuJoCo, numba
-kernels) load only when an env is made.
+``import slung_env``), with the native vector env (``slung_env.vector``) as its
+``vector_entry_point``, and ``SlungLoad-v1`` (the tracking task, no vector entry point).
+Importing this package is cheap: the env modules (MuJoCo, numba kernels) load only when an
+env is made.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ def register_envs() -> None:
 
     if ENV_ID not in gymnasium.registry:
         gymnasium.register(id=ENV_ID, entry_point="slung_env.envs.single_agent:SlungLoadEnv",
+                           vector_entry_point="slung_env.vector.env:SlungLoadVectorEnv",
                            max_episode_steps=MAX_EPISODE_STEPS)
     if TRACKING_ENV_ID not in gymnasium.registry:
         gymnasium.register(id=TRACKING_ENV_ID,
