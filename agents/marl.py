@@ -45,6 +45,8 @@ def make_parallel_env(cfg: TrainingConfig) -> Any:
     """One shielded, monitored PettingZoo env for ``cfg``."""
     from slung_env import parallel_env
     from slung_env.wrappers import SafetyProjection
+    if cfg.env.env_id == "SlungLoad-v1":
+        from slung_env.envs.tracking_multi_agent import tracking_parallel_env as parallel_env
     env = parallel_env(**cfg.env.env_kwargs())
     if cfg.env.shield:
         env = SafetyProjection(env, penalty_per_n=cfg.env.shield_penalty_per_n)

@@ -16,7 +16,11 @@ from gymnasium import spaces
 from slung_env.envs.config import THRUST_SCALE_N
 from slung_env.envs.core import mirror_permutation
 from slung_env.envs.multi_agent import AGENTS, SlungLoadParallelEnv
-from slung_env.envs.tracking import TRACKING_OBS_LAYOUT, TRACKING_OBS_SIZE
+from slung_env.envs.tracking import (
+    RATE_ACTION_SCALE_N_S,
+    TRACKING_OBS_LAYOUT,
+    TRACKING_OBS_SIZE,
+)
 from slung_env.envs.tracking_adapter import TrackingAdapter, core_action_mode
 from slung_env.envs.tracking_env import V1_EPISODE_LENGTH_S
 
@@ -39,6 +43,7 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
     def __init__(self, *, action_mode: str = "feedforward", tracking: Any = None,
                  domain_randomization: Any = None, expert: bool = False,
                  command_rate: str = "finite_difference",
+                 rate_scale_n_s: float = RATE_ACTION_SCALE_N_S,
                  episode_length_s: float | None = V1_EPISODE_LENGTH_S,
                  thrust_scale_n: float = THRUST_SCALE_N, **kwargs: Any) -> None:
         if command_rate == "action":
@@ -47,7 +52,7 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
                          episode_length_s=episode_length_s, thrust_scale_n=thrust_scale_n,
                          **kwargs)
         self.v1 = TrackingAdapter(self.core, action_mode, tracking, domain_randomization,
-                                  expert, command_rate)
+                                  expert, command_rate, rate_scale_n_s)
         self.observation_spaces = {a: spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,),
                                                  np.float32) for a in AGENTS}
         self.state_space = spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,), np.float32)
