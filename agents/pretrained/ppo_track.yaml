@@ -46,6 +46,15 @@ notes: |
   distribution: the 150k PPO fine-tuning steps lowered the training return
   (ep_rew_mean -1612 at 50k -> -2549 at 156k) and left the figure8 error at 2.8-18 m.
 
+  Held-out (scripts/evaluate.py --controller ppo:agents/pretrained/ppo_track.zip
+  --scenario S --seed K; hover, figure8 and staircase are deterministic: seeds 0-2 of hover
+  gave identical numbers, so the others ran seed 0 only), RMSE x / y / z:
+    hover      0.107 / 0.071 / 0.170 m, no termination, 0 slack events
+    figure8    5.01 / 4.54 / 8.69 m, 20 slack events
+    staircase  7.12 / 5.35 / 23.68 m, 99 slack events
+    gust       21.34 / 3.19 / 16.58 m, 63 slack events (seed 0)
+  (AT-DEA: staircase 0.004 / 0.001 / 0.004, figure8 0.007 / 0.013 / 0.007 m.)
+
   What the numbers say (all measured on this machine, 2026-12-15, one core while 4-5
   other jobs shared the machine):
   - The inner loop needs a thrust-rate feed-forward. AT-DEA's own command flown through
@@ -76,9 +85,11 @@ notes: |
     0.08): figure8 2.5 m (50k, 565 s), 18.4 m (100k, 653 s), 12.9 m (150k, 782 s),
     4.6 m (156k, 790 s); hard-limit violations of the applied command: 20 steps (model
     tension < 0) in 155,648 shielded steps, 0 shield fallbacks, 12,004 corrections.
-  - Pure RL, same env and PPO config, no BC (runs/rl1, see
-    agents/pretrained/ppo_track_summary.json): figure8 15.4 m at 100k (192 s), 5.6 m at
-    200k (473 s).
+  - Pure RL, same env and PPO config, no BC (`--no-bc`; curve in
+    agents/pretrained/ppo_track_summary.json, "pure_rl"): figure8 15.4 / 9.2 / 1.1 m at 100k
+    (192 s), 5.6 / 3.3 / 2.3 m at 200k (473 s), 14.7 / 12.6 / 12.9 m at 300k (818 s, the
+    wall budget of BC + fine-tuning: 790 s; stopped there); ep_rew_mean -710 -> -695 (its
+    episodes end early by crashing); 6 hard-limit steps in 300k shielded steps.
   Tried and rejected: full randomisation (expert crashes), thrust_scale_n 4 (the expert's
   command is clipped 33 % of the time on figure8), 50k-sample rounds without hiding the
   last action, per-step DAgger mixing with the backward-difference rate (23 of 25 mixed
