@@ -15,8 +15,9 @@ command; it never changes it. Each step's ``info["hard_limit"]`` holds the per-k
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import gymnasium
 import numpy as np
@@ -33,8 +34,11 @@ from slung_env.model.kernels import (
 from slung_env.model.payload_dynamics import PayloadLayerModel
 from slung_env.sim.state import SystemState
 
+if TYPE_CHECKING:
+    from agents.config import TrainingConfig
+
 __all__ = ["HARD_LIMIT_KINDS", "HardLimitMonitor", "install_monitor", "artefact_paths",
-           "TOLERANCE", "SlimInfo", "slim_info"]
+           "TOLERANCE", "SlimInfo", "slim_info", "make_env", "make_vec_env"]
 
 HARD_LIMIT_KINDS = ("thrust", "tilt", "tension")
 #: Numerical slack allowed before a step counts (N for thrust/tension, deg for tilt): the
@@ -128,7 +132,7 @@ def artefact_paths(model_path: str | Path) -> dict[str, Path]:
 #: Info entries the trainers read; the rest (arrays of the shield, reward terms) is dropped
 #: in the training envs, because SB3 deep-copies (DummyVecEnv) or pickles (SubprocVecEnv)
 #: every info dict: ~100 us a step for the full one.
-KEPT_INFO = ("hard_limit", "termination_reason", "position_error_m", "cost")
+KEPT_INFO = ("hard_limit", "termination_reason", "position_error_m", "cost", "expert_action")
 
 
 def slim_info(info: dict[str, Any]) -> dict[str, Any]:
@@ -146,3 +150,48 @@ class SlimInfo(gymnasium.Wrapper):
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
         obs, r, term, trunc, info = self.env.step(action)
         return obs, r, term, trunc, slim_info(info)
+
+
+# --------------------------------------------------------------------------- single-agent envs
+def make_env(cfg: TrainingConfig, seed: int) -> Callable[[], Any]:
+    """A thunk building one (shielded, monitored) ``cfg.env.env_id`` env for ``cfg``."""
+    def thunk() -> Any:
+        import slung_env  # noqa: F401  (registers SlungLoad-v0 and -v1)
+        from slung_env.wrappers import SafetyProjection
+        env = gymnasium.make(cfg.env.env_id, **cfg.env.env_kwargs())
+        if cfg.env.shield:
+            env = SafetyProjection(env, penalty_per_n=cfg.env.shield_penalty_per_n)
+        install_monitor(env)
+        env = SlimInfo(env)
+        env.reset(seed=seed)
+        env.action_space.seed(seed)
+        return env
+    return thunk
+
+
+def make_vec_env(cfg: TrainingConfig, seed: int | None = None) -> Any:
+    """``n_envs`` envs in a Subproc/DummyVecEnv or the native vector env (``vec_env:
+    native``: the same shielded, monitored envs, slimmed info), env k seeded ``seed + k``,
+    with a Monitor.
+
+    Raises:
+        ValueError: ``vec_env: native`` with an env other than ``SlungLoad-v0``.
+    """
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor
+    seed = cfg.train.seed if seed is None else seed
+    if cfg.train.vec_env == "native":
+        if cfg.env.env_id != "SlungLoad-v0":
+            raise ValueError("train.vec_env 'native' needs env.env_id 'SlungLoad-v0' (the "
+                             f"vector env is v0's); got {cfg.env.env_id!r}")
+        from slung_env.vector.sb3 import make_sb3_vec_env
+        return VecMonitor(make_sb3_vec_env(
+            cfg.env.env_kwargs(), cfg.train.n_envs, seed, shield=cfg.env.shield,
+            shield_penalty_per_n=cfg.env.shield_penalty_per_n, hook_factories=(HardLimitMonitor,),
+            info_keys=(*KEPT_INFO, "safety"), info_filter=slim_info))
+    fns = [make_env(cfg, seed + k) for k in range(cfg.train.n_envs)]
+    if cfg.train.vec_env == "subproc" and cfg.train.n_envs > 1:
+        venv = SubprocVecEnv(fns, start_method="fork")
+    else:
+        venv = DummyVecEnv(fns)
+    venv.seed(seed)
+    return VecMonitor(venv)

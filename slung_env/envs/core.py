@@ -251,6 +251,7 @@ class SlungLoadCore:
         self._k = self._pack_constants()
         self._observation = ObservationBuilder(params)
         self._hooks: list[CommandHook] = []
+        self._rate_rule: Any = None
 
         self._a = np.zeros(ACTION_SIZE)
         self._a_prev = np.zeros(ACTION_SIZE)
@@ -292,6 +293,36 @@ class SlungLoadCore:
     def _pack_constants(self) -> np.ndarray:
         return pack_task_constants(self.params, self.reward_weights, self.cost_weights,
                                    self.termination)
+
+    # ------------------------------------------------------------------ task hooks
+    def set_episode(self, reference: PayloadReference | None = None,
+                    true_params: SystemParams | None = None,
+                    disturbances: Any = None) -> None:
+        """Replace, for the episodes from the next ``reset`` on, the reference, the simulator's
+        true parameters (payload mass, cable lengths) and its disturbances; None keeps one.
+
+        Used by per-episode tasks (``slung_env.envs.tracking``); call it before ``reset``.
+        """
+        if reference is not None:
+            self.reference = reference
+        if true_params is not None:
+            self._randomizer.apply(true_params)
+        if disturbances is not None:
+            self.sim.disturbances = disturbances
+
+    def set_base_command(self, command: Any) -> None:
+        """Replace the action origin: ``command()`` -> (u_base (2, 3) N, thrust rate or None,
+        info entries or None), called once per step at the current time and state."""
+        check(callable(command), "command", "a callable", command)
+        self._base_command = command
+
+    def set_command_rate(self, rule: Any) -> None:
+        """Replace the thrust-rate feed-forward sent with the command:
+        ``rule(u_nominal (2, 3) N, base_rate or None) -> rate (2, 3) N/s or None``, called once
+        per step after the action mapping (before the command hooks); None: the base
+        command's rate (the default)."""
+        check(rule is None or callable(rule), "rule", "None or a callable", rule)
+        self._rate_rule = rule
 
     # ------------------------------------------------------------------ hooks
     def add_command_hook(self, hook: CommandHook) -> None:
@@ -346,6 +377,7 @@ class SlungLoadCore:
         offset = draw.initial_offset_m
         start = self.reference.sample(0.0)[0] + offset
         self._steps = 0
+        self._noise = self.sim.disturbances.noise.active  # set_episode may change the noise
         self.state = self.sim.reset(rng=rng, payload_pos_w=start)
         self.measured = self.sim.measured_state(self.state) if self._noise else self.state
         if self.controller is not None:
@@ -404,6 +436,8 @@ class SlungLoadCore:
         u_base, rate, extra = self._base_command()
         u = np.empty((2, 3))
         _map_thrust(np.asarray(u_base, dtype=np.float64), self._scale, self._a, u)
+        if self._rate_rule is not None:
+            rate = self._rate_rule(u, rate)
 
         info: dict[str, Any] = {}
         hook_terms: dict[str, float] = {}

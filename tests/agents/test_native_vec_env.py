@@ -42,3 +42,11 @@ def test_native_vec_env_matches_dummy_vec_env():
                                            y["terminal_observation"], rtol=0, atol=1e-9)
         dones += int(d1.sum())
     assert dones >= 3  # episode ends and their monitor entries were compared too
+
+
+def test_native_vec_env_refuses_the_tracking_env():
+    from agents.ppo import make_vec_env
+    cfg = parse_config({"algo": "ppo", "env": {"env_id": "SlungLoad-v1"},
+                        "train": {"n_envs": 2, "vec_env": "native"}})
+    with pytest.raises(ValueError, match="native.*SlungLoad-v0"):
+        make_vec_env(cfg)

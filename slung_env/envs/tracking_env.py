@@ -1,0 +1,114 @@
+"""``SlungLoad-v1``: the tracking task (SPEC 13) on the ``SlungLoad-v0`` machinery."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from slung_env.envs.config import THRUST_SCALE_N
+from slung_env.envs.core import _warn_unknown_options
+from slung_env.envs.single_agent import SlungLoadEnv
+from slung_env.envs.tracking import RATE_ACTION_SCALE_N_S, TRACKING_OBS_SIZE, TrackingTask
+from slung_env.envs.tracking_adapter import (
+    COMMAND_RATES,
+    V1_ACTION_MODES,
+    TrackingAdapter,
+    core_action_mode,
+)
+from slung_env.scenarios.scenario import ScenarioSpec
+
+__all__ = ["SlungLoadTrackingEnv", "V1_ACTION_MODES", "COMMAND_RATES", "V1_EPISODE_LENGTH_S"]
+
+#: Default episode length (s): the tracking distribution's reference duration.
+V1_EPISODE_LENGTH_S = 20.0
+
+
+class SlungLoadTrackingEnv(SlungLoadEnv):
+    """Payload trajectory tracking: a random feasible reference and domain every episode.
+
+    Everything of ``SlungLoad-v0`` (reward terms, cost, termination, shield compatibility)
+    holds; what differs:
+
+    ## Task
+    Each ``reset`` draws, from the env's ``np_random``, a reference of the tracking
+    distribution (``configs/tasks/tracking.yaml``: waypoint sequences, Lissajous / figure-
+    eight paths, offset hovers; feasibility-checked, never a scripted scenario's path) and a
+    domain (``configs/tasks/randomization.yaml``: payload mass, cable lengths, wind, gusts,
+    sensor noise, one UAV's rotor efficiency, initial offset). ``tracking=False`` keeps the
+    ``scenario``'s reference; ``domain_randomization=False`` keeps its disturbances.
+
+    ## Action space
+    ``Box(-1, 1, (6,))`` as in v0 (``(12,)`` with ``command_rate="action"``: the last six
+    set the thrust-rate feed-forward, ``TrackingAdapter``). Modes:
+
+    | action_mode | command (N) |
+    |---|---|
+    | ``"feedforward"`` (default) | ``u_i = u_i,ff(t) + thrust_scale_n a_i``, ``u_ff`` the |
+    |  | reference's quasi-static formation thrusts (``tracking.feedforward_thrust_w``) |
+    | ``"thrust"`` | ``u_i = u_i,hover + thrust_scale_n a_i`` (v0) |
+    | ``"residual"`` | ``u_i = u_i,base + residual_scale_n a_i`` (v0) |
+
+    ## Observation space
+    ``Box(-inf, inf, (62,))``: the 47 entries of v0, then (``tracking.TRACKING_OBS_LAYOUT``)
+
+    | index | quantity | scale |
+    |---|---|---|
+    | 47-58 | ``P_ref(t + h) - P_L`` for h = 0.1, 0.25, 0.5, 1.0 s | / 1 m |
+    | 59-61 | reference velocity ``dP_ref(t)`` | / 2 m/s |
+
+    (the reference acceleration is v0's entries 6-8, / g).
+
+    ## Expert
+    ``expert=True``: ``info["expert_action"]`` (6,) is AT-DEA's command for the state of the
+    returned observation, expressed as an action of this mode (clipped to [-1, 1]), and
+    ``info["expert_thrust_w"]`` the command itself (also in the reset info).
+
+    ## Arguments
+    Those of ``SlungLoadEnv`` (``scenario`` default ``"hover"`` only supplies the model
+    mismatch-free base when ``tracking`` is on), plus ``tracking`` (TrackingConfig, mapping,
+    YAML path, None = shipped, False = off), ``domain_randomization`` (same forms, False =
+    off), ``expert`` (bool), ``command_rate`` (``"finite_difference"``, ``"none"``,
+    ``"action"``), ``rate_scale_n_s``. ``episode_length_s`` defaults to 20 s.
+
+    ## Version history
+    - v1: tracking task, lookahead observation, feed-forward action mode, expert labels.
+    - v0: hover-centred task (``SlungLoadEnv``).
+    """
+
+    def __init__(self, *, scenario: str | ScenarioSpec = "hover", action_mode: str = "feedforward",
+                 thrust_scale_n: float = THRUST_SCALE_N,
+                 tracking: Any = None, domain_randomization: Any = None,
+                 expert: bool = False, episode_length_s: float | None = V1_EPISODE_LENGTH_S,
+                 command_rate: str = "finite_difference",
+                 rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, **kwargs: Any) -> None:
+        super().__init__(scenario=scenario, thrust_scale_n=thrust_scale_n,
+                         action_mode=core_action_mode(action_mode),
+                         episode_length_s=episode_length_s, **kwargs)
+        self.v1 = TrackingAdapter(self.core, action_mode, tracking, domain_randomization,
+                                  expert, command_rate, rate_scale_n_s)
+        self.action_space = spaces.Box(-1.0, 1.0, (self.v1.action_size,), np.float32)
+        self.action_mode = action_mode
+        self.observation_space = spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,), np.float32)
+
+    @property
+    def task(self) -> TrackingTask:
+        """The per-episode reference and domain draws."""
+        return self.v1.task
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
+              ) -> tuple[np.ndarray, dict[str, Any]]:
+        super(SlungLoadEnv, self).reset(seed=seed)
+        options = options or {}
+        _warn_unknown_options(options)
+        obs, info = self.v1.reset(self.np_random, options.get("initial_offset_m"))
+        if self.render_mode == "human":
+            self._rendering.render()
+        return obs, info
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        r = self.v1.step(action)
+        if self.render_mode == "human":
+            self._rendering.render()
+        return r.obs, r.reward, r.terminated, r.truncated, r.info
