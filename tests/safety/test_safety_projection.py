@@ -195,7 +195,8 @@ def test_duals_satisfy_kkt(backend, data):
     np.testing.assert_allclose(mu[proj.soft_rows], proj.config.rho * info.slack_n,
                                atol=1e-4 * scale)
     ups = proj.upsilon(info)
-    np.testing.assert_allclose(ups, ups.T, atol=1e-12)
+    # symmetric up to rounding relative to its largest entry (A^T diag(mu) A in floats)
+    np.testing.assert_allclose(ups, ups.T, atol=1e-14 * max(1.0, float(np.abs(ups).max())))
     assert np.linalg.eigvalsh(ups).min() >= -1e-9
 
 
