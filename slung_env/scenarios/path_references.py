@@ -28,12 +28,11 @@ from slung_env.scenarios.references import (
     MAX_AMPLITUDE_M,
     MIN_TIME_SCALE_S,
     PayloadReference,
+    WarpedPath,
     _check,
     _check_time,
     _check_times,
     _finite_number,
-    _lissajous_sample,
-    _lissajous_sample_many,
     _piecewise_sample,
     _piecewise_sample_many,
     _points,
@@ -128,7 +127,7 @@ class WaypointsReference(PayloadReference):
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
-class LissajousReference(PayloadReference):
+class LissajousReference(WarpedPath, PayloadReference):
     """Lissajous path entered from rest through the figure-eight's C4 time warp.
 
     Args:
@@ -173,17 +172,3 @@ class LissajousReference(PayloadReference):
         coefs = np.array([*amp, w, self.frequency_ratio * w, w, *self.phase_rad,
                           *self.center_m, self.ramp_s])
         object.__setattr__(self, "_coefs", coefs)
-
-    @property
-    def duration_s(self) -> float:  # type: ignore[override]
-        return self.ramp_s + self.num_periods * self.period_s
-
-    @property
-    def metrics_start_s(self) -> float:
-        return self.ramp_s
-
-    def sample(self, t: float) -> np.ndarray:
-        return _lissajous_sample(_check_time(t), self._coefs)
-
-    def sample_many(self, times_s: Sequence[float] | np.ndarray) -> np.ndarray:
-        return _lissajous_sample_many(_check_times(times_s), self._coefs)

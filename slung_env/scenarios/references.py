@@ -373,8 +373,28 @@ class StaircaseReference(PayloadReference):
         return _piecewise_sample_many(_check_times(times_s), self._table)
 
 
+class WarpedPath:
+    """Sampling of a path through the warped Lissajous kernel, shared by ``Figure8Reference``
+    and ``path_references.LissajousReference``: the class packs its (13,) ``_coefs`` and has
+    ``ramp_s``, ``period_s`` and ``num_periods`` (s); metrics start after the ramp."""
+
+    @property
+    def duration_s(self) -> float:  # type: ignore[override]
+        return self.ramp_s + self.num_periods * self.period_s
+
+    @property
+    def metrics_start_s(self) -> float:
+        return self.ramp_s
+
+    def sample(self, t: float) -> np.ndarray:
+        return _lissajous_sample(_check_time(t), self._coefs)
+
+    def sample_many(self, times_s: Sequence[float] | np.ndarray) -> np.ndarray:
+        return _lissajous_sample_many(_check_times(times_s), self._coefs)
+
+
 @dataclasses.dataclass(frozen=True, kw_only=True)
-class Figure8Reference(PayloadReference):
+class Figure8Reference(WarpedPath, PayloadReference):
     """Figure-eight entered from rest through a smooth time warp (paper 5.2.2, SPEC 9).
 
     ``x = cx + A_x sin(w s)``, ``y = cy + A_y sin(2 w s)``, ``z = cz``, with
@@ -425,20 +445,6 @@ class Figure8Reference(PayloadReference):
         coefs = np.array([self.amplitude_x_m, self.amplitude_y_m, 0.0, w, 2.0 * w, w,
                           0.0, 0.0, 0.0, *self.center_m, self.ramp_s])
         object.__setattr__(self, "_coefs", coefs)
-
-    @property
-    def duration_s(self) -> float:  # type: ignore[override]
-        return self.ramp_s + self.num_periods * self.period_s
-
-    @property
-    def metrics_start_s(self) -> float:
-        return self.ramp_s
-
-    def sample(self, t: float) -> np.ndarray:
-        return _lissajous_sample(_check_time(t), self._coefs)
-
-    def sample_many(self, times_s: Sequence[float] | np.ndarray) -> np.ndarray:
-        return _lissajous_sample_many(_check_times(times_s), self._coefs)
 
 
 # --------------------------------------------------------------------------- factory
