@@ -31,3 +31,20 @@ def dataclass_from_mapping(cls: type, data: Any, where: str | None = None) -> An
     """
     check_keys(data, (f.name for f in dataclasses.fields(cls)), where or cls.__name__)
     return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
+
+
+def read_yaml_file(path: Any, what: str) -> dict:
+    """The mapping in the YAML file ``path`` ({} for an empty file).
+
+    Raises:
+        ValueError: the file does not exist (the message names ``what`` and the path).
+    """
+    from pathlib import Path
+
+    import yaml
+
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"{what} {str(path)!r} does not exist")
+    with open(path) as f:
+        return yaml.safe_load(f) or {}

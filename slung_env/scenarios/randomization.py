@@ -33,9 +33,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
-from slung_env.config import check_keys, dataclass_from_mapping
+from slung_env.config import check_keys, dataclass_from_mapping, read_yaml_file
 from slung_env.model.params import SystemParams
 from slung_env.resources import config_file
 from slung_env.scenarios.scenario import ScenarioSpec
@@ -260,9 +259,5 @@ class DomainRandomization:
 def load_randomization_config(path: str | Path = RANDOMIZATION_CONFIG_FILE
                               ) -> DomainRandomization:
     """Load a randomisation YAML (default: the shipped ``configs/tasks/randomization.yaml``)."""
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"randomization config {str(path)!r} does not exist")
-    with open(path) as f:
-        data = yaml.safe_load(f) or {}
+    data = read_yaml_file(path, "randomization config")
     return DomainRandomization.from_mapping(data, where=str(path))

@@ -15,9 +15,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import yaml
-
-from slung_env.config import check_keys, dataclass_from_mapping
+from slung_env.config import check_keys, dataclass_from_mapping, read_yaml_file
 from slung_env.resources import config_file
 from slung_env.scenarios.feasibility import FeasibilityEnvelope
 
@@ -254,9 +252,4 @@ class TrackingConfig:
 
 def load_tracking_config(path: str | Path = TRACKING_CONFIG_FILE) -> TrackingConfig:
     """Load a tracking-distribution YAML (default: the shipped ``configs/tasks/tracking.yaml``)."""
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"tracking config {str(path)!r} does not exist")
-    with open(path) as f:
-        data = yaml.safe_load(f) or {}
-    return TrackingConfig.from_mapping(data, where=str(path))
+    return TrackingConfig.from_mapping(read_yaml_file(path, "tracking config"), where=str(path))

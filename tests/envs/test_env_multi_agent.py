@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import warnings
-
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -14,14 +12,8 @@ import slung_env
 from slung_env.envs.multi_agent import AGENTS, SlungLoadParallelEnv, parallel_env
 
 MIRROR = np.array([-1.0, 1.0, 1.0], np.float32)
+pytestmark = pytest.mark.usefixtures("quiet_unknown_reset_options")
 
-
-@pytest.fixture(autouse=True)
-def _quiet():
-    with warnings.catch_warnings():
-        # PettingZoo's tests pass unknown reset options on purpose; our env warns about them.
-        warnings.filterwarnings("ignore", message="ignoring unknown reset option")
-        yield
 
 
 def test_package_level_factory():

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import warnings
-
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -14,13 +12,8 @@ from slung_env.envs.tracking import TRACKING_OBS_SIZE
 from slung_env.envs.tracking_multi_agent import tracking_parallel_env
 
 MIRROR = np.array([-1.0, 1.0, 1.0], np.float32)
+pytestmark = pytest.mark.usefixtures("quiet_unknown_reset_options")
 
-
-@pytest.fixture(autouse=True)
-def _quiet():
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message="ignoring unknown reset option")
-        yield
 
 
 def test_parallel_api_v1():
