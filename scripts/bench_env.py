@@ -12,14 +12,14 @@ Measures env steps/s (median over repeats) of
   registered one that can be built), whose own cost is included,
 - ``multi_agent``: the PettingZoo parallel env,
 - ``vector``: the native vector env (``gymnasium.make_vec(..., vectorization_mode=
-  "vector_entry_point")``, N = 16 sub-envs, ``mujoco.batch`` on all CPUs, partitioned into
-  one batch per thread), raw and shielded
+  "vector_entry_point")``, N = 16 sub-envs, one ``mujoco.batch`` on all CPUs), raw and
+  shielded
   (``VectorSafetyProjection``), in env steps/s summed over the sub-envs;
   ``vector_speedup`` = vector / raw. Raw and vector are timed in alternating rounds of
   the same run (the machine may be shared: a load change then hits both alike); the vector
   figure includes its autoresets (it resets inside ``step``), the raw one does not;
-  ``vector_1_thread_*`` is the same N = 16 env on one thread and ``vector_one_batch_*``
-  with ``threading="batch"`` (one multi-thread batch; same rounds),
+  ``vector_1_thread_*`` is the same N = 16 env on one thread and ``vector_partitioned_*``
+  with ``threading="partition"`` (one single-thread batch per thread; same rounds),
   ``vector_scaling`` gives N = 1..64 on 1 thread and on all threads, and
   ``vector_physics_thread_ratio`` the batch physics alone (``Batch.step``, N = 16) on all
   threads over 1 thread,
@@ -66,7 +66,7 @@ def _cpus() -> int:
 
 
 def _make_vector(n: int, threads: int | None = None, shield: bool = False,
-                 threading: str = "partition") -> Any:
+                 threading: str = "batch") -> Any:
     from slung_env.vector.safety import VectorSafetyProjection
     env = gym.make_vec("SlungLoad-v0", num_envs=n, vectorization_mode="vector_entry_point",
                        num_threads=threads, threading=threading)
@@ -154,14 +154,14 @@ def bench_vector(steps: int, repeats: int, scaling: bool = True) -> dict[str, An
     single = _SingleChunks(gym.make("SlungLoad-v0"))
     vec = _VectorChunks(_make_vector(VECTOR_N))
     vec1 = _VectorChunks(_make_vector(VECTOR_N, threads=1))
-    vecb = _VectorChunks(_make_vector(VECTOR_N, threading="batch"))
+    vecp = _VectorChunks(_make_vector(VECTOR_N, threading="partition"))
     shielded = _VectorChunks(_make_vector(VECTOR_N, shield=True))
-    raw, vr, v1, vb, vs = [], [], [], [], []
+    raw, vr, v1, vp, vs = [], [], [], [], []
     for _ in range(repeats):
         raw.append(single.rate(steps))
         vr.append(vec.rate(steps))
         v1.append(vec1.rate(steps))
-        vb.append(vecb.rate(steps))
+        vp.append(vecp.rate(steps))
         vs.append(shielded.rate(steps // 2))
     out["raw_steps_per_s"] = statistics.median(raw)
     out["vector_steps_per_s"] = statistics.median(vr)
@@ -170,12 +170,13 @@ def bench_vector(steps: int, repeats: int, scaling: bool = True) -> dict[str, An
     out["vector_speedup_per_round"] = [v / r for v, r in zip(vr, raw, strict=True)]
     out["vector_1_thread_steps_per_s"] = statistics.median(v1)
     out["vector_1_thread_speedup"] = out["vector_1_thread_steps_per_s"] / out["raw_steps_per_s"]
-    out["vector_one_batch_steps_per_s"] = statistics.median(vb)
-    out["vector_one_batch_speedup"] = out["vector_one_batch_steps_per_s"] / out["raw_steps_per_s"]
+    out["vector_partitioned_steps_per_s"] = statistics.median(vp)
+    out["vector_partitioned_speedup"] = (out["vector_partitioned_steps_per_s"]
+                                         / out["raw_steps_per_s"])
     out["vector_num_envs"] = VECTOR_N
     out["vector_threads"] = _cpus()
     out["vector_all_runs"] = {"raw": raw, "vector": vr, "vector_1_thread": v1,
-                              "vector_one_batch": vb, "vector_shielded": vs}
+                              "vector_partitioned": vp, "vector_shielded": vs}
     out["vector_physics_thread_ratio"] = _physics_thread_ratio(VECTOR_N, repeats)
     if scaling:
         table: dict[str, dict[str, float]] = {}
@@ -338,8 +339,8 @@ def _print_vector(r: dict[str, Any]) -> None:
           + ", ".join(f"{x:.2f}" for x in r["vector_speedup_per_round"]) + ")")
     print(f"{'vector, 1 thread':24s} {r['vector_1_thread_steps_per_s']:>8,.0f}  (speedup "
           f"{r['vector_1_thread_speedup']:.2f})")
-    print(f"{'vector, one batch':24s} {r['vector_one_batch_steps_per_s']:>8,.0f}  (speedup "
-          f"{r['vector_one_batch_speedup']:.2f}; threading='batch')")
+    print(f"{'vector, partitioned':24s} {r['vector_partitioned_steps_per_s']:>8,.0f}  (speedup "
+          f"{r['vector_partitioned_speedup']:.2f}; threading='partition')")
     p = r["vector_physics_thread_ratio"]
     print(f"{'batch physics threads':24s} {p['ratio']:>8.2f}  (all threads / 1 thread)")
     for threads, row in r.get("vector_scaling", {}).items():

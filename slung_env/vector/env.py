@@ -82,9 +82,9 @@ class SlungLoadVectorEnv(VectorEnv):
     Args:
         num_envs: N >= 1.
         num_threads: threads T (default: the CPUs this process may use).
-        threading: ``"partition"`` (default: T single-thread batches, one Python thread
-            each, meeting once per control step) or ``"batch"`` (one T-thread batch, a
-            barrier per substep); ``slung_env.vector.physics``.
+        threading: ``"batch"`` (default: one T-thread batch, a barrier per substep) or
+            ``"partition"`` (T single-thread batches, one Python thread each, meeting once
+            per control step); ``slung_env.vector.physics``.
         autoreset_mode: ``"next_step"`` (default) or ``"same_step"``.
         max_episode_steps: the ``TimeLimit`` that ``gymnasium.make`` adds to the single env
             (``make_vec`` passes the registered 13,000); an episode is truncated at the
@@ -108,7 +108,7 @@ class SlungLoadVectorEnv(VectorEnv):
     def __init__(self, num_envs: int = 1, *, num_threads: int | None = None,
                  autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
                  max_episode_steps: int | None = MAX_EPISODE_STEPS,
-                 threading: str = "partition",
+                 threading: str = "batch",
                  render_mode: str | None = None, **env_kwargs: Any) -> None:
         n, num_threads, mode = check_arguments(num_envs, num_threads, autoreset_mode,
                                                max_episode_steps, render_mode, env_kwargs)

@@ -3,18 +3,19 @@ attitude loop between substeps, and the state read-out.
 
 Two ways to use T threads (``threading``):
 
-- ``"partition"`` (default): the N simulations are split into T contiguous parts, each a
+- ``"batch"`` (default): one persistent ``Batch`` with ``nthread = T``; every ``Batch.step``
+  (one per substep) is a barrier over its threads.
+- ``"partition"``: the N simulations are split into T contiguous parts, each a
   persistent single-thread ``Batch``; part p runs its whole control step (substeps x
   (``kernels.inner_loop_all`` + ``Batch.step``), then ``kernels.read_all``) on its own
   Python thread (``Batch`` and the kernels release the GIL). The parts meet once per control
   step.
-- ``"batch"``: one persistent ``Batch`` with ``nthread = T``; every ``Batch.step`` (one per
-  substep) is a barrier over its threads.
 
 Both give the same numbers (``mujoco.batch`` is bit-identical to ``mj_step`` at any thread
-count; tested). Measured here with 5 substeps, N = 16 and the second core busy with other
-jobs: 5,733 control steps/s partitioned vs 4,540 with one 2-thread batch (docs/vector.md):
-a descheduled thread then stalls one meeting per control step instead of five.
+count; tested). Which is faster depends on the load (docs/vector.md): on the idle 2-core
+machine one batch was faster (the partition pays a Python thread hand-off every control
+step); with the other core busy the partition was (a descheduled thread then stalls one
+meeting per control step instead of five).
 """
 
 from __future__ import annotations
