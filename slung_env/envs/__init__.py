@@ -2,7 +2,8 @@
 
 ``register_envs()`` registers ``SlungLoad-v0`` with Gymnasium (idempotent; called by
 ``import slung_env``), with the native vector env (``slung_env.vector``) as its
-``vector_entry_point``, and ``SlungLoad-v1`` (the tracking task, no vector entry point).
+``vector_entry_point``, and ``SlungLoad-v1`` (the tracking task; its native vector env is
+``slung_env.vector.tracking``).
 Importing this package is cheap: the env modules (MuJoCo, numba kernels) load only when an
 env is made.
 """
@@ -30,4 +31,5 @@ def register_envs() -> None:
     if TRACKING_ENV_ID not in gymnasium.registry:
         gymnasium.register(id=TRACKING_ENV_ID,
                            entry_point="slung_env.envs.tracking_env:SlungLoadTrackingEnv",
+                           vector_entry_point="slung_env.vector.tracking:SlungLoadTrackingVectorEnv",
                            max_episode_steps=MAX_EPISODE_STEPS)

@@ -62,6 +62,7 @@ from slung_env.envs.core import (
     _warn_unknown_options,
 )
 from slung_env.envs.task import _N_OUT, _O_ALIVE, _O_COST, _O_POS_ERR, _O_TERMS, _O_VIOL
+from slung_env.safety.feedforward import corrected_thrust_rate
 from slung_env.sim.simulator import _N_BUF
 from slung_env.sim.state import SystemState
 from slung_env.vector import kernels as K
@@ -138,9 +139,9 @@ class SlungLoadVectorEnv(VectorEnv):
         self._scale = core._scale
         self._k = core._k
         self._on_contact = core.termination.on_contact
-        self._ref_table = np.ascontiguousarray(
-            np.stack([core.reference.sample(s * self.dt) for s in range(core.max_steps + 1)]),
-            dtype=np.float64)
+        self._ref_table = self._reference_table()
+        # the action origin of every sub-env (subclasses with a per-env origin update it)
+        self._u_base = np.ascontiguousarray(np.repeat(self._u_hover[None], n, axis=0))
 
         # ---------------------------------------------------------------- work arrays
         self._buf = np.zeros((n, _N_BUF))
@@ -154,9 +155,11 @@ class SlungLoadVectorEnv(VectorEnv):
         self._a_prev = np.zeros((n, ACTION_SIZE))
         self._clip = np.zeros(n)
         self._u = np.zeros((n, 2, 3))
-        self._du = np.zeros((n, 2, 3))
+        self._du = np.zeros((n, 2, 3))  # thrust-rate feed-forward (N/s) where _interp is set
+        self._interp = np.zeros(n, dtype=np.bool_)
         self._yaw = np.zeros((n, 2))
         self._obs = np.zeros((n, OBS_SIZE), np.float32)
+        self._obs_v0 = self._obs  # the v0 block ``evaluate_all`` writes (a view of _obs)
         self._out = np.zeros((n, _N_OUT))
         self._codes = np.zeros(n, np.int64)
         self._steps = np.zeros(n, np.int64)
@@ -168,6 +171,7 @@ class SlungLoadVectorEnv(VectorEnv):
         self._hooks: list[list[CommandHook]] = [[] for _ in range(n)]
         self._started = False
         self._has_hooks = False
+        self._keep_states = False  # keep each sub-env's SystemState even without hooks/noise
         self._no_reset = np.zeros(n, dtype=np.bool_)  # read-only "none" mask
         self._no_extra = np.zeros((n, 0))
         self._wind_envs: list[int] = []  # sub-envs whose episode has a wind process
@@ -183,6 +187,35 @@ class SlungLoadVectorEnv(VectorEnv):
         """
         s = self.cores[k].sim._unpack(self._buf[k].copy(), None)
         return s._replace(time_s=self.physics.time(k))
+
+    # ------------------------------------------------------------------ subclass hooks
+    def _reference_table(self) -> np.ndarray:
+        """(S + 1, 5, 3) reference derivatives at every step of the shared scenario."""
+        core = self.cores[0]
+        return np.ascontiguousarray(
+            np.stack([core.reference.sample(s * self.dt) for s in range(core.max_steps + 1)]),
+            dtype=np.float64)
+
+    def _reference_rows(self) -> np.ndarray:
+        """(N, 5, 3) reference derivatives at each sub-env's next step (its time after this
+        step); rows of sub-envs that do not step are not read."""
+        return self._ref_table[np.minimum(self._steps + 1, self.max_steps)]
+
+    def _prepare_step(self, resetting: np.ndarray) -> None:
+        """Before the action mapping: set ``_u_base`` (N, 2, 3) (v0: the hover thrust)."""
+
+    def _command_rates(self, a_in: np.ndarray, resetting: np.ndarray) -> None:
+        """After the action mapping (``_u`` holds the nominal commands): set ``_du`` and
+        ``_interp``, the thrust-rate feed-forward (v0: none)."""
+
+    def _finish_step(self, stepped: np.ndarray, terminated: np.ndarray,
+                     hook_infos: list[dict[str, Any] | None]) -> None:
+        """After the task kernel, for the sub-envs in ``stepped``: extend ``_obs`` beyond the
+        v0 block and add per-env info entries to ``hook_infos`` (v0: nothing)."""
+
+    def _reset_core(self, k: int, offset: Any) -> tuple[np.ndarray, dict[str, Any]]:
+        """Sub-env k's episode start on its core (v0: ``SlungLoadCore.reset``)."""
+        return self.cores[k].reset(self._rngs[k], offset)
 
     # ------------------------------------------------------------------ hooks
     def add_command_hook(self, k: int, hook: CommandHook) -> None:
@@ -246,7 +279,7 @@ class SlungLoadVectorEnv(VectorEnv):
 
     def _reset_one(self, k: int, offset: Any = None) -> tuple[np.ndarray, dict[str, Any]]:
         core = self.cores[k]
-        obs, info = core.reset(self._rngs[k], offset)
+        obs, info = self._reset_core(k, offset)
         self.physics.load(k, core.sim.model, core.sim.data)
         self._warn_base[k] = self.physics.warning_counts(k)
         self._a[k] = 0.0
@@ -283,18 +316,21 @@ class SlungLoadVectorEnv(VectorEnv):
         if not self._started:
             raise RuntimeError("call reset() before step()")
         a_in = np.asarray(actions, dtype=np.float64)
-        if a_in.shape != (self.num_envs, ACTION_SIZE):
-            raise ValueError(f"actions must have shape ({self.num_envs}, {ACTION_SIZE}) (env, "
+        size = self.single_action_space.shape[0]
+        if a_in.shape != (self.num_envs, size):
+            raise ValueError(f"actions must have shape ({self.num_envs}, {size}) (env, "
                              f"element); got {a_in.shape}")
-        u = self._u
-        bad_env, bad_elem = K.prepare_actions(a_in, self._a, self._a_prev, self._clip,
-                                              self._u_hover, self._scale, u)
-        if bad_env >= 0:
+        if not np.isfinite(a_in).all():  # checked before anything is written
+            bad_env, bad_elem = (int(x) for x in np.argwhere(~np.isfinite(a_in))[0])
             raise ValueError(f"actions[{bad_env}, {bad_elem}] (env {bad_env}, element "
                              f"{bad_elem}) must be finite; got {a_in[bad_env, bad_elem]}")
         resetting = self._autoreset if self.autoreset_mode == AutoresetMode.NEXT_STEP else \
             self._no_reset
         any_resetting = bool(resetting.any())
+        self._prepare_step(resetting)
+        u = self._u
+        K.prepare_actions(a_in, self._a, self._a_prev, self._clip, self._u_base, self._scale, u)
+        self._command_rates(a_in, resetting)
 
         # command hooks (the safety projection), per sub-env
         hook_infos: list[dict[str, Any] | None] = [None] * self.num_envs
@@ -304,14 +340,19 @@ class SlungLoadVectorEnv(VectorEnv):
                 if resetting[k] or not self._hooks[k]:
                     continue
                 info_k: dict[str, Any] = {}
+                rate = self._du[k] if self._interp[k] else None
                 for hook in self._hooks[k]:
                     res = hook(self._measured[k], u[k])
-                    u[k] = np.asarray(res.thrust_w, dtype=np.float64).reshape(2, 3)
+                    u_new = np.asarray(res.thrust_w, dtype=np.float64).reshape(2, 3)
+                    rate = corrected_thrust_rate(rate, u[k], u_new)
+                    u[k] = u_new
                     if res.info:
                         info_k.update(res.info)
                     for name, value in (res.reward_terms or {}).items():
                         hook_terms.setdefault(name, np.zeros(self.num_envs))[k] = float(value)
                 hook_infos[k] = info_k
+                self._interp[k] = rate is not None
+                self._du[k] = 0.0 if rate is None else rate
             if not np.isfinite(u).all():
                 k, i, j = (int(x) for x in np.argwhere(~np.isfinite(u))[0])
                 raise ValueError(f"thrust_w[{i}, {j}] of env {k} (from a command hook) must be "
@@ -324,7 +365,7 @@ class SlungLoadVectorEnv(VectorEnv):
 
         # physics: substeps x (inner loop, batch step) of all N, then the state read-out
         self.physics.step(u, self._du, self._yaw, resetting if any_resetting else None,
-                          self._ten, self._buf, self._state_ok)
+                          self._ten, self._buf, self._state_ok, self._interp)
         ncon = self.physics.ncon
         warnings_k = self._simulator_warnings(resetting)
         warned = self._no_reset
@@ -336,7 +377,7 @@ class SlungLoadVectorEnv(VectorEnv):
         # measured state (sensor noise from each sub-env's generator)
         if self._noise:
             self._mbuf[:] = self._buf
-        need_states = self._has_hooks or self._noise
+        need_states = self._has_hooks or self._noise or self._keep_states
         if need_states:
             for k in range(self.num_envs):
                 if resetting[k]:
@@ -358,10 +399,11 @@ class SlungLoadVectorEnv(VectorEnv):
         truncated = np.zeros(self.num_envs, dtype=np.bool_)
         K.evaluate_all(m[0], m[1], m[2], m[3], m[5], m[6], m[7],
                        t[0], t[1], t[2], t[4], t[5], t[7],
-                       self._ref_table, self._steps, u, self._a, self._a_prev, self._k,
-                       self._obs, out, codes, resetting, warned, ncon, self._on_contact,
+                       self._reference_rows(), self._steps, u, self._a, self._a_prev, self._k,
+                       self._obs_v0, out, codes, resetting, warned, ncon, self._on_contact,
                        _O_ALIVE, _O_TERMS, _N_TERMS, extra, self.max_steps, self._reward,
                        terminated, truncated)
+        self._finish_step(stepped, terminated, hook_infos)
 
         cols = out.T.copy()  # one fresh array; each info entry is a row of it
         step_values: dict[str, Any] = {

@@ -25,7 +25,7 @@ from slung_env.envs.termination import TerminationReason
 from slung_env.sim.inner_loop import attitude_control
 from slung_env.sim.simulator import _read_state
 
-__all__ = ["prepare_actions", "inner_loop_all",
+__all__ = ["prepare_actions", "inner_loop_all", "interpolate_commands",
            "cable_tensions", "read_states", "read_all", "evaluate_all", "any_warning"]
 
 _T_NONE = int(TerminationReason.NONE)
@@ -48,6 +48,22 @@ def inner_loop_all(qpos, qvel, qpos_adr, qvel_adr, thrust_w, thrust_rate_w, yaw_
         attitude_control(qpos[k], qvel[k], qpos_adr, qvel_adr, thrust_w[k], thrust_rate_w[k],
                          yaw_ref[k], inertia, k_att, k_rate, mixer, rotor_min, rotor_max,
                          ctrl[k])
+
+
+@njit(cache=True, nogil=True)
+def interpolate_commands(u_sub, thrust_rate_w, dt, mask):  # pragma: no cover - numba
+    """``Simulator.step``'s first-order hold between substeps: ``u_sub += du dt`` for the
+    simulations in ``mask`` (N,) bool (those sent a thrust-rate feed-forward).
+
+    Args:
+        u_sub: (N, 2, 3) substep commands (N), updated; thrust_rate_w: (N, 2, 3) (N/s);
+        dt: physics step (s).
+    """
+    for k in range(u_sub.shape[0]):
+        if mask[k]:
+            for i in range(2):
+                for j in range(3):
+                    u_sub[k, i, j] += thrust_rate_w[k, i, j] * dt
 
 
 @njit(cache=True, nogil=True)
@@ -95,7 +111,7 @@ def read_states(qpos, qvel, act, payload_qadr, payload_vadr, uav_qadr, uav_vadr,
 @njit(cache=True)
 def evaluate_all(m_pos, m_vel, m_q, m_w, m_rot, m_omb, m_ten,
                  t_pos, t_vel, t_q, t_uav, t_rot, t_ten,
-                 ref_table, steps, u, a, a_prev, k, obs, out, codes,
+                 refs, steps, u, a, a_prev, k, obs, out, codes,
                  skip, warned, ncon, on_contact, o_alive, o_terms, n_terms, extra, max_steps,
                  reward, terminated, truncated):  # pragma: no cover - numba
     """The single env's end of a step for every simulation not in ``skip``.
@@ -108,9 +124,11 @@ def evaluate_all(m_pos, m_vel, m_q, m_w, m_rot, m_omb, m_ten,
 
     Args:
         m_*, t_*: measured and true state blocks with a leading N axis (as ``evaluate``).
-        ref_table: (S + 1, 5, 3) reference derivatives at step s; steps: (N,) int64 steps.
+        refs: (N, 5, 3) reference derivatives of each simulation at its step after this
+            one; steps: (N,) int64 step counts (incremented here).
         u: (N, 2, 3) applied commands; a, a_prev: (N, 6); k: the task constants.
-        obs: (N, OBS_SIZE) float32; out: (N, TASK_OUT.size); codes: (N,) int64 outputs.
+        obs: (N, OBS_SIZE) float32 (may be the first columns of a longer observation);
+            out: (N, TASK_OUT.size); codes: (N,) int64 outputs.
         skip, warned: (N,) bool; ncon: (N,) contact counts; o_alive, o_terms, n_terms: where
             the alive term and the reward terms are in ``out``.
         reward, terminated, truncated: (N,) outputs.
@@ -121,7 +139,7 @@ def evaluate_all(m_pos, m_vel, m_q, m_w, m_rot, m_omb, m_ten,
         steps[e] += 1
         code = evaluate(m_pos[e], m_vel[e], m_q[e], m_w[e], m_rot[e], m_omb[e], m_ten[e],
                         t_pos[e], t_vel[e], t_q[e], t_uav[e], t_rot[e], t_ten[e],
-                        ref_table[steps[e]], u[e], a[e], a_prev[e], k, obs[e], out[e])
+                        refs[e], u[e], a[e], a_prev[e], k, obs[e], out[e])
         if code == _T_NONE:
             if warned[e]:
                 code = _T_WARNING
@@ -161,7 +179,8 @@ def read_all(qpos, qvel, act, qfrc_constraint, ten_j, j_rowadr, j_rownnz, j_coli
 
 @njit(cache=True)
 def prepare_actions(a_in, a, a_prev, clip, u_base, scale, u):  # pragma: no cover - numba
-    """Check and clip (N, 6) actions, shift ``a`` into ``a_prev``, map to thrust ``u``.
+    """Check and clip (N, >= 6) actions (their first six entries: the thrust part), shift
+    ``a`` into ``a_prev``, map to thrust ``u = u_base + scale a`` (``u_base`` (N, 2, 3)).
 
     Nothing is written when an entry is non-finite.
 
@@ -177,7 +196,7 @@ def prepare_actions(a_in, a, a_prev, clip, u_base, scale, u):  # pragma: no cove
             a_prev[e, j] = a[e, j]
         _, c = clip_action(a_in[e], a[e])
         clip[e] = c
-        map_thrust(u_base, scale, a[e], u[e])
+        map_thrust(u_base[e], scale, a[e], u[e])
     return -1, -1
 
 

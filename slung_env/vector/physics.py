@@ -86,6 +86,7 @@ class BatchedPhysics:
                       sim._rotor_max)
         self.body_ids = sim._body_ids
         self.substeps = sim.substeps
+        self.physics_dt_s = sim.physics_dt_s
         self.ncon = np.zeros(n, np.int64)
         self._scratch = [mujoco.MjData(m) for _ in self.parts]
         self._contact = [False] * len(self.parts)
@@ -131,20 +132,26 @@ class BatchedPhysics:
                                  skip[p.lo:p.hi]) for p in self.parts)
 
     def step(self, u: np.ndarray, du: np.ndarray, yaw: np.ndarray, skip: np.ndarray | None,
-             tensions: np.ndarray, buf: np.ndarray, state_ok: np.ndarray) -> None:
+             tensions: np.ndarray, buf: np.ndarray, state_ok: np.ndarray,
+             interpolate: np.ndarray | None = None) -> None:
         """One control period of every simulation not in ``skip`` (N,) bool (None: all).
 
         Args:
-            u, du: (N, 2, 3) thrust commands and rates held over the period (N, N/s).
+            u, du: (N, 2, 3) thrust commands and rates (N, N/s); ``u`` is held over the
+                period, except where ``interpolate`` (N,) bool is set: there it moves by
+                ``du`` per second across the substeps (``Simulator.step`` with a rate).
             yaw: (N, 2) yaw references (rad).
             tensions, buf, state_ok: (N, 2), (N, 64), (N,) read-out (``kernels.read_all``).
         """
+        if interpolate is not None and not interpolate.any():
+            interpolate = None
+        args = (u, du, yaw, skip, tensions, buf, state_ok, interpolate)
         if self._pool is None:
-            self._advance(0, u, du, yaw, skip, tensions, buf, state_ok)
+            self._advance(0, *args)
         else:
-            futures = [self._pool.submit(self._advance, p, u, du, yaw, skip, tensions, buf,
-                                         state_ok) for p in range(1, len(self.parts))]
-            self._advance(0, u, du, yaw, skip, tensions, buf, state_ok)
+            futures = [self._pool.submit(self._advance, p, *args)
+                       for p in range(1, len(self.parts))]
+            self._advance(0, *args)
             for f in futures:
                 f.result()
         for p, part in enumerate(self.parts):
@@ -161,16 +168,22 @@ class BatchedPhysics:
 
     def _advance(self, p: int, u: np.ndarray, du: np.ndarray, yaw: np.ndarray,
                  skip: np.ndarray | None, tensions: np.ndarray, buf: np.ndarray,
-                 state_ok: np.ndarray) -> None:
+                 state_ok: np.ndarray, interpolate: np.ndarray | None) -> None:
         """Part p's control period: substeps x (inner loop, batch step), then read-out."""
         part = self.parts[p]
         lo, hi = part.lo, part.hi
         ids = None
         if skip is not None:
             ids = np.flatnonzero(~skip[lo:hi])
+        u_sub = u[lo:hi]
+        if interpolate is not None:
+            u_sub = u_sub.copy()
         if ids is None or ids.size:
-            for _ in range(self.substeps):
-                K.inner_loop_all(part.qpos, part.qvel, self._adr[2], self._adr[3], u[lo:hi],
+            for k in range(self.substeps):
+                if interpolate is not None and k:
+                    K.interpolate_commands(u_sub, du[lo:hi], self.physics_dt_s,
+                                           interpolate[lo:hi])
+                K.inner_loop_all(part.qpos, part.qvel, self._adr[2], self._adr[3], u_sub,
                                  du[lo:hi], yaw[lo:hi], *self._loop, part.ctrl)
                 part.batch.step(ids)
         contact = K.read_all(part.qpos, part.qvel, part.act, part.qfrc_c, part.ten_j, *self._j,

@@ -8,20 +8,25 @@ from typing import Any
 import gymnasium
 import numpy as np
 
-import slung_env  # noqa: F401  (registers SlungLoad-v0)
+import slung_env  # noqa: F401  (registers SlungLoad-v0 and -v1)
 
 TOL = 1e-9
 
 
-def make_pair(num_envs: int, autoreset_mode: str = "next_step", **kwargs: Any):
-    """(native vector env, SyncVectorEnv of gymnasium.make single envs), same kwargs."""
-    native = gymnasium.make_vec("SlungLoad-v0", num_envs=num_envs,
+def make_pair(num_envs: int, autoreset_mode: str = "next_step", env_id: str = "SlungLoad-v0",
+              wrappers: tuple = (), vector_wrapper: Any = None, **kwargs: Any):
+    """(native vector env, SyncVectorEnv of gymnasium.make single envs), same kwargs;
+    ``wrappers`` wrap each single env, ``vector_wrapper`` the native one."""
+    native = gymnasium.make_vec(env_id, num_envs=num_envs,
                                 vectorization_mode="vector_entry_point",
                                 autoreset_mode=autoreset_mode, num_threads=2, **kwargs)
     mode = gymnasium.vector.AutoresetMode.NEXT_STEP if autoreset_mode == "next_step" else \
         gymnasium.vector.AutoresetMode.SAME_STEP
-    sync = gymnasium.make_vec("SlungLoad-v0", num_envs=num_envs, vectorization_mode="sync",
-                              vector_kwargs={"autoreset_mode": mode}, **kwargs)
+    sync = gymnasium.make_vec(env_id, num_envs=num_envs, vectorization_mode="sync",
+                              vector_kwargs={"autoreset_mode": mode}, wrappers=list(wrappers),
+                              **kwargs)
+    if vector_wrapper is not None:
+        native = vector_wrapper(native)
     return native, sync
 
 
@@ -58,7 +63,7 @@ def assert_same(a: Any, b: Any, where: str = "") -> None:
 
 
 def run_both(native, sync, actions: np.ndarray, seed: int) -> dict[str, int]:
-    """Reset both with ``seed`` and step both through ``actions`` (T, N, 6), comparing every
+    """Reset both with ``seed`` and step both through ``actions`` (T, N, A), comparing every
     return value. Returns counts of terminations and truncations seen."""
     o1, i1 = native.reset(seed=seed)
     o2, i2 = sync.reset(seed=seed)

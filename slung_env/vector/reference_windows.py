@@ -1,0 +1,186 @@
+"""Per-sub-env reference tables of the ``SlungLoad-v1`` vector env, a window of steps at a time.
+
+Each ``SlungLoad-v1`` episode has its own reference (``TrackingTask``), so the v0 vector env's
+one shared table does not do. What a step of sub-env k needs from its reference is a
+function of its step count s only: the feed-forward action origin and its analytic rate at
+``s dt`` (before the step), the reference derivatives and the lookahead positions at
+``(s + 1) dt`` (after it). ``ReferenceWindows`` samples them for ``WINDOW_STEPS`` steps at a
+time with the references' compiled ``sample_many`` (one call per quantity), when the episode
+starts and whenever a sub-env runs past its window, so a reset costs a window (not the
+episode) and a step reads rows.
+
+Every value is the single env's bit for bit: the times are ``s * dt`` and ``s * dt + h`` as
+the single env forms them, ``sample_many`` runs the same compiled kernel as ``sample``,
+and ``feedforward_thrust_table`` is ``tracking.feedforward_thrust_w`` over a stack of
+samples, on the same compiled formation (tested equal to it, ``tests/vector``).
+"""
+
+from __future__ import annotations
+
+import inspect
+
+import numpy as np
+from numba import njit
+
+from slung_env.envs.config import OBSERVATION_SCALES
+from slung_env.envs.core import OBS_SIZE
+from slung_env.envs.tracking import LOOKAHEAD_S, LOOKAHEAD_SIZE, feedforward_rate_w
+from slung_env.model.kernels import FREE_FALL_TOL, formation
+from slung_env.model.params import SystemParams
+from slung_env.scenarios.formation import formation_reference, formation_tension_n
+from slung_env.scenarios.references import PayloadReference
+
+__all__ = ["WINDOW_STEPS", "ReferenceWindows", "feedforward_thrust_table",
+           "feedforward_rate_table", "write_lookahead"]
+
+#: Steps per window (1.28 s at 200 Hz): a refill samples ~(1 + 4) x 257 reference times.
+WINDOW_STEPS = 256
+_H = np.array(LOOKAHEAD_S, dtype=np.float64)
+#: The central-difference half step of ``feedforward_rate_w`` (s).
+_RATE_STEP_S = float(inspect.signature(feedforward_rate_w).parameters["step_s"].default)
+# lookahead block of the v1 observation: positions (H x 3), then the reference velocity
+_O_LOOK = OBS_SIZE
+_O_VEL = OBS_SIZE + 3 * len(LOOKAHEAD_S)
+_C_POS = float(OBSERVATION_SCALES.position_m)
+_C_VEL = float(OBSERVATION_SCALES.velocity_m_s)
+
+
+@njit(cache=True, error_model="numpy")
+def _formations(derivs, q_hover, g, min_force, q, ddq):  # pragma: no cover - numba
+    """``formation`` of every sample of ``derivs`` (M, 5, 3) into ``q``, ``ddq`` (M, 2, 3).
+
+    Returns:
+        The index of the first sample whose formation is undefined, or -1.
+    """
+    for s in range(derivs.shape[0]):
+        status, q_s, _, ddq_s = formation(derivs[s, 2], derivs[s, 3], derivs[s, 4], q_hover,
+                                          g, min_force)
+        if status != 0:
+            return s
+        q[s] = q_s
+        ddq[s] = ddq_s
+    return -1
+
+
+def feedforward_thrust_table(derivs: np.ndarray, params: SystemParams) -> np.ndarray:
+    """(M, 2, 3) ``feedforward_thrust_w`` of each reference sample of ``derivs`` (M, 5, 3) (N).
+
+    The same operations in the same order, on the same compiled formation, so each row is
+    bit-identical to ``feedforward_thrust_w(derivs[s], params)``.
+
+    Raises:
+        ValueError: a sample whose formation is undefined (``formation_reference``'s
+            message for that sample).
+    """
+    d = np.ascontiguousarray(derivs, dtype=np.float64)
+    m_samples = d.shape[0]
+    g = params.gravity_m_s2
+    q = np.empty((m_samples, 2, 3))
+    ddq = np.empty((m_samples, 2, 3))
+    bad = _formations(d, np.ascontiguousarray(params.hover_cable_dirs, dtype=np.float64), g,
+                      FREE_FALL_TOL * g, q, ddq)
+    if bad >= 0:
+        formation_reference(d[bad], params)  # raises with the reason
+    f = d[:, 2].copy()
+    f[:, 2] += g
+    tension = np.array([formation_tension_n(d[s], params) for s in range(m_samples)])
+    m = params.uav_mass_kg[:, None]
+    lengths = np.asarray(params.cable_length_m, dtype=float)[:, None]
+    return m * (f[:, None, :] + lengths * ddq) + tension[:, None, None] * q
+
+
+def feedforward_rate_table(reference: PayloadReference, times_s: np.ndarray,
+                           params: SystemParams) -> np.ndarray:
+    """(M, 2, 3) ``feedforward_rate_w(reference, t, params)`` at each of the times (N/s)."""
+    t = np.asarray(times_s, dtype=np.float64)
+    lo = np.maximum(t - _RATE_STEP_S, 0.0)
+    hi = t + _RATE_STEP_S
+    return ((feedforward_thrust_table(reference.sample_many(hi), params)
+             - feedforward_thrust_table(reference.sample_many(lo), params))
+            / (hi - lo)[:, None, None])
+
+
+class ReferenceWindows:
+    """Rows ``start[k] .. start[k] + WINDOW_STEPS`` of each sub-env's reference quantities.
+
+    Args:
+        num_envs: N; dt: control period (s); params: the nominal model (feed-forward).
+        window_steps: W, steps per window (>= 1).
+        feedforward: keep the feed-forward thrust table (feedforward action mode).
+        feedforward_rate: keep its analytic rate too (``command_rate="action"``).
+
+    Attributes (row r of sub-env k is step ``start[k] + r``, time ``(start[k] + r) dt``):
+        derivs: (N, W + 1, 5, 3) reference samples; lookahead: (N, W + 1, H, 3) reference
+        positions at ``t + LOOKAHEAD_S``; feedforward, feedforward_rate: (N, W + 1, 2, 3) or
+        None; start: (N,) int64.
+    """
+
+    def __init__(self, num_envs: int, dt: float, params: SystemParams,
+                 window_steps: int = WINDOW_STEPS, feedforward: bool = False,
+                 feedforward_rate: bool = False) -> None:
+        if not (isinstance(window_steps, int) and window_steps >= 1):
+            raise ValueError(f"window_steps must be an integer >= 1; got {window_steps!r}")
+        n, rows = num_envs, window_steps + 1
+        self.dt = float(dt)
+        self.params = params
+        self.window_steps = window_steps
+        self.start = np.zeros(n, np.int64)
+        self.derivs = np.zeros((n, rows, 5, 3))
+        self.lookahead = np.zeros((n, rows, len(LOOKAHEAD_S), 3))
+        self.feedforward = np.zeros((n, rows, 2, 3)) if feedforward else None
+        self.feedforward_rate = np.zeros((n, rows, 2, 3)) if feedforward_rate else None
+        self._envs = np.arange(n)
+
+    def fill(self, k: int, reference: PayloadReference, first_step: int) -> None:
+        """Sample sub-env k's window from step ``first_step`` on."""
+        rows = self.window_steps + 1
+        t = np.arange(first_step, first_step + rows) * self.dt  # s * dt, as the single env
+        self.start[k] = first_step
+        self.derivs[k] = reference.sample_many(t)
+        ahead = reference.sample_many((t[:, None] + _H[None, :]).ravel())
+        self.lookahead[k] = ahead[:, 0].reshape(rows, len(LOOKAHEAD_S), 3)
+        if self.feedforward is not None:
+            self.feedforward[k] = feedforward_thrust_table(self.derivs[k], self.params)
+        if self.feedforward_rate is not None:
+            self.feedforward_rate[k] = feedforward_rate_table(reference, t, self.params)
+
+    def stale(self, steps: np.ndarray, skip: np.ndarray) -> np.ndarray:
+        """Sub-envs not in ``skip`` whose next step (``steps + 1``) lies past their window."""
+        return np.flatnonzero((steps + 1 - self.start > self.window_steps) & ~skip)
+
+    def rows(self, steps: np.ndarray) -> np.ndarray:
+        """(N,) row of each sub-env's step ``steps`` (clipped into the window: rows of
+        sub-envs that do not step are not read)."""
+        return np.clip(steps - self.start, 0, self.window_steps)
+
+    def gather(self, table: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        """(N, ...) ``table[k, rows[k]]`` of every sub-env."""
+        return table[self._envs, rows]
+
+
+@njit(cache=True)
+def write_lookahead(lookahead, derivs, rows, payload_pos_w, skip, obs):  # pragma: no cover
+    """``tracking.lookahead_features`` of every sub-env not in ``skip`` into ``obs[:, 47:]``.
+
+    Args:
+        lookahead: (N, W + 1, H, 3) reference positions at ``t + LOOKAHEAD_S`` (m).
+        derivs: (N, W + 1, 5, 3) reference samples at ``t`` (the velocity row is read).
+        rows: (N,) window row of each sub-env's current time.
+        payload_pos_w: (N, 3) measured payload positions (m).
+        obs: (N, TRACKING_OBS_SIZE) float32; non-finite entries of the extension become 0
+            (``tracking_observation``).
+    """
+    for e in range(obs.shape[0]):
+        if skip[e]:
+            continue
+        r = rows[e]
+        for h in range(lookahead.shape[2]):
+            for j in range(3):
+                obs[e, _O_LOOK + 3 * h + j] = ((lookahead[e, r, h, j] - payload_pos_w[e, j])
+                                               / _C_POS)
+        for j in range(3):
+            obs[e, _O_VEL + j] = derivs[e, r, 1, j] / _C_VEL
+        for j in range(_O_LOOK, _O_LOOK + LOOKAHEAD_SIZE):
+            if not np.isfinite(obs[e, j]):
+                obs[e, j] = 0.0
+
