@@ -175,17 +175,15 @@ def make_vec_env(cfg: TrainingConfig, seed: int | None = None) -> Any:
     with a Monitor.
 
     Raises:
-        ValueError: ``vec_env: native`` with an env other than ``SlungLoad-v0``.
+        ValueError: ``vec_env: native`` with an env that has no native vector env.
     """
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor
     seed = cfg.train.seed if seed is None else seed
     if cfg.train.vec_env == "native":
-        if cfg.env.env_id != "SlungLoad-v0":
-            raise ValueError("train.vec_env 'native' needs env.env_id 'SlungLoad-v0' (the "
-                             f"vector env is v0's); got {cfg.env.env_id!r}")
         from slung_env.vector.sb3 import make_sb3_vec_env
         return VecMonitor(make_sb3_vec_env(
-            cfg.env.env_kwargs(), cfg.train.n_envs, seed, shield=cfg.env.shield,
+            cfg.env.env_kwargs(), cfg.train.n_envs, seed, env_id=cfg.env.env_id,
+            shield=cfg.env.shield,
             shield_penalty_per_n=cfg.env.shield_penalty_per_n, hook_factories=(HardLimitMonitor,),
             info_keys=(*KEPT_INFO, "safety"), info_filter=slim_info))
     fns = [make_env(cfg, seed + k) for k in range(cfg.train.n_envs)]

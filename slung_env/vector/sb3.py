@@ -147,8 +147,19 @@ class SB3VecEnv(VecEnv):
         return [None] * self.num_envs
 
 
+def _vector_env_class(env_id: str) -> type[SlungLoadVectorEnv]:
+    from slung_env.envs import ENV_ID, TRACKING_ENV_ID
+    if env_id == ENV_ID:
+        return SlungLoadVectorEnv
+    if env_id == TRACKING_ENV_ID:
+        from slung_env.vector.tracking import SlungLoadTrackingVectorEnv
+        return SlungLoadTrackingVectorEnv
+    raise ValueError(f"env_id must be {ENV_ID!r} or {TRACKING_ENV_ID!r} (the envs with a "
+                     f"native vector env); got {env_id!r}")
+
+
 def make_sb3_vec_env(env_kwargs: dict[str, Any], num_envs: int, seed: int | None = None, *,
-                     shield: bool = False, shield_penalty_per_n: float = 0.0,
+                     env_id: str = "SlungLoad-v0", shield: bool = False, shield_penalty_per_n: float = 0.0,
                      hook_factories: Sequence[Callable[[Any], Any]] = (),
                      num_threads: int | None = None, info_keys: Sequence[str] | None = None,
                      info_filter: Callable[[dict[str, Any]], dict[str, Any]] | None = None
@@ -156,18 +167,22 @@ def make_sb3_vec_env(env_kwargs: dict[str, Any], num_envs: int, seed: int | None
     """The trainers' native vec env: ``num_envs`` sub-envs, shielded if ``shield``.
 
     Args:
-        env_kwargs: ``SlungLoad-v0`` keyword arguments.
+        env_kwargs: the env's keyword arguments.
         num_envs: N; seed: sub-env k is seeded ``seed + k`` at the first reset.
+        env_id: ``"SlungLoad-v0"`` or ``"SlungLoad-v1"`` (its native vector env).
         shield, shield_penalty_per_n: ``VectorSafetyProjection`` and its penalty.
         hook_factories: each is called with sub-env k's core and returns a command hook
             installed after the shield (e.g. a hard-limit monitor).
         num_threads: batch threads (default: all CPUs of the process).
         info_keys, info_filter: as ``SB3VecEnv``.
+
+    Raises:
+        ValueError: an ``env_id`` without a native vector env.
     """
     from slung_env.vector.safety import VectorSafetyProjection
 
-    venv: Any = SlungLoadVectorEnv(num_envs, num_threads=num_threads,
-                                   autoreset_mode=AutoresetMode.SAME_STEP, **env_kwargs)
+    venv: Any = _vector_env_class(env_id)(num_envs, num_threads=num_threads,
+                                          autoreset_mode=AutoresetMode.SAME_STEP, **env_kwargs)
     if shield:
         venv = VectorSafetyProjection(venv, penalty_per_n=shield_penalty_per_n)
     base = venv.unwrapped

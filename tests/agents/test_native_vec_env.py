@@ -44,9 +44,36 @@ def test_native_vec_env_matches_dummy_vec_env():
     assert dones >= 3  # episode ends and their monitor entries were compared too
 
 
-def test_native_vec_env_refuses_the_tracking_env():
+def _v1_cfg(vec_env):
+    return parse_config({
+        "algo": "ppo",
+        "env": {"env_id": "SlungLoad-v1", "episode_length_s": 0.3, "action_mode": "feedforward",
+                "command_rate": "action"},
+        "train": {"n_envs": 2, "vec_env": vec_env, "seed": 3},
+    })
+
+
+def test_native_vec_env_of_the_tracking_env_matches_dummy_vec_env():
+    """``vec_env: native`` with ``env_id: SlungLoad-v1`` (per-episode references and domains,
+    the 12-entry rate action), shielded and monitored: the same as the DummyVecEnv."""
     from agents.ppo import make_vec_env
-    cfg = parse_config({"algo": "ppo", "env": {"env_id": "SlungLoad-v1"},
-                        "train": {"n_envs": 2, "vec_env": "native"}})
-    with pytest.raises(ValueError, match="native.*SlungLoad-v0"):
-        make_vec_env(cfg)
+    native, dummy = make_vec_env(_v1_cfg("native")), make_vec_env(_v1_cfg("dummy"))
+    assert native.observation_space.shape == (62,) and native.action_space.shape == (12,)
+    np.testing.assert_allclose(native.reset(), dummy.reset(), rtol=0, atol=1e-9)
+    rng = np.random.default_rng(1)
+    dones = 0
+    for _ in range(130):
+        a = rng.uniform(-0.3, 0.3, (2, 12)).astype(np.float32)
+        o1, r1, d1, i1 = native.step(a)
+        o2, r2, d2, i2 = dummy.step(a)
+        np.testing.assert_allclose(o1, o2, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(r1, r2, rtol=0, atol=1e-9)
+        assert np.array_equal(d1, d2)
+        for x, y in zip(i1, i2, strict=True):
+            assert x.keys() == y.keys()
+            assert x["hard_limit"] == y["hard_limit"] and x["safety"] == y["safety"]
+            if "terminal_observation" in x:
+                np.testing.assert_allclose(x["terminal_observation"],
+                                           y["terminal_observation"], rtol=0, atol=1e-9)
+        dones += int(d1.sum())
+    assert dones >= 2
