@@ -23,6 +23,11 @@ Measures env steps/s (median over repeats) of
   ``vector_scaling`` gives N = 1..64 on 1 thread and on all threads, and
   ``vector_physics_thread_ratio`` the batch physics alone (``Batch.step``, N = 16) on all
   threads over 1 thread,
+- ``vector_v1``: the same for ``SlungLoad-v1`` (the tracking task with its defaults:
+  per-episode references, domain randomisation, feed-forward actions): ``raw_v1_steps_per_s``
+  (one ``gym.make("SlungLoad-v1")``; ``raw_v1_steps_per_s_with_resets`` counts its resets),
+  ``vector_v1_steps_per_s`` (N = 16, all CPUs) and ``vector_v1_speedup``, and the
+  ``*_no_randomization`` pair with ``domain_randomization=False``, in the same rounds,
 
 plus ``reset()`` times (plain, and with payload-mass / cable-length randomisation, which
 edits the compiled model in place). Actions are drawn up front from a seeded generator,
@@ -66,10 +71,11 @@ def _cpus() -> int:
 
 
 def _make_vector(n: int, threads: int | None = None, shield: bool = False,
-                 threading: str = "partition") -> Any:
+                 threading: str = "partition", env_id: str = "SlungLoad-v0",
+                 **kwargs: Any) -> Any:
     from slung_env.vector.safety import VectorSafetyProjection
-    env = gym.make_vec("SlungLoad-v0", num_envs=n, vectorization_mode="vector_entry_point",
-                       num_threads=threads, threading=threading)
+    env = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point",
+                       num_threads=threads, threading=threading, **kwargs)
     return VectorSafetyProjection(env) if shield else env
 
 
@@ -85,15 +91,20 @@ class _SingleChunks:
             env.step(self.rng.uniform(-1, 1, self.shape).astype(np.float32))
 
     def rate(self, steps: int) -> float:
+        """Env steps/s of ``steps`` steps; ``rate_with_resets`` is set to the rate counting
+        the resets of the episodes that ended."""
         env = self.env
         actions = self.rng.uniform(-1, 1, (steps, *self.shape)).astype(np.float32)
-        step_time = 0.0
+        step_time = reset_time = 0.0
         for k in range(steps):
             t0 = time.perf_counter()
             _, _, terminated, truncated, _ = env.step(actions[k])
-            step_time += time.perf_counter() - t0
+            t1 = time.perf_counter()
+            step_time += t1 - t0
             if terminated or truncated:
                 env.reset()
+                reset_time += time.perf_counter() - t1
+        self.rate_with_resets = steps / (step_time + reset_time)
         return steps / step_time
 
 
@@ -148,6 +159,24 @@ def _physics_thread_ratio(n: int, repeats: int, calls: int = 200) -> dict[str, f
             "ratio": med[_cpus()] / med[1]}
 
 
+def _sub_env_reset_ms(env: Any, n: int = 30) -> dict[str, float]:
+    """Median ms of one sub-env's reset (``reset_mask``) of a v1 vector env, and of the
+    reference-window fill inside it."""
+    base = env.unwrapped
+    mask = np.zeros(base.num_envs, dtype=np.bool_)
+    mask[0] = True
+    resets, fills = [], []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        env.reset(options={"reset_mask": mask})
+        t1 = time.perf_counter()
+        base._windows.fill(0, base.cores[0].reference, 0)
+        resets.append(t1 - t0)
+        fills.append(time.perf_counter() - t1)
+    return {"reset_ms": 1e3 * statistics.median(resets),
+            "window_fill_ms": 1e3 * statistics.median(fills)}
+
+
 def bench_vector(steps: int, repeats: int, scaling: bool = True) -> dict[str, Any]:
     """Raw single env and the native vector env (N = 16, all CPUs), alternating rounds."""
     out: dict[str, Any] = {}
@@ -156,13 +185,24 @@ def bench_vector(steps: int, repeats: int, scaling: bool = True) -> dict[str, An
     vec1 = _VectorChunks(_make_vector(VECTOR_N, threads=1))
     vecb = _VectorChunks(_make_vector(VECTOR_N, threading="batch"))
     shielded = _VectorChunks(_make_vector(VECTOR_N, shield=True))
+    tracking = {"": {}, "_no_randomization": {"domain_randomization": False}}
+    single_v1 = {k: _SingleChunks(gym.make("SlungLoad-v1", **kw)) for k, kw in tracking.items()}
+    vec_v1 = {k: _VectorChunks(_make_vector(VECTOR_N, env_id="SlungLoad-v1", **kw))
+              for k, kw in tracking.items()}
     raw, vr, v1, vb, vs = [], [], [], [], []
+    raw_v1: dict[str, list[float]] = {k: [] for k in tracking}
+    raw_v1_resets: dict[str, list[float]] = {k: [] for k in tracking}
+    vr_v1: dict[str, list[float]] = {k: [] for k in tracking}
     for _ in range(repeats):
         raw.append(single.rate(steps))
         vr.append(vec.rate(steps))
         v1.append(vec1.rate(steps))
         vb.append(vecb.rate(steps))
         vs.append(shielded.rate(steps // 2))
+        for key in tracking:  # v1: a quarter of the steps (its single env is slower)
+            raw_v1[key].append(single_v1[key].rate(steps // 4))
+            raw_v1_resets[key].append(single_v1[key].rate_with_resets)
+            vr_v1[key].append(vec_v1[key].rate(steps))
     out["raw_steps_per_s"] = statistics.median(raw)
     out["vector_steps_per_s"] = statistics.median(vr)
     out["vector_shielded_steps_per_s"] = statistics.median(vs)
@@ -176,6 +216,15 @@ def bench_vector(steps: int, repeats: int, scaling: bool = True) -> dict[str, An
     out["vector_threads"] = _cpus()
     out["vector_all_runs"] = {"raw": raw, "vector": vr, "vector_1_thread": v1,
                               "vector_one_batch": vb, "vector_shielded": vs}
+    for key in tracking:
+        out[f"raw_v1{key}_steps_per_s"] = statistics.median(raw_v1[key])
+        out[f"raw_v1{key}_steps_per_s_with_resets"] = statistics.median(raw_v1_resets[key])
+        out[f"vector_v1{key}_steps_per_s"] = statistics.median(vr_v1[key])
+        out[f"vector_v1{key}_speedup"] = (out[f"vector_v1{key}_steps_per_s"]
+                                          / out[f"raw_v1{key}_steps_per_s"])
+        out["vector_all_runs"].update({f"raw_v1{key}": raw_v1[key],
+                                       f"vector_v1{key}": vr_v1[key]})
+    out["vector_v1_sub_env_reset"] = _sub_env_reset_ms(vec_v1[""].env)
     out["vector_physics_thread_ratio"] = _physics_thread_ratio(VECTOR_N, repeats)
     if scaling:
         table: dict[str, dict[str, float]] = {}
@@ -340,6 +389,14 @@ def _print_vector(r: dict[str, Any]) -> None:
           f"{r['vector_1_thread_speedup']:.2f})")
     print(f"{'vector, one batch':24s} {r['vector_one_batch_steps_per_s']:>8,.0f}  (speedup "
           f"{r['vector_one_batch_speedup']:.2f}; threading='batch')")
+    for key in ("", "_no_randomization"):
+        print(f"{'vector_v1' + key:24s} {r[f'vector_v1{key}_steps_per_s']:>8,.0f}  (raw v1 "
+              f"{r[f'raw_v1{key}_steps_per_s']:,.0f}, with resets "
+              f"{r[f'raw_v1{key}_steps_per_s_with_resets']:,.0f}; speedup "
+              f"{r[f'vector_v1{key}_speedup']:.2f})")
+    rs = r["vector_v1_sub_env_reset"]
+    print(f"{'vector_v1 sub-env reset':24s} {rs['reset_ms']:>8.2f}  ms (reference window fill "
+          f"{rs['window_fill_ms']:.2f} ms of it)")
     p = r["vector_physics_thread_ratio"]
     print(f"{'batch physics threads':24s} {p['ratio']:>8.2f}  (all threads / 1 thread)")
     for threads, row in r.get("vector_scaling", {}).items():

@@ -1,21 +1,26 @@
 """Native vector env of the slung load on MuJoCo's threaded batch (``mujoco.batch``).
 
 ``gymnasium.make_vec("SlungLoad-v0", num_envs=N, vectorization_mode="vector_entry_point")``
-returns a ``SlungLoadVectorEnv``; ``VectorSafetyProjection`` shields it, ``SB3VecEnv`` adapts
-it to stable-baselines3. The modules load MuJoCo and numba only when used.
+returns a ``SlungLoadVectorEnv`` (``"SlungLoad-v1"``: its tracking-task subclass
+``SlungLoadTrackingVectorEnv``); ``VectorSafetyProjection`` shields either, ``SB3VecEnv``
+adapts them to stable-baselines3. The modules load MuJoCo and numba only when used.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["SlungLoadVectorEnv", "VectorSafetyProjection", "SB3VecEnv"]
+__all__ = ["SlungLoadVectorEnv", "SlungLoadTrackingVectorEnv", "VectorSafetyProjection",
+           "SB3VecEnv"]
 
 
 def __getattr__(name: str) -> Any:
     if name == "SlungLoadVectorEnv":
         from slung_env.vector.env import SlungLoadVectorEnv
         return SlungLoadVectorEnv
+    if name == "SlungLoadTrackingVectorEnv":
+        from slung_env.vector.tracking import SlungLoadTrackingVectorEnv
+        return SlungLoadTrackingVectorEnv
     if name == "VectorSafetyProjection":
         from slung_env.vector.safety import VectorSafetyProjection
         return VectorSafetyProjection

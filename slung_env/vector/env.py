@@ -36,6 +36,11 @@ adapter uses this mode). ``reset(options={"reset_mask": mask})`` resets a subset
 
 Supported: ``action_mode="thrust"`` (the default). ``"residual"`` needs a Python controller
 per sub-env and raises ``ValueError`` here (use ``vectorization_mode="sync"``).
+
+Subclasses (``slung_env.vector.tracking``, SlungLoad-v1) change a step through the
+``_prepare_step`` / ``_command_rates`` / ``_finish_step`` / ``_reset_core`` /
+``_reference_rows`` methods: the action origin, the thrust-rate feed-forward, the reference
+rows, an observation extension beyond the v0 block ``_obs_v0`` and per-env info entries.
 """
 
 from __future__ import annotations
@@ -125,6 +130,7 @@ class SlungLoadVectorEnv(VectorEnv):
             min(core.max_steps, int(max_episode_steps))
 
         self.single_action_space = spaces.Box(-1.0, 1.0, (ACTION_SIZE,), np.float32)
+        self._action_size = ACTION_SIZE
         self.single_observation_space = spaces.Box(-np.inf, np.inf, (OBS_SIZE,), np.float32)
         self.action_space = batch_space(self.single_action_space, n)
         self.observation_space = batch_space(self.single_observation_space, n)
@@ -316,7 +322,7 @@ class SlungLoadVectorEnv(VectorEnv):
         if not self._started:
             raise RuntimeError("call reset() before step()")
         a_in = np.asarray(actions, dtype=np.float64)
-        size = self.single_action_space.shape[0]
+        size = self._action_size
         if a_in.shape != (self.num_envs, size):
             raise ValueError(f"actions must have shape ({self.num_envs}, {size}) (env, "
                              f"element); got {a_in.shape}")

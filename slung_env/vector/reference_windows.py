@@ -18,6 +18,7 @@ samples, on the same compiled formation (tested equal to it, ``tests/vector``).
 from __future__ import annotations
 
 import inspect
+import math
 
 import numpy as np
 from numba import njit
@@ -27,7 +28,7 @@ from slung_env.envs.core import OBS_SIZE
 from slung_env.envs.tracking import LOOKAHEAD_S, LOOKAHEAD_SIZE, feedforward_rate_w
 from slung_env.model.kernels import FREE_FALL_TOL, formation
 from slung_env.model.params import SystemParams
-from slung_env.scenarios.formation import formation_reference, formation_tension_n
+from slung_env.scenarios.formation import formation_reference
 from slung_env.scenarios.references import PayloadReference
 
 __all__ = ["WINDOW_STEPS", "ReferenceWindows", "feedforward_thrust_table",
@@ -65,8 +66,9 @@ def _formations(derivs, q_hover, g, min_force, q, ddq):  # pragma: no cover - nu
 def feedforward_thrust_table(derivs: np.ndarray, params: SystemParams) -> np.ndarray:
     """(M, 2, 3) ``feedforward_thrust_w`` of each reference sample of ``derivs`` (M, 5, 3) (N).
 
-    The same operations in the same order, on the same compiled formation, so each row is
-    bit-identical to ``feedforward_thrust_w(derivs[s], params)``.
+    The same operations in the same order, on the same compiled formation (and
+    ``formation_tension_n``'s arithmetic), so each row is bit-identical to
+    ``feedforward_thrust_w(derivs[s], params)`` (tested).
 
     Raises:
         ValueError: a sample whose formation is undefined (``formation_reference``'s
@@ -83,7 +85,10 @@ def feedforward_thrust_table(derivs: np.ndarray, params: SystemParams) -> np.nda
         formation_reference(d[bad], params)  # raises with the reason
     f = d[:, 2].copy()
     f[:, 2] += g
-    tension = np.array([formation_tension_n(d[s], params) for s in range(m_samples)])
+    # formation_tension_n per sample, its arithmetic in its order (~10 us a call otherwise)
+    half_angle = math.radians(params.formation_half_angle_deg)
+    magnitude = np.array([math.hypot(x, y, z + g) for x, y, z in d[:, 2].tolist()])
+    tension = params.payload.mass_kg * magnitude / (2.0 * math.cos(half_angle))
     m = params.uav_mass_kg[:, None]
     lengths = np.asarray(params.cable_length_m, dtype=float)[:, None]
     return m * (f[:, None, :] + lengths * ddq) + tension[:, None, None] * q
@@ -149,9 +154,9 @@ class ReferenceWindows:
         return np.flatnonzero((steps + 1 - self.start > self.window_steps) & ~skip)
 
     def rows(self, steps: np.ndarray) -> np.ndarray:
-        """(N,) row of each sub-env's step ``steps`` (clipped into the window: rows of
-        sub-envs that do not step are not read)."""
-        return np.clip(steps - self.start, 0, self.window_steps)
+        """(N,) row of each sub-env's step ``steps`` (>= its window start; clipped to the
+        window's end: rows of sub-envs that do not step are not read)."""
+        return np.minimum(steps - self.start, self.window_steps)
 
     def gather(self, table: np.ndarray, rows: np.ndarray) -> np.ndarray:
         """(N, ...) ``table[k, rows[k]]`` of every sub-env."""

@@ -159,7 +159,8 @@ def _vector_env_class(env_id: str) -> type[SlungLoadVectorEnv]:
 
 
 def make_sb3_vec_env(env_kwargs: dict[str, Any], num_envs: int, seed: int | None = None, *,
-                     env_id: str = "SlungLoad-v0", shield: bool = False, shield_penalty_per_n: float = 0.0,
+                     env_id: str = "SlungLoad-v0", shield: bool = False,
+                     shield_penalty_per_n: float = 0.0,
                      hook_factories: Sequence[Callable[[Any], Any]] = (),
                      num_threads: int | None = None, info_keys: Sequence[str] | None = None,
                      info_filter: Callable[[dict[str, Any]], dict[str, Any]] | None = None

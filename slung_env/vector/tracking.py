@@ -100,6 +100,7 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         self._expert = first.expert is not None
         self._randomized = randomization is not None
         self.single_action_space = spaces.Box(-1.0, 1.0, (first.action_size,), np.float32)
+        self._action_size = first.action_size
         self.single_observation_space = spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,),
                                                    np.float32)
         self.action_space = batch_space(self.single_action_space, n)
