@@ -119,11 +119,16 @@ def lyapunov_matrix(closed_loop: np.ndarray) -> np.ndarray:
     return 0.5 * (p + p.T)
 
 
+_EYE6 = np.eye(6)
+_EYE6.flags.writeable = False
+
+
 def _project_spd(h: np.ndarray, lo: float, hi: float) -> np.ndarray:
     """Symmetrise and clip the eigenvalues of h into [lo, hi]."""
     h = 0.5 * (h + h.T)
     vals, vecs = np.linalg.eigh(h)
-    out = (vecs * np.clip(vals, lo, hi)) @ vecs.T
+    # minimum(maximum()) is np.clip's definition without its ~3 us of Python dispatch.
+    out = (vecs * np.minimum(np.maximum(vals, lo), hi)) @ vecs.T
     return 0.5 * (out + out.T)  # exact symmetry (the QP solver requires it)
 
 
@@ -185,11 +190,11 @@ class AdaptiveTuner:
         norm = np.linalg.norm(ups)
         if norm > 0:
             ups = ups / norm
-        step = (c.rho_h * (energy * np.eye(6) + c.gamma * ups)
+        step = (c.rho_h * (energy * _EYE6 + c.gamma * ups)
                 - c.sigma_h * (self.h - self.h_nominal))
         self.h = _project_spd(self.h + step, c.h_min, c.h_max)
         lam = self.bandwidth + c.rho_k * energy - c.sigma_k * (self.bandwidth - 1.0)
-        self.bandwidth = float(np.clip(lam, c.bandwidth_min, c.bandwidth_max))
+        self.bandwidth = float(min(max(lam, c.bandwidth_min), c.bandwidth_max))
         self._upsilon[:] = 0.0
         self._n_upsilon = 0
         return True

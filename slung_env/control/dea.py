@@ -100,6 +100,8 @@ _SINGULAR_MESSAGES = {
 
 _SL = _k.OUT.slices
 _Z0 = _k.OUT.z  # z (18) is followed by the integral errors (3) in the kernel output
+_EXT_NEXT = _SL["ext_next"]
+_THRUST_RATE = _SL["thrust_rate"]
 
 
 class DEADiagnostics:
@@ -182,9 +184,14 @@ class DEALawOutput(NamedTuple):
     position_error_m: np.ndarray
 
 
+_F64 = np.dtype(np.float64)
+
+
 def _as_shape(x: Any, shape: tuple[int, ...], field: str) -> np.ndarray:
     """x as a C-contiguous float64 array of ``shape`` (no copy when it already is one)."""
-    a = x if (type(x) is np.ndarray and x.dtype == np.float64
+    # ``dtype is`` (the builtin descriptor) is the cheap test; an equal but distinct
+    # descriptor just takes the conversion path, which returns x itself.
+    a = x if (type(x) is np.ndarray and x.dtype is _F64
               and x.flags.c_contiguous) else np.ascontiguousarray(x, dtype=np.float64)
     if a.shape != shape:
         raise ValueError(f"{field} must have shape {shape}; got {a.shape}")
@@ -342,7 +349,7 @@ class DEAController:
     # ------------------------------------------------------------------ the control law
     @staticmethod
     def _as_ref(ref: Any) -> np.ndarray:
-        if type(ref) is not np.ndarray or ref.dtype != np.float64 or not ref.flags.c_contiguous:
+        if type(ref) is not np.ndarray or ref.dtype is not _F64 or not ref.flags.c_contiguous:
             ref = np.ascontiguousarray(ref, dtype=np.float64)
         if ref.shape != (5, 3):
             raise ValueError(f"reference.sample(t) must have shape (5, 3); got {ref.shape}")
@@ -419,10 +426,10 @@ class DEAController:
                                  rot, rotor)
         if status == _k.STATUS_OK:
             u = out[0:6].reshape(2, 3)
-            self._ext = out[_SL["ext_next"]]
+            self._ext = out[_EXT_NEXT]
             self._last_u = u
             return ControlOutput(u, u, True, "", DEADiagnostics(out, status, self._nz),
-                                 out[_SL["thrust_rate"]].reshape(2, 3))
+                                 out[_THRUST_RATE].reshape(2, 3))
         if status < 20:
             self._raise_input(status)
         u = (self._last_u if self._last_u is not None else self._hover_u).copy()

@@ -73,11 +73,26 @@ class FusionController:
         self._nominal_gains = self.dea.gains
         self._h_nominal = self.projector.config.default_hessian()
         self._bandwidth = 1.0  # scale of the gains the DEA currently runs
+        self._h_diag_nominal = np.diag(self._h_nominal).copy()
+        self._h_diag_nominal.flags.writeable = False
+        self._h_diag_of: np.ndarray | None = None  # the tuner H whose diagonal _h_diag holds
+        self._h_diag = self._h_diag_nominal
         self.tuner = None
         if adaptation is not None:
             self.tuner = AdaptiveTuner(adaptation, self._h_nominal,
                                        self._nominal_gains.closed_loop_matrix(),
                                        _POSITION_INDICES)
+
+    def _diagonal(self, h: np.ndarray | None) -> np.ndarray:
+        """(6,) read-only diagonal of the H in use; the tuner replaces H every few cycles
+        (a new array), so the diagonal is recomputed only when the array changes."""
+        if h is None:
+            return self._h_diag_nominal
+        if h is not self._h_diag_of:
+            d = np.diag(h).copy()
+            d.flags.writeable = False
+            self._h_diag, self._h_diag_of = d, h
+        return self._h_diag
 
     def reset(self, state: SystemState | None = None) -> None:
         self._bandwidth = 1.0
@@ -102,9 +117,8 @@ class FusionController:
                     self._bandwidth = self.tuner.bandwidth
                     self.dea.set_gains(self._nominal_gains.scaled(self._bandwidth))
             bandwidth, energy = self.tuner.bandwidth, self.tuner.energy
-        diag = FusionDiagnostics(
-            dea=nominal.diagnostics, projection=info, bandwidth_scale=bandwidth,
-            energy=energy, h_diag=np.diag(h if h is not None else self._h_nominal).copy())
+        diag = FusionDiagnostics(nominal.diagnostics, info, bandwidth, energy,
+                                 self._diagonal(h))
         rate = corrected_thrust_rate(nominal.thrust_rate_w, nominal.thrust_w, u_safe)
         return ControlOutput(u_safe, nominal.thrust_w, nominal.ok and info.solved,
                              nominal.message or info.message, diag, rate)

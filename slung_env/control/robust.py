@@ -36,24 +36,31 @@ from numba import njit
 from slung_env.control.base import ControlOutput
 from slung_env.control.fusion import FusionController
 from slung_env.control.thrust_estimation import ThrustEstimationConfig, ThrustGainEstimator
-from slung_env.safety import ProjectionInfo, SafetyProjector
+from slung_env.safety import ProjectionInfo
 from slung_env.sim.state import SystemState
 
-__all__ = ["RobustFusionController", "RobustDiagnostics", "ThrustCapScaler"]
+__all__ = ["RobustFusionController", "RobustDiagnostics"]
 
 _ROTOR = SystemState._fields.index("rotor_thrust_n")
 
 
 @njit(cache=True)
 def _scaled_rows(a, gain, inverse):  # pragma: no cover - numba
-    """A new array: row i of a (2, n) times gain[i] (divided by it if inverse); one compiled
-    call instead of the ~1 us per numpy operation of the per-cycle path."""
+    """A new array: row i of a (2, n) times gain[i] (divided by it if inverse)."""
     out = np.empty_like(a)
     for i in range(a.shape[0]):
         g = 1.0 / gain[i] if inverse else gain[i]
         for j in range(a.shape[1]):
             out[i, j] = a[i, j] * g
     return out
+
+
+@njit(cache=True)
+def _corrected_commands(u, u_nom, rate, gain):  # pragma: no cover - numba
+    """(u, u_nom, rate) (2, 3) each with row i divided by gain[i], as new arrays: one
+    compiled call per cycle instead of three (each call costs ~1 us of dispatch)."""
+    return _scaled_rows(u, gain, True), _scaled_rows(u_nom, gain, True), \
+        _scaled_rows(rate, gain, True)
 
 
 class RobustDiagnostics(NamedTuple):
@@ -70,36 +77,6 @@ class RobustDiagnostics(NamedTuple):
     thrust_gain: np.ndarray
 
 
-class ThrustCapScaler:
-    """Scales each UAV's thrust-cap rows (``uav{i}/thrust_max{k}``) of a projector.
-
-    The cap facets are ``n_k . u_i <= f_max n_k . v_k`` with vertices ``v_k`` on the sphere
-    ``|u| = f_max``, so scaling their right-hand sides by ``s_i`` is exactly the cap of the
-    ball ``|u_i| <= s_i f_max``; the tilt facets (right-hand side 0) are unchanged.
-
-    It writes the projector's constant actuator right-hand sides (set once at construction
-    and reused each cycle); the last-resort closed-form clip of the fallback chain keeps the
-    full cap.
-    """
-
-    def __init__(self, projector: SafetyProjector) -> None:
-        self._projector = projector
-        self._rows = [np.array([k for k, n in enumerate(projector.names)
-                                if n.startswith(f"uav{i}/thrust_max")]) for i in range(2)]
-        if any(r.size == 0 for r in self._rows):
-            raise ValueError("projector has no uav{i}/thrust_max rows to scale")
-        self._b0 = projector._b.copy()  # noqa: SLF001 - see the class docstring
-        self.scale = np.ones(2)
-
-    def set(self, scale: np.ndarray) -> None:
-        """Thrust cap of UAV i becomes ``scale[i]`` times the configured one (scale in (0, 1])."""
-        b = self._projector._b  # noqa: SLF001
-        for i in range(2):
-            if scale[i] != self.scale[i]:
-                b[self._rows[i]] = self._b0[self._rows[i]] * scale[i]
-        self.scale = np.array(scale, dtype=float)
-
-
 class RobustFusionController:
     """A ``FusionController`` whose commands are corrected for the estimated thrust gains.
 
@@ -113,8 +90,8 @@ class RobustFusionController:
         self.fusion = fusion
         self.config = ThrustEstimationConfig(enabled=True) if config is None else config
         self.estimator = ThrustGainEstimator(fusion.params, self.config)
-        self._cap = ThrustCapScaler(fusion.projector) if self.config.follow_thrust_limit \
-            else None
+        self._follow_cap = self.config.follow_thrust_limit
+        self._cap = (1.0, 1.0)  # thrust-cap scale last given to the projector
         self.name = f"{fusion.name}-robust"
         tuner = fusion.tuner
         if tuner is not None and tuner.config.bandwidth_max > self.config.tuner_bandwidth_max:
@@ -128,27 +105,34 @@ class RobustFusionController:
 
     def reset(self, state: SystemState | None = None) -> None:
         self.estimator.reset()
-        if self._cap is not None:
-            self._cap.set(np.ones(2))
+        self._set_cap(1.0, 1.0)
         self.fusion.reset(state)
 
+    def _set_cap(self, c0: float, c1: float) -> None:
+        if self._follow_cap:
+            self.fusion.projector.set_thrust_cap_scale((c0, c1))
+            self._cap = (c0, c1)
+
     def compute(self, t: float, state: SystemState, reference: Any) -> ControlOutput:
-        gain = self.estimator.update(state)
-        g0, g1 = float(gain[0]), float(gain[1])  # scalar logic: numpy costs ~1 us per call
-        if self._cap is not None:
-            # Changes below 1e-3 are not worth a rewrite of the rows every cycle.
-            c0, c1 = min(g0, 1.0), min(g1, 1.0)
-            s0, s1 = self._cap.scale
-            if abs(c0 - s0) > 1e-3 or abs(c1 - s1) > 1e-3:
-                self._cap.set(np.array([c0, c1]))
-        seen = SystemState._make((*state[:_ROTOR], _scaled_rows(state.rotor_thrust_n, gain, False),
-                                  *state[_ROTOR + 1:]))
+        gain, delivered = self.estimator.update_delivered(state)
+        if self._follow_cap:
+            # Scalar logic (numpy costs ~1 us per call); changes below 1e-3 are not worth
+            # rewriting the rows every cycle.
+            g0, g1 = float(gain[0]), float(gain[1])
+            c0 = g0 if g0 < 1.0 else 1.0
+            c1 = g1 if g1 < 1.0 else 1.0
+            if abs(c0 - self._cap[0]) > 1e-3 or abs(c1 - self._cap[1]) > 1e-3:
+                self._set_cap(c0, c1)
+        # The fusion controller sees the thrusts the rotors deliver (its rate flow uses them).
+        seen = SystemState._make((*state[:_ROTOR], delivered, *state[_ROTOR + 1:]))
         out = self.fusion.compute(t, seen, reference)
-        rate = (_scaled_rows(out.thrust_rate_w, gain, True) if out.thrust_rate_w is not None
-                else None)
+        if out.thrust_rate_w is not None:
+            u, u_nom, rate = _corrected_commands(out.thrust_w, out.nominal_thrust_w,
+                                                 out.thrust_rate_w, gain)
+        else:
+            u = _scaled_rows(out.thrust_w, gain, True)
+            u_nom, rate = _scaled_rows(out.nominal_thrust_w, gain, True), None
         diag = out.diagnostics
-        return ControlOutput(_scaled_rows(out.thrust_w, gain, True),
-                             _scaled_rows(out.nominal_thrust_w, gain, True), out.ok,
-                             out.message,
-                             RobustDiagnostics(diag, getattr(diag, "projection", None), gain),
-                             rate, gain if self.config.attitude_compensation else None)
+        return ControlOutput(u, u_nom, out.ok, out.message,
+                             RobustDiagnostics(diag, diag.projection, gain), rate,
+                             gain if self.config.attitude_compensation else None)

@@ -118,6 +118,10 @@ class ThrustGainEstimator:
         _positive("ThrustGainEstimator", "dt_s", self.dt_s)
         self._mass = params.uav_mass_kg.astype(float)
         self._lambda = math.exp(-self.dt_s / self.config.time_constant_s)
+        c = self.config
+        # One constant vector for the kernel (each argument costs dispatch time per cycle).
+        self._consts = np.array([self._mass[0], self._mass[1], self._lambda, c.min_thrust_n,
+                                 c.gain_min, c.gain_max])
         f_hover = np.linalg.norm(params.hover_thrusts_w(), axis=1)
         # Prior: prior_weight_s / dt samples of hover-level data at eta = 1 (it is forgotten
         # like any sample, so it only steadies the first cycles).
@@ -153,26 +157,63 @@ class ThrustGainEstimator:
         if state.uav_specific_force_b is None:
             raise MissingSensorError("state.uav_specific_force_b is None: thrust estimation needs "
                                      "each UAV's accelerometer")
-        c = self.config
-        _update(np.asarray(state.uav_specific_force_b, dtype=float),
-                np.asarray(state.uav_rot_w, dtype=float), np.asarray(state.cable_dir, dtype=float),
-                np.asarray(state.tension_n, dtype=float),
-                np.asarray(state.rotor_thrust_n, dtype=float), self._mass, self._lambda,
-                c.min_thrust_n, c.gain_min, c.gain_max, self._num, self._den, self.gain)
+        _update(_floats(state.uav_specific_force_b), _floats(state.uav_rot_w),
+                _floats(state.cable_dir), _floats(state.tension_n),
+                _floats(state.rotor_thrust_n), self._consts, self._num, self._den, self.gain)
         return self.gain.copy()
+
+    def update_delivered(self, state: SystemState) -> tuple[np.ndarray, np.ndarray]:
+        """``update``, and the rotor thrusts the vehicles deliver by the new estimate.
+
+        Returns:
+            (gain (2,) copy, delivered (2, 4) N: ``state.rotor_thrust_n`` row i times
+            gain[i]), new arrays, from one compiled call (the robust controller's per-cycle
+            path).
+        """
+        if state.uav_specific_force_b is None:
+            raise MissingSensorError("state.uav_specific_force_b is None: thrust estimation needs "
+                                     "each UAV's accelerometer")
+        return _update_delivered(_floats(state.uav_specific_force_b), _floats(state.uav_rot_w),
+                                 _floats(state.cable_dir), _floats(state.tension_n),
+                                 _floats(state.rotor_thrust_n), self._consts, self._num,
+                                 self._den, self.gain)
+
+
+_F64 = np.dtype(np.float64)
+
+
+def _floats(x: Any) -> np.ndarray:
+    """x if it already is a float64 ndarray (the simulator's state), else converted."""
+    return x if type(x) is np.ndarray and x.dtype is _F64 else np.asarray(x, dtype=float)
 
 
 @njit(cache=True)
-def _update(accel_b, rot, q, tension, rotor, mass, lam, min_f, g_lo, g_hi, num, den,
-            gain):  # pragma: no cover - numba
-    """One least-squares step per UAV, in place (the per-cycle path: ~1 us vs ~15 us numpy)."""
+def _update(accel_b, rot, q, tension, rotor, consts, num, den, gain):  # pragma: no cover - numba
+    """One least-squares step per UAV, in place (the per-cycle path: ~1 us vs ~15 us numpy).
+
+    ``consts`` = (m_1 kg, m_2 kg, lambda, min_thrust_n, gain_min, gain_max).
+    """
+    lam, min_f, g_lo, g_hi = consts[2], consts[3], consts[4], consts[5]
     for i in range(2):
+        mass_i = consts[i]
         f = rotor[i, 0] + rotor[i, 1] + rotor[i, 2] + rotor[i, 3]
         qb3 = q[i, 0] * rot[i, 0, 2] + q[i, 1] * rot[i, 1, 2] + q[i, 2] * rot[i, 2, 2]
-        y = mass[i] * accel_b[i, 2] + tension[i] * qb3
+        y = mass_i * accel_b[i, 2] + tension[i] * qb3
         if not (np.isfinite(y) and np.isfinite(f)) or f < min_f:
             continue
         num[i] = lam * num[i] + y * f
         den[i] = lam * den[i] + f * f
         g = num[i] / den[i]
         gain[i] = g_lo if g < g_lo else (g_hi if g > g_hi else g)
+
+
+@njit(cache=True)
+def _update_delivered(accel_b, rot, q, tension, rotor, consts, num, den,
+                      gain):  # pragma: no cover - numba
+    """``_update``, then (gain copy, rotor thrusts times the gain of their UAV)."""
+    _update(accel_b, rot, q, tension, rotor, consts, num, den, gain)
+    delivered = np.empty((2, rotor.shape[1]))
+    for i in range(2):
+        for k in range(rotor.shape[1]):
+            delivered[i, k] = rotor[i, k] * gain[i]
+    return gain.copy(), delivered

@@ -7,14 +7,13 @@ import pytest
 
 from slung_env.control.fusion import FusionController
 from slung_env.control.registry import load_controller_config, make_controller
-from slung_env.control.robust import RobustFusionController, ThrustCapScaler
+from slung_env.control.robust import RobustFusionController
 from slung_env.control.thrust_estimation import (
     MissingSensorError,
     ThrustEstimationConfig,
     ThrustGainEstimator,
 )
 from slung_env.model.params import SystemParams
-from slung_env.safety import SafetyProjector
 from slung_env.scenarios.references import make_reference
 from slung_env.scenarios.scenario import load_scenario
 from slung_env.sim.disturbances import DisturbanceConfig
@@ -95,22 +94,23 @@ def test_config_rejects_unknown_keys():
         ThrustEstimationConfig.from_dict({"tau": 0.1})
 
 
-def test_qp_thrust_cap_follows_the_scale(params):
-    proj = SafetyProjector(params)
-    cap = ThrustCapScaler(proj)
-    q, w = params.hover_cable_dirs, np.zeros((2, 3))
-    big = params.hover_thrusts_w() * 4.0  # far above the 34 N cap
-    u0, _ = proj.project((q, w), big)
-    cap.set(np.array([0.6, 1.0]))
-    u1, _ = proj.project((q, w), big)
-    f_max = params.limits.thrust_max_n
-    assert np.linalg.norm(u0[0]) > 0.9 * f_max
-    assert np.linalg.norm(u1[0]) <= 0.6 * f_max + 1e-6
-    assert np.linalg.norm(u1[0]) > 0.5 * f_max
-    assert np.linalg.norm(u1[1]) == pytest.approx(np.linalg.norm(u0[1]), rel=1e-3)
-    cap.set(np.ones(2))
-    u2, _ = proj.project((q, w), big)
-    np.testing.assert_allclose(u2, u0, atol=1e-6)
+def test_robust_controller_sets_the_qp_thrust_cap_from_its_estimate(params):
+    """With follow_thrust_limit the projector's per-UAV cap is min(eta_hat, 1); reset restores
+    the configured cap."""
+    sim = Simulator(params, DisturbanceConfig(rotor_efficiency=(1.0, 0.8)))
+    ref = make_reference("hover")
+    state = sim.reset(rng=np.random.default_rng(0), payload_pos_w=ref.sample(0.0)[0])
+    robust = make_controller("at-dea-robust", params)
+    robust.reset(state)
+    for k in range(100):
+        out = robust.compute(k * params.rates.control_dt_s, state, ref)
+        state = sim.step(out.thrust_w, out.thrust_rate_w, out.thrust_gain)
+    cap = robust.fusion.projector.thrust_cap_scale
+    assert cap[0] == pytest.approx(1.0, abs=2e-3)
+    assert cap[1] == pytest.approx(min(robust.thrust_gain[1], 1.0), abs=1e-3)
+    assert cap[1] == pytest.approx(0.8, abs=0.01)
+    robust.reset(state)
+    assert robust.fusion.projector.thrust_cap_scale == (1.0, 1.0)
 
 
 def test_registry_builds_the_robust_variant_only_when_asked(params):
