@@ -104,8 +104,17 @@ class RobustFusionController:
         return self.estimator.gain.copy()
 
     def reset(self, state: SystemState | None = None) -> None:
-        self.estimator.reset()
-        self._set_cap(1.0, 1.0)
+        """Reset the estimator (from ``state``'s measured gain when given), the QP thrust cap
+        and the fusion controller, which is initialised from the state as ``compute`` will
+        show it (motor thrusts times the estimate)."""
+        self.estimator.reset(state)
+        gain = self.estimator.gain
+        self._set_cap(min(float(gain[0]), 1.0), min(float(gain[1]), 1.0))
+        if state is not None and state.rotor_thrust_n is not None:
+            state = SystemState._make((*state[:_ROTOR],
+                                       _scaled_rows(np.asarray(state.rotor_thrust_n, dtype=float),
+                                                    gain, False),
+                                       *state[_ROTOR + 1:]))
         self.fusion.reset(state)
 
     def _set_cap(self, c0: float, c1: float) -> None:

@@ -128,14 +128,33 @@ class ThrustGainEstimator:
         self._prior = f_hover**2 * (self.config.prior_weight_s / self.dt_s)
         self._num = np.empty(2)
         self._den = np.empty(2)
-        self.gain = np.ones(2)
+        self.gain = np.ones(2)  # updated in place
         self.reset()
 
-    def reset(self) -> None:
-        """Back to the prior (eta = 1)."""
+    def reset(self, state: SystemState | None = None) -> None:
+        """Back to the prior: eta = 1, or, given the episode's first measured ``state``, the
+        gain that state measures (``delivered_thrust / f`` per UAV, clipped), with the same
+        weight ``prior_weight_s``.
+
+        A vehicle that is weak from the start is then corrected from the first cycle instead
+        of after the forgetting time: starting from eta = 1 leaves it short of thrust for
+        ~0.2 s, which on the staircase with one UAV at 85 % sags the payload ~3 cm and winds
+        up the DEA's payload integrators (docs/robustness.md). A UAV whose motor thrust is
+        below ``min_thrust_n``, or a non-finite reading, keeps eta = 1.
+        """
         self._num[:] = self._prior
         self._den[:] = self._prior
-        self.gain = np.ones(2)
+        self.gain[:] = 1.0
+        if state is None or state.uav_specific_force_b is None:
+            return
+        c = self.config
+        y = self.delivered_thrust(state, self._mass)
+        f = np.asarray(state.rotor_thrust_n, dtype=float).sum(axis=1)
+        for i in range(2):
+            if np.isfinite(y[i]) and np.isfinite(f[i]) and f[i] >= c.min_thrust_n:
+                eta = min(max(y[i] / f[i], c.gain_min), c.gain_max)
+                self._num[i] = self._prior[i] * eta
+                self.gain[i] = eta
 
     @staticmethod
     def delivered_thrust(state: SystemState, uav_mass_kg: np.ndarray) -> np.ndarray:

@@ -74,6 +74,36 @@ def test_estimator_is_unbiased_without_noise(params):
     np.testing.assert_allclose(g[-100:], np.tile([0.7, 0.95], (100, 1)), rtol=2e-3)
 
 
+@pytest.mark.parametrize("noisy", [False, True])
+def test_reset_from_the_first_measurement_starts_at_the_true_gain(params, noisy):
+    """A vehicle weak from t = 0: reset(state) takes the gain the first measured state shows
+    (at the hover keyframe, motors at the modelled hover thrust), within 0.5 % (2 % with the
+    noise scenario's sensor noise); reset() alone is the eta = 1 prior."""
+    noise = load_scenario("noise").disturbances.noise if noisy else None
+    dist = DisturbanceConfig(rotor_efficiency=(0.8, 1.0), **({"noise": noise} if noisy else {}))
+    sim = Simulator(params, dist)
+    state = sim.measured_state(sim.reset(rng=np.random.default_rng(3)))
+    est = ThrustGainEstimator(params, ThrustEstimationConfig(enabled=True))
+    est.reset(state)
+    np.testing.assert_allclose(est.gain, [0.8, 1.0], rtol=0.02 if noisy else 5e-3)
+    est.reset()
+    np.testing.assert_array_equal(est.gain, [1.0, 1.0])
+    robust = make_controller("at-dea-robust", params)
+    robust.reset(state)
+    np.testing.assert_allclose(robust.thrust_gain, [0.8, 1.0], rtol=0.02 if noisy else 5e-3)
+    assert robust.fusion.projector.thrust_cap_scale[0] == pytest.approx(robust.thrust_gain[0])
+
+
+def test_reset_without_a_usable_reading_keeps_the_prior(params):
+    sim = Simulator(params, DisturbanceConfig(rotor_efficiency=(0.8, 1.0)))
+    state = sim.reset()
+    est = ThrustGainEstimator(params, ThrustEstimationConfig(enabled=True))
+    est.reset(state._replace(rotor_thrust_n=np.zeros((2, 4))))  # below min_thrust_n
+    np.testing.assert_array_equal(est.gain, [1.0, 1.0])
+    est.reset(state._replace(uav_specific_force_b=None))
+    np.testing.assert_array_equal(est.gain, [1.0, 1.0])
+
+
 def test_estimator_needs_an_accelerometer(params):
     sim = Simulator(params)
     state = sim.reset()._replace(uav_specific_force_b=None)
@@ -95,8 +125,8 @@ def test_config_rejects_unknown_keys():
 
 
 def test_robust_controller_sets_the_qp_thrust_cap_from_its_estimate(params):
-    """With follow_thrust_limit the projector's per-UAV cap is min(eta_hat, 1); reset restores
-    the configured cap."""
+    """With follow_thrust_limit the projector's per-UAV cap is min(eta_hat, 1); reset()
+    restores the configured cap, reset(state) starts from the state's measured gains."""
     sim = Simulator(params, DisturbanceConfig(rotor_efficiency=(1.0, 0.8)))
     ref = make_reference("hover")
     state = sim.reset(rng=np.random.default_rng(0), payload_pos_w=ref.sample(0.0)[0])
@@ -109,8 +139,11 @@ def test_robust_controller_sets_the_qp_thrust_cap_from_its_estimate(params):
     assert cap[0] == pytest.approx(1.0, abs=2e-3)
     assert cap[1] == pytest.approx(min(robust.thrust_gain[1], 1.0), abs=1e-3)
     assert cap[1] == pytest.approx(0.8, abs=0.01)
-    robust.reset(state)
+    robust.reset()
     assert robust.fusion.projector.thrust_cap_scale == (1.0, 1.0)
+    robust.reset(state)  # from the state's measured gains
+    g = robust.thrust_gain
+    assert robust.fusion.projector.thrust_cap_scale == (min(g[0], 1.0), min(g[1], 1.0))
 
 
 def test_registry_builds_the_robust_variant_only_when_asked(params):
