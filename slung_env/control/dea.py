@@ -57,6 +57,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from slung_env.arrays import float_array
 from slung_env.control import dea_kernels as _k
 from slung_env.control.base import ControlOutput
 from slung_env.control.dea_config import DEAConfig, DEAGains, load_dea_config, poles_to_coefficients
@@ -184,15 +185,9 @@ class DEALawOutput(NamedTuple):
     position_error_m: np.ndarray
 
 
-_F64 = np.dtype(np.float64)
-
-
 def _as_shape(x: Any, shape: tuple[int, ...], field: str) -> np.ndarray:
     """x as a C-contiguous float64 array of ``shape`` (no copy when it already is one)."""
-    # ``dtype is`` (the builtin descriptor) is the cheap test; an equal but distinct
-    # descriptor just takes the conversion path, which returns x itself.
-    a = x if (type(x) is np.ndarray and x.dtype is _F64
-              and x.flags.c_contiguous) else np.ascontiguousarray(x, dtype=np.float64)
+    a = float_array(x)
     if a.shape != shape:
         raise ValueError(f"{field} must have shape {shape}; got {a.shape}")
     return a
@@ -349,8 +344,7 @@ class DEAController:
     # ------------------------------------------------------------------ the control law
     @staticmethod
     def _as_ref(ref: Any) -> np.ndarray:
-        if type(ref) is not np.ndarray or ref.dtype is not _F64 or not ref.flags.c_contiguous:
-            ref = np.ascontiguousarray(ref, dtype=np.float64)
+        ref = float_array(ref)
         if ref.shape != (5, 3):
             raise ValueError(f"reference.sample(t) must have shape (5, 3); got {ref.shape}")
         return ref

@@ -110,9 +110,11 @@ class FusionController:
             dea_diag = nominal.diagnostics
             chain = dea_diag.error_chain if dea_diag is not None else None
             if chain is not None and nominal.ok:
-                # Upsilon is zero unless some inequality carries a multiplier.
+                # Upsilon is zero unless some inequality carries a multiplier (never on the
+                # feasible fast path, where no solver ran).
                 ups = (self.projector.upsilon(info)
-                       if info.solved and info.duals.any() else None)
+                       if info.solved and info.solver_status != "skipped" and info.duals.any()
+                       else None)
                 if self.tuner.observe(chain, ups) and self.tuner.bandwidth != self._bandwidth:
                     self._bandwidth = self.tuner.bandwidth
                     self.dea.set_gains(self._nominal_gains.scaled(self._bandwidth))

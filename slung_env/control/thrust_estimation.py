@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+from slung_env.arrays import float_array
 from slung_env.config import dataclass_from_mapping
 from slung_env.model.params import SystemParams
 from slung_env.sim.state import SystemState
@@ -176,9 +177,9 @@ class ThrustGainEstimator:
         if state.uav_specific_force_b is None:
             raise MissingSensorError("state.uav_specific_force_b is None: thrust estimation needs "
                                      "each UAV's accelerometer")
-        _update(_floats(state.uav_specific_force_b), _floats(state.uav_rot_w),
-                _floats(state.cable_dir), _floats(state.tension_n),
-                _floats(state.rotor_thrust_n), self._consts, self._num, self._den, self.gain)
+        _update(float_array(state.uav_specific_force_b), float_array(state.uav_rot_w),
+                float_array(state.cable_dir), float_array(state.tension_n),
+                float_array(state.rotor_thrust_n), self._consts, self._num, self._den, self.gain)
         return self.gain.copy()
 
     def update_delivered(self, state: SystemState) -> tuple[np.ndarray, np.ndarray]:
@@ -192,18 +193,11 @@ class ThrustGainEstimator:
         if state.uav_specific_force_b is None:
             raise MissingSensorError("state.uav_specific_force_b is None: thrust estimation needs "
                                      "each UAV's accelerometer")
-        return _update_delivered(_floats(state.uav_specific_force_b), _floats(state.uav_rot_w),
-                                 _floats(state.cable_dir), _floats(state.tension_n),
-                                 _floats(state.rotor_thrust_n), self._consts, self._num,
+        s = state
+        return _update_delivered(float_array(s.uav_specific_force_b), float_array(s.uav_rot_w),
+                                 float_array(s.cable_dir), float_array(s.tension_n),
+                                 float_array(s.rotor_thrust_n), self._consts, self._num,
                                  self._den, self.gain)
-
-
-_F64 = np.dtype(np.float64)
-
-
-def _floats(x: Any) -> np.ndarray:
-    """x if it already is a float64 ndarray (the simulator's state), else converted."""
-    return x if type(x) is np.ndarray and x.dtype is _F64 else np.asarray(x, dtype=float)
 
 
 @njit(cache=True)

@@ -68,8 +68,8 @@ from itertools import compress
 from typing import Any, NamedTuple
 
 import numpy as np
-from numba import njit
 
+from slung_env.arrays import float_array, same_values
 from slung_env.model.params import SystemParams
 from slung_env.safety.constraints import ConstraintGroup, PayloadConstraints
 from slung_env.safety.projection_config import (
@@ -87,29 +87,6 @@ __all__ = ["ProjectionConfig", "ProjectionInfo", "ProjectionStatus", "SafetyProj
 
 _CORE_GROUPS = (ConstraintGroup.TILT, ConstraintGroup.THRUST_MAX, ConstraintGroup.THRUST_MIN,
                 ConstraintGroup.TENSION_NONNEG)
-
-
-_F64 = np.dtype(np.float64)
-
-
-def _float_array(x: Any) -> np.ndarray:
-    """x itself if it already is a C-contiguous float64 ndarray, else a converted copy (what
-    ``np.ascontiguousarray(x, dtype=float)`` returns, without its ~1 us per call on the
-    per-cycle path)."""
-    if type(x) is np.ndarray and x.dtype is _F64 and x.flags.c_contiguous:
-        return x
-    return np.ascontiguousarray(x, dtype=float)
-
-
-@njit(cache=True)
-def _same_values(a, b):  # pragma: no cover - numba
-    """``np.array_equal`` for two (6, 6) float arrays (NaN never equal), compiled: the QP
-    weight is compared every cycle and changes only every few (the tuner's period)."""
-    for i in range(a.shape[0]):
-        for j in range(a.shape[1]):
-            if not a[i, j] == b[i, j]:
-                return False
-    return True
 
 
 class _Eval(NamedTuple):
@@ -189,12 +166,9 @@ class SafetyProjector:
                  self._s_lo, self._inf, False, self._g, self._hl, self._hu, self._c)
         self._backend = backend_cls(self._p, self._c, self._g, self._hl, self._hu, cfg)
         self._p_dirty = False
-        # The actuator rows (first n_actuator_rows) are built once here and never rebuilt;
-        # set_thrust_cap_scale rescales the cap rows' right-hand sides from these originals.
-        self._cap_rows = tuple(
-            np.array([r for r, name in enumerate(self.names)
-                      if name.startswith(f"uav{i}/thrust_max")], dtype=np.int64)
-            for i in range(2))
+        # Actuator rows are built once, here; set_thrust_cap_scale rescales the cap rows.
+        self._cap_rows = tuple(np.array([r for r, n in enumerate(self.names)
+                                         if n.startswith(f"uav{i}/thrust_max")]) for i in range(2))
         self._b_cap = tuple(self._b[rows].copy() for rows in self._cap_rows)
         self._cap_scale = (1.0, 1.0)
         # Run every kernel once now (numba loads/compiles on first call, ~0.1-2 s), so that
@@ -285,27 +259,19 @@ class SafetyProjector:
         return self._cap_scale
 
     def set_thrust_cap_scale(self, scale: Any) -> None:
-        """Limit UAV i's thrust to ``scale[i]`` times the configured cap from the next cycle.
-
-        The cap facets are ``n_k . u_i <= f_max n_k . v_k`` with vertices ``v_k`` on the
-        sphere ``|u_i| = f_max``, so scaling their right-hand sides by ``s_i`` is exactly the
-        same polyhedral cap of the ball ``|u_i| <= s_i f_max``; the tilt facets (right-hand
-        side 0) and the minimum-thrust rows are unchanged. For a vehicle that can deliver
-        only part of its rated thrust (``at-dea-robust``). The last-resort closed-form clip
-        of the fallback chain keeps the configured cap.
-
-        Args:
-            scale: (2,) factors in (0, 1].
+        """Cap UAV i's thrust at ``scale[i]`` (in (0, 1]) times the configured cap from the next
+        cycle, for a vehicle that delivers only part of its rated thrust. The cap facets'
+        right-hand sides scale exactly (their vertices lie on the ball |u_i| = f_max); tilt
+        and minimum-thrust rows, and the fallback chain's closed-form clip, are unchanged.
 
         Raises:
-            ValueError: wrong shape, or a factor outside (0, 1].
+            ValueError: not two factors in (0, 1].
         """
         s = np.asarray(scale, dtype=float)
         if s.shape != (2,) or not np.all((s > 0.0) & (s <= 1.0)):
             raise ValueError(f"thrust cap scale must be two numbers in (0, 1]; got {scale!r}")
         for i in range(2):
-            rows = self._cap_rows[i]
-            self._b[rows] = self._b_cap[i] * s[i]
+            self._b[self._cap_rows[i]] = self._b_cap[i] * s[i]
         self._cap_scale = (float(s[0]), float(s[1]))
 
     # --- the projection -----------------------------------------------------------
@@ -397,7 +363,7 @@ class SafetyProjector:
     def _read_inputs(self, state: Any, u_proposed: Any,
                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple[str, str]]:
         """Shape-checked float arrays (u (6,), q (2, 3), w (2, 3)) and the state field names."""
-        u = _float_array(u_proposed)
+        u = float_array(u_proposed)
         if u.shape != (2, 3) and u.shape != (6,):
             raise ValueError(f"u_proposed must have shape (2, 3) or (6,); got {u.shape}")
         u = u.reshape(6)
@@ -411,8 +377,8 @@ class SafetyProjector:
                 raise ValueError("state must be a SystemState or a tuple (q (2, 3), w (2, 3)); "
                                  f"got {type(state).__name__}") from None
             names = ("state.cable_dir (q)", "state.cable_omega_w (w)")
-        q_raw = _float_array(q_raw)
-        w_raw = _float_array(w_raw)
+        q_raw = float_array(q_raw)
+        w_raw = float_array(w_raw)
         if q_raw.shape != (2, 3) or w_raw.shape != (2, 3):
             for arr, name in zip((q_raw, w_raw), names, strict=True):
                 if arr.shape != (2, 3):
@@ -453,10 +419,10 @@ class SafetyProjector:
         """The validated H if the cost must change this cycle, else None."""
         if h is None:
             return None if self._h_last is self._h_default else self._h_default
-        h = _float_array(h)
+        h = float_array(h)
         if h.shape != (6, 6):
             raise ValueError(f"H must have shape (6, 6); got {h.shape}")
-        if _same_values(h, self._h_last):
+        if same_values(h, self._h_last):
             return None
         if not np.isfinite(h).all():
             raise ValueError("H must be finite")
@@ -537,8 +503,7 @@ class SafetyProjector:
     def _report(self, ev: _Eval, status: ProjectionStatus, solved: bool,
                 fallback: str | None, solver_status: str, iters: int, solve_time: float,
                 message: str) -> tuple[np.ndarray, ProjectionInfo]:
-        # Positional (field order of ProjectionInfo): keywords cost ~1 us per cycle here.
-        info = ProjectionInfo(
+        info = ProjectionInfo(  # positional, in field order (keywords cost ~1 us per cycle)
             status, solved, fallback, solver_status, self.config.backend, iters, solve_time,
             ev.active, tuple(compress(self.names, ev.active.tolist())), ev.mu, ev.slack,
             ev.corr, ev.viol_all, ev.g, self._a.copy(), self._b.copy(), message)
