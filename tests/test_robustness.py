@@ -79,3 +79,26 @@ def test_sweep_writes_table_json_and_plot(tmp_path):
     data = json.loads((tmp_path / "robustness.json").read_text())
     assert len(data["runs"]) == 2 and data["runs"][1]["level"] == 0.9
     assert "| dea-nominal |" in markdown_table(results, [axis])
+
+
+def test_bars_are_the_issue_cases_and_are_judged_per_axis(monkeypatch):
+    """check_bars: absolute bounds, and nominal AT-DEA + 10 % per axis (evaluate faked)."""
+    from slung_env import evaluation
+    from slung_env.robustness import BARS, Bar, check_bars
+
+    cases = {(b.reference, b.efficiency) for b in BARS}
+    assert {("figure8", (1.0, 0.8)), ("figure8", (1.0, 0.7)), ("figure8", (0.85, 0.85)),
+            ("staircase", (0.85, 1.0)), ("staircase", (1.0, 1.0))} <= cases
+
+    def fake(controller, spec, seed=0):
+        eff = tuple(spec.disturbances.rotor_efficiency)
+        rmse = {"x": 0.004, "y": 0.001, "z": 0.004} if eff == (1.0, 1.0) else \
+            {"x": 0.0043, "y": 0.001, "z": 0.0045}
+        return {"rmse_m": rmse, "slack_events": 0, "terminated": None}, None
+
+    monkeypatch.setattr(evaluation, "evaluate", fake)
+    res = check_bars("at-dea-robust", (Bar("staircase", (0.85, 1.0), relative_to="staircase"),
+                                       Bar("figure8", (1.0, 0.8), 0.005, no_slack=True)))
+    assert res[0]["bound_m"]["z"] == pytest.approx(0.0044)
+    assert not res[0]["met"]  # z 0.0045 > 1.1 * 0.004
+    assert res[1]["met"]

@@ -240,8 +240,7 @@ class SlungLoadCore:
         self._noise = scenario.disturbances.noise.active
 
         self._u_hover = params.hover_thrusts_w()
-        # The base controller's estimated thrust gain (at-dea-robust), for the inner loop.
-        self._thrust_gain: np.ndarray | None = None
+        self._thrust_gain: np.ndarray | None = None  # base controller's, for the inner loop
         if action_mode == "thrust":
             self.controller: Controller | None = None
             self._scale = self.thrust_scale_n
@@ -411,9 +410,7 @@ class SlungLoadCore:
 
     def _residual_command(self) -> tuple[np.ndarray, np.ndarray | None, dict[str, Any] | None]:
         out = self.controller.compute(self.time_s, self.measured, self.reference)
-        # A controller that estimates its vehicles' thrust gains (at-dea-robust) has the
-        # inner loop scale its torques by them, as in the closed-loop runner.
-        self._thrust_gain = getattr(out, "thrust_gain", None)
+        self._thrust_gain = getattr(out, "thrust_gain", None)  # at-dea-robust's, as the runner
         extra = {"base_thrust_w": np.array(out.thrust_w, dtype=float), "base_ok": bool(out.ok)}
         if not out.ok:
             extra["base_message"] = out.message
@@ -457,7 +454,8 @@ class SlungLoadCore:
             if res.reward_terms:
                 hook_terms.update(res.reward_terms)
 
-        state = self.sim.step(u, rate, self._thrust_gain)
+        gain = self._thrust_gain
+        state = self.sim.step(u, rate) if gain is None else self.sim.step(u, rate, gain)
         self._steps += 1
         self.state = state
         self.measured = measured = self.sim.measured_state(state) if self._noise else state
