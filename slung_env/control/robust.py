@@ -92,6 +92,9 @@ class RobustFusionController:
         self.estimator = ThrustGainEstimator(fusion.params, self.config)
         self._follow_cap = self.config.follow_thrust_limit
         self._cap = (1.0, 1.0)  # thrust-cap scale last given to the projector
+        one = np.ones((2, 3))  # load the compiled scalings now, not in the first cycle
+        _corrected_commands(one, one, one, np.ones(2))
+        _scaled_rows(np.ones((2, 4)), np.ones(2), False)
         self.name = f"{fusion.name}-robust"
         tuner = fusion.tuner
         if tuner is not None and tuner.config.bandwidth_max > self.config.tuner_bandwidth_max:

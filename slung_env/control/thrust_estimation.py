@@ -130,6 +130,11 @@ class ThrustGainEstimator:
         self._num = np.empty(2)
         self._den = np.empty(2)
         self.gain = np.ones(2)  # updated in place
+        # Load the compiled update now (numba's cache costs ms on a first call, which would
+        # otherwise land in the first control cycle); on scratch state.
+        rot = np.broadcast_to(np.eye(3), (2, 3, 3)).copy()
+        _update_delivered(np.zeros((2, 3)), rot, np.zeros((2, 3)), np.zeros(2),
+                          np.ones((2, 4)), self._consts, np.ones(2), np.ones(2), np.ones(2))
         self.reset()
 
     def reset(self, state: SystemState | None = None) -> None:

@@ -174,6 +174,7 @@ class SafetyProjector:
         # Run every kernel once now (numba loads/compiles on first call, ~0.1-2 s), so that
         # the first control cycle is as fast as the others.
         hover = params.hover_thrusts_w()
+        same_values(self._h_default, self._h_default)  # first used when the tuner moves H
         self.project((params.hover_cable_dirs, np.zeros((2, 3))), hover)
         self.project((params.hover_cable_dirs, np.zeros((2, 3))),
                      hover + np.array([[30.0, 0.0, 0.0], [0.0, 0.0, 30.0]]))
