@@ -57,6 +57,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from slung_env.arrays import float_array
 from slung_env.control import dea_kernels as _k
 from slung_env.control.base import ControlOutput
 from slung_env.control.dea_config import DEAConfig, DEAGains, load_dea_config, poles_to_coefficients
@@ -100,6 +101,8 @@ _SINGULAR_MESSAGES = {
 
 _SL = _k.OUT.slices
 _Z0 = _k.OUT.z  # z (18) is followed by the integral errors (3) in the kernel output
+_EXT_NEXT = _SL["ext_next"]
+_THRUST_RATE = _SL["thrust_rate"]
 
 
 class DEADiagnostics:
@@ -184,8 +187,7 @@ class DEALawOutput(NamedTuple):
 
 def _as_shape(x: Any, shape: tuple[int, ...], field: str) -> np.ndarray:
     """x as a C-contiguous float64 array of ``shape`` (no copy when it already is one)."""
-    a = x if (type(x) is np.ndarray and x.dtype == np.float64
-              and x.flags.c_contiguous) else np.ascontiguousarray(x, dtype=np.float64)
+    a = float_array(x)
     if a.shape != shape:
         raise ValueError(f"{field} must have shape {shape}; got {a.shape}")
     return a
@@ -342,8 +344,7 @@ class DEAController:
     # ------------------------------------------------------------------ the control law
     @staticmethod
     def _as_ref(ref: Any) -> np.ndarray:
-        if type(ref) is not np.ndarray or ref.dtype != np.float64 or not ref.flags.c_contiguous:
-            ref = np.ascontiguousarray(ref, dtype=np.float64)
+        ref = float_array(ref)
         if ref.shape != (5, 3):
             raise ValueError(f"reference.sample(t) must have shape (5, 3); got {ref.shape}")
         return ref
@@ -419,10 +420,10 @@ class DEAController:
                                  rot, rotor)
         if status == _k.STATUS_OK:
             u = out[0:6].reshape(2, 3)
-            self._ext = out[_SL["ext_next"]]
+            self._ext = out[_EXT_NEXT]
             self._last_u = u
             return ControlOutput(u, u, True, "", DEADiagnostics(out, status, self._nz),
-                                 out[_SL["thrust_rate"]].reshape(2, 3))
+                                 out[_THRUST_RATE].reshape(2, 3))
         if status < 20:
             self._raise_input(status)
         u = (self._last_u if self._last_u is not None else self._hover_u).copy()

@@ -73,11 +73,26 @@ class FusionController:
         self._nominal_gains = self.dea.gains
         self._h_nominal = self.projector.config.default_hessian()
         self._bandwidth = 1.0  # scale of the gains the DEA currently runs
+        self._h_diag_nominal = np.diag(self._h_nominal).copy()
+        self._h_diag_nominal.flags.writeable = False
+        self._h_diag_of: np.ndarray | None = None  # the tuner H whose diagonal _h_diag holds
+        self._h_diag = self._h_diag_nominal
         self.tuner = None
         if adaptation is not None:
             self.tuner = AdaptiveTuner(adaptation, self._h_nominal,
                                        self._nominal_gains.closed_loop_matrix(),
                                        _POSITION_INDICES)
+
+    def _diagonal(self, h: np.ndarray | None) -> np.ndarray:
+        """(6,) read-only diagonal of the H in use; the tuner replaces H every few cycles
+        (a new array), so the diagonal is recomputed only when the array changes."""
+        if h is None:
+            return self._h_diag_nominal
+        if h is not self._h_diag_of:
+            d = np.diag(h).copy()
+            d.flags.writeable = False
+            self._h_diag, self._h_diag_of = d, h
+        return self._h_diag
 
     def reset(self, state: SystemState | None = None) -> None:
         self._bandwidth = 1.0
@@ -95,16 +110,17 @@ class FusionController:
             dea_diag = nominal.diagnostics
             chain = dea_diag.error_chain if dea_diag is not None else None
             if chain is not None and nominal.ok:
-                # Upsilon is zero unless some inequality carries a multiplier.
+                # Upsilon is zero unless some inequality carries a multiplier (never on the
+                # feasible fast path, where no solver ran).
                 ups = (self.projector.upsilon(info)
-                       if info.solved and info.duals.any() else None)
+                       if info.solved and info.solver_status != "skipped" and info.duals.any()
+                       else None)
                 if self.tuner.observe(chain, ups) and self.tuner.bandwidth != self._bandwidth:
                     self._bandwidth = self.tuner.bandwidth
                     self.dea.set_gains(self._nominal_gains.scaled(self._bandwidth))
             bandwidth, energy = self.tuner.bandwidth, self.tuner.energy
-        diag = FusionDiagnostics(
-            dea=nominal.diagnostics, projection=info, bandwidth_scale=bandwidth,
-            energy=energy, h_diag=np.diag(h if h is not None else self._h_nominal).copy())
+        diag = FusionDiagnostics(nominal.diagnostics, info, bandwidth, energy,
+                                 self._diagonal(h))
         rate = corrected_thrust_rate(nominal.thrust_rate_w, nominal.thrust_w, u_safe)
         return ControlOutput(u_safe, nominal.thrust_w, nominal.ok and info.solved,
                              nominal.message or info.message, diag, rate)

@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+from slung_env.arrays import float_array
 from slung_env.config import dataclass_from_mapping
 from slung_env.model.params import SystemParams
 from slung_env.sim.state import SystemState
@@ -118,20 +119,48 @@ class ThrustGainEstimator:
         _positive("ThrustGainEstimator", "dt_s", self.dt_s)
         self._mass = params.uav_mass_kg.astype(float)
         self._lambda = math.exp(-self.dt_s / self.config.time_constant_s)
+        c = self.config
+        # One constant vector for the kernel (each argument costs dispatch time per cycle).
+        self._consts = np.array([self._mass[0], self._mass[1], self._lambda, c.min_thrust_n,
+                                 c.gain_min, c.gain_max])
         f_hover = np.linalg.norm(params.hover_thrusts_w(), axis=1)
         # Prior: prior_weight_s / dt samples of hover-level data at eta = 1 (it is forgotten
         # like any sample, so it only steadies the first cycles).
         self._prior = f_hover**2 * (self.config.prior_weight_s / self.dt_s)
         self._num = np.empty(2)
         self._den = np.empty(2)
-        self.gain = np.ones(2)
+        self.gain = np.ones(2)  # updated in place
+        # Load the compiled update now (numba's cache costs ms on a first call, which would
+        # otherwise land in the first control cycle); on scratch state.
+        rot = np.broadcast_to(np.eye(3), (2, 3, 3)).copy()
+        _update_delivered(np.zeros((2, 3)), rot, np.zeros((2, 3)), np.zeros(2),
+                          np.ones((2, 4)), self._consts, np.ones(2), np.ones(2), np.ones(2))
         self.reset()
 
-    def reset(self) -> None:
-        """Back to the prior (eta = 1)."""
+    def reset(self, state: SystemState | None = None) -> None:
+        """Back to the prior: eta = 1, or, given the episode's first measured ``state``, the
+        gain that state measures (``delivered_thrust / f`` per UAV, clipped), with the same
+        weight ``prior_weight_s``.
+
+        A vehicle that is weak from the start is then corrected from the first cycle instead
+        of after the forgetting time: starting from eta = 1 leaves it short of thrust for
+        ~0.2 s, which on the staircase with one UAV at 85 % sags the payload ~3 cm and winds
+        up the DEA's payload integrators (docs/robustness.md). A UAV whose motor thrust is
+        below ``min_thrust_n``, or a non-finite reading, keeps eta = 1.
+        """
         self._num[:] = self._prior
         self._den[:] = self._prior
-        self.gain = np.ones(2)
+        self.gain[:] = 1.0
+        if state is None or state.uav_specific_force_b is None:
+            return
+        c = self.config
+        y = self.delivered_thrust(state, self._mass)
+        f = np.asarray(state.rotor_thrust_n, dtype=float).sum(axis=1)
+        for i in range(2):
+            if np.isfinite(y[i]) and np.isfinite(f[i]) and f[i] >= c.min_thrust_n:
+                eta = min(max(y[i] / f[i], c.gain_min), c.gain_max)
+                self._num[i] = self._prior[i] * eta
+                self.gain[i] = eta
 
     @staticmethod
     def delivered_thrust(state: SystemState, uav_mass_kg: np.ndarray) -> np.ndarray:
@@ -153,26 +182,56 @@ class ThrustGainEstimator:
         if state.uav_specific_force_b is None:
             raise MissingSensorError("state.uav_specific_force_b is None: thrust estimation needs "
                                      "each UAV's accelerometer")
-        c = self.config
-        _update(np.asarray(state.uav_specific_force_b, dtype=float),
-                np.asarray(state.uav_rot_w, dtype=float), np.asarray(state.cable_dir, dtype=float),
-                np.asarray(state.tension_n, dtype=float),
-                np.asarray(state.rotor_thrust_n, dtype=float), self._mass, self._lambda,
-                c.min_thrust_n, c.gain_min, c.gain_max, self._num, self._den, self.gain)
+        _update(float_array(state.uav_specific_force_b), float_array(state.uav_rot_w),
+                float_array(state.cable_dir), float_array(state.tension_n),
+                float_array(state.rotor_thrust_n), self._consts, self._num, self._den, self.gain)
         return self.gain.copy()
+
+    def update_delivered(self, state: SystemState) -> tuple[np.ndarray, np.ndarray]:
+        """``update``, and the rotor thrusts the vehicles deliver by the new estimate.
+
+        Returns:
+            (gain (2,) copy, delivered (2, 4) N: ``state.rotor_thrust_n`` row i times
+            gain[i]), new arrays, from one compiled call (the robust controller's per-cycle
+            path).
+        """
+        if state.uav_specific_force_b is None:
+            raise MissingSensorError("state.uav_specific_force_b is None: thrust estimation needs "
+                                     "each UAV's accelerometer")
+        s = state
+        return _update_delivered(float_array(s.uav_specific_force_b), float_array(s.uav_rot_w),
+                                 float_array(s.cable_dir), float_array(s.tension_n),
+                                 float_array(s.rotor_thrust_n), self._consts, self._num,
+                                 self._den, self.gain)
 
 
 @njit(cache=True)
-def _update(accel_b, rot, q, tension, rotor, mass, lam, min_f, g_lo, g_hi, num, den,
-            gain):  # pragma: no cover - numba
-    """One least-squares step per UAV, in place (the per-cycle path: ~1 us vs ~15 us numpy)."""
+def _update(accel_b, rot, q, tension, rotor, consts, num, den, gain):  # pragma: no cover - numba
+    """One least-squares step per UAV, in place (the per-cycle path: ~1 us vs ~15 us numpy).
+
+    ``consts`` = (m_1 kg, m_2 kg, lambda, min_thrust_n, gain_min, gain_max).
+    """
+    lam, min_f, g_lo, g_hi = consts[2], consts[3], consts[4], consts[5]
     for i in range(2):
+        mass_i = consts[i]
         f = rotor[i, 0] + rotor[i, 1] + rotor[i, 2] + rotor[i, 3]
         qb3 = q[i, 0] * rot[i, 0, 2] + q[i, 1] * rot[i, 1, 2] + q[i, 2] * rot[i, 2, 2]
-        y = mass[i] * accel_b[i, 2] + tension[i] * qb3
+        y = mass_i * accel_b[i, 2] + tension[i] * qb3
         if not (np.isfinite(y) and np.isfinite(f)) or f < min_f:
             continue
         num[i] = lam * num[i] + y * f
         den[i] = lam * den[i] + f * f
         g = num[i] / den[i]
         gain[i] = g_lo if g < g_lo else (g_hi if g > g_hi else g)
+
+
+@njit(cache=True)
+def _update_delivered(accel_b, rot, q, tension, rotor, consts, num, den,
+                      gain):  # pragma: no cover - numba
+    """``_update``, then (gain copy, rotor thrusts times the gain of their UAV)."""
+    _update(accel_b, rot, q, tension, rotor, consts, num, den, gain)
+    delivered = np.empty((2, rotor.shape[1]))
+    for i in range(2):
+        for k in range(rotor.shape[1]):
+            delivered[i, k] = rotor[i, k] * gain[i]
+    return gain.copy(), delivered

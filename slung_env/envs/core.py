@@ -240,6 +240,7 @@ class SlungLoadCore:
         self._noise = scenario.disturbances.noise.active
 
         self._u_hover = params.hover_thrusts_w()
+        self._thrust_gain: np.ndarray | None = None  # base controller's, for the inner loop
         if action_mode == "thrust":
             self.controller: Controller | None = None
             self._scale = self.thrust_scale_n
@@ -315,6 +316,7 @@ class SlungLoadCore:
         info entries or None), called once per step at the current time and state."""
         check(callable(command), "command", "a callable", command)
         self._base_command = command
+        self._thrust_gain = None
 
     def set_command_rate(self, rule: Any) -> None:
         """Replace the thrust-rate feed-forward sent with the command:
@@ -408,6 +410,7 @@ class SlungLoadCore:
 
     def _residual_command(self) -> tuple[np.ndarray, np.ndarray | None, dict[str, Any] | None]:
         out = self.controller.compute(self.time_s, self.measured, self.reference)
+        self._thrust_gain = getattr(out, "thrust_gain", None)  # at-dea-robust's, as the runner
         extra = {"base_thrust_w": np.array(out.thrust_w, dtype=float), "base_ok": bool(out.ok)}
         if not out.ok:
             extra["base_message"] = out.message
@@ -451,7 +454,8 @@ class SlungLoadCore:
             if res.reward_terms:
                 hook_terms.update(res.reward_terms)
 
-        state = self.sim.step(u, rate)
+        gain = self._thrust_gain
+        state = self.sim.step(u, rate) if gain is None else self.sim.step(u, rate, gain)
         self._steps += 1
         self.state = state
         self.measured = measured = self.sim.measured_state(state) if self._noise else state

@@ -69,6 +69,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from slung_env.arrays import float_array, same_values
 from slung_env.model.params import SystemParams
 from slung_env.safety.constraints import ConstraintGroup, PayloadConstraints
 from slung_env.safety.projection_config import (
@@ -165,9 +166,15 @@ class SafetyProjector:
                  self._s_lo, self._inf, False, self._g, self._hl, self._hu, self._c)
         self._backend = backend_cls(self._p, self._c, self._g, self._hl, self._hu, cfg)
         self._p_dirty = False
+        # Actuator rows are built once, here; set_thrust_cap_scale rescales the cap rows.
+        self._cap_rows = tuple(np.array([r for r, n in enumerate(self.names)
+                                         if n.startswith(f"uav{i}/thrust_max")]) for i in range(2))
+        self._b_cap = tuple(self._b[rows].copy() for rows in self._cap_rows)
+        self._cap_scale = (1.0, 1.0)
         # Run every kernel once now (numba loads/compiles on first call, ~0.1-2 s), so that
         # the first control cycle is as fast as the others.
         hover = params.hover_thrusts_w()
+        same_values(self._h_default, self._h_default)  # first used when the tuner moves H
         self.project((params.hover_cable_dirs, np.zeros((2, 3))), hover)
         self.project((params.hover_cable_dirs, np.zeros((2, 3))),
                      hover + np.array([[30.0, 0.0, 0.0], [0.0, 0.0, 30.0]]))
@@ -246,6 +253,27 @@ class SafetyProjector:
     def upsilon(info: ProjectionInfo) -> np.ndarray:
         """(6, 6) constraint-activity matrix ``A^T diag(mu) A`` of one projection (SPEC 7)."""
         return info.a_ineq.T @ (info.duals[:, None] * info.a_ineq)
+
+    @property
+    def thrust_cap_scale(self) -> tuple[float, float]:
+        """Per-UAV factor on the configured thrust cap currently in force (1 = as configured)."""
+        return self._cap_scale
+
+    def set_thrust_cap_scale(self, scale: Any) -> None:
+        """Cap UAV i's thrust at ``scale[i]`` (in (0, 1]) times the configured cap from the next
+        cycle, for a vehicle that delivers only part of its rated thrust. The cap facets'
+        right-hand sides scale exactly (their vertices lie on the ball |u_i| = f_max); tilt
+        and minimum-thrust rows, and the fallback chain's closed-form clip, are unchanged.
+
+        Raises:
+            ValueError: not two factors in (0, 1].
+        """
+        s = np.asarray(scale, dtype=float)
+        if s.shape != (2,) or not np.all((s > 0.0) & (s <= 1.0)):
+            raise ValueError(f"thrust cap scale must be two numbers in (0, 1]; got {scale!r}")
+        for i in range(2):
+            self._b[self._cap_rows[i]] = self._b_cap[i] * s[i]
+        self._cap_scale = (float(s[0]), float(s[1]))
 
     # --- the projection -----------------------------------------------------------
     def project(self, state: SystemState | tuple[np.ndarray, np.ndarray],
@@ -336,8 +364,8 @@ class SafetyProjector:
     def _read_inputs(self, state: Any, u_proposed: Any,
                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple[str, str]]:
         """Shape-checked float arrays (u (6,), q (2, 3), w (2, 3)) and the state field names."""
-        u = np.ascontiguousarray(u_proposed, dtype=float)
-        if u.shape not in ((2, 3), (6,)):
+        u = float_array(u_proposed)
+        if u.shape != (2, 3) and u.shape != (6,):
             raise ValueError(f"u_proposed must have shape (2, 3) or (6,); got {u.shape}")
         u = u.reshape(6)
         if isinstance(state, SystemState):
@@ -350,11 +378,12 @@ class SafetyProjector:
                 raise ValueError("state must be a SystemState or a tuple (q (2, 3), w (2, 3)); "
                                  f"got {type(state).__name__}") from None
             names = ("state.cable_dir (q)", "state.cable_omega_w (w)")
-        q_raw = np.ascontiguousarray(q_raw, dtype=float)
-        w_raw = np.ascontiguousarray(w_raw, dtype=float)
-        for arr, name in zip((q_raw, w_raw), names, strict=True):
-            if arr.shape != (2, 3):
-                raise ValueError(f"{name} must have shape (2, 3); got {arr.shape}")
+        q_raw = float_array(q_raw)
+        w_raw = float_array(w_raw)
+        if q_raw.shape != (2, 3) or w_raw.shape != (2, 3):
+            for arr, name in zip((q_raw, w_raw), names, strict=True):
+                if arr.shape != (2, 3):
+                    raise ValueError(f"{name} must have shape (2, 3); got {arr.shape}")
         return u, q_raw, w_raw, names
 
     def _prepare(self, u: np.ndarray, q_raw: np.ndarray, w_raw: np.ndarray,
@@ -391,10 +420,10 @@ class SafetyProjector:
         """The validated H if the cost must change this cycle, else None."""
         if h is None:
             return None if self._h_last is self._h_default else self._h_default
-        h = np.asarray(h, dtype=float)
+        h = float_array(h)
         if h.shape != (6, 6):
             raise ValueError(f"H must have shape (6, 6); got {h.shape}")
-        if np.array_equal(h, self._h_last):
+        if same_values(h, self._h_last):
             return None
         if not np.isfinite(h).all():
             raise ValueError("H must be finite")
@@ -475,11 +504,8 @@ class SafetyProjector:
     def _report(self, ev: _Eval, status: ProjectionStatus, solved: bool,
                 fallback: str | None, solver_status: str, iters: int, solve_time: float,
                 message: str) -> tuple[np.ndarray, ProjectionInfo]:
-        info = ProjectionInfo(
-            status=status, solved=solved, fallback=fallback, solver_status=solver_status,
-            backend=self.config.backend, iterations=iters, solve_time_s=solve_time,
-            active=ev.active, active_names=tuple(compress(self.names, ev.active.tolist())),
-            duals=ev.mu, slack_n=ev.slack, correction_norm=ev.corr,
-            hard_violation_n=ev.viol_all, constraint_values_n=ev.g, a_ineq=self._a.copy(),
-            b_ineq=self._b.copy(), message=message)
+        info = ProjectionInfo(  # positional, in field order (keywords cost ~1 us per cycle)
+            status, solved, fallback, solver_status, self.config.backend, iters, solve_time,
+            ev.active, tuple(compress(self.names, ev.active.tolist())), ev.mu, ev.slack,
+            ev.corr, ev.viol_all, ev.g, self._a.copy(), self._b.copy(), message)
         return ev.u.reshape(2, 3), info
