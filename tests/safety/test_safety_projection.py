@@ -164,7 +164,9 @@ def test_projection_is_the_qp_optimum(backend, data):
     slack = np.asarray(info.slack_n)
     assert (ah @ u.ravel() - bh).max() <= 1e-6
     assert (as_ @ u.ravel() - bs - slack).max() <= 1e-6 and slack.min() >= -1e-9
-    oracle_beaten = j < j_ref - 1e-6 * (1.0 + abs(j_ref))
+    # 1e-9 relative: the objective reaches ~2e4 when a soft row needs several N of slack
+    # (rho = 1000), and an oracle slack of 5e-3 N too many then costs only 6e-7 of it.
+    oracle_beaten = j < j_ref - 1e-9 * (1.0 + abs(j_ref))
     event(f"oracle {'beaten by a feasible point (skipped)' if oracle_beaten else 'optimal'}")
     assume(not oracle_beaten)
     np.testing.assert_allclose(u.ravel(), u_ref, atol=1e-4)
