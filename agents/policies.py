@@ -14,6 +14,7 @@ env does (``u_hover + scale a`` or, in residual mode, ``u_base + scale a``). Spe
 | ``ppo-shield:PATH`` | ... forced off |
 | ``marl:PATH`` | one shared per-vehicle policy (PettingZoo env, mirrored observations) |
 | ``marl+shield:PATH``, ``marl-shield:PATH`` | shield forced on / off |
+| ``rllib:DIR`` | an exported RLlib policy (``agents.rllib.export``; numpy only) |
 
 A ``PATH`` without a directory and without ``.zip`` that is not a file here names a policy
 shipped with the package (``agents/pretrained``, ``slung_env.resources.pretrained_dir``):
@@ -64,6 +65,8 @@ POLICY_KINDS = ("ppo", "marl")
 _MIRROR_ACTION = np.array([-1.0, 1.0, 1.0])
 #: Accepted spec prefixes: a kind, optionally forcing the shield on (+) or off (-).
 POLICY_HEADS = tuple(k + s for k in POLICY_KINDS for s in ("", "+shield", "-shield"))
+#: Exported RLlib policies (``agents.rllib.export``): ``rllib:DIR`` (+shield / -shield too).
+RLLIB_HEADS = tuple("rllib" + s for s in ("", "+shield", "-shield"))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -309,7 +312,7 @@ def load_policy(path: str | Path, kind: str | None = None) -> tuple[Any, Trainin
 
 def is_policy_spec(spec: str) -> bool:
     """True for ``"ppo:..."``, ``"ppo+shield:..."``, ``"marl:..."`` etc."""
-    return ":" in spec and spec.split(":", 1)[0] in POLICY_HEADS
+    return ":" in spec and spec.split(":", 1)[0] in POLICY_HEADS + RLLIB_HEADS
 
 
 def make_policy_controller(spec: str, params: SystemParams | None = None) -> PolicyController:
@@ -328,9 +331,15 @@ def make_policy_controller(spec: str, params: SystemParams | None = None) -> Pol
     for suffix, value in (("+shield", True), ("-shield", False)):
         if head.endswith(suffix):
             kind, shield = head[: -len(suffix)], value
+    if kind == "rllib":
+        from agents.rllib.export import load_exported
+        policy, rllib_cfg = load_exported(path)
+        return PolicyController(policy, rllib_cfg.policy_config(),
+                                "marl" if rllib_cfg.multi_agent else "ppo", None, params,
+                                shield, name=head)
     if kind not in POLICY_KINDS:
         raise ValueError(f"unknown policy kind {kind!r} in {spec!r}; use one of "
-                         f"{list(POLICY_HEADS)}")
+                         f"{list(POLICY_HEADS + RLLIB_HEADS)}")
     model, cfg, normalizer = load_policy(path, kind)
     return PolicyController(model, cfg, kind, normalizer, params, shield, name=head)
 
