@@ -5,8 +5,8 @@
 Fails (non-zero exit, AssertionError naming the step) unless, from the installed package
 alone: every scenario makes a ``SlungLoad-v0`` env that steps, a shielded single-agent and
 parallel env step, every registered controller evaluates, AT-DEA holds hover for a few
-seconds, and the shipped ``ppo:`` and ``marl:`` policies load and fly. Each step prints one
-line with its wall time.
+seconds, and the shipped ``ppo:``, ``marl:`` and ``rllib:`` policies load and fly. Each step
+prints one line with its wall time.
 """
 
 from __future__ import annotations
@@ -92,7 +92,7 @@ t0 = time.perf_counter()
 from agents.policies import evaluate_any, shipped_policies  # noqa: E402
 
 assert {"ppo_shielded_hover", "marl_hover"} <= set(shipped_policies()), shipped_policies()
-for spec in ("ppo:ppo_shielded_hover", "marl:marl_hover"):
+for spec in ("ppo:ppo_shielded_hover", "marl:marl_hover", "rllib:rllib_marl_hover"):
     s, _ = evaluate_any(spec, "hover", seed=0)
     assert s["terminated"] is None and s["cycles"] == 4000, (spec, s["terminated"])
     assert max(s["rmse_m"].values()) < 0.5, (spec, s["rmse_m"])

@@ -44,7 +44,8 @@ Comparison mode (one table for all entries x scenarios x seeds):
 (``python scripts/evaluate.py`` takes the same arguments.)
 
 Controllers: see ``slung_env.control.registry``, or saved policies (``ppo:PATH``,
-``ppo+shield:PATH``, ``ppo-shield:PATH``, ``marl:PATH``, see ``agents.policies``); a PATH
+``ppo+shield:PATH``, ``ppo-shield:PATH``, ``marl:PATH``, ``rllib:DIR``, see
+``agents.policies``); a PATH
 that is a bare name (``ppo:ppo_shielded_hover``, ``marl:marl_hover``) is a policy shipped
 with the package. Comparison entries may be labelled ``LABEL=SPEC``. Scenarios:
 configs/scenarios/*.yaml (comparison default: all). The comparison writes
@@ -163,7 +164,8 @@ def evaluate_main(argv: Sequence[str] | None = None, command_name: str = "slung-
     mode = ap.add_mutually_exclusive_group(required=True)
     mode.add_argument("--controller",
                       help=", ".join(CONTROLLER_NAMES) + ", or a saved policy: ppo:PATH, "
-                      "ppo+shield:PATH, ppo-shield:PATH (without the shield), marl:PATH")
+                      "ppo+shield:PATH, ppo-shield:PATH (without the shield), marl:PATH, "
+                      "rllib:DIR (an exported RLlib policy)")
     mode.add_argument("--compare", nargs="+", metavar="[LABEL=]SPEC",
                       help="comparison mode: controllers / policy specs to compare")
     one = ap.add_argument_group("one run (--controller)")

@@ -250,7 +250,8 @@ def train(cfg: RLlibConfig, out_dir: str | Path, *, resume: str | Path | None = 
             log.write(json.dumps(row) + "\n")
             log.flush()
             board.log("train", row, steps)
-            ret = row["episode_return_mean"]
+            ret = row["episode_return_mean"]  # None / nan: no episode ended this iteration
+            ret = None if ret is None or not np.isfinite(ret) else ret
             say(f"iter {row['iteration']:4d}  {steps:>9,} env steps  {train_time:7.0f} s  "
                 f"return {'-' if ret is None else f'{ret:8.2f}'}  "
                 f"{row.get('env_steps_per_s', 0):6.0f} steps/s")

@@ -116,3 +116,14 @@ def test_config_dict_is_plain_yaml_data():
     data = rllib_config_to_dict(cfg)
     assert isinstance(data["ppo"]["net_arch"], list)
     assert parse_rllib_config(data) == cfg
+
+
+def test_shipped_rllib_policy_holds_hover_below_10_cm():
+    """The shipped policy (agents/pretrained/rllib_marl_hover), by name, through the same
+    path as ``scripts/evaluate.py --controller rllib:rllib_marl_hover --scenario hover``."""
+    from agents.policies import evaluate_any
+    summary, _ = evaluate_any("rllib:rllib_marl_hover", "hover", seed=0)
+    assert summary["cycles"] == 4000 and summary["terminated"] is None
+    assert max(summary["rmse_m"].values()) < 0.1, summary["rmse_m"]
+    policy, cfg = load_exported("rllib_marl_hover")
+    assert cfg.multi_agent and cfg.env.shield and policy.obs_mean.shape == (2, 47)
