@@ -24,7 +24,7 @@ machine, `ray start --address=HEAD:6379` on the others; README "Scaling out").
 Writes OUT/policy (the exported actor: evaluate with
 `python scripts/evaluate.py --controller rllib:OUT/policy --scenario hover`),
 OUT/best_policy, OUT/checkpoints/, OUT/curve.json, OUT/progress.jsonl (one line per
-iteration, with sampling throughput) and OUT/tb (`tensorboard --logdir OUT/tb`).
+iteration, with env steps/s) and OUT/tb (`tensorboard --logdir OUT/tb`).
 """
 
 

@@ -97,17 +97,13 @@ def iteration_row(result: dict[str, Any], cfg: RLlibConfig) -> dict[str, Any]:
         "iter_time_s": float(result.get("time_this_iter_s", 0.0)),
         "episode_return_mean": er.get("episode_return_mean"),
         "episode_len_mean": er.get("episode_len_mean"),
-        "sample_time_s": _get(result, "env_runners", "sample"),
         "policy_loss": learner.get("policy_loss"),
         "vf_loss": learner.get("vf_loss"),
         "mean_kl": learner.get("mean_kl_loss"),
         "entropy": learner.get("entropy"),
     }
-    timers = result.get("timers", {})
-    sample_s = timers.get("env_runner_sampling_timer")
-    row["sample_time_s"] = float(sample_s) if sample_s is not None else None
-    if row["sample_time_s"]:
-        row["sampling_env_steps_per_s"] = row["iter_env_steps"] / row["sample_time_s"]
+    # Throughput from this iteration's wall time (sampling and learning): RLlib's own
+    # timers (result["timers"]) are smoothed over iterations, not per iteration.
     if row["iter_time_s"] > 0:
         row["env_steps_per_s"] = row["iter_env_steps"] / row["iter_time_s"]
     return {k: (float(v) if isinstance(v, np.floating) else v) for k, v in row.items()}
@@ -245,8 +241,8 @@ def train(cfg: RLlibConfig, out_dir: str | Path, *, resume: str | Path | None = 
             row = iteration_row(result, cfg)
             steps = row["env_steps"]
             row["train_wall_s"] = round(train_time, 2)
-            if iters > 1 and row.get("sampling_env_steps_per_s"):
-                rates.append(row["sampling_env_steps_per_s"])  # the first one warms up
+            if iters > 1 and row.get("env_steps_per_s"):
+                rates.append(row["env_steps_per_s"])  # the first iteration warms up
             log.write(json.dumps(row) + "\n")
             log.flush()
             board.log("train", row, steps)
@@ -271,7 +267,7 @@ def train(cfg: RLlibConfig, out_dir: str | Path, *, resume: str | Path | None = 
     board.close()
     summary = {"algo": cfg.algo, "env_steps": steps, "train_wall_s": round(train_time, 1),
                "build_s": round(build_s, 1), "final": curve[-1] if curve else None,
-               "sampling_env_steps_per_s_median": float(np.median(rates)) if rates else None,
+               "env_steps_per_s_median": float(np.median(rates)) if rates else None,
                "num_env_runners": t.num_env_runners,
                "num_envs_per_env_runner": t.num_envs_per_env_runner,
                "best_rmse_max_axis_m": None if not np.isfinite(best) else best,

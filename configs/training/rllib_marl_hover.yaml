@@ -57,5 +57,6 @@ notes: |
   z stalled at 0.15-0.19 m from 0.8M to 1.2M (the policy settles ~0.25 m above the target
   after ~8 s, beyond the 5 s training episodes), x crept to 0.13 m after 1.4M. The SB3 MARL
   run (marl_hover.yaml) got < 0.1 m at 0.7M env steps in 590 s on 2026-12-13 and kept it.
-  Sampling: median 672 env steps/s over the run's iterations (agents/pretrained/
-  rllib_marl_hover/summary.json has the whole curve).
+  Throughput: median 601 env steps/s (quartiles 472 / 812) of iteration wall time,
+  sampling and learning, as the load changed (agents/pretrained/rllib_marl_hover/
+  summary.json has the whole curve).

@@ -12,7 +12,9 @@ from agents.config import (
 )
 from slung_env.resources import config_dir
 
-CONFIGS = sorted(config_dir("training").glob("*.yaml"))
+# rllib_*.yaml are RLlib configs, parsed by agents.rllib.config (tests/agents/test_rllib_config.py)
+CONFIGS = sorted(p for p in config_dir("training").glob("*.yaml")
+                 if not p.name.startswith("rllib_"))
 
 
 def test_defaults_parse():
