@@ -5,8 +5,21 @@ receives (after the shield, if any), per step
 
 - thrust magnitude |u_i| outside [thrust_min_n, thrust_max_n] (``params.limits``),
 - commanded tilt angle(u_i, e3) above ``tilt_max_deg``,
-- a model tension T_i(u) < 0 (the payload-layer model's tension for this command at the
-  measured state: the cable would have to push).
+- a model tension T_i(u) < 0 (``tension``: the cable would have to push) or > ``tension_max_n``
+  (``tension_max``), the payload-layer model's tension for this command at the measured state.
+
+"The measured state" is the state the shield projects for (the hook's ``state``), read the
+way the shield reads it (``slung_env.safety.qp_kernels.sanitize_state``): q_i normalised and
+the part of w_i along q_i dropped. The model's tension map (SPEC 2) is defined for
+w_i . q_i = 0 (SPEC 1); sensor noise on w has a component along q_i that no cable state has,
+and evaluating the map there adds m_j L_j (w_j . q_j)^2 to the other cable's tension scalar.
+Counting on the raw noisy w flagged commands the shield had put exactly on its T_i >= 0 row
+as "T_i < 0" by 1e-6 .. 1e-4 N (docs/agents.md, "Hard-limit count").
+
+These are the limits the applied command can be held to: the true state and the true
+(randomised) parameters are unknown to the shield, so a violation there measures the
+estimator and the model mismatch, not the command; the physical outcome of those is what
+the simulator reports (slack events, termination reasons).
 
 ``HardLimitMonitor`` is a command hook installed *after* the shield's, so it sees the applied
 command; it never changes it. Each step's ``info["hard_limit"]`` holds the per-kind flags.
@@ -32,6 +45,7 @@ from slung_env.model.kernels import (
     thrust_and_tilt,
 )
 from slung_env.model.payload_dynamics import PayloadLayerModel
+from slung_env.safety.qp_kernels import sanitize_state
 from slung_env.sim.state import SystemState
 
 if TYPE_CHECKING:
@@ -40,10 +54,10 @@ if TYPE_CHECKING:
 __all__ = ["HARD_LIMIT_KINDS", "HardLimitMonitor", "install_monitor", "artefact_paths",
            "TOLERANCE", "SlimInfo", "slim_info", "make_env", "make_vec_env"]
 
-HARD_LIMIT_KINDS = ("thrust", "tilt", "tension")
+HARD_LIMIT_KINDS = ("thrust", "tilt", "tension", "tension_max")
 #: Numerical slack allowed before a step counts (N for thrust/tension, deg for tilt): the
 #: QP solves to ~1e-8 relative accuracy.
-TOLERANCE = {"thrust": 1e-6, "tilt": 1e-6, "tension": 1e-6}
+TOLERANCE = {"thrust": 1e-6, "tilt": 1e-6, "tension": 1e-6, "tension_max": 1e-6}
 
 
 class HardLimitMonitor:
@@ -60,20 +74,26 @@ class HardLimitMonitor:
         self.thrust_max_n = float(lim.thrust_max_n)
         self.tilt_max_deg = float(lim.tilt_max_deg)
         model = PayloadLayerModel(p)
-        # m_1, m_2, m_L, L_1, L_2, g, thrust min/max, tilt max
+        self.tension_max_n = float(lim.tension_max_n)
+        # m_1, m_2, m_L, L_1, L_2, g, thrust min/max, tilt max, tension max
         self._consts = np.array([*model.m_uav, model.m_payload, *model.length, model.g,
-                                 self.thrust_min_n, self.thrust_max_n, self.tilt_max_deg])
-        self._out = np.zeros(3)
+                                 self.thrust_min_n, self.thrust_max_n, self.tilt_max_deg,
+                                 self.tension_max_n])
+        self._out = np.zeros(len(HARD_LIMIT_KINDS))
+        self._q = np.empty((2, 3))
+        self._w = np.empty((2, 3))
         self.counts = dict.fromkeys(HARD_LIMIT_KINDS, 0)
         self.steps = 0
 
     def check(self, state: SystemState, thrust_w: np.ndarray) -> dict[str, float]:
-        """Violation magnitudes (0 when satisfied) of the command ``thrust_w`` (2, 3) N."""
+        """Violation magnitudes (0 when satisfied) of the command ``thrust_w`` (2, 3) N at
+        ``state`` (N for thrust and tension, deg for tilt), per ``HARD_LIMIT_KINDS``."""
         out = self._out
-        _violations(np.asarray(thrust_w, dtype=np.float64).reshape(2, 3),
-                    np.asarray(state.cable_dir, dtype=np.float64),
-                    np.asarray(state.cable_omega_w, dtype=np.float64), self._consts, out)
-        return {"thrust": float(out[0]), "tilt": float(out[1]), "tension": float(out[2])}
+        _violations(np.ascontiguousarray(thrust_w, dtype=np.float64).reshape(2, 3),
+                    np.ascontiguousarray(state.cable_dir, dtype=np.float64),
+                    np.ascontiguousarray(state.cable_omega_w, dtype=np.float64),
+                    self._consts, self._q, self._w, out)
+        return {k: float(out[j]) for j, k in enumerate(HARD_LIMIT_KINDS)}
 
     def __call__(self, state: SystemState, thrust_w: np.ndarray) -> HookResult:
         v = self.check(state, thrust_w)
@@ -87,9 +107,9 @@ class HardLimitMonitor:
 
 
 @njit(cache=True)
-def _violations(u, q, w, c, out):  # pragma: no cover - numba
-    """Thrust, tilt and model-tension violations, from the compiled model
-    (``slung_env.model.kernels``)."""
+def _violations(u, q_raw, w_raw, c, q, w, out):  # pragma: no cover - numba
+    """Thrust, tilt and model-tension violations (out (4,)) from the compiled model
+    (``slung_env.model.kernels``), at the state as the shield reads it (q, w: scratch)."""
     m, length = c[0:2], c[3:5]
     v_thr = 0.0
     v_tilt = 0.0
@@ -97,12 +117,18 @@ def _violations(u, q, w, c, out):  # pragma: no cover - numba
         mag, tilt = thrust_and_tilt(u[i])
         v_thr = max(v_thr, band_violation(mag, c[6], c[7]))
         v_tilt = max(v_tilt, band_violation(tilt, -math.inf, c[8]))
-    mu = tension_scalars(q, w, u, m, length)
-    tension = model_tensions(q, mu, specific_cable_force(q, mu, m, c[2]), m)
     out[0] = v_thr
     out[1] = v_tilt
+    if sanitize_state(u.ravel(), q_raw, w_raw, q, w) != 0:  # non-finite or zero q: no model
+        out[2] = math.inf
+        out[3] = math.inf
+        return
+    mu = tension_scalars(q, w, u, m, length)
+    tension = model_tensions(q, mu, specific_cable_force(q, mu, m, c[2]), m)
     out[2] = max(band_violation(tension[0], 0.0, math.inf),
                  band_violation(tension[1], 0.0, math.inf))
+    out[3] = max(band_violation(tension[0], -math.inf, c[9]),
+                 band_violation(tension[1], -math.inf, c[9]))
 
 
 def install_monitor(env: Any) -> HardLimitMonitor:

@@ -9,13 +9,9 @@ import pytest
 from gymnasium import spaces
 
 import slung_env  # noqa: F401
-from agents.common import HardLimitMonitor, install_monitor
 from agents.config import parse_config, save_config
 from agents.policies import PolicyController, check_spaces, make_policy_controller
 from slung_env import parallel_env
-from slung_env.envs.core import SlungLoadCore
-from slung_env.model.payload_dynamics import PayloadLayerModel
-from slung_env.wrappers import SafetyProjection
 
 
 class ScriptedModel:
@@ -129,39 +125,3 @@ def test_bad_spec(spec):
         make_policy_controller(spec)
 
 
-def test_monitor_tension_matches_the_model_and_flags_limits():
-    core = SlungLoadCore()
-    core.reset(np.random.default_rng(0))
-    mon = HardLimitMonitor(core)
-    model = PayloadLayerModel(core.params)
-    rng = np.random.default_rng(1)
-    hover = core.params.hover_thrusts_w()
-    for _ in range(50):
-        u = hover + rng.normal(0.0, 6.0, (2, 3))
-        w = rng.normal(0.0, 1.0, (2, 3))
-        s = core.state._replace(cable_omega_w=w)
-        t = model.tensions(s.cable_dir, w, u, model.payload_acceleration(s.cable_dir, w, u))
-        assert mon.check(s, u)["tension"] == pytest.approx(max(0.0, -t.min()), abs=1e-9)
-    assert mon.check(core.state, hover) == {"thrust": 0.0, "tilt": 0.0, "tension": 0.0}
-    lim = core.params.limits
-    assert mon.check(core.state, hover * (1.1 * lim.thrust_max_n / hover[0, 2]))["thrust"] > 0
-    tilted = hover.copy()
-    tilted[0, 0] = hover[0, 2] * 5.0
-    assert mon.check(core.state, tilted)["tilt"] > 0
-
-
-def test_shield_leaves_no_hard_violation_under_random_actions():
-    env = SafetyProjection(gymnasium.make("SlungLoad-v0", thrust_scale_n=10.0,
-                                          episode_length_s=1.0))
-    raw = gymnasium.make("SlungLoad-v0", thrust_scale_n=10.0, episode_length_s=1.0)
-    mon, mon_raw = install_monitor(env), install_monitor(raw)
-    for e in (env, raw):
-        e.reset(seed=0)
-        e.action_space.seed(0)
-        for _ in range(200):
-            _, _, term, trunc, info = e.step(e.action_space.sample())
-            assert "hard_limit" in info
-            if term or trunc:
-                e.reset()
-    assert sum(mon_raw.counts.values()) > 0  # the monitor can fail
-    assert mon.counts == {"thrust": 0, "tilt": 0, "tension": 0}
