@@ -1,0 +1,109 @@
+"""Training-distribution tracking error of residual PPO checkpoints vs AT-DEA alone.
+
+    python scripts/residual_track_curve.py --config configs/training/residual_track.yaml \
+        --run runs/residual_track [--episodes 8] [--seed0 1000] [--json OUT]
+
+Every checkpoint ``RUN/checkpoints/model_<n>_steps.zip`` (and ``RUN/model.zip``) flies the
+same ``--episodes`` episodes of the training env (``cfg.env``: random tracking references
+and domain randomisation, shielded; env seeds ``seed0 .. seed0 + episodes - 1``, never a
+scripted scenario) with its deterministic action; "at-dea" is the same env with a zero
+residual. Reported per policy: the RMS of the true payload position error over all steps
+of all episodes (m, ``info["position_error_m"]``), the per-episode RMS, and crashes.
+The wall time of a checkpoint is its file's modification time minus the run's start
+(``RUN/config.yaml``'s modification time).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+from pathlib import Path
+
+import gymnasium
+import numpy as np
+
+import slung_env  # noqa: F401  (registers the envs)
+from agents.config import load_config
+from agents.policies import ObsNormalizer
+from slung_env.wrappers import SafetyProjection
+
+
+def fly(cfg, policy, episodes: int, seed0: int) -> dict:
+    """RMS position error (m) of ``policy(obs) -> action`` (None: zero action) on the env."""
+    env = gymnasium.make(cfg.env.env_id, **cfg.env.env_kwargs())
+    if cfg.env.shield:
+        env = SafetyProjection(env)
+    sq, per_ep, crashes = [], [], 0
+    for k in range(episodes):
+        obs, _ = env.reset(seed=seed0 + k)
+        errs, done = [], False
+        while not done:
+            a = np.zeros(env.action_space.shape, np.float32) if policy is None else policy(obs)
+            obs, _, term, trunc, info = env.step(a)
+            errs.append(info["position_error_m"])
+            done = term or trunc
+        crashes += int(term)
+        e = np.square(errs)
+        sq.append(e)
+        per_ep.append(round(float(np.sqrt(e.mean())), 4))
+    env.close()
+    return {"rmse_m": round(float(np.sqrt(np.concatenate(sq).mean())), 4),
+            "episode_rmse_m": per_ep, "crashes": crashes}
+
+
+def load(path: Path, vecnorm: Path | None):
+    import torch
+    from stable_baselines3 import PPO
+    torch.set_num_threads(1)  # one small MLP per step: more threads only contend
+    model = PPO.load(path, device="cpu")
+    norm = None
+    if vecnorm is not None and vecnorm.is_file():
+        import pickle
+        with open(vecnorm, "rb") as f:
+            norm = ObsNormalizer.from_vecnormalize(pickle.load(f))
+    def policy(obs):
+        o = norm(obs) if norm is not None else obs
+        return model.predict(o, deterministic=True)[0]
+    return policy
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--config", type=Path, required=True)
+    ap.add_argument("--run", type=Path, required=True)
+    ap.add_argument("--episodes", type=int, default=8)
+    ap.add_argument("--seed0", type=int, default=1000)
+    ap.add_argument("--json", type=Path, default=None)
+    ap.add_argument("--skip-base", action="store_true", help="do not fly AT-DEA alone")
+    ap.add_argument("--steps", type=int, nargs="*", default=None,
+                    help="only these checkpoints (timesteps); default: all")
+    args = ap.parse_args()
+    cfg = load_config(args.config)
+    t0 = (args.run / "config.yaml").stat().st_mtime
+    rows = []
+    if not args.skip_base:
+        r = fly(cfg, None, args.episodes, args.seed0)
+        rows.append({"policy": "at-dea", "timesteps": 0, "wall_s": 0.0, **r})
+        print(json.dumps(rows[-1]), flush=True)
+    ckpts = []
+    for p in (args.run / "checkpoints").glob("model_*_steps.zip"):
+        n = int(re.search(r"model_(\d+)_steps", p.name).group(1))
+        ckpts.append((n, p, p.with_name(f"model_vecnormalize_{n}_steps.pkl")))
+    final = args.run / "model.zip"
+    if final.is_file():
+        summ = json.loads((args.run / "model_summary.json").read_text())
+        ckpts.append((summ["timesteps"], final, args.run / "model_vecnormalize.pkl"))
+    if args.steps is not None:
+        ckpts = [c for c in ckpts if c[0] in args.steps]
+    for n, p, vn in sorted(ckpts, key=lambda c: c[0]):
+        r = fly(cfg, load(p, vn), args.episodes, args.seed0)
+        rows.append({"policy": p.name, "timesteps": n,
+                     "wall_s": round(p.stat().st_mtime - t0, 1), **r})
+        print(json.dumps(rows[-1]), flush=True)
+    if args.json:
+        args.json.write_text(json.dumps(rows, indent=1))
+
+
+if __name__ == "__main__":
+    main()
