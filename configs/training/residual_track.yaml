@@ -32,7 +32,9 @@ train:
 notes: |
   STATUS: the bar of issue 11 is NOT met: on the training distribution every checkpoint of
   residual PPO is worse than AT-DEA alone, and held-out it is worse too (table in
-  docs/agents.md, "residual_track"). The shipped agents/pretrained/residual_track.zip is the
+  docs/agents.md, "residual_track"): over gust, gust-heavy, heavy, rotor-loss and
+  cable-mismatch (seeds 0-2) mean RMSE 0.0436 m vs AT-DEA 0.0389 m (+12.0 %; bar -15 %),
+  staircase 0.0054 vs 0.0028 m (+93 %), figure8 0.0172 vs 0.0091 m (+90 %; bar +10 %). The shipped agents/pretrained/residual_track.zip is the
   200k-step checkpoint of the 1.2M-step run below, the best of that run on the training
   distribution (chosen there, never on configs/scenarios); total_timesteps 196608 (48
   updates) reproduces its parameters (its observation statistics also saw the start of

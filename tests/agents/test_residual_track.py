@@ -1,0 +1,41 @@
+"""The shipped residual_track policy: residual PPO on AT-DEA."""
+
+import json
+
+import numpy as np
+
+from agents.policies import make_policy_controller
+from slung_env.control.registry import make_controller
+from slung_env.envs.core import SlungLoadCore
+from slung_env.model.params import SystemParams
+from slung_env.resources import pretrained_file
+from slung_env.scenarios.references import HoverReference
+
+
+def test_shipped_residual_track_is_residual_on_at_dea():
+    ctrl = make_policy_controller("ppo-shield:residual_track")
+    env = ctrl.config.env
+    assert (env.env_id, env.action_mode, env.base_controller) == ("SlungLoad-v1", "residual",
+                                                                  "at-dea")
+    assert ctrl.config.env.shield  # trained shielded; "ppo-shield:" only forces it off here
+    summary = json.loads(pretrained_file("residual_track_summary.json").read_text())
+    assert summary["run"]["hard_limit_counts"]["any"] == 0
+    assert summary["curve"][0]["policy"] == "at-dea"
+
+
+def test_residual_track_command_stays_within_its_scale_of_at_dea():
+    """Unshielded, the command is AT-DEA's plus at most residual_scale_n per component."""
+    params = SystemParams()
+    ctrl = make_policy_controller("ppo-shield:residual_track", params)
+    base = make_controller("at-dea", params)
+    ref = HoverReference()
+    core = SlungLoadCore(params=params)
+    core.reset(np.random.default_rng(0))
+    state = core.state
+    ctrl.reset(state)
+    base.reset(state)
+    u = ctrl.compute(0.0, state, ref).thrust_w
+    u_base = base.compute(0.0, state, ref).thrust_w
+    scale = ctrl.config.env.residual_scale_n
+    assert np.all(np.abs(np.asarray(u) - np.asarray(u_base)) <= scale + 1e-9)
+    assert not np.array_equal(u, u_base)  # the policy does act
