@@ -67,37 +67,38 @@ notes: "STATUS: the bar of issue 11 is NOT met: on the training distribution eve
   \ of the true payload position error over all steps\nof 8 episodes, env seeds 1000-1007,\
   \ 20 s, deterministic policy, shield on; AT-DEA = zero\nresidual in the same env;\
   \ `python scripts/residual_track_curve.py --config\nconfigs/training/residual_track.yaml\
-  \ --run runs/residual_track --episodes 8`; csv/json in\nagents/pretrained/residual_track_curve.csv\
-  \ and _summary.json). Wall = checkpoint time\nsince the start of training, on a\
-  \ machine with load 5-8 from other jobs:\n  policy      steps     wall     RMSE\
-  \     crashed (of 8)\n  AT-DEA         0        0 s    0.1922 m    1\n  residual\
-  \     200k     568 s    0.1962 m    1   (shipped)\n  residual     400k    1012 s\
-  \    0.2014 m    1\n  residual     600k    1290 s    0.2046 m    1\n  residual \
-  \    800k    1576 s    0.2067 m    1\n  residual    1000k    1873 s    0.2024 m\
-  \    1\n  residual    1.2M     2239 s    0.2064 m    1\nPer episode the error grew\
-  \ by -0.1 .. +7 % at 200k and +4 .. +20 % at 1.2M (no episode\nimproved by more\
-  \ than 0.1 %): the residual does not learn a correction; it drifts away from AT-DEA\
-  \ while the PPO return rises through 480k steps and\nthen falls (ep_rew_mean 3 at\
-  \ 122k, 288 at 479k, -280 at 1.19M; its size is set by the\nepisode lengths, i.e.\
-  \ the alive bonus, and the first episodes' crashes, not by the\ntracking error).\
-  \ The training distribution is hard for AT-DEA itself (0.10-0.29 m per\nepisode:\
-  \ initial offsets up to 0.3 m per axis, random references, full noise range, one\n\
-  of the 8 episodes crashes with or without the residual).\n\nSafety: 1,200,128 shielded\
-  \ steps, 0 hard-limit violations of the applied command (the\nmonitor of agents/common.py\
-  \ as fixed in this branch: thrust, tilt, model tension < 0 and\n> T_max at the measured\
-  \ state read as the shield reads it), 0 shield fallbacks, 6,981\ncorrections (0.58\
-  \ %). The 303k-step pilot (same config) ran with the old monitor and\ncounted 6\
-  \ \"tension < 0\" steps: the sensor-noise artefact explained in docs/agents.md.\n\
-  \nTried: one 303k-step pilot (same config; ep_rew_mean rose -632 -> 182, not evaluated\
-  \ on\nthe curve before the long run because of the deadline) and the 1.2M-step run.\
-  \ Not tried\n(no time): reward = tracking only (the swing term, 1 per rad summed\
-  \ over both cables,\ncompetes with position error), a smaller residual_scale_n (1.5\
-  \ N here; residual_gust\nused 0.5 N with the same null result), observations that\
-  \ reveal the disturbance\n(tension error against the model, accelerometer, AT-DEA's\
-  \ integrators), a policy with\nmemory, a lower learning rate / target_kl (the pilot's\
-  \ approx_kl was 0.013-0.024 per update\nagainst target_kl 0.02). What the curve\
-  \ suggests: at lr 3e-4 the policy moves away\nfrom AT-DEA faster than the advantage\
-  \ signal (a few % of a 0.2 m error, under random\nreferences and gusts) can steer\
-  \ it; the first 200k steps are already worse, so the next\ntry should start with\
-  \ a much smaller step (lr 3e-5, target_kl 0.005) and a tracking-only\nreward, and\
-  \ check the curve at 50k steps before going long.\n"
+  \ --run runs/residual_track --episodes 8`; csv/json in\nresults/residual_track/training_curve.csv,\
+  \ agents/pretrained/residual_track_summary.json). Wall = checkpoint time\nsince\
+  \ the start of training, on a machine with load 5-8 from other jobs:\n  policy \
+  \     steps     wall     RMSE     crashed (of 8)\n  AT-DEA         0        0 s\
+  \    0.1922 m    1\n  residual     200k     568 s    0.1962 m    1   (shipped)\n\
+  \  residual     400k    1012 s    0.2014 m    1\n  residual     600k    1290 s \
+  \   0.2046 m    1\n  residual     800k    1576 s    0.2067 m    1\n  residual  \
+  \  1000k    1873 s    0.2024 m    1\n  residual    1.2M     2239 s    0.2064 m \
+  \   1\nPer episode the error grew by -0.1 .. +7 % at 200k and +4 .. +20 % at 1.2M\
+  \ (no episode\nimproved by more than 0.1 %): the residual does not learn a correction;\
+  \ it drifts away from AT-DEA while the PPO return rises through 480k steps and\n\
+  then falls (ep_rew_mean 3 at 122k, 288 at 479k, -280 at 1.19M; its size is set by\
+  \ the\nepisode lengths, i.e. the alive bonus, and the first episodes' crashes, not\
+  \ by the\ntracking error). The training distribution is hard for AT-DEA itself (0.10-0.29\
+  \ m per\nepisode: initial offsets up to 0.3 m per axis, random references, full\
+  \ noise range, one\nof the 8 episodes crashes with or without the residual).\n\n\
+  Safety: 1,200,128 shielded steps, 0 hard-limit violations of the applied command\
+  \ (the\nmonitor of agents/common.py as fixed in this branch: thrust, tilt, model\
+  \ tension < 0 and\n> T_max at the measured state read as the shield reads it), 0\
+  \ shield fallbacks, 6,981\ncorrections (0.58 %). The 303k-step pilot (same config)\
+  \ ran with the old monitor and\ncounted 6 \"tension < 0\" steps: the sensor-noise\
+  \ artefact explained in docs/agents.md.\n\nTried: one 303k-step pilot (same config;\
+  \ ep_rew_mean rose -632 -> 182, not evaluated on\nthe curve before the long run\
+  \ because of the deadline) and the 1.2M-step run. Not tried\n(no time): reward =\
+  \ tracking only (the swing term, 1 per rad summed over both cables,\ncompetes with\
+  \ position error), a smaller residual_scale_n (1.5 N here; residual_gust\nused 0.5\
+  \ N with the same null result), observations that reveal the disturbance\n(tension\
+  \ error against the model, accelerometer, AT-DEA's integrators), a policy with\n\
+  memory, a lower learning rate / target_kl (the pilot's approx_kl was 0.013-0.024\
+  \ per update\nagainst target_kl 0.02). What the curve suggests: at lr 3e-4 the policy\
+  \ moves away\nfrom AT-DEA faster than the advantage signal (a few % of a 0.2 m error,\
+  \ under random\nreferences and gusts) can steer it; the first 200k steps are already\
+  \ worse, so the next\ntry should start with a much smaller step (lr 3e-5, target_kl\
+  \ 0.005) and a tracking-only\nreward, and check the curve at 50k steps before going\
+  \ long.\n"

@@ -44,7 +44,7 @@ notes: |
   of 8 episodes, env seeds 1000-1007, 20 s, deterministic policy, shield on; AT-DEA = zero
   residual in the same env; `python scripts/residual_track_curve.py --config
   configs/training/residual_track.yaml --run runs/residual_track --episodes 8`; csv/json in
-  agents/pretrained/residual_track_curve.csv and _summary.json). Wall = checkpoint time
+  results/residual_track/training_curve.csv, agents/pretrained/residual_track_summary.json). Wall = checkpoint time
   since the start of training, on a machine with load 5-8 from other jobs:
     policy      steps     wall     RMSE     crashed (of 8)
     AT-DEA         0        0 s    0.1922 m    1
