@@ -19,14 +19,13 @@ def _cfg(vec_env):
     })
 
 
-def test_native_vec_env_matches_dummy_vec_env():
-    from agents.ppo import make_vec_env
-    native, dummy = make_vec_env(_cfg("native")), make_vec_env(_cfg("dummy"))
+def _assert_same_transitions(native, dummy, steps, action_shape, amplitude, seed):
+    """Steps both with the same random actions; returns the number of episode ends."""
     np.testing.assert_allclose(native.reset(), dummy.reset(), rtol=0, atol=1e-9)
-    rng = np.random.default_rng(0)
+    rng = np.random.default_rng(seed)
     dones = 0
-    for _ in range(220):
-        a = rng.uniform(-1, 1, (3, 6)).astype(np.float32)
+    for _ in range(steps):
+        a = rng.uniform(-amplitude, amplitude, action_shape).astype(np.float32)
         o1, r1, d1, i1 = native.step(a)
         o2, r2, d2, i2 = dummy.step(a)
         np.testing.assert_allclose(o1, o2, rtol=0, atol=1e-9)
@@ -41,6 +40,13 @@ def test_native_vec_env_matches_dummy_vec_env():
                 np.testing.assert_allclose(x["terminal_observation"],
                                            y["terminal_observation"], rtol=0, atol=1e-9)
         dones += int(d1.sum())
+    return dones
+
+
+def test_native_vec_env_matches_dummy_vec_env():
+    from agents.ppo import make_vec_env
+    native, dummy = make_vec_env(_cfg("native")), make_vec_env(_cfg("dummy"))
+    dones = _assert_same_transitions(native, dummy, 220, (3, 6), 1.0, 0)
     assert dones >= 3  # episode ends and their monitor entries were compared too
 
 
@@ -59,21 +65,5 @@ def test_native_vec_env_of_the_tracking_env_matches_dummy_vec_env():
     from agents.ppo import make_vec_env
     native, dummy = make_vec_env(_v1_cfg("native")), make_vec_env(_v1_cfg("dummy"))
     assert native.observation_space.shape == (62,) and native.action_space.shape == (12,)
-    np.testing.assert_allclose(native.reset(), dummy.reset(), rtol=0, atol=1e-9)
-    rng = np.random.default_rng(1)
-    dones = 0
-    for _ in range(130):
-        a = rng.uniform(-0.3, 0.3, (2, 12)).astype(np.float32)
-        o1, r1, d1, i1 = native.step(a)
-        o2, r2, d2, i2 = dummy.step(a)
-        np.testing.assert_allclose(o1, o2, rtol=0, atol=1e-9)
-        np.testing.assert_allclose(r1, r2, rtol=0, atol=1e-9)
-        assert np.array_equal(d1, d2)
-        for x, y in zip(i1, i2, strict=True):
-            assert x.keys() == y.keys()
-            assert x["hard_limit"] == y["hard_limit"] and x["safety"] == y["safety"]
-            if "terminal_observation" in x:
-                np.testing.assert_allclose(x["terminal_observation"],
-                                           y["terminal_observation"], rtol=0, atol=1e-9)
-        dones += int(d1.sum())
+    dones = _assert_same_transitions(native, dummy, 130, (2, 12), 0.3, 1)
     assert dones >= 2
