@@ -79,6 +79,23 @@ def _make_vector(n: int, threads: int | None = None, shield: bool = False,
     return VectorSafetyProjection(env) if shield else env
 
 
+def _timed_steps(env: gym.Env, actions: np.ndarray) -> tuple[float, float, int]:
+    """Steps ``env`` through ``actions``, resetting episodes that end; returns (step time s,
+    reset time s, episodes ended)."""
+    step_time = reset_time = 0.0
+    episodes = 0
+    for a in actions:
+        t0 = time.perf_counter()
+        _, _, terminated, truncated, _ = env.step(a)
+        t1 = time.perf_counter()
+        step_time += t1 - t0
+        if terminated or truncated:
+            env.reset()
+            reset_time += time.perf_counter() - t1
+            episodes += 1
+    return step_time, reset_time, episodes
+
+
 class _SingleChunks:
     """A single env timed in chunks of ``steps`` random-action steps (resets untimed)."""
 
@@ -93,17 +110,8 @@ class _SingleChunks:
     def rate(self, steps: int) -> float:
         """Env steps/s of ``steps`` steps; ``rate_with_resets`` is set to the rate counting
         the resets of the episodes that ended."""
-        env = self.env
         actions = self.rng.uniform(-1, 1, (steps, *self.shape)).astype(np.float32)
-        step_time = reset_time = 0.0
-        for k in range(steps):
-            t0 = time.perf_counter()
-            _, _, terminated, truncated, _ = env.step(actions[k])
-            t1 = time.perf_counter()
-            step_time += t1 - t0
-            if terminated or truncated:
-                env.reset()
-                reset_time += time.perf_counter() - t1
+        step_time, reset_time, _ = _timed_steps(self.env, actions)
         self.rate_with_resets = steps / (step_time + reset_time)
         return steps / step_time
 
@@ -253,17 +261,7 @@ def _time_gym(make: Callable[[], gym.Env], steps: int, repeats: int, seed: int =
     for r in range(repeats):
         actions = rng.uniform(-1, 1, (steps, *shape)).astype(np.float32)
         env.reset(seed=seed + r)
-        step_time = reset_time = 0.0
-        episodes = 0
-        for k in range(steps):
-            t0 = time.perf_counter()
-            _, _, terminated, truncated, _ = env.step(actions[k])
-            t1 = time.perf_counter()
-            step_time += t1 - t0
-            if terminated or truncated:
-                env.reset()
-                reset_time += time.perf_counter() - t1
-                episodes += 1
+        step_time, reset_time, episodes = _timed_steps(env, actions)
         rates.append(steps / step_time)
         rates_resets.append(steps / (step_time + reset_time))
         if episodes:
