@@ -298,6 +298,7 @@ BARS: tuple[Bar, ...] = (
     Bar("staircase", (0.85, 1.0), relative_to="staircase"),
     Bar("staircase", (1.0, 0.8), relative_to="staircase"),
     Bar("staircase", (0.85, 0.85), relative_to="staircase"),
+    Bar("staircase", (1.0, 0.7), relative_to="staircase"),
 )
 
 

@@ -12,3 +12,6 @@ adaptation:
 thrust_estimation:
   enabled: false
   time_constant_s: 0.1
+  # at-dea-robust tracks the reference through a centred 0.15 s moving average (C5 instead
+  # of C4 at move onsets: no step in the thrust-rate feed-forward; docs/robustness.md 6).
+  reference_smoothing_s: 0.075

@@ -15,7 +15,11 @@ turns every command ``u_i`` into ``eta_i u_i``. Each cycle this controller
    too: every rotor command is then scaled by 1 / eta_hat, as PX4 scales its mixer output
    for battery sag, and the attitude loop keeps its designed bandwidth;
 4. caps the AT-DEA tuner's bandwidth scale at ``tuner_bandwidth_max`` (1: no gain
-   increase; it still adapts H and may lower the bandwidth).
+   increase; it still adapts H and may lower the bandwidth);
+5. gives the fusion controller the reference through a centred moving average of
+   half-width ``reference_smoothing_s`` (``MovingAverageReference``): a C4 move onset
+   steps the DEA's thrust-rate feed-forward, and the torque burst that follows saturates
+   a weakened vehicle's rotors; averaged, the step is a ramp.
 
 Why the uncorrected AT-DEA is fragile here (measured, docs/robustness.md): the DEA's
 cable outputs have no integral action, so a thrust shortfall on one UAV leaves a
@@ -37,6 +41,7 @@ from slung_env.control.base import ControlOutput
 from slung_env.control.fusion import FusionController
 from slung_env.control.thrust_estimation import ThrustEstimationConfig, ThrustGainEstimator
 from slung_env.safety import ProjectionInfo
+from slung_env.scenarios.reference_smoothing import smoothed
 from slung_env.sim.state import SystemState
 
 __all__ = ["RobustFusionController", "RobustDiagnostics"]
@@ -92,6 +97,8 @@ class RobustFusionController:
         self.estimator = ThrustGainEstimator(fusion.params, self.config)
         self._follow_cap = self.config.follow_thrust_limit
         self._cap = (1.0, 1.0)  # thrust-cap scale last given to the projector
+        self._reference_in: Any = None  # the last reference given, and its smoothed view
+        self._reference_seen: Any = None
         one = np.ones((2, 3))  # load the compiled scalings now, not in the first cycle
         _corrected_commands(one, one, one, np.ones(2))
         _scaled_rows(np.ones((2, 4)), np.ones(2), False)
@@ -125,6 +132,14 @@ class RobustFusionController:
             self.fusion.projector.set_thrust_cap_scale((c0, c1))
             self._cap = (c0, c1)
 
+    def _smoothed(self, reference: Any) -> Any:
+        """The reference the fusion controller tracks: ``reference`` averaged over the
+        configured window (one wrapper per reference object, made on its first cycle)."""
+        if reference is not self._reference_in:
+            self._reference_in = reference
+            self._reference_seen = smoothed(reference, self.config.reference_smoothing_s)
+        return self._reference_seen
+
     def compute(self, t: float, state: SystemState, reference: Any) -> ControlOutput:
         gain, delivered = self.estimator.update_delivered(state)
         if self._follow_cap:
@@ -137,7 +152,7 @@ class RobustFusionController:
                 self._set_cap(c0, c1)
         # The fusion controller sees the thrusts the rotors deliver (its rate flow uses them).
         seen = SystemState._make((*state[:_ROTOR], delivered, *state[_ROTOR + 1:]))
-        out = self.fusion.compute(t, seen, reference)
+        out = self.fusion.compute(t, seen, self._smoothed(reference))
         if out.thrust_rate_w is not None:
             u, u_nom, rate = _corrected_commands(out.thrust_w, out.nominal_thrust_w,
                                                  out.thrust_rate_w, gain)

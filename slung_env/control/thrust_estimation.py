@@ -71,6 +71,12 @@ class ThrustEstimationConfig:
             several persistent disturbances once the tuner reached it (one UAV at 70 %,
             1 m/s wind with gusts, 0.45 kg payload; docs/robustness.md), and a weakened
             vehicle has no actuator headroom for more loop gain; H still adapts.
+        reference_smoothing_s: half-width h (s) of the centred moving average the
+            reference passes through before the DEA sees it (0: off; at most 1 s). It
+            makes a C4 move onset C5, so the thrust-rate feed-forward ramps over 2h instead
+            of stepping, and the inner loop's torque burst no longer saturates a weakened
+            vehicle's rotors (``slung_env.scenarios.reference_smoothing``;
+            docs/robustness.md section 6).
     """
 
     enabled: bool = False
@@ -82,6 +88,7 @@ class ThrustEstimationConfig:
     follow_thrust_limit: bool = True
     attitude_compensation: bool = True
     tuner_bandwidth_max: float = 1.0
+    reference_smoothing_s: float = 0.075
 
     def __post_init__(self) -> None:
         o = "ThrustEstimationConfig"
@@ -93,6 +100,10 @@ class ThrustEstimationConfig:
         h = self.tuner_bandwidth_max
         if not (isinstance(h, (int, float)) and math.isfinite(h) and h >= 1.0):
             raise ValueError(f"{o}.tuner_bandwidth_max must be a finite number >= 1; "
+                             f"got {h!r}")
+        h = self.reference_smoothing_s
+        if not (isinstance(h, (int, float)) and math.isfinite(h) and 0.0 <= h <= 1.0):
+            raise ValueError(f"{o}.reference_smoothing_s must be a number in [0, 1] s; "
                              f"got {h!r}")
         if not self.gain_min < 1.0 < self.gain_max:
             raise ValueError(f"{o}.gain_min, gain_max must satisfy 0 < gain_min < 1 < gain_max; "

@@ -113,7 +113,9 @@ def test_estimator_needs_an_accelerometer(params):
 
 @pytest.mark.parametrize("kwargs, field", [
     ({"time_constant_s": 0.0}, "time_constant_s"), ({"gain_min": 1.5}, "gain_min"),
-    ({"enabled": 1}, "enabled"), ({"min_thrust_n": -1.0}, "min_thrust_n")])
+    ({"enabled": 1}, "enabled"), ({"min_thrust_n": -1.0}, "min_thrust_n"),
+    ({"reference_smoothing_s": -0.1}, "reference_smoothing_s"),
+    ({"reference_smoothing_s": 2.0}, "reference_smoothing_s")])
 def test_config_errors_name_the_field(kwargs, field):
     with pytest.raises(ValueError, match=field):
         ThrustEstimationConfig(**kwargs)
@@ -183,6 +185,34 @@ def test_robust_command_is_the_fusion_command_over_the_gain(params):
                                atol=1e-9)
 
 
+@pytest.mark.parametrize("half_width_s", [0.0, 0.1])
+def test_robust_controller_tracks_the_smoothed_reference(params, half_width_s):
+    """At a move onset the robust command is the fusion command for the moving-average
+    reference (the raw one when the smoothing is off), over the gain."""
+    from slung_env.scenarios.reference_smoothing import MovingAverageReference
+
+    sim = Simulator(params)
+    ref = make_reference("staircase")
+    state = sim.measured_state(sim.reset(rng=np.random.default_rng(0),
+                                         payload_pos_w=ref.sample(0.0)[0]))
+    cfg = load_controller_config("at-dea-robust")
+    cfg["thrust_estimation"] = {"reference_smoothing_s": half_width_s}
+    robust = make_controller("at-dea-robust", params, cfg)
+    plain = make_controller("at-dea", params)
+    robust.reset(state)
+    plain.reset(state._replace(rotor_thrust_n=state.rotor_thrust_n * robust.thrust_gain[:, None]))
+    seen = MovingAverageReference(ref, half_width_s) if half_width_s else ref
+    t = 4.02  # inside the first move's onset window
+    out = robust.compute(t, state, ref)
+    u_plan = plain.compute(t, state._replace(
+        rotor_thrust_n=state.rotor_thrust_n * robust.thrust_gain[:, None]), seen)
+    np.testing.assert_allclose(out.thrust_w * robust.thrust_gain[:, None], u_plan.thrust_w,
+                               rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(out.thrust_rate_w * robust.thrust_gain[:, None],
+                               u_plan.thrust_rate_w, rtol=1e-9, atol=1e-9)
+    assert robust.config.reference_smoothing_s == half_width_s
+
+
 @pytest.mark.parametrize("efficiency, rmse_max_m", [
     ((1.0, 0.8), 0.05), ((1.0, 0.7), 0.15), ((0.85, 0.85), 0.03)])
 def test_robust_figure8_under_rotor_loss(params, efficiency, rmse_max_m):
@@ -198,6 +228,30 @@ def test_robust_figure8_under_rotor_loss(params, efficiency, rmse_max_m):
     assert summary["terminated"] is None
     assert max(summary["rmse_m"].values()) <= rmse_max_m, summary["rmse_m"]
     assert summary["slack_events"] == 0
+
+
+@pytest.fixture(scope="module")
+def at_dea_staircase_rmse():
+    from slung_env.evaluation import evaluate
+
+    return evaluate("at-dea", "staircase", seed=0)[0]["rmse_m"]
+
+
+@pytest.mark.parametrize("efficiency", [(0.85, 1.0), (1.0, 0.8), (0.85, 0.85)])
+def test_robust_staircase_under_rotor_loss_stays_within_nominal_at_dea(
+        efficiency, at_dea_staircase_rmse):
+    """The issue's staircase bar: under rotor loss within nominal AT-DEA + 10 % per axis.
+    Without the reference smoothing (reference_smoothing_s 0) x and z miss by 30-160 %:
+    the move-onset torque bursts saturate the weak rotors (docs/robustness.md section 6)."""
+    from slung_env.evaluation import evaluate
+    from slung_env.scenarios.scenario import scenario_from_dict
+
+    spec = scenario_from_dict("stair-loss", {"reference": {"name": "staircase"},
+                                             "disturbances": {"rotor_efficiency": efficiency}})
+    summary, _ = evaluate("at-dea-robust", spec, seed=0)
+    assert summary["terminated"] is None and summary["slack_events"] == 0
+    for axis, nominal in at_dea_staircase_rmse.items():
+        assert summary["rmse_m"][axis] <= 1.1 * nominal, (axis, summary["rmse_m"], nominal)
 
 
 def test_tuner_bandwidth_is_capped(params):
