@@ -39,7 +39,7 @@ Comparison mode (one table for all entries x scenarios x seeds):
         ppo=ppo:agents/pretrained/ppo_shielded_hover.zip \\
         marl=marl:agents/pretrained/marl_hover.zip \\
         [--scenarios hover staircase ...] [--seeds 0 1] [--out results/comparison] [--no-plots]
-        [--videos]
+        [--videos] [--workers 2]
 
 (``python scripts/evaluate.py`` takes the same arguments.)
 
@@ -142,8 +142,10 @@ def _compare(args: argparse.Namespace, ap: argparse.ArgumentParser, command: str
         ap.error(f"unknown scenario(s) {unknown}; available: {', '.join(scenario_names())}")
     t0 = time.perf_counter()
     entries = [parse_entry(p) for p in args.compare]
+    if args.workers < 1:
+        ap.error(f"--workers must be >= 1; got {args.workers}")
     run_comparison(entries, scenarios, args.seeds, args.out, plots=not args.no_plots,
-                   videos=args.videos, command=command)
+                   videos=args.videos, command=command, workers=args.workers)
     print(f"wrote {args.out}/comparison.{{md,csv,json}} in {time.perf_counter() - t0:.0f} s")
 
 
@@ -180,6 +182,9 @@ def evaluate_main(argv: Sequence[str] | None = None, command_name: str = "slung-
     many.add_argument("--out", type=Path, default=Path("results/comparison"))
     many.add_argument("--no-plots", action="store_true")
     many.add_argument("--videos", action="store_true", help="one MP4 per scenario and entry")
+    many.add_argument("--workers", type=int, default=1,
+                      help="processes for the runs (results do not depend on it; the "
+                           "wall-clock timing columns do when they share cores)")
     args = ap.parse_args(argv)
     if args.controller is not None:
         if args.scenario is None:

@@ -91,12 +91,44 @@ def aggregate(summaries: Sequence[dict[str, Any]]) -> dict[str, Any]:
     return row
 
 
+def _run_one(job: tuple[str, Entry, int, bool, SystemParams]) -> tuple[dict[str, Any], Any, float]:
+    """One (scenario, entry, seed) run: (summary, log or None, wall time in s). Module-level,
+    so a process pool can run it."""
+    from agents.policies import make_controller_from_spec
+    from slung_env.evaluation import evaluate
+    from slung_env.scenarios.scenario import load_scenario
+    scenario, entry, seed, keep_log, params = job
+    t0 = time.perf_counter()
+    ctrl = make_controller_from_spec(entry.spec, params)
+    s, log = evaluate(ctrl, load_scenario(scenario), seed=seed, params=params,
+                      label=entry.label)
+    s.update(spec=entry.spec, seed=s.pop("seed"))  # key order of earlier tables
+    return s, (log if keep_log else None), time.perf_counter() - t0
+
+
+def _results(jobs: list[tuple[str, Entry, int, bool, SystemParams]], workers: int) -> Any:
+    """``_run_one`` of every job, in job order; ``workers`` > 1 runs them in that many
+    processes (spawned: torch and numba threads do not survive a fork reliably)."""
+    if workers <= 1:
+        yield from map(_run_one, jobs)
+        return
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        yield from pool.map(_run_one, jobs)
+
+
 def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
                    seeds: Sequence[int] = (0,), out_dir: str | Path | None = None,
                    plots: bool = True, params: SystemParams | None = None,
-                   verbose: bool = True, command: str = "", videos: bool = False
-                   ) -> list[dict[str, Any]]:
+                   verbose: bool = True, command: str = "", videos: bool = False,
+                   workers: int = 1) -> list[dict[str, Any]]:
     """Run every entry on every scenario and seed; write the table (and plots) to ``out_dir``.
+
+    Args:
+        workers: processes running the (entry, scenario, seed) runs (1: in this process).
+            The results do not depend on it; the wall-clock timing columns (ctrl, QP) do,
+            when the workers share cores.
 
     Returns:
         Rows ``{"policy", "spec", "scenario", "seeds", <COLUMNS>, "terminated", "wall_s"}``.
@@ -104,30 +136,32 @@ def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
         ``videos``, ``out_dir/videos/<scenario>_<label>.mp4`` shows each entry's first seed
         (offscreen rendering, ~0.1 s per frame on a CPU: opt in).
     """
-    from agents.policies import make_controller_from_spec
-    from slung_env.evaluation import evaluate
     from slung_env.scenarios.scenario import load_scenario
+    if not (isinstance(workers, int) and workers >= 1):
+        raise ValueError(f"workers must be an integer >= 1; got {workers!r}")
     params = params or SystemParams()
     entries = [parse_entry(e) if isinstance(e, str) else e for e in entries]
+    seeds = list(seeds)
+    keep = (out_dir is not None) and (plots or videos)
+    jobs = [(sc, e, seed, keep and seed == seeds[0], params)
+            for sc in scenarios for e in entries for seed in seeds]
+    results = _results(jobs, workers)
     rows, per_run = [], []
     out = Path(out_dir) if out_dir is not None else None
     for scenario in scenarios:
         spec = load_scenario(scenario)
         logs = []
         for entry in entries:
-            t0 = time.perf_counter()
-            sums = []
-            for seed in seeds:
-                ctrl = make_controller_from_spec(entry.spec, params)
-                s, log = evaluate(ctrl, spec, seed=seed, params=params, label=entry.label)
-                s.update(spec=entry.spec, seed=s.pop("seed"))  # key order of earlier tables
+            sums, wall = [], 0.0
+            for _ in seeds:
+                s, log, dt = next(results)
                 sums.append(s)
                 per_run.append(s)
-                if seed == seeds[0]:
+                wall += dt
+                if log is not None:
                     logs.append(log)
             row = {"policy": entry.label, "spec": entry.spec, "scenario": spec.name,
-                   "seeds": list(seeds), **aggregate(sums),
-                   "wall_s": round(time.perf_counter() - t0, 2)}
+                   "seeds": seeds, **aggregate(sums), "wall_s": round(wall, 2)}
             rows.append(row)
             if verbose:
                 print(f"{spec.name:>15} {entry.label:>24}: RMSE x/y/z "

@@ -53,6 +53,29 @@ def test_comparison_mode_writes_one_table(tmp_path):
     assert ref["rmse_x_m"] == single["rmse_m"]["x"]
 
 
+def test_comparison_with_workers_equals_the_serial_one(tmp_path):
+    """Two worker processes give the serial rows (timing columns aside), in the same order,
+    over two scenarios and two seeds (the gusts draw from the seed)."""
+    from agents.comparison import run_comparison
+
+    gusty = tmp_path / "gusty.yaml"
+    gusty.write_text("reference: {name: hover, duration_s: 3.0}\n"
+                     "disturbances: {wind: {mean_m_s: [1.0, 0.0, 0.0], gust_std_m_s: 1.0}}\n")
+    timing = {"ctrl_mean_us", "ctrl_p99_us", "qp_mean_us", "wall_s", "deadline_misses"}
+    kw = {"seeds": [0, 1], "verbose": False}
+    serial = run_comparison(["hover-pd", "pd"], ["hover", str(gusty)], **kw)
+    parallel = run_comparison(["hover-pd", "pd"], ["hover", str(gusty)], workers=2, **kw)
+    strip = [[{k: v for k, v in r.items() if k not in timing} for r in rows]
+             for rows in (serial, parallel)]
+    assert strip[0] == strip[1]
+    assert [r["scenario"] for r in serial] == ["hover", "hover", "gusty", "gusty"]
+    gust_rmse = [r["rmse_x_m"] for r in run_comparison(["pd"], [str(gusty)], seeds=[0],
+                                                       verbose=False)]
+    assert gust_rmse[0] != serial[3]["rmse_x_m"]  # the mean over seeds 0, 1 is not seed 0's
+    with pytest.raises(ValueError, match="workers must be an integer >= 1"):
+        run_comparison(["pd"], ["hover"], workers=0)
+
+
 def test_mode_errors_are_named():
     script = [sys.executable, str(ROOT / "scripts" / "evaluate.py")]
     r = subprocess.run(script + ["--controller", "dea"], capture_output=True, text=True,
