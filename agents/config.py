@@ -7,6 +7,7 @@ A training YAML has four sections (all optional except ``algo``)::
     env: {...}           # EnvConfig: what the env is built with
     ppo: {...}           # PPOConfig: SB3 PPO hyper-parameters
     train: {...}         # TrainConfig: budget, parallelism, evaluation, checkpoints
+    lagrangian: {...}    # LagrangianConfig: PPO with a penalty lambda * info["cost"] (optional)
     notes: "..."         # free text (the learning curve that justifies the defaults)
 
 Unknown keys and ill-typed values raise ``ValueError`` naming the key (``env.thrust_scale_n``);
@@ -28,7 +29,8 @@ import yaml
 
 from slung_env.envs.config import RESIDUAL_SCALE_N, THRUST_SCALE_N
 
-__all__ = ["EnvConfig", "PPOConfig", "TrainConfig", "BCConfig", "TrainingConfig", "load_config",
+__all__ = ["EnvConfig", "PPOConfig", "TrainConfig", "BCConfig", "LagrangianConfig",
+           "TrainingConfig", "load_config",
            "parse_config", "config_to_dict", "save_config", "apply_overrides"]
 
 ALGOS = ("ppo", "marl")
@@ -266,15 +268,47 @@ class BCConfig:
 
 
 @dataclasses.dataclass(frozen=True)
+class LagrangianConfig:
+    """Lagrangian penalty on ``info["cost"]`` with dual ascent (``agents.lagrangian``).
+
+    PPO sees ``r - lambda * cost``; after every rollout
+    ``lambda <- max(0, lambda + lr_lambda * (mean cost per step - cost_limit))``.
+
+    Attributes:
+        cost_limit: allowed mean ``info["cost"]`` per env step (>= 0).
+        lr_lambda: dual step size (> 0): lambda per unit of mean-cost excess per rollout.
+        initial_multiplier: lambda at the start (>= 0).
+    """
+
+    cost_limit: float = 0.0
+    lr_lambda: float = 0.05
+    initial_multiplier: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("cost_limit", "initial_multiplier"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v >= 0):
+                raise ValueError(f"lagrangian.{name} must be a finite number >= 0; got {v!r}")
+        _positive("lagrangian.lr_lambda", self.lr_lambda)
+
+
+@dataclasses.dataclass(frozen=True)
 class TrainingConfig:
-    """A whole training YAML (``bc``: optional behaviour-cloning warm start, SlungLoad-v1)."""
+    """A whole training YAML (``bc``: optional behaviour-cloning warm start, SlungLoad-v1;
+    ``lagrangian``: optional cost penalty with dual ascent, single-agent PPO without ``bc``)."""
 
     algo: Literal["ppo", "marl"] = "ppo"
     env: EnvConfig = dataclasses.field(default_factory=EnvConfig)
     ppo: PPOConfig = dataclasses.field(default_factory=PPOConfig)
     train: TrainConfig = dataclasses.field(default_factory=TrainConfig)
     bc: BCConfig | None = None
+    lagrangian: LagrangianConfig | None = None
     notes: str = ""
+
+    def __post_init__(self) -> None:
+        if self.lagrangian is not None and (self.algo != "ppo" or self.bc is not None):
+            raise ValueError("lagrangian needs algo 'ppo' without a bc section; got algo "
+                             f"{self.algo!r}" + (" with bc" if self.bc is not None else ""))
 
 
 # --------------------------------------------------------------------------- parsing
@@ -289,6 +323,9 @@ def _convert(value: Any, tp: Any, where: str) -> Any:
     if origin in (typing.Union, types.UnionType):
         if value is None and type(None) in args:
             return None
+        options = [a for a in args if a is not type(None)]
+        if len(options) == 1:  # Optional[X]: X's own error names the bad field
+            return _convert(value, options[0], where)
         errors = []
         for a in args:
             if a is type(None):

@@ -7,7 +7,9 @@ false) with a ``HardLimitMonitor`` after the shield, ``make_vec_env`` runs ``cfg
 of them in a ``SubprocVecEnv`` or ``DummyVecEnv`` (or, ``vec_env: native``, as one
 ``slung_env.vector`` env). ``train`` hands that vec env to
 ``agents.training.run_training`` (model, VecNormalize, evaluation, checkpoints, files
-written; see there).
+written; see there). With a ``lagrangian`` section the vec env is wrapped in
+``agents.lagrangian.LagrangianPenalty`` (reward ``r - lambda * info["cost"]``) and the
+``DualAscent`` callback updates lambda after every rollout (``out_dir/lagrangian.json``).
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from typing import Any
 
 from agents.common import make_env, make_vec_env  # re-exported: the single-agent envs
 from agents.config import TrainingConfig
+from agents.lagrangian import DualAscent, LagrangianPenalty, resumed_multiplier
 from agents.training import run_training
 
 __all__ = ["make_env", "make_vec_env", "train"]
@@ -34,4 +37,13 @@ def train(cfg: TrainingConfig, out_dir: str | Path, resume: str | Path | None = 
     if cfg.algo != "ppo":
         raise ValueError(f"agents.ppo.train needs algo 'ppo'; got {cfg.algo!r} "
                          "(use agents.marl.train)")
-    return run_training(cfg, out_dir, make_vec_env(cfg), "ppo", 1, resume, progress_bar, tb)
+    venv, extra = make_vec_env(cfg), []
+    if cfg.lagrangian is not None:
+        # Below VecNormalize (run_training adds it): the penalty is in the env's reward units.
+        lag = cfg.lagrangian
+        multiplier = lag.initial_multiplier if resume is None else resumed_multiplier(
+            Path(out_dir), lag.initial_multiplier)
+        venv = LagrangianPenalty(venv, multiplier)
+        extra.append(DualAscent(lag.cost_limit, lag.lr_lambda, out_dir=Path(out_dir)))
+    return run_training(cfg, out_dir, venv, "ppo", 1, resume, progress_bar, tb,
+                        extra_callbacks=extra)

@@ -6,7 +6,9 @@ everything after that is here and identical for both:
 - ``build_model``: SB3 ``PPO`` from ``cfg.ppo`` (or loaded from a checkpoint to resume);
 - ``wrap_normalize``: ``VecNormalize`` (fresh, or the checkpoint's statistics);
 - ``HardLimitCounter``: counts steps whose applied command broke a hard limit
-  (``info["hard_limit"]`` from ``agents.common.HardLimitMonitor``) and shield activity;
+  (``info["hard_limit"]`` from ``agents.common.HardLimitMonitor``), shield activity, and the
+  episode outcomes (episodes, terminations by ``info["termination_reason"]``, the sum of
+  ``info["cost"]``);
 - ``ClosedLoopEval``: every ``eval_freq`` steps, the closed-loop RMSE of the current policy
   through ``slung_env.evaluation.evaluate`` (the numbers of scripts/evaluate.py); keeps
   ``best_model.zip`` and ``curve.json``;
@@ -73,9 +75,17 @@ class HardLimitCounter(BaseCallback):
         agents_per_env: infos per env step (2 for the shared-parameter MARL vec env, whose
             two agents share one info dict; only the first of each group is counted).
         initial: counts carried over from a resumed run.
+        initial_outcomes: ``outcomes`` carried over from a resumed run.
+
+    Attributes:
+        counts: steps per hard-limit kind, ``any``, ``steps``, shield fallbacks/corrections.
+        outcomes: ``episodes`` (ended: terminated or truncated), ``terminations`` (reason ->
+            count; a crash is a termination, SPEC 13) and ``cost_sum`` (sum of
+            ``info["cost"]`` over the counted steps).
     """
 
-    def __init__(self, agents_per_env: int = 1, initial: dict[str, int] | None = None) -> None:
+    def __init__(self, agents_per_env: int = 1, initial: dict[str, int] | None = None,
+                 initial_outcomes: dict[str, Any] | None = None) -> None:
         super().__init__()
         self.agents_per_env = agents_per_env
         self.counts = {k: 0 for k in (*HARD_LIMIT_KINDS, "any", "steps", "shield_fallbacks",
@@ -84,11 +94,23 @@ class HardLimitCounter(BaseCallback):
             for k, v in initial.items():
                 if k in self.counts:
                     self.counts[k] = int(v)
+        prev = initial_outcomes or {}
+        self.outcomes: dict[str, Any] = {
+            "episodes": int(prev.get("episodes", 0)),
+            "terminations": {str(k): int(v) for k, v in prev.get("terminations", {}).items()},
+            "cost_sum": float(prev.get("cost_sum", 0.0))}
 
     def _on_step(self) -> bool:
         infos = self.locals.get("infos", [])
-        c = self.counts
+        dones = self.locals.get("dones")
+        c, o = self.counts, self.outcomes
         for i in range(0, len(infos), self.agents_per_env):
+            o["cost_sum"] += float(infos[i].get("cost", 0.0))
+            if dones is not None and dones[i]:
+                o["episodes"] += 1
+                reason = infos[i].get("termination_reason")
+                if reason is not None:
+                    o["terminations"][reason] = o["terminations"].get(reason, 0) + 1
             hl = infos[i].get("hard_limit")
             if hl is None:
                 continue
@@ -158,7 +180,12 @@ class ClosedLoopEval(BaseCallback):
         ep = [e["r"] for e in self.model.ep_info_buffer] if self.model.ep_info_buffer else []
         point["ep_rew_mean"] = round(float(np.mean(ep)), 2) if ep else None
         if self.counter is not None:
-            point["hard_limit_steps"] = self.counter.counts["any"]
+            c, o = self.counter.counts, self.counter.outcomes
+            point["hard_limit_steps"] = c["any"]
+            point["hard_limit_counts"] = {k: c[k] for k in (*HARD_LIMIT_KINDS, "steps")}
+            point["episodes"] = o["episodes"]
+            point["terminations"] = dict(o["terminations"])
+            point["cost_sum"] = round(o["cost_sum"], 6)
         self.curve.append(point)
         for a in "xyz":
             self.logger.record(f"eval/rmse_{a}_m", res["rmse_m"][a])
@@ -287,7 +314,7 @@ def run_training(cfg: TrainingConfig, out_dir: str | Path, venv: Any, kind: str,
     if resume is not None and not prev and curve:  # interrupted run: only curve.json is left
         wall0 = curve[-1]["wall_s"]
         carried = {"any": curve[-1].get("hard_limit_steps", 0)}
-    counter = HardLimitCounter(agents_per_env, carried)
+    counter = HardLimitCounter(agents_per_env, carried, prev.get("training_outcomes"))
     start = time.time()
     evaluator = ClosedLoopEval(cfg, out_dir, kind, start, curve, wall0, counter)
     cbs = [counter, evaluator, *(extra_callbacks or [])]
@@ -308,7 +335,8 @@ def run_training(cfg: TrainingConfig, out_dir: str | Path, venv: Any, kind: str,
     summary = {"algo": kind, "timesteps": int(model.num_timesteps),
                "train_wall_s": round(train_wall, 1), "final_eval": final,
                "best_rmse_max_axis_m": evaluator.best,
-               "hard_limit_counts": counter.counts, "curve": evaluator.curve}
+               "hard_limit_counts": counter.counts,
+               "training_outcomes": counter.outcomes, "curve": evaluator.curve}
     save_artefacts(model, cfg, out_dir / "model.zip", summary)
     venv.close()
     return summary
