@@ -124,6 +124,7 @@ def table_row(label: str, run: dict[str, Any], evals: dict[str, list[dict[str, A
         "steps": f"{steps:,}", "wall (min)": f"{run['train_wall_s'] / 60:.1f}",
         **{f"{KIND_LABEL[k]} steps": f"{c[k]:,}" for k in HARD_KINDS},
         "hard-limit steps (any) / 1M": f"{per_million(c['any'], steps):,.0f}",
+        "shield corrections": f"{c.get('shield_corrections', 0):,}" if shield else "-",
         "episodes": f"{o['episodes']:,}",
         "terminations": reasons,
         "crashes / 1M": f"{per_million(crashes, steps):,.1f}",
@@ -161,12 +162,16 @@ def plot_curves(runs: dict[str, dict[str, Any]], path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
-    for label, run in runs.items():
+    styles = ("-", "--", ":", "-.")  # runs that coincide stay visible
+    for j, (label, run) in enumerate(runs.items()):
         curve = run["curve"]
         steps = np.array([p["timesteps"] for p in curve]) / 1e3
         rates = interval_rates(curve)
-        ax[0].step(steps, [r["violations_per_step"] for r in rates], where="pre", label=label)
-        ax[1].plot(steps, [p["rmse_max_axis_m"] for p in curve], "o-", label=label)
+        ls = styles[j % len(styles)]
+        ax[0].step(steps, [r["violations_per_step"] for r in rates], where="pre", ls=ls,
+                   lw=2.5 - 0.5 * j, label=label)
+        ax[1].plot(steps, [p["rmse_max_axis_m"] for p in curve], marker="o", ls=ls,
+                   ms=8 - 2 * j, label=label)
         lag = run.get("lagrangian")
         if lag and lag["history"]:
             h = np.array(lag["history"], dtype=float)

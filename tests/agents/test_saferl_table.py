@@ -56,7 +56,8 @@ def test_per_million():
 def test_build_writes_table_curves_and_csv(tmp_path):
     counts = {"thrust": 4, "tilt": 6, "tension": 2, "tension_max": 0, "any": 8,
               "steps": 4000, "shield_fallbacks": 0, "shield_corrections": 0}
-    _write_run(tmp_path / "a", True, dict.fromkeys(counts, 0) | {"steps": 4000}, {}, 0.0)
+    _write_run(tmp_path / "a", True, dict.fromkeys(counts, 0) | {"steps": 4000,
+                                                                 "shield_corrections": 7}, {}, 0.0)
     _write_run(tmp_path / "c", False, counts, {"out_of_bounds": 2, "ground_contact": 1}, 1.5,
                lag=[[2000, 0.5, 0.4], [4000, 0.25, 0.6]])
     ev = tmp_path / "eval"
@@ -74,6 +75,7 @@ def test_build_writes_table_curves_and_csv(tmp_path):
     row_c = dict(zip(cols, [c.strip() for c in lines[3].strip("|").split("|")], strict=True))
     row_a = dict(zip(cols, [c.strip() for c in lines[2].strip("|").split("|")], strict=True))
     assert (row_a["shield"], row_c["shield"]) == ("yes", "no")
+    assert (row_a["shield corrections"], row_c["shield corrections"]) == ("7", "-")
     assert row_c["hard-limit steps (any) / 1M"] == "2,000"  # 8 in 4000 steps
     assert (row_c["thrust steps"], row_c["tilt steps"], row_c["T<0 steps"]) == ("4", "6", "2")
     assert row_c["crashes / 1M"] == "750.0"
