@@ -16,7 +16,8 @@ error). Writes into ``--out``:
 | ``curves.png`` | hard-limit violations per step, held-out hover RMSE, lambda vs steps |
 | ``LABEL_summary.json`` | the run's summary (counts, outcomes, curve) and config |
 | ``LABEL_curve.csv`` | the learning curve with per-interval violation and crash rates |
-| ``lagrangian_multiplier.csv`` | per rollout: steps, mean cost per step, lambda (run c) |
+| ``LABEL_multiplier.csv`` | runs with a ``lagrangian:`` section: per rollout the steps, |
+|  | the mean cost per step and lambda after the update |
 """
 
 from __future__ import annotations
@@ -162,16 +163,16 @@ def plot_curves(runs: dict[str, dict[str, Any]], path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
-    styles = ("-", "--", ":", "-.")  # runs that coincide stay visible
+    styles = ("-", "--", ":")  # runs that coincide stay visible
     for j, (label, run) in enumerate(runs.items()):
         curve = run["curve"]
         steps = np.array([p["timesteps"] for p in curve]) / 1e3
         rates = interval_rates(curve)
         ls = styles[j % len(styles)]
         ax[0].step(steps, [r["violations_per_step"] for r in rates], where="pre", ls=ls,
-                   lw=2.5 - 0.5 * j, label=label)
+                   lw=2.5 - 0.5 * (j % 3), label=label)
         ax[1].plot(steps, [p["rmse_max_axis_m"] for p in curve], marker="o", ls=ls,
-                   ms=8 - 2 * j, label=label)
+                   ms=8 - 2 * (j % 3), label=label)
         lag = run.get("lagrangian")
         if lag and lag["history"]:
             h = np.array(lag["history"], dtype=float)
@@ -203,7 +204,7 @@ def build(run_dirs: dict[str, Path], eval_dir: Path | None, out: Path) -> str:
         write_curve_csv(out / f"{label}_curve.csv", run["curve"])
         lag = run.get("lagrangian")
         if lag:
-            with (out / "lagrangian_multiplier.csv").open("w", newline="") as fh:
+            with (out / f"{label}_multiplier.csv").open("w", newline="") as fh:
                 w = csv.writer(fh)
                 w.writerow(lag["columns"])
                 w.writerows(lag["history"])

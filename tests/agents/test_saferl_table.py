@@ -89,8 +89,9 @@ def test_build_writes_table_curves_and_csv(tmp_path):
     with (out / "c_curve.csv").open() as fh:
         rows = list(csv.DictReader(fh))
     assert float(rows[1]["violations_per_step"]) == pytest.approx(4 / 3000)
-    with (out / "lagrangian_multiplier.csv").open() as fh:
+    with (out / "c_multiplier.csv").open() as fh:
         assert list(csv.reader(fh))[1:] == [["2000", "0.5", "0.4"], ["4000", "0.25", "0.6"]]
+    assert not (out / "a_multiplier.csv").exists()
     saved = json.loads((out / "c_summary.json").read_text())
     assert saved["config"]["env"]["shield"] is False
 
