@@ -81,7 +81,7 @@ class HardLimitCounter(BaseCallback):
         counts: steps per hard-limit kind, ``any``, ``steps``, shield fallbacks/corrections.
         outcomes: ``episodes`` (ended: terminated or truncated), ``terminations`` (reason ->
             count; a crash is a termination, SPEC 13) and ``cost_sum`` (sum of
-            ``info["cost"]`` over the counted steps).
+            ``info["cost"]`` over all steps).
     """
 
     def __init__(self, agents_per_env: int = 1, initial: dict[str, int] | None = None,
