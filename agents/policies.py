@@ -29,6 +29,7 @@ logs QP time, iterations and activations as for the fusion controllers.
 from __future__ import annotations
 
 import dataclasses
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -142,6 +143,12 @@ class PolicyController:
         params: the controller's nominal model parameters.
         shield: project the command with ``SafetyProjector`` (None: as in training).
         name: name recorded in the run log.
+
+    Building one sets torch, if loaded, to one thread in this process (``set_num_threads(1)``):
+    the policy acts on one observation per cycle, and with torch's default of one thread per
+    core a [256, 256] network took 15 ms per forward pass instead of ~0.1 ms whenever other
+    processes kept the cores busy (measured on this 2-core machine; the comparison's
+    workers are such processes).
     """
 
     def __init__(self, model: Any, config: TrainingConfig, kind: str = "ppo",
@@ -150,6 +157,9 @@ class PolicyController:
         env = config.env
         self._rate_action = env.env_id == "SlungLoad-v1" and env.command_rate == "action"
         check_spaces(model, kind, env_id=env.env_id, rate_action=self._rate_action)
+        torch = sys.modules.get("torch")  # an SB3 model has loaded it; a numpy export has not
+        if torch is not None:
+            torch.set_num_threads(1)
         self.model = model
         self.kind = kind
         self.config = config
