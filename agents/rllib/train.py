@@ -35,7 +35,8 @@ import numpy as np
 
 from agents.rllib.config import RLlibConfig, save_rllib_config
 
-__all__ = ["train", "evaluate_exported", "init_ray", "iteration_row", "set_log_std"]
+__all__ = ["train", "evaluate_exported", "init_ray", "iteration_row", "set_log_std",
+           "env_runner_nodes"]
 
 
 def init_ray(address: str | None = None, num_cpus: int | None = None) -> None:
@@ -55,6 +56,18 @@ def init_ray(address: str | None = None, num_cpus: int | None = None) -> None:
     else:
         os.environ.setdefault("RAY_worker_niceness", "0")
         ray.init(num_cpus=num_cpus, include_dashboard=False)
+
+
+def _node_id(runner: Any = None) -> str:
+    import ray
+    return ray.get_runtime_context().get_node_id()
+
+
+def env_runner_nodes(algo: Any) -> list[str]:
+    """The Ray node id of every remote env runner of ``algo`` (with no remote runners, the
+    driver's node, which then samples): on a cluster, where the sampling ran."""
+    nodes = algo.env_runner_group.foreach_env_runner(_node_id, local_env_runner=False)
+    return list(nodes) or [_node_id()]
 
 
 def set_log_std(algo: Any, cfg: RLlibConfig) -> None:
@@ -201,9 +214,10 @@ def train(cfg: RLlibConfig, out_dir: str | Path, *, resume: str | Path | None = 
     build_s = time.perf_counter() - t_build
     if on_built is not None:
         on_built(algo)
+    runner_nodes = env_runner_nodes(algo)
     say(f"algorithm built in {build_s:.0f} s ({t.num_env_runners} env runner(s) x "
-        f"{t.num_envs_per_env_runner} env(s)); ray: {ray.cluster_resources().get('CPU', 0):.0f}"
-        " CPU(s)")
+        f"{t.num_envs_per_env_runner} env(s) on {len(set(runner_nodes))} node(s)); ray: "
+        f"{len(ray.nodes())} node(s), {ray.cluster_resources().get('CPU', 0):.0f} CPU(s)")
 
     curve: list[dict[str, Any]] = _read_json(out / "curve.json", []) if resume else []
     train_time = float(curve[-1]["train_wall_s"]) if curve else 0.0
@@ -270,6 +284,7 @@ def train(cfg: RLlibConfig, out_dir: str | Path, *, resume: str | Path | None = 
                "env_steps_per_s_median": float(np.median(rates)) if rates else None,
                "num_env_runners": t.num_env_runners,
                "num_envs_per_env_runner": t.num_envs_per_env_runner,
+               "env_runner_nodes": len(set(runner_nodes)),
                "best_rmse_max_axis_m": None if not np.isfinite(best) else best,
                "checkpoint": str(last_ckpt) if last_ckpt else None, "curve": curve}
     export_policy(algo, cfg, out / "policy", summary)
