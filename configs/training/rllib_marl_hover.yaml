@@ -6,7 +6,7 @@ env:
   scenario: hover
   action_mode: thrust
   thrust_scale_n: 2.0
-  episode_length_s: 20.0          # as the 20 s hover evaluation (notes: 5 s let z drift)
+  episode_length_s: 10.0          # past the ~8 s z drift of 5 s episodes; 20 s learnt slower (notes)
   randomization: {initial_offset_m: [0.3, 0.3, 0.3]}
   shield: true
 ppo:
@@ -25,7 +25,7 @@ ppo:
   log_std_init: -1.5
   reward_scale: 0.01           # step rewards ~0.6 -> discounted returns ~1-3
 train:
-  total_env_steps: 2000000     # one from-scratch run, lr linear to ~0 at its end (notes)
+  total_env_steps: 1600000     # one from-scratch run, lr linear to ~0 at its end (notes)
   num_env_runners: 2
   num_envs_per_env_runner: 4   # batched inference: see docs/rllib.md (throughput)
   seed: 0
