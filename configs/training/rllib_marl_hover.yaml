@@ -6,7 +6,7 @@ env:
   scenario: hover
   action_mode: thrust
   thrust_scale_n: 2.0
-  episode_length_s: 10.0          # past the ~8 s z drift of 5 s episodes; 20 s learnt slower (notes)
+  episode_length_s: 5.0           # 10 s and 20 s learnt far worse (notes, 2nd session)
   randomization: {initial_offset_m: [0.3, 0.3, 0.3]}
   shield: true
 ppo:
@@ -25,7 +25,7 @@ ppo:
   log_std_init: -1.5
   reward_scale: 0.01           # step rewards ~0.6 -> discounted returns ~1-3
 train:
-  total_env_steps: 1600000     # one from-scratch run, lr linear to ~0 at its end (notes)
+  total_env_steps: 1600000     # the shipped run: 1.0M, then resumed to 1.6M (notes)
   num_env_runners: 2
   num_envs_per_env_runner: 4   # batched inference: see docs/rllib.md (throughput)
   seed: 0
@@ -60,3 +60,26 @@ notes: |
   Throughput: median 601 env steps/s (quartiles 472 / 812) of iteration wall time,
   sampling and learning, as the load changed (agents/pretrained/rllib_marl_hover/
   summary.json has the whole curve).
+  Second session, same day (05:30-06:43 UTC, load average ~5 with an SB3 run and tests):
+  longer training episodes, so that the policy meets the ~8 s drift, each ONE from-scratch
+  run of this config with only these changes (python scripts/train_rllib.py --out
+  runs/rllib3), lr linear to ~0 at the run's end. Both are far worse than the 5 s run at
+  every evaluation; kept at 5 s:
+    episode_length_s 20, total_env_steps 2.0M (aborted at 0.67M):
+      0.2M   448 s  3.053 9.898 11.94
+      0.4M   854 s  0.185 3.465 4.618
+      0.6M  1218 s  7.258 0.627 1.059
+    episode_length_s 10, total_env_steps 1.6M (to the end; 568 env steps/s median):
+      0.2M   355 s  0.346 32.35 5.384
+      0.4M   698 s  0.209 39.93 1.765
+      0.8M  1476 s  0.122 29.01 5.040
+      1.2M  2219 s  0.181 15.07 0.862
+      1.5M  2595 s  1.369 5.166 1.396   (its best max-axis RMSE)
+      1.6M  2759 s  0.136 17.21 1.878   (final)
+  With 10 s episodes, from 0.5M to 1.0M env steps the training episodes mostly ran long
+  (episode_len_mean median 1,569 of 2,000 env steps) with negative returns (scaled mean,
+  median -32.6; the 5 s run: +6.4 over the same steps): the policy learnt to stay in
+  bounds far from the target, mostly in y, while its action log std kept shrinking
+  (entropy -1.11 -> -1.68; the 5 s run -0.67 -> -0.89), and it did not get out of it. Not
+  tried (one restart allowed): 5 s episodes from scratch to 1.6M; a time-limit curriculum
+  (5 s then longer); an entropy bonus.
