@@ -67,7 +67,8 @@ class EnvConfig:
         expert: v1: AT-DEA's action in ``info["expert_action"]``.
         command_rate: v1: thrust-rate feed-forward of the command (``"finite_difference"``:
             backward difference, ``slung_env.envs.tracking.CommandRate``; ``"none"``;
-            ``"action"``: six more action entries set it, ``TrackingAdapter``).
+            ``"action"``: six more action entries set it; ``"reference"``: the feed-forward's
+            analytic rate alone; ``TrackingAdapter``).
         rate_scale_n_s: v1, ``command_rate: action``: N/s per unit of the rate entries.
     """
 
@@ -85,7 +86,8 @@ class EnvConfig:
     tracking: dict[str, Any] | None = None
     domain_randomization: bool | dict[str, Any] = True
     expert: bool = False
-    command_rate: Literal["finite_difference", "none", "action"] = "finite_difference"
+    command_rate: Literal["finite_difference", "none", "action", "reference"] = \
+        "finite_difference"
     rate_scale_n_s: float = 40.0
 
     def __post_init__(self) -> None:

@@ -247,10 +247,12 @@ class PolicyController:
         u_nom = u_base + scale * a.reshape(2, 3)
         if self._command_rate is not None:
             rate = self._command_rate(u_nom, rate)
-        elif self._rate_action:
-            base_rate = (feedforward_rate_w(reference, t, self.params) if self._feedforward
-                         else np.zeros((2, 3)))
-            rate = base_rate + env.rate_scale_n_s * self._rate_a.reshape(2, 3)
+        elif self._tracking and env.command_rate in ("action", "reference") \
+                and self._core.controller is None:
+            rate = (feedforward_rate_w(reference, t, self.params) if self._feedforward
+                    else np.zeros((2, 3)))
+            if self._rate_action:
+                rate = rate + env.rate_scale_n_s * self._rate_a.reshape(2, 3)
         diagnostics = None
         u = u_nom
         if self._projector is not None:

@@ -27,7 +27,7 @@ from slung_env.envs.tracking import (
 __all__ = ["TrackingAdapter", "V1_ACTION_MODES", "COMMAND_RATES", "core_action_mode"]
 
 V1_ACTION_MODES = ("feedforward", "thrust", "residual")
-COMMAND_RATES = ("finite_difference", "none", "action")
+COMMAND_RATES = ("finite_difference", "none", "action", "reference")
 
 
 def core_action_mode(action_mode: str) -> str:
@@ -90,6 +90,8 @@ class TrackingAdapter:
                 core.set_command_rate(self.rate)
             elif command_rate == "action":
                 core.set_command_rate(self._action_rate)
+            elif command_rate == "reference":
+                core.set_command_rate(self._reference_rate)
         self.expert = ExpertLabeler(core.params) if expert else None
 
     def _feedforward_command(self) -> tuple[np.ndarray, None, None]:
@@ -112,6 +114,9 @@ class TrackingAdapter:
         if self.action_mode == "feedforward":
             return feedforward_rate_w(core.reference, core.time_s, core.params)
         return np.zeros((2, 3))
+
+    def _reference_rate(self, u_nominal: np.ndarray, base_rate: Any = None) -> np.ndarray:
+        return self.base_rate_w()
 
     def _action_rate(self, u_nominal: np.ndarray, base_rate: Any = None) -> np.ndarray:
         return self.base_rate_w() + self.rate_scale_n_s * self._rate_a.reshape(2, 3)

@@ -14,7 +14,8 @@ plus, per sub-env, what v1 adds:
   ``ReferenceWindows`` samples a window of steps at a time;
 - the thrust-rate feed-forward (``command_rate``) is computed for all N at once
   (``"finite_difference"``: ``CommandRate``'s backward difference; ``"action"``: the rate
-  half of the (N, 12) actions around the feed-forward's analytic rate; ``"none"``) and
+  half of the (N, 12) actions around the feed-forward's analytic rate; ``"reference"``: that
+  analytic rate alone; ``"none"``) and
   the physics interpolates the command across the substeps as ``Simulator.step`` does;
 - the lookahead block of the (N, 62) observations is one kernel call
   (``reference_windows.write_lookahead``);
@@ -111,7 +112,8 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         feedforward = action_mode == "feedforward"
         self._windows = ReferenceWindows(n, self.dt, self.params,
                                          min(WINDOW_STEPS, self.max_steps), feedforward,
-                                         feedforward and command_rate == "action")
+                                         feedforward and command_rate in ("action",
+                                                                          "reference"))
         self._u_prev = np.zeros((n, 2, 3))  # CommandRate's previous nominal command
         self._has_prev = np.zeros(n, dtype=np.bool_)
         self._zero_rate = np.zeros((n, 2, 3))
@@ -148,12 +150,14 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
             stepping = ~resetting
             self._u_prev[stepping] = u[stepping]
             self._has_prev |= stepping
-        elif self.command_rate == "action":
+        elif self.command_rate in ("action", "reference"):
             w = self._windows
             base = (w.gather(w.feedforward_rate, self._rows) if w.feedforward_rate is not None
                     else self._zero_rate)
-            rate_a = np.clip(a_in[:, du[0].size:], -1.0, 1.0)
-            du[:] = base + self._rate_scale * rate_a.reshape(du.shape)
+            du[:] = base
+            if self.command_rate == "action":
+                rate_a = np.clip(a_in[:, du[0].size:], -1.0, 1.0)
+                du += self._rate_scale * rate_a.reshape(du.shape)
             self._interp[:] = True
         else:  # "none": hold the command (hooks may not add a rate either)
             self._interp[:] = False

@@ -27,7 +27,8 @@ class ScriptedModel:
 
 @pytest.mark.parametrize("mode,rate", [("feedforward", "finite_difference"),
                                        ("thrust", "finite_difference"),
-                                       ("feedforward", "action")])
+                                       ("feedforward", "action"),
+                                       ("feedforward", "reference")])
 def test_v1_observation_command_and_rate_match_the_env(mode, rate):
     cfg = parse_config({"algo": "ppo", "env": {
         "env_id": "SlungLoad-v1", "action_mode": mode, "shield": False, "command_rate": rate,
@@ -57,7 +58,7 @@ def test_v1_observation_command_and_rate_match_the_env(mode, rate):
         else:
             np.testing.assert_allclose(out.thrust_rate_w, sent[-1], atol=1e-6)
         assert not term
-    assert (sent[0] is None) == (rate != "action") and sent[-1] is not None
+    assert (sent[0] is None) == (rate == "finite_difference") and sent[-1] is not None
 
 
 def test_v0_options_rejected_with_v1_keys():

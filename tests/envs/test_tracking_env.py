@@ -13,6 +13,7 @@ from slung_env.envs.tracking import (
     TRACKING_OBS_LAYOUT,
     TRACKING_OBS_SIZE,
     CommandRate,
+    feedforward_rate_w,
     feedforward_thrust_w,
     lookahead_features,
 )
@@ -147,6 +148,30 @@ def test_bad_arguments_are_named() -> None:
         gymnasium.make("SlungLoad-v1", command_rate="central")
     with pytest.raises(ValueError, match="domain_randomization"):
         gymnasium.make("SlungLoad-v1", domain_randomization=3)
+
+
+@pytest.mark.parametrize("action_mode", ["feedforward", "thrust"])
+def test_reference_rate_sends_the_feedforward_rate_whatever_the_action(action_mode):
+    """command_rate='reference': the rate sent is the feed-forward's analytic rate
+    (``feedforward_rate_w``; 0 in thrust mode), not a difference of the noisy actions."""
+    env = gymnasium.make("SlungLoad-v1", tracking=False, domain_randomization=False,
+                         scenario="figure8", command_rate="reference",
+                         action_mode=action_mode, episode_length_s=1.0)
+    assert env.action_space.shape == (6,)
+    env.reset(seed=0)
+    core = env.unwrapped.core
+    sent = []
+    orig = core.sim.step
+    core.sim.step = lambda u, rate=None, *a, **k: (sent.append(rate), orig(u, rate, *a, **k))[1]
+    rng = np.random.default_rng(3)
+    for _ in range(60):
+        t = core.time_s
+        env.step(rng.uniform(-0.3, 0.3, 6))
+        expected = (feedforward_rate_w(core.reference, t, core.params)
+                    if action_mode == "feedforward" else np.zeros((2, 3)))
+        np.testing.assert_allclose(sent[-1], expected, atol=1e-9)
+    if action_mode == "feedforward":  # the figure-eight's entry ramp: a rate that is not 0
+        assert np.abs(sent[-1]).max() > 0.1
 
 
 def test_rate_action_sends_the_expert_rate_and_reproduces_at_dea():

@@ -59,7 +59,8 @@ def test_randomised_episodes_crashes_and_truncations_match_single_envs(mode, sma
 
 @pytest.mark.parametrize(("action_mode", "command_rate"),
                          [("feedforward", "action"), ("thrust", "finite_difference"),
-                          ("thrust", "action"), ("feedforward", "none")])
+                          ("thrust", "action"), ("feedforward", "none"),
+                          ("feedforward", "reference"), ("thrust", "reference")])
 def test_action_and_command_rate_modes_match_single_envs(action_mode, command_rate,
                                                          small_windows):
     native, sync = make_pair(2, env_id=V1, episode_length_s=0.4, action_mode=action_mode,
