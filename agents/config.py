@@ -70,6 +70,8 @@ class EnvConfig:
             ``"action"``: six more action entries set it; ``"reference"``: the feed-forward's
             analytic rate alone; ``TrackingAdapter``).
         rate_scale_n_s: v1, ``command_rate: action``: N/s per unit of the rate entries.
+        observation: v1: ``"absolute"`` or ``"formation"`` (the v0 block relative to the
+            reference's formation, ``slung_env.envs.formation_observation``).
     """
 
     env_id: Literal["SlungLoad-v0", "SlungLoad-v1"] = "SlungLoad-v0"
@@ -89,12 +91,13 @@ class EnvConfig:
     command_rate: Literal["finite_difference", "none", "action", "reference"] = \
         "finite_difference"
     rate_scale_n_s: float = 40.0
+    observation: Literal["absolute", "formation"] = "absolute"
 
     def __post_init__(self) -> None:
         if self.env_id == "SlungLoad-v0":
             for name, default in (("tracking", None), ("domain_randomization", True),
                                   ("expert", False), ("command_rate", "finite_difference"),
-                                  ("rate_scale_n_s", 40.0)):
+                                  ("rate_scale_n_s", 40.0), ("observation", "absolute")):
                 if getattr(self, name) != default:
                     raise ValueError(f"env.{name} needs env.env_id SlungLoad-v1; got "
                                      f"{getattr(self, name)!r} with SlungLoad-v0")
@@ -127,6 +130,8 @@ class EnvConfig:
             kw["expert"] = self.expert
             kw["command_rate"] = self.command_rate
             kw["rate_scale_n_s"] = self.rate_scale_n_s
+            if self.observation != "absolute":  # older envs' saved configs lack the key
+                kw["observation"] = self.observation
         return kw
 
 

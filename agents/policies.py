@@ -211,7 +211,8 @@ class PolicyController:
         for SlungLoad-v0, 62 for v1)."""
         obs = self._observe(state, reference.sample(t), self._a)
         if self._tracking:
-            obs = tracking_observation(self._core, obs, reference, t, state.payload_pos_w)
+            obs = tracking_observation(self._core, obs, reference, t, state.payload_pos_w,
+                                       self.config.env.observation)
         return obs
 
     def _act(self, obs: np.ndarray) -> np.ndarray:

@@ -29,6 +29,7 @@ import numpy as np
 
 from slung_env.envs.config import OBSERVATION_SCALES
 from slung_env.envs.core import OBS_SIZE, SlungLoadCore
+from slung_env.envs.formation_observation import formation_relative
 from slung_env.envs.layout import FlatLayout
 from slung_env.envs.observation import OBS
 from slung_env.model.params import SystemParams
@@ -90,10 +91,17 @@ def lookahead_features(reference: PayloadReference, t: float, payload_pos_w: np.
 
 
 def tracking_observation(core: SlungLoadCore, obs_v0: np.ndarray, reference: PayloadReference,
-                         t: float, payload_pos_w: np.ndarray) -> np.ndarray:
-    """The (TRACKING_OBS_SIZE,) float32 v1 observation: ``obs_v0`` then the lookahead."""
+                         t: float, payload_pos_w: np.ndarray, observation: str = "absolute"
+                         ) -> np.ndarray:
+    """The (TRACKING_OBS_SIZE,) float32 v1 observation: ``obs_v0`` then the lookahead
+    (``observation="formation"``: the v0 block made formation-relative first,
+    ``slung_env.envs.formation_observation``)."""
     obs = np.empty(TRACKING_OBS_SIZE, dtype=np.float32)
     obs[:OBS_SIZE] = obs_v0
+    if observation == "formation":
+        d = reference.sample(t)
+        formation_relative(obs[:OBS_SIZE], d, feedforward_thrust_w(d, core.params),
+                           core.params)
     lookahead_features(reference, t, payload_pos_w, obs[OBS_SIZE:])
     if not np.isfinite(obs[OBS_SIZE:]).all():  # keep a terminal observation inside the space
         obs[OBS_SIZE:][~np.isfinite(obs[OBS_SIZE:])] = 0.0

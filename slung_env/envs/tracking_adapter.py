@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from slung_env.envs.core import ACTION_SIZE, SlungLoadCore, StepResult
+from slung_env.envs.formation_observation import OBSERVATION_KINDS
 from slung_env.envs.tracking import (
     RATE_ACTION_SCALE_N_S,
     CommandRate,
@@ -55,13 +56,20 @@ class TrackingAdapter:
             (12 in all), ``du = du_base + rate_scale_n_s a[6:12]`` with ``du_base`` the
             feed-forward's analytic rate (feedforward mode) or 0 (thrust mode).
         rate_scale_n_s: N/s per unit of the rate half of the action.
+        observation: ``"absolute"`` (the v1 default) or ``"formation"``: the v0 block made
+            relative to the reference's formation (``slung_env.envs.formation_observation``).
     """
 
     def __init__(self, core: SlungLoadCore, action_mode: str = "feedforward",
                  tracking: Any = None, domain_randomization: Any = None, expert: bool = False,
                  command_rate: str = "finite_difference",
-                 rate_scale_n_s: float = RATE_ACTION_SCALE_N_S) -> None:
+                 rate_scale_n_s: float = RATE_ACTION_SCALE_N_S,
+                 observation: str = "absolute") -> None:
         core_action_mode(action_mode)
+        if observation not in OBSERVATION_KINDS:
+            raise ValueError(f"observation must be one of {OBSERVATION_KINDS}; got "
+                             f"{observation!r}")
+        self.observation = observation
         if command_rate not in COMMAND_RATES:
             raise ValueError(f"command_rate must be one of {COMMAND_RATES}; got "
                              f"{command_rate!r}")
@@ -130,7 +138,7 @@ class TrackingAdapter:
     def _observation(self, obs_v0: np.ndarray) -> np.ndarray:
         core = self.core
         return tracking_observation(core, obs_v0, core.reference, core.time_s,
-                                    core.measured.payload_pos_w)
+                                    core.measured.payload_pos_w, self.observation)
 
     def _label(self, info: dict[str, Any]) -> None:
         if self.expert is not None:

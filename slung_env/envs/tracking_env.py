@@ -70,7 +70,9 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     mismatch-free base when ``tracking`` is on), plus ``tracking`` (TrackingConfig, mapping,
     YAML path, None = shipped, False = off), ``domain_randomization`` (same forms, False =
     off), ``expert`` (bool), ``command_rate`` (``"finite_difference"``, ``"none"``,
-    ``"action"``), ``rate_scale_n_s``. ``episode_length_s`` defaults to 20 s.
+    ``"action"``, ``"reference"``), ``rate_scale_n_s``, ``observation`` (``"absolute"``, or
+    ``"formation"``: the v0 block relative to the reference's formation,
+    ``slung_env.envs.formation_observation``). ``episode_length_s`` defaults to 20 s.
 
     ## Version history
     - v1: tracking task, lookahead observation, feed-forward action mode, expert labels.
@@ -82,12 +84,13 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
                  tracking: Any = None, domain_randomization: Any = None,
                  expert: bool = False, episode_length_s: float | None = V1_EPISODE_LENGTH_S,
                  command_rate: str = "finite_difference",
-                 rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, **kwargs: Any) -> None:
+                 rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, observation: str = "absolute",
+                 **kwargs: Any) -> None:
         super().__init__(scenario=scenario, thrust_scale_n=thrust_scale_n,
                          action_mode=core_action_mode(action_mode),
                          episode_length_s=episode_length_s, **kwargs)
         self.v1 = TrackingAdapter(self.core, action_mode, tracking, domain_randomization,
-                                  expert, command_rate, rate_scale_n_s)
+                                  expert, command_rate, rate_scale_n_s, observation)
         self.action_space = spaces.Box(-1.0, 1.0, (self.v1.action_size,), np.float32)
         self.action_mode = action_mode
         self.observation_space = spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,), np.float32)

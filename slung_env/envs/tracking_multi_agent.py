@@ -31,8 +31,8 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
     """Two cooperating agents on the v1 tracking task (observation ``(62,)`` per agent).
 
     Arguments: those of ``SlungLoadParallelEnv`` plus ``action_mode`` (default
-    ``"feedforward"``), ``tracking``, ``domain_randomization``, ``expert``, ``command_rate``
-    as in ``SlungLoadTrackingEnv``; ``episode_length_s`` defaults to 20 s.
+    ``"feedforward"``), ``tracking``, ``domain_randomization``, ``expert``, ``command_rate``,
+    ``observation`` as in ``SlungLoadTrackingEnv``; ``episode_length_s`` defaults to 20 s.
 
     ## Version history
     - v1: tracking task, lookahead observation, feed-forward action mode.
@@ -43,7 +43,7 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
     def __init__(self, *, action_mode: str = "feedforward", tracking: Any = None,
                  domain_randomization: Any = None, expert: bool = False,
                  command_rate: str = "finite_difference",
-                 rate_scale_n_s: float = RATE_ACTION_SCALE_N_S,
+                 rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, observation: str = "absolute",
                  episode_length_s: float | None = V1_EPISODE_LENGTH_S,
                  thrust_scale_n: float = THRUST_SCALE_N, **kwargs: Any) -> None:
         if command_rate == "action":
@@ -52,7 +52,7 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
                          episode_length_s=episode_length_s, thrust_scale_n=thrust_scale_n,
                          **kwargs)
         self.v1 = TrackingAdapter(self.core, action_mode, tracking, domain_randomization,
-                                  expert, command_rate, rate_scale_n_s)
+                                  expert, command_rate, rate_scale_n_s, observation)
         self.observation_spaces = {a: spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,),
                                                  np.float32) for a in AGENTS}
         self.state_space = spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,), np.float32)

@@ -75,7 +75,12 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
                  tracking: Any = None, domain_randomization: Any = None, expert: bool = False,
                  episode_length_s: float | None = V1_EPISODE_LENGTH_S,
                  command_rate: str = "finite_difference",
-                 rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, **kwargs: Any) -> None:
+                 rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, observation: str = "absolute",
+                 **kwargs: Any) -> None:
+        if observation != "absolute":
+            raise ValueError(f"observation must be 'absolute' for the native vector env; got "
+                             f"{observation!r} (the formation-relative observation is computed "
+                             "per env: use vectorization_mode='sync' or vec_env dummy)")
         if action_mode == "residual":
             raise ValueError("action_mode must be 'feedforward' or 'thrust' for the native "
                              "vector env; got 'residual' (residual mode runs a Python "

@@ -25,13 +25,15 @@ class ScriptedModel:
         return self.rng.uniform(-0.2, 0.2, self.action_space.shape[0]).astype(np.float32), None
 
 
-@pytest.mark.parametrize("mode,rate", [("feedforward", "finite_difference"),
-                                       ("thrust", "finite_difference"),
-                                       ("feedforward", "action"),
-                                       ("feedforward", "reference")])
-def test_v1_observation_command_and_rate_match_the_env(mode, rate):
+@pytest.mark.parametrize("mode,rate,observation", [("feedforward", "finite_difference", "absolute"),
+                                                   ("thrust", "finite_difference", "absolute"),
+                                                   ("feedforward", "action", "absolute"),
+                                                   ("feedforward", "reference", "absolute"),
+                                                   ("feedforward", "reference", "formation")])
+def test_v1_observation_command_and_rate_match_the_env(mode, rate, observation):
     cfg = parse_config({"algo": "ppo", "env": {
         "env_id": "SlungLoad-v1", "action_mode": mode, "shield": False, "command_rate": rate,
+        "observation": observation,
         "episode_length_s": 1.0, "domain_randomization": False, "thrust_scale_n": 4.0}})
     env = gymnasium.make("SlungLoad-v1", **cfg.env.env_kwargs())
     model = ScriptedModel(n_act=env.action_space.shape[0])
