@@ -25,10 +25,14 @@ mirror-equivariant, as the formation is (the PettingZoo agents' views stay consi
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 from slung_env.envs.config import OBSERVATION_SCALES
 from slung_env.envs.observation import OBS
+from slung_env.model.kernels import cross3, dot3
 from slung_env.model.params import SystemParams
 from slung_env.scenarios.formation import formation_reference, formation_tension_n
 
@@ -37,31 +41,43 @@ __all__ = ["OBSERVATION_KINDS", "formation_relative"]
 #: Values of the v1 ``observation`` option.
 OBSERVATION_KINDS = ("absolute", "formation")
 
-_FIELDS = {f.name: slice(f.start, f.stop) for f in OBS.fields}
-
-
 def formation_relative(obs_v0: np.ndarray, derivs: np.ndarray, feedforward_w: np.ndarray,
                        params: SystemParams) -> np.ndarray:
     """Rewrite the v0 block ``obs_v0`` (OBS_SIZE,) in place as formation-relative; returns it.
 
     Args:
-        obs_v0: the absolute v0 observation block (float32, ``slung_env.envs.observation``).
+        obs_v0: the absolute v0 observation block (float32 or float64,
+            ``slung_env.envs.observation``).
         derivs: (5, 3) reference sample at the observation's time.
         feedforward_w: (2, 3) the feed-forward thrusts of ``derivs`` (N,
             ``slung_env.envs.tracking.feedforward_thrust_w``).
         params: the nominal model (hover values and the observation's tension scale).
     """
     q, dq, _ = formation_reference(derivs, params)
-    q_hover = params.hover_cable_dirs
-    u_hover = params.hover_thrusts_w()
     tension_ratio = np.asarray(params.hover_tension_n, dtype=float) / formation_tension_n(
         derivs, params)
-    for i in range(2):
-        obs_v0[_FIELDS[f"cable_dir_{i}"]] += q_hover[i] - q[i]
-        obs_v0[_FIELDS[f"cable_rate_{i}"]] -= (np.cross(q[i], dq[i])
-                                              / OBSERVATION_SCALES.cable_rate_rad_s)
-        obs_v0[_FIELDS[f"uav_z_axis_{i}"]] += (u_hover[i] / np.linalg.norm(u_hover[i])
-                                               - feedforward_w[i]
-                                               / np.linalg.norm(feedforward_w[i]))
-        obs_v0[_FIELDS[f"tension_{i}"]] *= tension_ratio[i]
+    _shift(obs_v0, q, dq, params.hover_cable_dirs, params.hover_thrusts_w(),
+           np.asarray(feedforward_w, dtype=float), tension_ratio,
+           OBSERVATION_SCALES.cable_rate_rad_s)
     return obs_v0
+
+
+_CABLE_DIR = (OBS.cable_dir_0, OBS.cable_dir_1)  # block starts
+_CABLE_RATE = (OBS.cable_rate_0, OBS.cable_rate_1)
+_UAV_Z = (OBS.uav_z_axis_0, OBS.uav_z_axis_1)
+_TENSION = (OBS.tension_0, OBS.tension_1)
+
+
+@njit(cache=True)
+def _shift(obs, q, dq, q_hover, u_hover, u, tension_ratio, rate_scale):  # pragma: no cover
+    """The table of the module docstring, per UAV i (numba: ~1 us instead of ~0.4 ms of
+    small numpy calls)."""
+    for i in range(2):
+        w = cross3(q[i], dq[i])
+        nh = math.sqrt(dot3(u_hover[i], u_hover[i]))
+        nu = math.sqrt(dot3(u[i], u[i]))
+        for j in range(3):
+            obs[_CABLE_DIR[i] + j] += q_hover[i, j] - q[i, j]
+            obs[_CABLE_RATE[i] + j] -= w[j] / rate_scale
+            obs[_UAV_Z[i] + j] += u_hover[i, j] / nh - u[i, j] / nu
+        obs[_TENSION[i]] *= tension_ratio[i]

@@ -91,17 +91,19 @@ def lookahead_features(reference: PayloadReference, t: float, payload_pos_w: np.
 
 
 def tracking_observation(core: SlungLoadCore, obs_v0: np.ndarray, reference: PayloadReference,
-                         t: float, payload_pos_w: np.ndarray, observation: str = "absolute"
-                         ) -> np.ndarray:
+                         t: float, payload_pos_w: np.ndarray, observation: str = "absolute",
+                         feedforward_w: np.ndarray | None = None) -> np.ndarray:
     """The (TRACKING_OBS_SIZE,) float32 v1 observation: ``obs_v0`` then the lookahead
     (``observation="formation"``: the v0 block made formation-relative first,
-    ``slung_env.envs.formation_observation``)."""
+    ``slung_env.envs.formation_observation``, with ``feedforward_w`` the (2, 3) feed-forward
+    at ``t`` if the caller has it)."""
     obs = np.empty(TRACKING_OBS_SIZE, dtype=np.float32)
     obs[:OBS_SIZE] = obs_v0
     if observation == "formation":
         d = reference.sample(t)
-        formation_relative(obs[:OBS_SIZE], d, feedforward_thrust_w(d, core.params),
-                           core.params)
+        if feedforward_w is None:
+            feedforward_w = feedforward_thrust_w(d, core.params)
+        formation_relative(obs[:OBS_SIZE], d, feedforward_w, core.params)
     lookahead_features(reference, t, payload_pos_w, obs[OBS_SIZE:])
     if not np.isfinite(obs[OBS_SIZE:]).all():  # keep a terminal observation inside the space
         obs[OBS_SIZE:][~np.isfinite(obs[OBS_SIZE:])] = 0.0

@@ -70,6 +70,8 @@ class TrackingAdapter:
             raise ValueError(f"observation must be one of {OBSERVATION_KINDS}; got "
                              f"{observation!r}")
         self.observation = observation
+        self._ff = np.zeros((2, 3))
+        self._ff_time: float | None = None
         if command_rate not in COMMAND_RATES:
             raise ValueError(f"command_rate must be one of {COMMAND_RATES}; got "
                              f"{command_rate!r}")
@@ -102,15 +104,23 @@ class TrackingAdapter:
                 core.set_command_rate(self._reference_rate)
         self.expert = ExpertLabeler(core.params) if expert else None
 
-    def _feedforward_command(self) -> tuple[np.ndarray, None, None]:
+    def _feedforward_now(self) -> np.ndarray:
+        """(2, 3) ``feedforward_thrust_w`` at the core's time, computed once per step (the
+        observation after a step and the next step's command share it)."""
         core = self.core
-        return feedforward_thrust_w(core.reference.sample(core.time_s), core.params), None, None
+        if self._ff_time != core.time_s:
+            self._ff = feedforward_thrust_w(core.reference.sample(core.time_s), core.params)
+            self._ff_time = core.time_s
+        return self._ff
+
+    def _feedforward_command(self) -> tuple[np.ndarray, None, None]:
+        return self._feedforward_now().copy(), None, None
 
     def base_command_w(self) -> np.ndarray:
         """(2, 3) the command a zero action sends at the current state and time (N)."""
         core = self.core
         if self.action_mode == "feedforward":
-            return feedforward_thrust_w(core.reference.sample(core.time_s), core.params)
+            return self._feedforward_now().copy()
         if self.action_mode == "thrust":
             return core.hover_thrust_w
         out = core.controller.compute(core.time_s, core.measured, core.reference)
@@ -137,8 +147,9 @@ class TrackingAdapter:
 
     def _observation(self, obs_v0: np.ndarray) -> np.ndarray:
         core = self.core
+        ff = self._feedforward_now() if self.observation == "formation" else None
         return tracking_observation(core, obs_v0, core.reference, core.time_s,
-                                    core.measured.payload_pos_w, self.observation)
+                                    core.measured.payload_pos_w, self.observation, ff)
 
     def _label(self, info: dict[str, Any]) -> None:
         if self.expert is not None:
@@ -154,6 +165,7 @@ class TrackingAdapter:
               ) -> tuple[np.ndarray, dict[str, Any]]:
         """Draw the episode from ``rng`` and reset the core; ``initial_offset_m`` overrides
         the drawn offset. Returns the v1 observation and the info."""
+        self._ff_time = None  # a new episode: a new reference, its time starts again
         offset = self.task.reset(rng)
         if initial_offset_m is not None:
             offset = initial_offset_m
