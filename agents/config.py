@@ -148,6 +148,8 @@ class PPOConfig:
     deterministic policy sends the action origin (in residual mode: the base controller).
     ``lr_schedule``: ``"constant"`` or ``"linear"`` (from ``learning_rate`` down to 0 at
     ``train.total_timesteps``; SB3's progress counter, so a resumed run continues the ramp).
+    ``init_from``: start from the weights of a saved policy (a path to ``X.zip`` or a shipped
+    policy's name) instead of a random network (``agents.warm_start``).
     """
 
     learning_rate: float = 3e-4
@@ -168,6 +170,7 @@ class PPOConfig:
     use_sde: bool = False
     sde_sample_freq: int = -1
     zero_init_action: bool = False
+    init_from: str | None = None
 
     def __post_init__(self) -> None:
         _positive("ppo.learning_rate", self.learning_rate)

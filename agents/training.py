@@ -258,6 +258,9 @@ def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,
                use_sde=p.use_sde, sde_sample_freq=p.sde_sample_freq,
                policy_kwargs=policy_kwargs, tensorboard_log=str(tb_dir) if tb_dir else None,
                seed=cfg.train.seed, device=cfg.train.device, verbose=0)
+    if p.init_from is not None:
+        from agents.warm_start import warm_start
+        warm_start(model, venv, p.init_from)
     if p.zero_init_action:
         with torch.no_grad():
             model.policy.action_net.weight.zero_()

@@ -1,0 +1,107 @@
+"""Start a PPO run from a saved policy's weights (``ppo.init_from``).
+
+The typical use: a hover policy (``SlungLoad-v0``, 47 observations) as the start of a
+tracking run (``SlungLoad-v1``, 62 observations, ``observation: formation``, where flying
+on the reference's formation reads like hovering). The v1 observation begins with the v0
+layout, so an input the source had keeps its weights; the rest start at zero:
+
+- the first layer's columns for inputs the source lacks (v1's lookahead);
+- the columns of inputs the source never saw vary (variance below ``STATIC_VAR`` in its
+  observation normaliser: the reference acceleration of a hover run). Their weights were
+  never trained; normalised with a ~0 variance, any new value would hit the clip at +-10;
+- every other tensor (hidden layers, action and value heads, ``log_std``) is copied and
+  must match in shape (same ``net_arch``, activation and action size), or a ``ValueError``
+  names the tensor.
+
+The new run's ``VecNormalize`` starts from the source's observation statistics for the
+shared inputs (zero-variance ones get variance 1) with the count ``prior_count``, so the
+statistics adapt to the new task over about that many samples instead of jumping at the
+first rollout. The copied policy is the same function of the shared inputs as the source.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from agents.common import artefact_paths
+
+__all__ = ["STATIC_VAR", "warm_start"]
+
+#: Observation variance (normalised units of the raw observation) below which an input
+#: counts as never varying in the source run.
+STATIC_VAR = 1e-6
+
+
+def _first_layers(names: list[str]) -> set[str]:
+    """The weight names that read the observation (the first layer of each MLP)."""
+    return {n for n in names if n.endswith(".0.weight") and ("policy_net" in n
+                                                             or "value_net" in n)}
+
+
+def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1e4
+               ) -> dict[str, Any]:
+    """Copy the policy saved at ``source`` into ``model`` and seed ``venv``'s statistics.
+
+    Args:
+        model: a freshly built SB3 ``PPO`` (``agents.training.build_model``).
+        venv: its ``VecNormalize`` (or any vec env; then only the weights are copied).
+        source: a saved model ``X.zip`` (with ``X_obs_norm.npz`` beside it, if it used one)
+            or the bare name of a shipped policy.
+        prior_count: the sample count the copied statistics are given.
+
+    Returns:
+        ``{"source", "shared_inputs", "zeroed_inputs"}`` (counts of observation entries).
+
+    Raises:
+        FileNotFoundError: no model at ``source``.
+        ValueError: a tensor whose shape cannot be carried over (named), or a source with
+            more observation entries than the model.
+    """
+    import torch
+    from stable_baselines3 import PPO
+
+    from agents.policies import ObsNormalizer, resolve_policy_path
+    files = artefact_paths(resolve_policy_path(source))
+    if not files["model"].is_file():
+        raise FileNotFoundError(f"ppo.init_from: no saved policy at {files['model']}")
+    src = PPO.load(files["model"], device="cpu")
+    n_src = int(src.observation_space.shape[0])
+    n_new = int(model.observation_space.shape[0])
+    if n_src > n_new:
+        raise ValueError(f"ppo.init_from: the source reads {n_src} observations, more than "
+                         f"the model's {n_new}")
+    norm = ObsNormalizer.load(files["obs_norm"]) if files["obs_norm"].is_file() else None
+    static = (np.zeros(n_src, dtype=bool) if norm is None
+              else np.asarray(norm.var) < STATIC_VAR)
+    keep = torch.zeros(n_new)
+    keep[:n_src] = torch.as_tensor(~static, dtype=torch.float32)
+    src_state = src.policy.state_dict()
+    new_state = model.policy.state_dict()
+    first = _first_layers(list(new_state))
+    with torch.no_grad():
+        for name, value in new_state.items():
+            if name not in src_state:
+                raise ValueError(f"ppo.init_from: the source has no tensor {name!r}")
+            s = src_state[name]
+            if name in first and s.shape[0] == value.shape[0] and s.shape[1] == n_src:
+                value.zero_()
+                value[:, :n_src] = s
+                value.mul_(keep)  # columns of missing and never-varying inputs start at 0
+            elif s.shape == value.shape:
+                value.copy_(s)
+            else:
+                raise ValueError(f"ppo.init_from: tensor {name!r} has shape "
+                                 f"{tuple(s.shape)} in the source, {tuple(value.shape)} "
+                                 "here (same ppo.net_arch, activation and action size "
+                                 "needed)")
+    model.policy.load_state_dict(new_state)
+    rms = getattr(venv, "obs_rms", None)
+    if norm is not None and rms is not None:
+        rms.mean[:n_src] = norm.mean
+        rms.var[:n_src] = np.where(static, 1.0, norm.var)
+        rms.count = float(prior_count)
+    return {"source": str(files["model"]), "shared_inputs": int(n_src - static.sum()),
+            "zeroed_inputs": int(n_new - n_src + static.sum())}

@@ -1,0 +1,70 @@
+"""agents.warm_start: a saved policy's weights carried into a run with a longer observation."""
+
+from __future__ import annotations
+
+import gymnasium
+import numpy as np
+import pytest
+import torch
+from stable_baselines3 import PPO
+from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+import slung_env  # noqa: F401  (registers the envs)
+from agents.policies import ObsNormalizer
+from agents.warm_start import warm_start
+
+
+def _ppo(env_id, net_arch, seed, **env_kw):
+    venv = VecNormalize(DummyVecEnv([lambda: gymnasium.make(env_id, **env_kw)]))
+    kw = {"net_arch": {"pi": net_arch, "vf": net_arch}, "log_std_init": -1.3}
+    return PPO("MlpPolicy", venv, policy_kwargs=kw, seed=seed, device="cpu"), venv
+
+
+@pytest.fixture()
+def source(tmp_path):
+    """A random v0 policy saved with a normaliser in which entries 6-8 never varied."""
+    model, _ = _ppo("SlungLoad-v0", [16, 16], seed=1)
+    path = tmp_path / "src.zip"
+    model.save(path)
+    rng = np.random.default_rng(0)
+    var = rng.uniform(0.5, 2.0, 47)
+    var[6:9] = 1e-9
+    ObsNormalizer(rng.normal(size=47), var).save(tmp_path / "src_obs_norm.npz")
+    return model, path, var
+
+
+def test_the_copy_is_the_source_on_the_shared_inputs(source):
+    src, path, var = source
+    new, venv = _ppo("SlungLoad-v1", [16, 16], seed=2, observation="formation",
+                     domain_randomization=False)
+    info = warm_start(new, venv, path, prior_count=500.0)
+    assert info["shared_inputs"] == 44 and info["zeroed_inputs"] == 62 - 44
+    z = torch.as_tensor(np.random.default_rng(3).normal(size=(64, 62)), dtype=torch.float32)
+    z_src = z[:, :47].clone()
+    z_src[:, 6:9] = 0.0  # what the source saw there
+    with torch.no_grad():
+        a_new = new.policy.get_distribution(z).distribution.mean
+        a_src = src.policy.get_distribution(z_src).distribution.mean
+        v_new = new.policy.predict_values(z)
+        v_src = src.policy.predict_values(z_src)
+    torch.testing.assert_close(a_new, a_src)
+    torch.testing.assert_close(v_new, v_src)
+    torch.testing.assert_close(new.policy.log_std, src.policy.log_std)
+    # the normaliser starts from the source's statistics (variance 1 where it had none)
+    norm = ObsNormalizer.load(path.with_name("src_obs_norm.npz"))
+    np.testing.assert_allclose(venv.obs_rms.mean[:47], norm.mean)
+    np.testing.assert_allclose(venv.obs_rms.var[:47], np.where(var < 1e-6, 1.0, var))
+    assert venv.obs_rms.count == 500.0
+
+
+def test_a_shape_that_cannot_be_carried_is_named(source):
+    _, path, _ = source
+    new, venv = _ppo("SlungLoad-v1", [32, 16], seed=2, domain_randomization=False)
+    with pytest.raises(ValueError, match="policy_net.2.weight|net_arch"):
+        warm_start(new, venv, path)
+
+
+def test_missing_source_is_named(tmp_path):
+    new, venv = _ppo("SlungLoad-v1", [16, 16], seed=2, domain_randomization=False)
+    with pytest.raises(FileNotFoundError, match="init_from"):
+        warm_start(new, venv, tmp_path / "nothing.zip")
