@@ -150,6 +150,8 @@ class PPOConfig:
     ``train.total_timesteps``; SB3's progress counter, so a resumed run continues the ramp).
     ``init_from``: start from the weights of a saved policy (a path to ``X.zip`` or a shipped
     policy's name) instead of a random network (``agents.warm_start``).
+    ``critic_warmup_steps``: env steps at the start with the policy frozen, only the value
+    function learning (``agents.warm_start.CriticWarmup``; for ``init_from``).
     """
 
     learning_rate: float = 3e-4
@@ -171,12 +173,16 @@ class PPOConfig:
     sde_sample_freq: int = -1
     zero_init_action: bool = False
     init_from: str | None = None
+    critic_warmup_steps: int = 0
 
     def __post_init__(self) -> None:
         _positive("ppo.learning_rate", self.learning_rate)
         for name in ("n_steps", "batch_size", "n_epochs"):
             if getattr(self, name) < 1:
                 raise ValueError(f"ppo.{name} must be an integer >= 1; got {getattr(self, name)}")
+        if self.critic_warmup_steps < 0:
+            raise ValueError(f"ppo.critic_warmup_steps must be an integer >= 0; got "
+                             f"{self.critic_warmup_steps}")
         for name in ("gamma", "gae_lambda"):
             v = getattr(self, name)
             if not 0.0 < v <= 1.0:

@@ -26,11 +26,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from stable_baselines3.common.callbacks import BaseCallback
 
 from agents.config import TrainingConfig
 from agents.policies import ObsNormalizer, PolicyController
 from agents.training import build_model, evaluate_policy_rmse, run_training, save_artefacts
+from agents.warm_start import CriticWarmup
 from slung_env.envs.observation import OBS
 
 #: Smallest variance of an observation entry in the normalisation set from BC data.
@@ -126,33 +126,6 @@ def fit_policy(model: Any, obs_n: np.ndarray, actions: np.ndarray, epochs: int,
         loss_sum /= max(batches, 1)
     policy.eval()
     return loss_sum
-
-
-class CriticWarmup(BaseCallback):
-    """Freezes the policy (actor and log-std) for the first ``steps`` env steps of PPO."""
-
-    def __init__(self, steps: int) -> None:
-        super().__init__()
-        self.steps = steps
-        self.frozen = False
-
-    def _actor_params(self) -> list[Any]:
-        p = self.model.policy
-        return [*p.mlp_extractor.policy_net.parameters(), *p.action_net.parameters(), p.log_std]
-
-    def _set(self, trainable: bool) -> None:
-        for param in self._actor_params():
-            param.requires_grad_(trainable)
-        self.frozen = not trainable
-
-    def _on_training_start(self) -> None:
-        if self.steps > 0:
-            self._set(False)
-
-    def _on_step(self) -> bool:
-        if self.frozen and self.num_timesteps >= self.steps:
-            self._set(True)
-        return True
 
 
 def validation_rmse(model: Any, normalizer: ObsNormalizer, cfg: TrainingConfig,

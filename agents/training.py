@@ -321,6 +321,9 @@ def run_training(cfg: TrainingConfig, out_dir: str | Path, venv: Any, kind: str,
     start = time.time()
     evaluator = ClosedLoopEval(cfg, out_dir, kind, start, curve, wall0, counter)
     cbs = [counter, evaluator, *(extra_callbacks or [])]
+    if cfg.ppo.critic_warmup_steps and resume is None:
+        from agents.warm_start import CriticWarmup
+        cbs.append(CriticWarmup(cfg.ppo.critic_warmup_steps))
     if cfg.train.checkpoint_freq:
         per_call = max(cfg.train.checkpoint_freq // venv.num_envs, 1)
         cbs.append(CheckpointCallback(per_call, str(out_dir / "checkpoints"), "model",

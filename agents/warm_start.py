@@ -25,10 +25,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
 
 from agents.common import artefact_paths
 
-__all__ = ["STATIC_VAR", "warm_start"]
+__all__ = ["STATIC_VAR", "CriticWarmup", "warm_start"]
 
 #: Observation variance (normalised units of the raw observation) below which an input
 #: counts as never varying in the source run.
@@ -105,3 +106,32 @@ def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1
         rms.count = float(prior_count)
     return {"source": str(files["model"]), "shared_inputs": int(n_src - static.sum()),
             "zeroed_inputs": int(n_new - n_src + static.sum())}
+
+
+class CriticWarmup(BaseCallback):
+    """Freezes the policy (actor and log-std) for the first ``steps`` env steps of PPO, so a
+    value function that does not fit the new task yet (a warm start's, or a fresh one after
+    behaviour cloning) cannot steer the copied policy with wrong advantages."""
+
+    def __init__(self, steps: int) -> None:
+        super().__init__()
+        self.steps = steps
+        self.frozen = False
+
+    def _actor_params(self) -> list[Any]:
+        p = self.model.policy
+        return [*p.mlp_extractor.policy_net.parameters(), *p.action_net.parameters(), p.log_std]
+
+    def _set(self, trainable: bool) -> None:
+        for param in self._actor_params():
+            param.requires_grad_(trainable)
+        self.frozen = not trainable
+
+    def _on_training_start(self) -> None:
+        if self.steps > 0:
+            self._set(False)
+
+    def _on_step(self) -> bool:
+        if self.frozen and self.num_timesteps >= self.steps:
+            self._set(True)
+        return True

@@ -66,7 +66,7 @@ notes: "STATUS: the bar of issue 11 is NOT met: on the training distribution eve
   \ saw the start of\nthe 49th rollout).\n\nCurve (training distribution only: RMS\
   \ of the true payload position error over all steps\nof 8 episodes, env seeds 1000-1007,\
   \ 20 s, deterministic policy, shield on; AT-DEA = zero\nresidual in the same env;\
-  \ `python scripts/residual_track_curve.py --config\nconfigs/training/residual_track.yaml\
+  \ `python scripts/tracking_curve.py --config\nconfigs/training/residual_track.yaml\
   \ --run runs/residual_track --episodes 8`; csv/json in\nresults/residual_track/training_curve.csv,\
   \ agents/pretrained/residual_track_summary.json). Wall = checkpoint time\nsince\
   \ the start of training, on a machine with load 5-8 from other jobs:\n  policy \

@@ -42,7 +42,7 @@ notes: |
 
   Curve (training distribution only: RMS of the true payload position error over all steps
   of 8 episodes, env seeds 1000-1007, 20 s, deterministic policy, shield on; AT-DEA = zero
-  residual in the same env; `python scripts/residual_track_curve.py --config
+  residual in the same env; `python scripts/tracking_curve.py --config
   configs/training/residual_track.yaml --run runs/residual_track --episodes 8`; csv/json in
   results/residual_track/training_curve.csv, agents/pretrained/residual_track_summary.json). Wall = checkpoint time
   since the start of training, on a machine with load 5-8 from other jobs:

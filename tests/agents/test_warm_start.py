@@ -68,3 +68,29 @@ def test_missing_source_is_named(tmp_path):
     new, venv = _ppo("SlungLoad-v1", [16, 16], seed=2, domain_randomization=False)
     with pytest.raises(FileNotFoundError, match="init_from"):
         warm_start(new, venv, tmp_path / "nothing.zip")
+
+
+def test_a_training_config_starts_from_the_source_and_keeps_it_frozen_in_warmup(source, tmp_path):
+    """``ppo.init_from`` + ``ppo.critic_warmup_steps`` through the trainer: after a run
+    shorter than the warm-up the actor is still the copied one, the critic has moved."""
+    from agents.config import parse_config
+    from agents.ppo import train
+    src, path, _ = source
+    cfg = parse_config({
+        "algo": "ppo",
+        "env": {"env_id": "SlungLoad-v1", "observation": "formation", "shield": False,
+                "domain_randomization": False, "episode_length_s": 0.5,
+                "command_rate": "reference"},
+        "ppo": {"init_from": str(path), "critic_warmup_steps": 10_000, "net_arch": [16, 16],
+                "n_steps": 128, "batch_size": 64, "n_epochs": 2},
+        "train": {"total_timesteps": 256, "n_envs": 1, "vec_env": "dummy", "eval_freq": 0,
+                  "checkpoint_freq": 0}})
+    train(cfg, tmp_path / "run", progress_bar=False, tb=False)
+    new = PPO.load(tmp_path / "run" / "model.zip", device="cpu")
+    s_src, s_new = src.policy.state_dict(), new.policy.state_dict()
+    torch.testing.assert_close(s_new["action_net.weight"], s_src["action_net.weight"])
+    torch.testing.assert_close(s_new["mlp_extractor.policy_net.2.weight"],
+                               s_src["mlp_extractor.policy_net.2.weight"])
+    assert not torch.equal(s_new["value_net.weight"], s_src["value_net.weight"])
+    with pytest.raises(ValueError, match="ppo.critic_warmup_steps"):
+        parse_config({"algo": "ppo", "ppo": {"critic_warmup_steps": -1}})

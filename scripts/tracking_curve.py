@@ -1,14 +1,17 @@
-"""Training-distribution tracking error of residual PPO checkpoints vs AT-DEA alone.
+"""Training-distribution tracking error of a run's checkpoints (single-agent or per-vehicle).
 
-    python scripts/residual_track_curve.py --config configs/training/residual_track.yaml \
+    python scripts/tracking_curve.py --config configs/training/residual_track.yaml \
         --run runs/residual_track [--episodes 8] [--seed0 1000] [--json OUT]
 
 Every checkpoint ``RUN/checkpoints/model_<n>_steps.zip`` (and ``RUN/model.zip``) flies the
 same ``--episodes`` episodes of the training env (``cfg.env``: random tracking references
 and domain randomisation, shielded; env seeds ``seed0 .. seed0 + episodes - 1``, never a
-scripted scenario) with its deterministic action; "at-dea" is the same env with a zero
-residual. Reported per policy: the RMS of the true payload position error over all steps
-of all episodes (m, ``info["position_error_m"]``), the per-episode RMS, and crashes.
+scripted scenario) with its deterministic action; the base row ("at-dea" in residual mode,
+"feedforward" in feed-forward mode, "hover-thrust" in thrust mode) is the same env with a
+zero action. ``algo: marl`` runs fly the PettingZoo env with the shared policy acting for
+both vehicles. Reported per policy: the RMS of the true payload position error over all
+steps of all episodes (m, ``info["position_error_m"]``), the per-episode RMS, and crashes.
+This is what checkpoints are chosen on: never a held-out scenario.
 The wall time of a checkpoint is its file's modification time minus the run's start
 (``RUN/config.yaml``'s modification time).
 """
@@ -29,18 +32,39 @@ from agents.policies import ObsNormalizer
 from slung_env.wrappers import SafetyProjection
 
 
-def fly(cfg, policy, episodes: int, seed0: int) -> dict:
-    """RMS position error (m) of ``policy(obs) -> action`` (None: zero action) on the env."""
+def _single_agent_env(cfg):
     env = gymnasium.make(cfg.env.env_id, **cfg.env.env_kwargs())
-    if cfg.env.shield:
-        env = SafetyProjection(env)
+    return SafetyProjection(env) if cfg.env.shield else env
+
+
+def fly(cfg, policy, episodes: int, seed0: int) -> dict:
+    """RMS position error (m) of ``policy(obs) -> action`` (None: zero action) on the env;
+    ``algo: marl``: ``policy`` maps the (2, n) per-agent observations to (2, 3) actions."""
+    marl = cfg.algo == "marl"
+    if marl:
+        from agents.marl import make_parallel_env
+        env = make_parallel_env(cfg)
+    else:
+        env = _single_agent_env(cfg)
     sq, per_ep, crashes = [], [], 0
     for k in range(episodes):
         obs, _ = env.reset(seed=seed0 + k)
         errs, done = [], False
         while not done:
-            a = np.zeros(env.action_space.shape, np.float32) if policy is None else policy(obs)
-            obs, _, term, trunc, info = env.step(a)
+            if marl:
+                agents = list(obs)
+                if policy is None:
+                    acts = {a: np.zeros(3, np.float32) for a in agents}
+                else:
+                    out = policy(np.stack([obs[a] for a in agents]))
+                    acts = dict(zip(agents, np.asarray(out).reshape(len(agents), 3)))
+                obs, _, terms, truncs, infos = env.step(acts)
+                info = infos[agents[0]]
+                term, trunc = any(terms.values()), any(truncs.values())
+            else:
+                a = (np.zeros(env.action_space.shape, np.float32) if policy is None
+                     else policy(obs))
+                obs, _, term, trunc, info = env.step(a)
             errs.append(info["position_error_m"])
             done = term or trunc
         crashes += int(term)
@@ -75,7 +99,8 @@ def main() -> None:
     ap.add_argument("--episodes", type=int, default=8)
     ap.add_argument("--seed0", type=int, default=1000)
     ap.add_argument("--json", type=Path, default=None)
-    ap.add_argument("--skip-base", action="store_true", help="do not fly AT-DEA alone")
+    ap.add_argument("--skip-base", action="store_true",
+                    help="do not fly the zero action (the action origin alone)")
     ap.add_argument("--steps", type=int, nargs="*", default=None,
                     help="only these checkpoints (timesteps); default: all")
     args = ap.parse_args()
@@ -84,7 +109,9 @@ def main() -> None:
     rows = []
     if not args.skip_base:
         r = fly(cfg, None, args.episodes, args.seed0)
-        rows.append({"policy": "at-dea", "timesteps": 0, "wall_s": 0.0, **r})
+        base = {"residual": "at-dea", "feedforward": "feedforward"}.get(cfg.env.action_mode,
+                                                                         "hover-thrust")
+        rows.append({"policy": base, "timesteps": 0, "wall_s": 0.0, **r})
         print(json.dumps(rows[-1]), flush=True)
     ckpts = []
     for p in (args.run / "checkpoints").glob("model_*_steps.zip"):
