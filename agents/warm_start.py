@@ -13,10 +13,13 @@ layout, so an input the source had keeps its weights; the rest start at zero:
   must match in shape (same ``net_arch``, activation and action size), or a ``ValueError``
   names the tensor.
 
-The new run's ``VecNormalize`` starts from the source's observation statistics for the
-shared inputs (zero-variance ones get variance 1) with the count ``prior_count``, so the
-statistics adapt to the new task over about that many samples instead of jumping at the
-first rollout. The copied policy is the same function of the shared inputs as the source.
+The new run's ``VecNormalize`` takes the source's observation statistics for the shared
+inputs (zero-variance ones, and the inputs the source lacks, get mean 0 and variance 1)
+with the count ``prior_count``. The default, 1e12, keeps them fixed in effect: the copied
+weights expect the source's input scaling, and letting the statistics adapt to the new
+task rescales every input under them (measured: with a count of 1e4 a hover policy's
+tracking reward fell by a third within 100k steps while its weights were frozen). The
+copied policy is the same function of the shared inputs as the source.
 """
 
 from __future__ import annotations
@@ -42,7 +45,7 @@ def _first_layers(names: list[str]) -> set[str]:
                                                              or "value_net" in n)}
 
 
-def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1e4
+def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1e12
                ) -> dict[str, Any]:
     """Copy the policy saved at ``source`` into ``model`` and seed ``venv``'s statistics.
 
@@ -51,7 +54,7 @@ def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1
         venv: its ``VecNormalize`` (or any vec env; then only the weights are copied).
         source: a saved model ``X.zip`` (with ``X_obs_norm.npz`` beside it, if it used one)
             or the bare name of a shipped policy.
-        prior_count: the sample count the copied statistics are given.
+        prior_count: the sample count the copied statistics are given (default: fixed).
 
     Returns:
         ``{"source", "shared_inputs", "zeroed_inputs"}`` (counts of observation entries).
@@ -101,7 +104,9 @@ def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1
     model.policy.load_state_dict(new_state)
     rms = getattr(venv, "obs_rms", None)
     if norm is not None and rms is not None:
-        rms.mean[:n_src] = norm.mean
+        rms.mean[:] = 0.0
+        rms.var[:] = 1.0
+        rms.mean[:n_src] = np.where(static, 0.0, norm.mean)
         rms.var[:n_src] = np.where(static, 1.0, norm.var)
         rms.count = float(prior_count)
     return {"source": str(files["model"]), "shared_inputs": int(n_src - static.sum()),

@@ -52,7 +52,8 @@ def test_the_copy_is_the_source_on_the_shared_inputs(source):
     torch.testing.assert_close(new.policy.log_std, src.policy.log_std)
     # the normaliser starts from the source's statistics (variance 1 where it had none)
     norm = ObsNormalizer.load(path.with_name("src_obs_norm.npz"))
-    np.testing.assert_allclose(venv.obs_rms.mean[:47], norm.mean)
+    np.testing.assert_allclose(venv.obs_rms.mean[:47], np.where(var < 1e-6, 0.0, norm.mean))
+    np.testing.assert_allclose(venv.obs_rms.mean[47:], 0.0)
     np.testing.assert_allclose(venv.obs_rms.var[:47], np.where(var < 1e-6, 1.0, var))
     assert venv.obs_rms.count == 500.0
 
