@@ -3,7 +3,8 @@
     python scripts/tracking_curve.py --config configs/training/residual_track.yaml \
         --run runs/residual_track [--episodes 8] [--seed0 1000] [--json OUT]
 
-Every checkpoint ``RUN/checkpoints/model_<n>_steps.zip`` (and ``RUN/model.zip``) flies the
+Every checkpoint ``RUN/checkpoints/model_<n>_steps.zip`` (and ``RUN/model.zip``, and with
+``ppo.init_from`` the warm-started policy before training, as step 0) flies the
 same ``--episodes`` episodes of the training env (``cfg.env``: random tracking references
 and domain randomisation, shielded; env seeds ``seed0 .. seed0 + episodes - 1``, never a
 scripted scenario) with its deterministic action; the base row ("at-dea" in residual mode,
@@ -92,6 +93,26 @@ def load(path: Path, vecnorm: Path | None):
     return policy
 
 
+def initial(cfg):
+    """The run's policy before its first update: ``ppo.init_from``'s warm start, with the
+    observation statistics it starts from (``agents.warm_start``)."""
+    import torch
+    from agents.common import make_vec_env as single_agent_vec_env
+    from agents.training import build_model, wrap_normalize
+    torch.set_num_threads(1)
+    if cfg.algo == "marl":
+        from agents.marl import make_vec_env
+    else:
+        make_vec_env = single_agent_vec_env
+    venv = wrap_normalize(cfg, make_vec_env(cfg), None)
+    model = build_model(cfg, venv, None)
+    norm = ObsNormalizer.from_vecnormalize(venv)
+    venv.close()
+    def policy(obs):
+        return model.predict(norm(obs) if norm is not None else obs, deterministic=True)[0]
+    return policy
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--config", type=Path, required=True)
@@ -112,6 +133,10 @@ def main() -> None:
         base = {"residual": "at-dea", "feedforward": "feedforward"}.get(cfg.env.action_mode,
                                                                          "hover-thrust")
         rows.append({"policy": base, "timesteps": 0, "wall_s": 0.0, **r})
+        print(json.dumps(rows[-1]), flush=True)
+    if cfg.ppo.init_from is not None and (args.steps is None or 0 in args.steps):
+        rows.append({"policy": f"init_from {cfg.ppo.init_from}", "timesteps": 0, "wall_s": 0.0,
+                     **fly(cfg, initial(cfg), args.episodes, args.seed0)})
         print(json.dumps(rows[-1]), flush=True)
     ckpts = []
     for p in (args.run / "checkpoints").glob("model_*_steps.zip"):

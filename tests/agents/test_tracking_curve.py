@@ -1,0 +1,56 @@
+"""scripts/tracking_curve.py: the training-distribution error it reports, for single-agent and
+per-vehicle runs, against the error computed from the env's own trajectory."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import gymnasium
+import numpy as np
+
+import slung_env  # noqa: F401  (registers the envs)
+from agents.config import parse_config
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
+import tracking_curve as tc  # noqa: E402
+
+ENV = {"env_id": "SlungLoad-v1", "episode_length_s": 0.5, "shield": True,
+       "command_rate": "reference", "domain_randomization": {"noise_scale": [0.0, 0.0]}}
+
+
+def _true_rmse(seeds) -> float:
+    """RMS of |P_L - P_ref| over the zero-action episodes, from the env's true state."""
+    env = gymnasium.make("SlungLoad-v1", **parse_config({"algo": "ppo", "env": ENV}).env.env_kwargs())
+    sq = []
+    for seed in seeds:
+        env.reset(seed=seed)
+        core = env.unwrapped.core
+        done = False
+        while not done:
+            _, _, term, trunc, _ = env.step(np.zeros(6))
+            sq.append(np.sum(np.square(core.state.payload_pos_w
+                                       - core.reference.sample(core.time_s)[0])))
+            done = term or trunc
+    return float(np.sqrt(np.mean(sq)))
+
+
+def test_single_agent_and_per_vehicle_zero_action_report_the_same_true_error():
+    single = tc.fly(parse_config({"algo": "ppo", "env": ENV}), None, 2, 1000)
+    marl = tc.fly(parse_config({"algo": "marl", "env": ENV}), None, 2, 1000)
+    assert single == marl
+    np.testing.assert_allclose(single["rmse_m"], _true_rmse([1000, 1001]), atol=1e-4)
+    assert len(single["episode_rmse_m"]) == 2 and single["crashes"] == 0
+
+
+def test_a_policy_is_called_with_the_observation_and_its_action_is_flown():
+    cfg = parse_config({"algo": "marl", "env": ENV})
+    seen = []
+
+    def policy(obs):
+        seen.append(obs.shape)
+        return np.full((2, 3), 0.3, np.float32)
+
+    pushed = tc.fly(cfg, policy, 1, 1000)
+    assert seen and set(seen) == {(2, 62)}
+    assert pushed["rmse_m"] != tc.fly(cfg, None, 1, 1000)["rmse_m"]
