@@ -52,6 +52,7 @@ if TYPE_CHECKING:
     from agents.config import TrainingConfig
 
 __all__ = ["HARD_LIMIT_KINDS", "HardLimitMonitor", "install_monitor", "artefact_paths",
+           "vecnormalize_for",
            "TOLERANCE", "SlimInfo", "slim_info", "make_env", "make_vec_env"]
 
 HARD_LIMIT_KINDS = ("thrust", "tilt", "tension", "tension_max")
@@ -153,6 +154,20 @@ def artefact_paths(model_path: str | Path) -> dict[str, Path]:
             "obs_norm": stem.with_name(stem.name + "_obs_norm.npz"),
             "vecnormalize": stem.with_name(stem.name + "_vecnormalize.pkl"),
             "summary": stem.with_name(stem.name + "_summary.json")}
+
+
+def vecnormalize_for(checkpoint: Path) -> Path | None:
+    """The VecNormalize pickle of a checkpoint or a saved model (None if there is none)."""
+    files = artefact_paths(checkpoint)
+    if files["vecnormalize"].is_file():
+        return files["vecnormalize"]
+    name = checkpoint.name
+    if name.endswith("_steps.zip"):  # CheckpointCallback: model_<n>_steps.zip
+        prefix, steps = name[: -len("_steps.zip")].rsplit("_", 1)
+        cand = checkpoint.with_name(f"{prefix}_vecnormalize_{steps}_steps.pkl")
+        if cand.is_file():
+            return cand
+    return None
 
 
 #: Info entries the trainers read; the rest (arrays of the shield, reward terms) is dropped

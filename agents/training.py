@@ -42,7 +42,7 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
-from agents.common import HARD_LIMIT_KINDS, artefact_paths
+from agents.common import HARD_LIMIT_KINDS, artefact_paths, vecnormalize_for
 from agents.config import TrainingConfig, save_config
 from agents.policies import ObsNormalizer, PolicyController
 
@@ -218,20 +218,6 @@ def save_artefacts(model: Any, cfg: TrainingConfig, path: Path,
     if summary is not None:
         files["summary"].write_text(json.dumps(summary, indent=1))
     return files
-
-
-def vecnormalize_for(checkpoint: Path) -> Path | None:
-    """The VecNormalize pickle of a checkpoint or a saved model (None if there is none)."""
-    files = artefact_paths(checkpoint)
-    if files["vecnormalize"].is_file():
-        return files["vecnormalize"]
-    name = checkpoint.name
-    if name.endswith("_steps.zip"):  # CheckpointCallback: model_<n>_steps.zip
-        prefix, steps = name[: -len("_steps.zip")].rsplit("_", 1)
-        cand = checkpoint.with_name(f"{prefix}_vecnormalize_{steps}_steps.pkl")
-        if cand.is_file():
-            return cand
-    return None
 
 
 def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,

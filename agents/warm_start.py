@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
-from agents.common import artefact_paths
+from agents.common import artefact_paths, vecnormalize_for
 
 __all__ = ["STATIC_VAR", "CriticWarmup", "warm_start"]
 
@@ -45,6 +45,22 @@ def _first_layers(names: list[str]) -> set[str]:
                                                              or "value_net" in n)}
 
 
+def _source_normalizer(files: dict[str, Path]) -> Any:
+    """The source's observation normaliser: ``X_obs_norm.npz`` of a saved policy, else the
+    ``VecNormalize`` pickle of a training checkpoint (``model_vecnormalize_<n>_steps.pkl``
+    beside ``model_<n>_steps.zip``), else None."""
+    import pickle
+
+    from agents.policies import ObsNormalizer
+    if files["obs_norm"].is_file():
+        return ObsNormalizer.load(files["obs_norm"])
+    pkl = vecnormalize_for(files["model"])
+    if pkl is None:
+        return None
+    with open(pkl, "rb") as f:
+        return ObsNormalizer.from_vecnormalize(pickle.load(f))
+
+
 def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1e12
                ) -> dict[str, Any]:
     """Copy the policy saved at ``source`` into ``model`` and seed ``venv``'s statistics.
@@ -52,8 +68,9 @@ def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1
     Args:
         model: a freshly built SB3 ``PPO`` (``agents.training.build_model``).
         venv: its ``VecNormalize`` (or any vec env; then only the weights are copied).
-        source: a saved model ``X.zip`` (with ``X_obs_norm.npz`` beside it, if it used one)
-            or the bare name of a shipped policy.
+        source: a saved model ``X.zip`` (with ``X_obs_norm.npz`` beside it, if it used one),
+            a training checkpoint ``model_<n>_steps.zip`` (its VecNormalize pickle beside
+            it) or the bare name of a shipped policy.
         prior_count: the sample count the copied statistics are given (default: fixed).
 
     Returns:
@@ -67,7 +84,7 @@ def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1
     import torch
     from stable_baselines3 import PPO
 
-    from agents.policies import ObsNormalizer, resolve_policy_path
+    from agents.policies import resolve_policy_path
     files = artefact_paths(resolve_policy_path(source))
     if not files["model"].is_file():
         raise FileNotFoundError(f"ppo.init_from: no saved policy at {files['model']}")
@@ -77,7 +94,7 @@ def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1
     if n_src > n_new:
         raise ValueError(f"ppo.init_from: the source reads {n_src} observations, more than "
                          f"the model's {n_new}")
-    norm = ObsNormalizer.load(files["obs_norm"]) if files["obs_norm"].is_file() else None
+    norm = _source_normalizer(files)
     static = (np.zeros(n_src, dtype=bool) if norm is None
               else np.asarray(norm.var) < STATIC_VAR)
     keep = torch.zeros(n_new)

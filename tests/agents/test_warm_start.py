@@ -95,3 +95,21 @@ def test_a_training_config_starts_from_the_source_and_keeps_it_frozen_in_warmup(
     assert not torch.equal(s_new["value_net.weight"], s_src["value_net.weight"])
     with pytest.raises(ValueError, match="ppo.critic_warmup_steps"):
         parse_config({"algo": "ppo", "ppo": {"critic_warmup_steps": -1}})
+
+
+def test_a_training_checkpoint_brings_its_vecnormalize_statistics(source, tmp_path):
+    """``model_<n>_steps.zip`` has no ``_obs_norm.npz``: the statistics come from the
+    ``model_vecnormalize_<n>_steps.pkl`` beside it."""
+    src, _, _ = source
+    venv_src = VecNormalize(DummyVecEnv([lambda: gymnasium.make("SlungLoad-v0")]))
+    venv_src.obs_rms.mean[:] = np.linspace(-1.0, 1.0, 47)
+    venv_src.obs_rms.var[:] = np.linspace(0.5, 2.0, 47)
+    ckpt = tmp_path / "checkpoints" / "model_800_steps.zip"
+    ckpt.parent.mkdir()
+    src.save(ckpt)
+    venv_src.save(str(ckpt.with_name("model_vecnormalize_800_steps.pkl")))
+    new, venv = _ppo("SlungLoad-v1", [16, 16], seed=2, domain_randomization=False)
+    info = warm_start(new, venv, ckpt)
+    assert info["shared_inputs"] == 47
+    np.testing.assert_allclose(venv.obs_rms.mean[:47], np.linspace(-1.0, 1.0, 47))
+    np.testing.assert_allclose(venv.obs_rms.var[:47], np.linspace(0.5, 2.0, 47))
