@@ -1,5 +1,5 @@
 # Shielded PPO on SlungLoad-v1 (tracking task) with a BC / DAgger warm start from AT-DEA
-# (agents/imitation.py; python scripts/train_ppo.py --config configs/training/ppo_track.yaml).
+# (agents/imitation.py; python scripts/train_ppo.py --config configs/training/ppo_track_bc.yaml).
 # Found by training on this 2-core machine (2026-12-15) -- targets NOT met; see `notes`.
 algo: ppo
 env:
