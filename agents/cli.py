@@ -39,7 +39,7 @@ Comparison mode (one table for all entries x scenarios x seeds):
         ppo=ppo:agents/pretrained/ppo_shielded_hover.zip \\
         marl=marl:agents/pretrained/marl_hover.zip \\
         [--scenarios hover staircase ...] [--seeds 0 1] [--out results/comparison] [--no-plots]
-        [--videos] [--workers 2]
+        [--videos] [--workers 2] [--update]
 
 (``python scripts/evaluate.py`` takes the same arguments.)
 
@@ -50,7 +50,8 @@ that is a bare name (``ppo:ppo_shielded_hover``, ``marl:marl_hover``) is a polic
 with the package. Comparison entries may be labelled ``LABEL=SPEC``. Scenarios:
 configs/scenarios/*.yaml (comparison default: all). The comparison writes
 OUT/comparison.{md,csv,json}, OUT/plots/ and, with ``--videos``,
-OUT/videos/<scenario>_<label>.mp4 of the first seed (``agents.comparison``).
+OUT/videos/<scenario>_<label>.mp4 of the first seed (``agents.comparison``). --update re-runs
+only the given entries and merges them into the table already in --out (no plots).
 Videos render offscreen: set ``MUJOCO_GL=egl`` on a machine without a display.
 """
 
@@ -146,8 +147,11 @@ def _compare(args: argparse.Namespace, ap: argparse.ArgumentParser, command: str
     entries = [parse_entry(p) for p in args.compare]
     if args.workers < 1:
         ap.error(f"--workers must be >= 1; got {args.workers}")
+    if args.update and args.videos:
+        ap.error("--update writes no plots or videos (they would show only these entries)")
     run_comparison(entries, scenarios, args.seeds, args.out, plots=not args.no_plots,
-                   videos=args.videos, command=command, workers=args.workers)
+                   videos=args.videos, command=command, workers=args.workers,
+                   update=args.update)
     print(f"wrote {args.out}/comparison.{{md,csv,json}} in {time.perf_counter() - t0:.0f} s")
 
 
@@ -184,6 +188,9 @@ def evaluate_main(argv: Sequence[str] | None = None, command_name: str = "slung-
     many.add_argument("--out", type=Path, default=Path("results/comparison"))
     many.add_argument("--no-plots", action="store_true")
     many.add_argument("--videos", action="store_true", help="one MP4 per scenario and entry")
+    many.add_argument("--update", action="store_true",
+                      help="merge into the table in --out: these entries' rows replaced or "
+                           "added, the others kept (no plots)")
     many.add_argument("--workers", type=int, default=1,
                       help="processes for the runs (results do not depend on it; the "
                            "wall-clock timing columns do when they share cores)")

@@ -26,7 +26,8 @@ import numpy as np
 
 from slung_env.model.params import SystemParams
 
-__all__ = ["Entry", "parse_entry", "run_comparison", "COLUMNS", "aggregate", "write_table"]
+__all__ = ["Entry", "parse_entry", "run_comparison", "COLUMNS", "aggregate", "write_table",
+           "merge_tables"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -122,13 +123,17 @@ def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
                    seeds: Sequence[int] = (0,), out_dir: str | Path | None = None,
                    plots: bool = True, params: SystemParams | None = None,
                    verbose: bool = True, command: str = "", videos: bool = False,
-                   workers: int = 1) -> list[dict[str, Any]]:
+                   workers: int = 1, update: bool = False) -> list[dict[str, Any]]:
     """Run every entry on every scenario and seed; write the table (and plots) to ``out_dir``.
 
     Args:
         workers: processes running the (entry, scenario, seed) runs (1: in this process).
             The results do not depend on it; the wall-clock timing columns (ctrl, QP) do,
             when the workers share cores.
+        update: merge into the table already in ``out_dir`` (``merge_tables``): these
+            entries' rows are replaced or added, every other row and run is kept, and the
+            command is recorded under "Updated with". No plots or videos (they would show
+            only these entries).
 
     Returns:
         Rows ``{"policy", "spec", "scenario", "seeds", <COLUMNS>, "terminated", "wall_s"}``.
@@ -140,6 +145,10 @@ def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
     if not (isinstance(workers, int) and workers >= 1):
         raise ValueError(f"workers must be an integer >= 1; got {workers!r}")
     params = params or SystemParams()
+    if update:
+        if out_dir is None:
+            raise ValueError("update needs out_dir (the table to merge into)")
+        plots = videos = False
     entries = [parse_entry(e) if isinstance(e, str) else e for e in entries]
     seeds = list(seeds)
     keep = (out_dir is not None) and (plots or videos)
@@ -156,7 +165,7 @@ def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
             for _ in seeds:
                 s, log, dt = next(results)
                 sums.append(s)
-                per_run.append(s)
+                per_run.append({**s, "label": entry.label})
                 wall += dt
                 if log is not None:
                     logs.append(log)
@@ -177,8 +186,57 @@ def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
                 name = re.sub(r"[^A-Za-z0-9_.+-]", "_", f"{spec.name}_{log.controller}")
                 write_video(log, out / "videos" / f"{name}.mp4")
     if out is not None:
-        write_table(rows, per_run, out, command)
+        if update:
+            merged, runs, base_command, updates = merge_tables(out, rows, per_run)
+            write_table(merged, runs, out, base_command, [*updates, command])
+        else:
+            write_table(rows, per_run, out, command)
     return rows
+
+
+def merge_tables(out_dir: str | Path, rows: Sequence[dict[str, Any]],
+                 per_run: Sequence[dict[str, Any]]
+                 ) -> tuple[list[dict[str, Any]], list[dict[str, Any]], str, list[str]]:
+    """The table in ``out_dir/comparison.json`` with ``rows`` / ``per_run`` merged in.
+
+    A row replaces the old row of the same (scenario, policy label) or is added; the old
+    per-seed runs of a replaced label (by label; in older tables by its old spec) give way
+    to the new ones.
+    Scenarios and labels keep their old order, new ones follow.
+
+    Returns:
+        (rows, runs, the table's original command, its earlier "Updated with" commands).
+
+    Raises:
+        FileNotFoundError: no table to merge into.
+        ValueError: the new rows ran other seeds than the table.
+    """
+    path = Path(out_dir) / "comparison.json"
+    if not path.is_file():
+        raise FileNotFoundError(f"no comparison to update at {path} (run without --update "
+                                "first)")
+    old = json.loads(path.read_text())
+    old_seeds = sorted({s for r in old["rows"] for s in r["seeds"]})
+    new_seeds = sorted({s for r in rows for s in r["seeds"]})
+    if new_seeds != old_seeds:
+        raise ValueError(f"seeds {new_seeds} differ from the table's {old_seeds}: a merged "
+                         "table must average the same seeds")
+    labels = {r["policy"] for r in rows}
+    replaced_specs = {r["spec"] for r in old["rows"] if r["policy"] in labels}
+    scenarios = list(dict.fromkeys([r["scenario"] for r in old["rows"]]
+                                   + [r["scenario"] for r in rows]))
+    policies = list(dict.fromkeys([r["policy"] for r in old["rows"]]
+                                  + [r["policy"] for r in rows]))
+    merged = {(r["scenario"], r["policy"]): r for r in old["rows"] if r["policy"] not in labels}
+    merged.update({(r["scenario"], r["policy"]): r for r in rows})
+    ordered = sorted(merged.values(), key=lambda r: (scenarios.index(r["scenario"]),
+                                                     policies.index(r["policy"])))
+    def kept(run: dict[str, Any]) -> bool:  # tables before labels were recorded: by spec
+        return (run["label"] not in labels if "label" in run
+                else run.get("spec") not in replaced_specs)
+
+    runs = [r for r in old["runs"] if kept(r)] + list(per_run)
+    return ordered, runs, old.get("command", ""), list(old.get("updates", []))
 
 
 def _fmt(v: Any) -> str:
@@ -190,8 +248,10 @@ def _fmt(v: Any) -> str:
 
 
 def write_table(rows: Sequence[dict[str, Any]], per_run: Sequence[dict[str, Any]],
-                out_dir: str | Path, command: str = "") -> dict[str, Path]:
-    """``comparison.md``, ``comparison.csv``, ``comparison.json`` (rows + per-seed runs)."""
+                out_dir: str | Path, command: str = "", updates: Sequence[str] = ()
+                ) -> dict[str, Path]:
+    """``comparison.md``, ``comparison.csv``, ``comparison.json`` (rows + per-seed runs);
+    ``updates``: the commands that re-ran some entries into this table since ``command``."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     keys = ["policy", "spec", "scenario", *[c[0] for c in COLUMNS], "terminated", "wall_s"]
@@ -214,11 +274,16 @@ def write_table(rows: Sequence[dict[str, Any]], per_run: Sequence[dict[str, Any]
           f"scenarios, seeds {seeds})", ""]
     if command:
         md += ["Regenerate with:", "", "```bash", command, "```", ""]
+    if updates:
+        md += ["Updated with (these entries re-run, every other row kept):", "", "```bash",
+               *updates, "```", ""]
     md += ["Policies: " + "; ".join(f"`{k}` = `{v}`" for k, v in specs.items()), "",
            "RMSEs and means are averaged over seeds; maxima, minima and counts are the worst /"
            " total. Metrics: `slung_env.metrics.summarize` (the numbers of scripts/evaluate.py).",
            "", *lines, ""]
     paths["md"].write_text("\n".join(md))
-    paths["json"].write_text(json.dumps({"command": command, "rows": list(rows),
-                                         "runs": list(per_run)}, indent=1, default=float))
+    doc = {"command": command, "rows": list(rows), "runs": list(per_run)}
+    if updates:
+        doc["updates"] = list(updates)
+    paths["json"].write_text(json.dumps(doc, indent=1, default=float))
     return paths

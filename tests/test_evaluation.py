@@ -76,6 +76,34 @@ def test_comparison_with_workers_equals_the_serial_one(tmp_path):
         run_comparison(["pd"], ["hover"], workers=0)
 
 
+def test_update_replaces_and_adds_entries_and_keeps_the_rest(tmp_path):
+    """``update=True``: a re-run label replaces its rows (and per-seed runs), a new label is
+    added after the old ones, every other row is the old one, and both commands are kept."""
+    from agents.comparison import run_comparison
+
+    out = tmp_path / "cmp"
+    kw = {"seeds": [0], "verbose": False, "plots": False}
+    first = run_comparison(["hover-pd", "x=pd"], ["hover", "staircase"], out_dir=out,
+                           command="first", **kw)
+    new = run_comparison(["x=hover-pd", "y=pd"], ["hover", "staircase"], out_dir=out,
+                         command="second", update=True, **kw)
+    data = json.loads((out / "comparison.json").read_text())
+    assert [(r["scenario"], r["policy"]) for r in data["rows"]] == [
+        ("hover", "hover-pd"), ("hover", "x"), ("hover", "y"),
+        ("staircase", "hover-pd"), ("staircase", "x"), ("staircase", "y")]
+    by = {(r["scenario"], r["policy"]): r for r in data["rows"]}
+    assert by[("hover", "hover-pd")] == json.loads(json.dumps(first[0]))  # kept as it was
+    assert by[("hover", "x")]["spec"] == "hover-pd" and by[("hover", "x")]["rmse_x_m"] == \
+        new[0]["rmse_x_m"]
+    assert by[("hover", "x")]["rmse_x_m"] == by[("hover", "hover-pd")]["rmse_x_m"]
+    assert sorted(r["spec"] for r in data["runs"]) == ["hover-pd"] * 4 + ["pd"] * 2
+    assert data["command"] == "first" and data["updates"] == ["second"]
+    md = (out / "comparison.md").read_text()
+    assert "Updated with" in md and "second" in md and "first" in md
+    with pytest.raises(ValueError, match="seeds"):
+        run_comparison(["pd"], ["hover"], out_dir=out, update=True, seeds=[1], verbose=False)
+
+
 def test_mode_errors_are_named():
     script = [sys.executable, str(ROOT / "scripts" / "evaluate.py")]
     r = subprocess.run(script + ["--controller", "dea"], capture_output=True, text=True,
