@@ -82,15 +82,17 @@ def test_update_replaces_and_adds_entries_and_keeps_the_rest(tmp_path):
     from agents.comparison import run_comparison
 
     out = tmp_path / "cmp"
+    short = tmp_path / "short.yaml"
+    short.write_text("reference: {name: hover, duration_s: 2.0}\n")
     kw = {"seeds": [0], "verbose": False, "plots": False}
-    first = run_comparison(["hover-pd", "x=pd"], ["hover", "staircase"], out_dir=out,
+    first = run_comparison(["hover-pd", "x=pd"], ["hover", str(short)], out_dir=out,
                            command="first", **kw)
-    new = run_comparison(["x=hover-pd", "y=pd"], ["hover", "staircase"], out_dir=out,
+    new = run_comparison(["x=hover-pd", "y=pd"], ["hover", str(short)], out_dir=out,
                          command="second", update=True, **kw)
     data = json.loads((out / "comparison.json").read_text())
     assert [(r["scenario"], r["policy"]) for r in data["rows"]] == [
         ("hover", "hover-pd"), ("hover", "x"), ("hover", "y"),
-        ("staircase", "hover-pd"), ("staircase", "x"), ("staircase", "y")]
+        ("short", "hover-pd"), ("short", "x"), ("short", "y")]
     by = {(r["scenario"], r["policy"]): r for r in data["rows"]}
     assert by[("hover", "hover-pd")] == json.loads(json.dumps(first[0]))  # kept as it was
     assert by[("hover", "x")]["spec"] == "hover-pd" and by[("hover", "x")]["rmse_x_m"] == \
