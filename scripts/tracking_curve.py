@@ -58,7 +58,7 @@ def fly(cfg, policy, episodes: int, seed0: int) -> dict:
                     acts = {a: np.zeros(3, np.float32) for a in agents}
                 else:
                     out = policy(np.stack([obs[a] for a in agents]))
-                    acts = dict(zip(agents, np.asarray(out).reshape(len(agents), 3)))
+                    acts = dict(zip(agents, np.asarray(out).reshape(len(agents), 3), strict=True))
                 obs, _, terms, truncs, infos = env.step(acts)
                 info = infos[agents[0]]
                 term, trunc = any(terms.values()), any(truncs.values())
@@ -97,6 +97,7 @@ def initial(cfg):
     """The run's policy before its first update: ``ppo.init_from``'s warm start, with the
     observation statistics it starts from (``agents.warm_start``)."""
     import torch
+
     from agents.common import make_vec_env as single_agent_vec_env
     from agents.training import build_model, wrap_normalize
     torch.set_num_threads(1)

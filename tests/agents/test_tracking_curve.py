@@ -21,7 +21,8 @@ ENV = {"env_id": "SlungLoad-v1", "episode_length_s": 0.5, "shield": True,
 
 def _true_rmse(seeds) -> float:
     """RMS of |P_L - P_ref| over the zero-action episodes, from the env's true state."""
-    env = gymnasium.make("SlungLoad-v1", **parse_config({"algo": "ppo", "env": ENV}).env.env_kwargs())
+    kwargs = parse_config({"algo": "ppo", "env": ENV}).env.env_kwargs()
+    env = gymnasium.make("SlungLoad-v1", **kwargs)
     sq = []
     for seed in seeds:
         env.reset(seed=seed)

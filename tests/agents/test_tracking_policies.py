@@ -1,0 +1,48 @@
+"""The shipped tracking policies from a hover warm start (ppo_track, marl_track): what they
+were trained as, and that their command is the feed-forward plus at most one action scale."""
+
+import json
+
+import numpy as np
+import pytest
+
+from agents.policies import make_policy_controller
+from slung_env.envs.core import SlungLoadCore
+from slung_env.envs.tracking import feedforward_thrust_w
+from slung_env.model.params import SystemParams
+from slung_env.resources import pretrained_file
+from slung_env.scenarios.scenario import load_scenario
+
+NAMES = {"ppo_track": "ppo", "marl_track": "marl"}
+
+
+@pytest.mark.parametrize("name", sorted(NAMES))
+def test_trained_as_shielded_feedforward_on_the_formation_observation(name):
+    ctrl = make_policy_controller(f"{NAMES[name]}:{name}")
+    env = ctrl.config.env
+    assert (env.env_id, env.action_mode, env.observation, env.command_rate) == (
+        "SlungLoad-v1", "feedforward", "formation", "reference")
+    assert env.shield and ctrl.config.ppo.init_from is not None
+    summary = json.loads(pretrained_file(f"{name}_summary.json").read_text())
+    assert [s["stage"] for s in summary["chain"]] == ["hover", "stage1", "stage2"]
+    assert all(v == 0 for v in summary["hard_limit_steps"].values())
+
+
+@pytest.mark.parametrize("name", sorted(NAMES))
+def test_unshielded_command_is_the_feedforward_plus_at_most_one_scale(name):
+    """Along the figure-eight's first 5 s, from a hover state: |u - u_ff| <= thrust_scale_n
+    per component, and the policy does act (the command is not the feed-forward)."""
+    params = SystemParams()
+    ctrl = make_policy_controller(f"{NAMES[name]}-shield:{name}", params)
+    reference = load_scenario("figure8").make_reference()
+    core = SlungLoadCore(params=params)
+    core.reset(np.random.default_rng(0))
+    ctrl.reset(core.state)
+    scale = ctrl.config.env.thrust_scale_n
+    moved = 0.0
+    for t in np.linspace(0.0, 5.0, 50):
+        u = np.asarray(ctrl.compute(float(t), core.state, reference).thrust_w)
+        u_ff = feedforward_thrust_w(reference.sample(float(t)), params)
+        assert np.all(np.abs(u - u_ff) <= scale + 1e-9)
+        moved = max(moved, float(np.abs(u - u_ff).max()))
+    assert moved > 1e-3
