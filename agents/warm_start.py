@@ -34,7 +34,7 @@ from agents.common import artefact_paths, vecnormalize_for
 
 __all__ = ["STATIC_VAR", "CriticWarmup", "warm_start"]
 
-#: Observation variance (normalised units of the raw observation) below which an input
+#: Variance of a raw observation entry in the source's normaliser below which the input
 #: counts as never varying in the source run.
 STATIC_VAR = 1e-6
 
@@ -67,7 +67,8 @@ def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1
 
     Args:
         model: a freshly built SB3 ``PPO`` (``agents.training.build_model``).
-        venv: its ``VecNormalize`` (or any vec env; then only the weights are copied).
+        venv: its ``VecNormalize`` (or any vec env; then only the weights are copied). A
+            source saved without a normaliser is copied as is: train it without one too.
         source: a saved model ``X.zip`` (with ``X_obs_norm.npz`` beside it, if it used one),
             a training checkpoint ``model_<n>_steps.zip`` (its VecNormalize pickle beside
             it) or the bare name of a shipped policy.
