@@ -130,8 +130,7 @@ class EnvConfig:
             kw["expert"] = self.expert
             kw["command_rate"] = self.command_rate
             kw["rate_scale_n_s"] = self.rate_scale_n_s
-            if self.observation != "absolute":  # older envs' saved configs lack the key
-                kw["observation"] = self.observation
+            kw["observation"] = self.observation
         return kw
 
 
