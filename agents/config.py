@@ -70,8 +70,9 @@ class EnvConfig:
             ``"action"``: six more action entries set it; ``"reference"``: the feed-forward's
             analytic rate alone; ``TrackingAdapter``).
         rate_scale_n_s: v1, ``command_rate: action``: N/s per unit of the rate entries.
-        observation: v1: ``"absolute"`` or ``"formation"`` (the v0 block relative to the
-            reference's formation, ``slung_env.envs.formation_observation``).
+        observation: v1: ``"absolute"``, ``"formation"`` (the v0 block relative to the
+            reference's formation) or ``"formation_rates"`` (the body rates too;
+            ``slung_env.envs.formation_observation``).
     """
 
     env_id: Literal["SlungLoad-v0", "SlungLoad-v1"] = "SlungLoad-v0"
@@ -91,7 +92,7 @@ class EnvConfig:
     command_rate: Literal["finite_difference", "none", "action", "reference"] = \
         "finite_difference"
     rate_scale_n_s: float = 40.0
-    observation: Literal["absolute", "formation"] = "absolute"
+    observation: Literal["absolute", "formation", "formation_rates"] = "absolute"
 
     def __post_init__(self) -> None:
         if self.env_id == "SlungLoad-v0":
@@ -149,6 +150,8 @@ class PPOConfig:
     ``train.total_timesteps``; SB3's progress counter, so a resumed run continues the ramp).
     ``init_from``: start from the weights of a saved policy (a path to ``X.zip`` or a shipped
     policy's name) instead of a random network (``agents.warm_start``).
+    ``init_drop_inputs``: observation blocks or entries (``"uav_x_axis_0"``,
+    ``"uav_body_rate_0[2]"``) the warm start zeroes and hides (``agents.warm_start``).
     ``critic_warmup_steps``: env steps at the start with the policy frozen, only the value
     function learning (``agents.warm_start.CriticWarmup``; for ``init_from``).
     """
@@ -172,10 +175,13 @@ class PPOConfig:
     sde_sample_freq: int = -1
     zero_init_action: bool = False
     init_from: str | None = None
+    init_drop_inputs: tuple[str, ...] = ()
     critic_warmup_steps: int = 0
 
     def __post_init__(self) -> None:
         _positive("ppo.learning_rate", self.learning_rate)
+        if self.init_drop_inputs and self.init_from is None:
+            raise ValueError("ppo.init_drop_inputs needs ppo.init_from (it edits a warm start)")
         for name in ("n_steps", "batch_size", "n_epochs"):
             if getattr(self, name) < 1:
                 raise ValueError(f"ppo.{name} must be an integer >= 1; got {getattr(self, name)}")

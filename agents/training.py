@@ -246,7 +246,7 @@ def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,
                seed=cfg.train.seed, device=cfg.train.device, verbose=0)
     if p.init_from is not None:
         from agents.warm_start import warm_start
-        warm_start(model, venv, p.init_from)
+        warm_start(model, venv, p.init_from, drop_inputs=p.init_drop_inputs)
     if p.zero_init_action:
         with torch.no_grad():
             model.policy.action_net.weight.zero_()

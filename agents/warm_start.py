@@ -9,6 +9,12 @@ layout, so an input the source had keeps its weights; the rest start at zero:
 - the columns of inputs the source never saw vary (variance below ``STATIC_VAR`` in its
   observation normaliser: the reference acceleration of a hover run). Their weights were
   never trained; normalised with a ~0 variance, any new value would hit the clip at +-10;
+- the columns of inputs named in ``drop_inputs`` (``ppo.init_drop_inputs``): inputs the
+  task does not need whose source statistics would mislead. A hover policy never saw its
+  UAVs' yaw move (body x axes, body yaw rate: std ~1e-3 of their range), so on a moving
+  formation those inputs, normalised by the hover statistics, sit at the +-10 clip;
+  with thrust-vector actions yaw does not enter the payload dynamics. Dropped inputs are
+  also hidden in the normaliser (mean 0, variance ``HIDDEN_VAR``), so they stay ~0;
 - every other tensor (hidden layers, action and value heads, ``log_std``) is copied and
   must match in shape (same ``net_arch``, activation and action size), or a ``ValueError``
   names the tensor.
@@ -32,11 +38,46 @@ from stable_baselines3.common.callbacks import BaseCallback
 
 from agents.common import artefact_paths, vecnormalize_for
 
-__all__ = ["STATIC_VAR", "CriticWarmup", "warm_start"]
+__all__ = ["HIDDEN_VAR", "STATIC_VAR", "CriticWarmup", "input_indices", "warm_start"]
 
 #: Variance of a raw observation entry in the source's normaliser below which the input
 #: counts as never varying in the source run.
 STATIC_VAR = 1e-6
+#: Normaliser variance of a dropped input: a raw value of order 1 normalises to ~1e-4.
+HIDDEN_VAR = 1e8
+
+
+def input_indices(names: tuple[str, ...] | list[str], size: int) -> np.ndarray:
+    """Observation indices of ``names``: a block of ``SlungLoad-v1``'s layout
+    (``slung_env.envs.tracking.TRACKING_OBS``, e.g. ``"uav_x_axis_0"``) or one entry of it
+    (``"uav_body_rate_0[2]"``), for an observation of ``size`` entries.
+
+    Raises:
+        ValueError: an unknown block (the known ones are listed), an entry index outside
+            its block, or an index beyond ``size``.
+    """
+    from slung_env.envs.tracking import TRACKING_OBS
+    out = []
+    for name in names:
+        block, _, rest = str(name).partition("[")
+        try:
+            field = TRACKING_OBS[block]
+        except KeyError:
+            raise ValueError(f"ppo.init_drop_inputs: unknown observation block {block!r}; "
+                             f"known: {list(TRACKING_OBS.names())}") from None
+        if rest:
+            k = rest.rstrip("]")
+            if not k.isdigit() or int(k) >= field.stop - field.start:
+                raise ValueError(f"ppo.init_drop_inputs: {name!r}: the entry index must be "
+                                 f"in [0, {field.stop - field.start - 1}]")
+            idx = [field.start + int(k)]
+        else:
+            idx = list(range(field.start, field.stop))
+        if max(idx) >= size:
+            raise ValueError(f"ppo.init_drop_inputs: {name!r} is beyond the model's {size} "
+                             "observations")
+        out.extend(idx)
+    return np.array(sorted(set(out)), dtype=int)
 
 
 def _first_layers(names: list[str]) -> set[str]:
@@ -61,8 +102,8 @@ def _source_normalizer(files: dict[str, Path]) -> Any:
         return ObsNormalizer.from_vecnormalize(pickle.load(f))
 
 
-def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1e12
-               ) -> dict[str, Any]:
+def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1e12,
+               drop_inputs: tuple[str, ...] = ()) -> dict[str, Any]:
     """Copy the policy saved at ``source`` into ``model`` and seed ``venv``'s statistics.
 
     Args:
@@ -73,6 +114,8 @@ def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1
             a training checkpoint ``model_<n>_steps.zip`` (its VecNormalize pickle beside
             it) or the bare name of a shipped policy.
         prior_count: the sample count the copied statistics are given (default: fixed).
+        drop_inputs: observation blocks or entries (``input_indices``) whose weights start
+            at zero and which the normaliser hides.
 
     Returns:
         ``{"source", "shared_inputs", "zeroed_inputs"}`` (counts of observation entries).
@@ -98,8 +141,10 @@ def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1
     norm = _source_normalizer(files)
     static = (np.zeros(n_src, dtype=bool) if norm is None
               else np.asarray(norm.var) < STATIC_VAR)
+    dropped = input_indices(drop_inputs, n_new)
     keep = torch.zeros(n_new)
     keep[:n_src] = torch.as_tensor(~static, dtype=torch.float32)
+    keep[dropped] = 0.0
     src_state = src.policy.state_dict()
     new_state = model.policy.state_dict()
     first = _first_layers(list(new_state))
@@ -126,9 +171,12 @@ def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1
         rms.var[:] = 1.0
         rms.mean[:n_src] = np.where(static, 0.0, norm.mean)
         rms.var[:n_src] = np.where(static, 1.0, norm.var)
+        rms.mean[dropped] = 0.0
+        rms.var[dropped] = HIDDEN_VAR
         rms.count = float(prior_count)
-    return {"source": str(files["model"]), "shared_inputs": int(n_src - static.sum()),
-            "zeroed_inputs": int(n_new - n_src + static.sum())}
+    zeroed = int((keep == 0).sum())
+    return {"source": str(files["model"]), "shared_inputs": n_new - zeroed,
+            "zeroed_inputs": zeroed}
 
 
 class CriticWarmup(BaseCallback):

@@ -1,7 +1,7 @@
 """How far a hover policy carries on the tracking task, unchanged (the warm start's question).
 
     python scripts/hover_policy_on_tracking.py [--policy ppo_shielded_hover]
-        [--observation formation] [--zero-reference-acc] [--zero-action]
+        [--observation formation|formation_rates] [--zero-reference-acc] [--zero-action]
         [--scenarios staircase figure8]
 
 Flies a saved single-agent ``SlungLoad-v0`` policy (47 observations, thrust mode) on
@@ -25,6 +25,7 @@ import numpy as np
 
 import slung_env  # noqa: F401  (registers the envs)
 from agents.policies import load_policy
+from slung_env.envs.formation_observation import OBSERVATION_KINDS
 from slung_env.envs.observation import OBS
 from slung_env.wrappers import SafetyProjection
 
@@ -55,7 +56,7 @@ def fly(model, norm, scale_n: float, scenario: str, observation: str, zero_acc: 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--policy", default="ppo_shielded_hover")
-    ap.add_argument("--observation", default="formation", choices=("absolute", "formation"))
+    ap.add_argument("--observation", default="formation", choices=OBSERVATION_KINDS)
     ap.add_argument("--zero-reference-acc", action="store_true")
     ap.add_argument("--zero-action", action="store_true", help="no policy: feed-forward only")
     ap.add_argument("--scenarios", nargs="+", default=["staircase", "figure8"])

@@ -1,4 +1,5 @@
-"""Formation-relative observation of ``SlungLoad-v1`` (``observation="formation"``).
+"""Formation-relative observation of ``SlungLoad-v1`` (``observation="formation"`` and
+``"formation_rates"``).
 
 The v0 block of the observation describes the cables, the UAV thrust axes and the tensions
 in absolute terms. Along a moving reference the quasi-static formation tilts, so the same
@@ -18,9 +19,21 @@ tension_i           T_i / T*  (the absolute entry is T_i / T^h_i)
 
 with ``q*``, ``dq*`` the formation of the reference sample (``formation_reference``),
 ``u*`` its feed-forward thrusts (``feedforward_thrust_w``), ``T*`` its tension
-(``formation_tension_n``) and ``^h`` the hover values of the nominal model. Every other
-entry is unchanged, and along a hover reference the transform is the identity. It is
-mirror-equivariant, as the formation is (the PettingZoo agents' views stay consistent).
+(``formation_tension_n``) and ``^h`` the hover values of the nominal model.
+
+``"formation_rates"`` also makes the body rates relative: a UAV whose thrust axis follows
+the formation's turns at ``w*_i = z*_i x dz*_i`` (``z* = u* / |u*|``, ``dz*`` from the
+feed-forward's rate ``du*/dt``, ``feedforward_rate_w``), so
+
+==================  ========================================================
+uav_body_rate_i     (omega_i - R_i^T w*_i) / body_rate scale
+==================  ========================================================
+
+with ``R_i`` read from the observation's own body axes (x, z and y = z x x). On a figure
+eight the formation turns at up to ~1.6 rad/s; a hover policy reads that as a disturbance
+to damp. Every other entry is unchanged, and along a hover reference both transforms are
+the identity. Both are mirror-equivariant, as the formation is (the PettingZoo agents'
+views stay consistent).
 """
 
 from __future__ import annotations
@@ -36,13 +49,16 @@ from slung_env.model.kernels import cross3, dot3
 from slung_env.model.params import SystemParams
 from slung_env.scenarios.formation import formation_reference, formation_tension_n
 
-__all__ = ["OBSERVATION_KINDS", "formation_relative"]
+__all__ = ["FORMATION_KINDS", "OBSERVATION_KINDS", "formation_relative"]
 
 #: Values of the v1 ``observation`` option.
-OBSERVATION_KINDS = ("absolute", "formation")
+OBSERVATION_KINDS = ("absolute", "formation", "formation_rates")
+#: The kinds that ``formation_relative`` rewrites.
+FORMATION_KINDS = ("formation", "formation_rates")
 
 def formation_relative(obs_v0: np.ndarray, derivs: np.ndarray, feedforward_w: np.ndarray,
-                       params: SystemParams) -> np.ndarray:
+                       params: SystemParams, feedforward_rate_w: np.ndarray | None = None
+                       ) -> np.ndarray:
     """Rewrite the v0 block ``obs_v0`` (OBS_SIZE,) in place as formation-relative; returns it.
 
     Args:
@@ -52,13 +68,18 @@ def formation_relative(obs_v0: np.ndarray, derivs: np.ndarray, feedforward_w: np
         feedforward_w: (2, 3) the feed-forward thrusts of ``derivs`` (N,
             ``slung_env.envs.tracking.feedforward_thrust_w``).
         params: the nominal model (hover values and the observation's tension scale).
+        feedforward_rate_w: (2, 3) ``du*/dt`` (N/s, ``feedforward_rate_w``): given, the body
+            rates are made relative too (``"formation_rates"``).
     """
     q, dq, _ = formation_reference(derivs, params)
     tension_ratio = np.asarray(params.hover_tension_n, dtype=float) / formation_tension_n(
         derivs, params)
-    _shift(obs_v0, q, dq, params.hover_cable_dirs, params.hover_thrusts_w(),
-           np.asarray(feedforward_w, dtype=float), tension_ratio,
-           OBSERVATION_SCALES.cable_rate_rad_s)
+    u = np.asarray(feedforward_w, dtype=float)
+    if feedforward_rate_w is not None:  # before _shift, which rewrites the thrust axes
+        _shift_body_rates(obs_v0, u, np.asarray(feedforward_rate_w, dtype=float),
+                          OBSERVATION_SCALES.body_rate_rad_s)
+    _shift(obs_v0, q, dq, params.hover_cable_dirs, params.hover_thrusts_w(), u,
+           tension_ratio, OBSERVATION_SCALES.cable_rate_rad_s)
     return obs_v0
 
 
@@ -66,6 +87,25 @@ _CABLE_DIR = (OBS.cable_dir_0, OBS.cable_dir_1)  # block starts
 _CABLE_RATE = (OBS.cable_rate_0, OBS.cable_rate_1)
 _UAV_Z = (OBS.uav_z_axis_0, OBS.uav_z_axis_1)
 _TENSION = (OBS.tension_0, OBS.tension_1)
+_UAV_X = (OBS.uav_x_axis_0, OBS.uav_x_axis_1)
+_BODY_RATE = (OBS.uav_body_rate_0, OBS.uav_body_rate_1)
+
+
+@njit(cache=True)
+def _shift_body_rates(obs, u, du, rate_scale):  # pragma: no cover - numba
+    """``uav_body_rate_i -= R_i^T (z*_i x dz*_i) / rate_scale`` (module docstring), R_i from
+    the observation's absolute body x and z axes."""
+    for i in range(2):
+        nu = math.sqrt(dot3(u[i], u[i]))
+        z = u[i] / nu
+        dz = (du[i] - z * dot3(z, du[i])) / nu
+        w = cross3(z, dz)
+        bx = obs[_UAV_X[i]:_UAV_X[i] + 3].astype(np.float64)
+        bz = obs[_UAV_Z[i]:_UAV_Z[i] + 3].astype(np.float64)
+        by = cross3(bz, bx)
+        obs[_BODY_RATE[i]] -= dot3(bx, w) / rate_scale
+        obs[_BODY_RATE[i] + 1] -= dot3(by, w) / rate_scale
+        obs[_BODY_RATE[i] + 2] -= dot3(bz, w) / rate_scale
 
 
 @njit(cache=True)

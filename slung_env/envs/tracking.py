@@ -29,7 +29,7 @@ import numpy as np
 
 from slung_env.envs.config import OBSERVATION_SCALES
 from slung_env.envs.core import OBS_SIZE, SlungLoadCore
-from slung_env.envs.formation_observation import formation_relative
+from slung_env.envs.formation_observation import FORMATION_KINDS, formation_relative
 from slung_env.envs.layout import FlatLayout
 from slung_env.envs.observation import OBS
 from slung_env.model.params import SystemParams
@@ -92,18 +92,23 @@ def lookahead_features(reference: PayloadReference, t: float, payload_pos_w: np.
 
 def tracking_observation(core: SlungLoadCore, obs_v0: np.ndarray, reference: PayloadReference,
                          t: float, payload_pos_w: np.ndarray, observation: str = "absolute",
-                         feedforward_w: np.ndarray | None = None) -> np.ndarray:
+                         feedforward_w: np.ndarray | None = None,
+                         feedforward_rate: np.ndarray | None = None) -> np.ndarray:
     """The (TRACKING_OBS_SIZE,) float32 v1 observation: ``obs_v0`` then the lookahead
-    (``observation="formation"``: the v0 block made formation-relative first,
-    ``slung_env.envs.formation_observation``, with ``feedforward_w`` the (2, 3) feed-forward
-    at ``t`` if the caller has it)."""
+    (``observation="formation"`` / ``"formation_rates"``: the v0 block made
+    formation-relative first, ``slung_env.envs.formation_observation``, with
+    ``feedforward_w`` the (2, 3) feed-forward at ``t`` and ``feedforward_rate`` its (2, 3)
+    rate if the caller has them)."""
     obs = np.empty(TRACKING_OBS_SIZE, dtype=np.float32)
     obs[:OBS_SIZE] = obs_v0
-    if observation == "formation":
+    if observation in FORMATION_KINDS:
         d = reference.sample(t)
         if feedforward_w is None:
             feedforward_w = feedforward_thrust_w(d, core.params)
-        formation_relative(obs[:OBS_SIZE], d, feedforward_w, core.params)
+        if observation == "formation_rates" and feedforward_rate is None:
+            feedforward_rate = feedforward_rate_w(reference, t, core.params)
+        formation_relative(obs[:OBS_SIZE], d, feedforward_w, core.params,
+                           feedforward_rate if observation == "formation_rates" else None)
     lookahead_features(reference, t, payload_pos_w, obs[OBS_SIZE:])
     if not np.isfinite(obs[OBS_SIZE:]).all():  # keep a terminal observation inside the space
         obs[OBS_SIZE:][~np.isfinite(obs[OBS_SIZE:])] = 0.0

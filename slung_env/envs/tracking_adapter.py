@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from slung_env.envs.core import ACTION_SIZE, SlungLoadCore, StepResult
-from slung_env.envs.formation_observation import OBSERVATION_KINDS
+from slung_env.envs.formation_observation import FORMATION_KINDS, OBSERVATION_KINDS
 from slung_env.envs.tracking import (
     RATE_ACTION_SCALE_N_S,
     CommandRate,
@@ -56,8 +56,9 @@ class TrackingAdapter:
             (12 in all), ``du = du_base + rate_scale_n_s a[6:12]`` with ``du_base`` the
             feed-forward's analytic rate (feedforward mode) or 0 (thrust mode).
         rate_scale_n_s: N/s per unit of the rate half of the action.
-        observation: ``"absolute"`` (the v1 default) or ``"formation"``: the v0 block made
-            relative to the reference's formation (``slung_env.envs.formation_observation``).
+        observation: ``"absolute"`` (the v1 default), ``"formation"``: the v0 block made
+            relative to the reference's formation, or ``"formation_rates"``: the body rates
+            too (``slung_env.envs.formation_observation``).
     """
 
     def __init__(self, core: SlungLoadCore, action_mode: str = "feedforward",
@@ -72,6 +73,8 @@ class TrackingAdapter:
         self.observation = observation
         self._ff = np.zeros((2, 3))
         self._ff_time: float | None = None
+        self._ff_rate = np.zeros((2, 3))
+        self._ff_rate_time: float | None = None
         if command_rate not in COMMAND_RATES:
             raise ValueError(f"command_rate must be one of {COMMAND_RATES}; got "
                              f"{command_rate!r}")
@@ -113,6 +116,15 @@ class TrackingAdapter:
             self._ff_time = core.time_s
         return self._ff
 
+    def _feedforward_rate_now(self) -> np.ndarray:
+        """(2, 3) ``feedforward_rate_w`` at the core's time, once per step (the next step's
+        command rate and the ``"formation_rates"`` observation share it)."""
+        core = self.core
+        if self._ff_rate_time != core.time_s:
+            self._ff_rate = feedforward_rate_w(core.reference, core.time_s, core.params)
+            self._ff_rate_time = core.time_s
+        return self._ff_rate
+
     def _feedforward_command(self) -> tuple[np.ndarray, None, None]:
         return self._feedforward_now().copy(), None, None
 
@@ -128,9 +140,8 @@ class TrackingAdapter:
 
     def base_rate_w(self) -> np.ndarray:
         """(2, 3) the thrust rate a zero rate action sends (N/s)."""
-        core = self.core
         if self.action_mode == "feedforward":
-            return feedforward_rate_w(core.reference, core.time_s, core.params)
+            return self._feedforward_rate_now().copy()
         return np.zeros((2, 3))
 
     def _reference_rate(self, u_nominal: np.ndarray, base_rate: Any = None) -> np.ndarray:
@@ -147,9 +158,10 @@ class TrackingAdapter:
 
     def _observation(self, obs_v0: np.ndarray) -> np.ndarray:
         core = self.core
-        ff = self._feedforward_now() if self.observation == "formation" else None
+        ff = self._feedforward_now() if self.observation in FORMATION_KINDS else None
+        rate = self._feedforward_rate_now() if self.observation == "formation_rates" else None
         return tracking_observation(core, obs_v0, core.reference, core.time_s,
-                                    core.measured.payload_pos_w, self.observation, ff)
+                                    core.measured.payload_pos_w, self.observation, ff, rate)
 
     def _label(self, info: dict[str, Any]) -> None:
         if self.expert is not None:
@@ -166,6 +178,7 @@ class TrackingAdapter:
         """Draw the episode from ``rng`` and reset the core; ``initial_offset_m`` overrides
         the drawn offset. Returns the v1 observation and the info."""
         self._ff_time = None  # a new episode: a new reference, its time starts again
+        self._ff_rate_time = None
         offset = self.task.reset(rng)
         if initial_offset_m is not None:
             offset = initial_offset_m

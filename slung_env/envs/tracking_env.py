@@ -70,9 +70,10 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     mismatch-free base when ``tracking`` is on), plus ``tracking`` (TrackingConfig, mapping,
     YAML path, None = shipped, False = off), ``domain_randomization`` (same forms, False =
     off), ``expert`` (bool), ``command_rate`` (``"finite_difference"``, ``"none"``,
-    ``"action"``, ``"reference"``), ``rate_scale_n_s``, ``observation`` (``"absolute"``, or
-    ``"formation"``: the v0 block relative to the reference's formation,
-    ``slung_env.envs.formation_observation``). ``episode_length_s`` defaults to 20 s.
+    ``"action"``, ``"reference"``), ``rate_scale_n_s``, ``observation`` (``"absolute"``,
+    ``"formation"``: the v0 block relative to the reference's formation, or
+    ``"formation_rates"``: the body rates too; ``slung_env.envs.formation_observation``).
+    ``episode_length_s`` defaults to 20 s.
 
     ## Version history
     - v1: tracking task, lookahead observation, feed-forward action mode, expert labels.

@@ -29,7 +29,8 @@ class ScriptedModel:
                                                    ("thrust", "finite_difference", "absolute"),
                                                    ("feedforward", "action", "absolute"),
                                                    ("feedforward", "reference", "absolute"),
-                                                   ("feedforward", "reference", "formation")])
+                                                   ("feedforward", "reference", "formation"),
+                                                   ("feedforward", "reference", "formation_rates")])
 def test_v1_observation_command_and_rate_match_the_env(mode, rate, observation):
     cfg = parse_config({"algo": "ppo", "env": {
         "env_id": "SlungLoad-v1", "action_mode": mode, "shield": False, "command_rate": rate,

@@ -11,7 +11,8 @@ from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
 import slung_env  # noqa: F401  (registers the envs)
 from agents.policies import ObsNormalizer
-from agents.warm_start import warm_start
+from agents.warm_start import HIDDEN_VAR, input_indices, warm_start
+from slung_env.envs.observation import OBS
 
 
 def _ppo(env_id, net_arch, seed, **env_kw):
@@ -56,6 +57,46 @@ def test_the_copy_is_the_source_on_the_shared_inputs(source):
     np.testing.assert_allclose(venv.obs_rms.mean[47:], 0.0)
     np.testing.assert_allclose(venv.obs_rms.var[:47], np.where(var < 1e-6, 1.0, var))
     assert venv.obs_rms.count == 500.0
+
+
+def test_dropped_inputs_start_at_zero_and_are_hidden(source):
+    src, path, var = source
+    new, venv = _ppo("SlungLoad-v1", [16, 16], seed=2, observation="formation",
+                     domain_randomization=False)
+    drop = ("uav_x_axis_0", "uav_body_rate_1[2]")
+    idx = input_indices(drop, 62)
+    np.testing.assert_array_equal(idx, [*range(OBS.uav_x_axis_0, OBS.uav_x_axis_0 + 3),
+                                        OBS.uav_body_rate_1 + 2])
+    info = warm_start(new, venv, path, drop_inputs=drop)
+    assert info["zeroed_inputs"] == 62 - 44 + 4
+    z = torch.as_tensor(np.random.default_rng(3).normal(size=(64, 62)), dtype=torch.float32)
+    z_src = z[:, :47].clone()
+    z_src[:, 6:9] = 0.0
+    z_src[:, idx] = 0.0  # the dropped inputs read as if at the source's mean
+    with torch.no_grad():
+        a_new = new.policy.get_distribution(z).distribution.mean
+        a_src = src.policy.get_distribution(z_src).distribution.mean
+        first = new.policy.mlp_extractor.policy_net[0].weight
+    torch.testing.assert_close(a_new, a_src)
+    assert torch.all(first[:, idx] == 0.0) and torch.all(first[:, :6] != 0.0)
+    np.testing.assert_allclose(venv.obs_rms.var[idx], HIDDEN_VAR)
+    np.testing.assert_allclose(venv.obs_rms.mean[idx], 0.0)
+    keep = np.setdiff1d(np.arange(47), np.r_[6, 7, 8, idx])
+    np.testing.assert_allclose(venv.obs_rms.var[keep], var[keep])
+
+
+@pytest.mark.parametrize("name, match", [("uav_yaw", "unknown observation block"),
+                                         ("uav_body_rate_0[3]", r"in \[0, 2\]"),
+                                         ("uav_body_rate_0[x]", r"in \[0, 2\]")])
+def test_a_bad_dropped_input_is_named(name, match):
+    with pytest.raises(ValueError, match=match):
+        input_indices((name,), 62)
+
+
+def test_dropping_inputs_needs_a_warm_start():
+    from agents.config import PPOConfig
+    with pytest.raises(ValueError, match="init_drop_inputs needs ppo.init_from"):
+        PPOConfig(init_drop_inputs=("uav_x_axis_0",))
 
 
 def test_a_shape_that_cannot_be_carried_is_named(source):
