@@ -36,7 +36,7 @@ env:
   expert: false
   command_rate: reference
   rate_scale_n_s: 40.0
-  observation: formation
+  observation: formation_rates
 ppo:
   learning_rate: 0.0001
   lr_schedule: constant
@@ -58,64 +58,95 @@ ppo:
   use_sde: false
   sde_sample_freq: -1
   zero_init_action: false
-  init_from: runs/ppo_track_stage1/checkpoints/model_800000_steps.zip
-  critic_warmup_steps: 0
+  init_from: runs/ppo_track_stage2/model.zip
+  init_drop_inputs:
+  - uav_x_axis_0
+  - uav_x_axis_1
+  - uav_body_rate_0[2]
+  - uav_body_rate_1[2]
+  - tension_0
+  - tension_1
+  critic_warmup_steps: 50000
 train:
-  total_timesteps: 400000
+  total_timesteps: 1400000
   n_envs: 4
   vec_env: dummy
   seed: 1
   normalize_obs: true
   normalize_reward: true
   clip_obs: 10.0
-  eval_freq: 200000
-  eval_scenario: figure8
+  eval_freq: 0
+  eval_scenario: hover
   eval_seeds:
   - 0
-  checkpoint_freq: 200000
+  checkpoint_freq: 100000
   device: cpu
 bc: null
 lagrangian: null
-notes: "STATUS: better than every earlier ppo_track by one to two orders of magnitude,\
-  \ but the bars\nof issue 11 are NOT met. Held-out (python scripts/evaluate.py --controller\n\
-  ppo:agents/pretrained/ppo_track.zip --scenario S --seed 0), RMSE x / y / z:\n  staircase\
-  \  0.0319 / 0.0241 / 0.0588 m, 0 slack   (bar <= 0.05: z misses by 0.009 m)\n  figure8\
-  \    0.833 / 2.238 / 0.411 m, 12 slack     (bar <= 0.10: missed)\n  hover      0.0454\
-  \ / 0.0536 / 0.0621 m, 0 slack, no termination (met)\n(The BC/DAgger ppo_track it\
-  \ replaces, configs/training/ppo_track_bc.yaml: staircase 7.1 /\n5.4 / 23.7 m, figure8\
-  \ 5.0 / 4.5 / 8.7 m. Gust and seeds 0-2: results/comparison.)\nThe chain, each stage\
-  \ started from the previous one's weights (agents/warm_start.py):\n  hover     \
-  \ configs/training/ppo_shielded_hover.yaml, 1.1M steps, 570 s (shipped as\n    \
-  \         agents/pretrained/ppo_shielded_hover.zip)\n  stage 1    configs/training/ppo_track_stage1.yaml,\
-  \ 800k steps, 1,458 s\n  stage 2    this config, 400k steps, 577 s\n  total    \
-  \  2,605 s = 43 min of training (<= 90 min), two trainings sharing the 2 cores.\n\
-  Checkpoint chosen on the training distribution of this config (python\nscripts/tracking_curve.py\
-  \ --config configs/training/ppo_track.yaml --run runs/ppo_track\n--episodes 6; stage\
-  \ 1: --run runs/ppo_track_stage1 --steps 400000 600000; the hover\npolicy: this\
-  \ config with init_from ppo_shielded_hover, --steps 0), RMS true payload error\n\
-  over 6 episodes (env seeds 1000-1005, 20 s), crashes:\n  hover policy     0.764\
-  \ m, 2 crashed   (feed-forward alone: 1.007 m, 6 crashed)\n  stage 1, 400k    0.767\
-  \ m, 2 crashed\n  stage 1, 600k    0.749 m, 2 crashed\n  stage 1, 800k    0.736\
-  \ m, 2 crashed   (= stage 2 at 0)\n  stage 2, 200k    0.688 m, 2 crashed\n  stage\
-  \ 2, 400k    0.670 m, 2 crashed   <- shipped\n  stage 2, 600k    0.710 m, 2 crashed\n\
-  \  stage 2, 800k    0.711 m, 2 crashed   (the run was stopped after this checkpoint)\n\
-  The three Lissajous episodes stay at 0.9-1.2 m; the waypoint and hover ones at 0.13-0.56\
-  \ m.\nHeld-out figure8 during training (recorded, never selected on), x / y / z\
-  \ m by steps and\nwall time: stage 1 5.73 / 6.17 / 0.43 at 200k (342 s), 0.42 /\
-  \ 0.80 / 0.30 at 400k (764 s),\n1.73 / 1.72 / 0.62 at 600k, 1.96 / 2.54 / 1.16 at\
-  \ 800k (1,458 s); stage 2 2.09 / 2.44 / 0.57\nat 200k (373 s), 0.83 / 2.24 / 0.41\
-  \ at 400k (577 s), 2.74 / 20.6 / 9.0 at 600k, 9.5 / 2.9 /\n0.8 at 800k.\n0 hard-limit\
-  \ violations of the applied command in both stages (1.2M shielded steps).\nWhy stage\
-  \ 1 is set this way (all measured, docs/agents.md \"Tracking policies from a hover\n\
-  warm start\"): from-scratch PPO did not learn the task (episodes stalled at ~1,050\
-  \ of 2,000\nsteps); the hover policy, unchanged, flies the staircase at 0.028 /\
-  \ 0.038 / 0.041 m on the\nformation-relative observation (0.128 / 0.103 / 0.088\
-  \ m on the absolute one); adapting\nthe observation statistics rescaled the copied\
-  \ inputs (return -33 % in 100k steps with the\nweights frozen), so they are kept\
-  \ fixed. Stage 2 (20 s episodes, Lissajous 0.6 of the\ndraws, wind <= 1 m/s, gusts\
-  \ <= 0.5 m/s): on stage 1's distribution the Lissajous episodes\nwere the worst\
-  \ (0.9-1.2 m) and the gusts made the return noisy.\nWhat the curves suggest: the\
-  \ warm start carries hover and rest-to-rest moves; no stage\nlearnt the fast Lissajous\
-  \ regime, where the hover policy itself leaves the bound\n(scripts/hover_policy_on_tracking.py).\
-  \ The staircase z error (0.059 m) is larger than the\nwarm start's (0.041 m): fine-tuning\
-  \ on the Lissajous-heavy mix traded some of it.\n"
+notes: "STATUS: the best ppo_track so far on its training distribution and on 6 of\
+  \ the 9\nscripted scenarios, but the bars of issue 11 are NOT all met. Held-out,\
+  \ evaluated once\nafter the choice below (results/comparison, mean of seeds 0-2;\
+  \ python\nscripts/evaluate.py --compare ppo_track=ppo:agents/pretrained/ppo_track.zip\
+  \ --seeds 0 1 2\n--out results/comparison --workers 2 --update), RMSE x / y / z,\
+  \ stage 2 (the ppo_track\nthis replaces) in brackets:\n  staircase  0.024 / 0.019\
+  \ / 0.034 m, 0 slack  (0.032 / 0.024 / 0.059)  bar <= 0.05: met\n  hover      0.051\
+  \ / 0.051 / 0.056 m, 0 slack  (0.045 / 0.054 / 0.062)  no termination: met\n  gust\
+  \       0.246 / 0.176 / 0.113 m, 0 slack  (0.445 / 0.288 / 0.325)  bar <= 0.15:\
+  \ x, y miss\n  figure8    3.035 / 2.983 / 0.862 m, 111 slack (0.833 / 2.238 / 0.411)\
+  \ bar <= 0.10: missed\n  heavy 0.302 / 0.186 / 0.484 (0.652 / 0.431 / 1.719), gust-heavy\
+  \ 0.757 / 0.383 / 0.621\n  (1.345 / 1.094 / 1.683), noise 0.020 / 0.016 / 0.036\
+  \ (0.036 / 0.025 / 0.057), no slack\n  on these three now; cable-mismatch (a figure\
+  \ eight) 1.57 / 3.67 / 1.12 and rotor-loss\n  11.4 / 9.7 / 1.5 m, worse than stage\
+  \ 2's (2.69 / 2.16 / 1.16, 0.60 / 3.78 / 1.71).\nWhat changed, and why (measured\
+  \ with the shipped hover and stage-2 policies flown\nunchanged; feed-forward mode,\
+  \ command_rate reference, no randomisation):\n- The warm start kept the hover run's\
+  \ observation statistics fixed. Inputs that hardly\n  move while hovering then read\
+  \ as huge on the tracking task: along a slow figure eight\n  (period 8 s) flown\
+  \ by the feed-forward alone, the body x axes sit at 5-10 standard\n  deviations\
+  \ and the body yaw rate at 2-10 (the reference acceleration at the +-10 clip,\n\
+  \  which the warm start already zeroed). Yaw does not enter thrust-vector control,\
+  \ so\n  ppo.init_drop_inputs removes those inputs.\n- On a moving formation the\
+  \ thrust axes must turn (up to ~1.6 rad/s on the figure eight)\n  and the hover\
+  \ policy damps every body rate it sees. observation: formation_rates reads\n  the\
+  \ body rates relative to the formation's turn rate. Stage 2's policy on that slow\n\
+  \  figure eight: 0.080 / 0.154 / 0.184 m as trained, 0.072 / 0.072 / 0.046 with\
+  \ yaw\n  dropped, 0.019 / 0.023 / 0.043 with both (the feed-forward alone: 0.001\
+  \ / 0.014 /\n  0.113 m over 40 s; on the 4 s figure eight it sags to the ground\
+  \ at 14.8 s).\n- The tensions: the hover policy was trained at one payload mass,\
+  \ where a tension above\n  hover means climbing; with the randomised mass (0.30-0.36\
+  \ kg) it cut thrust and 2 of the\n  3 Lissajous curve episodes sank to the ground\
+  \ (env seed 1000: z error -0.45 m at 1 s,\n  -1.56 m at 5 s). Dropped too: the same\
+  \ episodes finished, 0.43-0.55 m error at 19 s.\nZero-shot on this config's training\
+  \ distribution (6 episodes, env seeds 1000-1005):\nstage 2 as shipped 0.670 m with\
+  \ 2 crashed; yaw dropped 0.783 m, 2 crashed; yaw dropped\nand formation_rates 0.747\
+  \ m, 2 crashed; also the tensions dropped 0.342 m, 0 crashed.\nCurve (python scripts/tracking_curve.py\
+  \ --config configs/training/ppo_track.yaml --run\nruns/ppo_track --episodes 6; agents/pretrained/ppo_track_summary.json),\
+  \ RMS true payload\nerror over all steps, 0 crashed at every point; wall = training\
+  \ time since the start,\ntwo trainings (and these evaluations) sharing the 2 cores:\n\
+  \  steps     0     200k   400k   600k   800k   1.0M   1.2M   1.3M   1.4M\n  wall\
+  \ s    0      270    519    799   1068   1418   1754   1909   2126\n  RMSE m  0.342\
+  \  0.332  0.284  0.239  0.208  0.217  0.178  0.171  0.154  <- shipped\nThe run:\
+  \ 600k steps (799 s), then --resume of the 600k checkpoint with --timesteps 1.4M\n\
+  (the curve was still falling); the shipped model is the 1.4M checkpoint (chosen\
+  \ on this\ncurve, the last and lowest; never on configs/scenarios). Stage 3 took\
+  \ 2,133 s; the chain\nhover 570 s + stage 1 1,458 s + stage 2 577 s + stage 3 2,133\
+  \ s = 4,738 s = 79 min\n(<= 90 min). 1,409,024 shielded steps, 0 hard-limit violations\
+  \ of the applied command,\n0 shield fallbacks, 742 corrections; 350 episodes, 4\
+  \ crashed (ground contact 2, out of\nbounds 1, UAV collision 1).\nTried beside it\
+  \ (2026-12-15, same machine):\n- the same fixes from the hover policy, a new stage\
+  \ 1 (ppo_track_stage1.yaml with\n  formation_rates and the same drops, 800k steps,\
+  \ 969 s) and a new stage 2 from it (this\n  config's env): 0.288 m at stage 1's\
+  \ 800k, 0.257 / 0.253 / 0.246 / 0.224 / 0.214 / 0.207 m\n  at 100k-600k of stage\
+  \ 2 (969 s); stopped there, above this run at the same wall time;\n- this config\
+  \ with the tensions kept (yaw dropped, formation_rates): 0.747 / 0.760 /\n  0.753\
+  \ m at 0 / 100k / 200k, 2 crashed each: stopped; with the yaw inputs dropped only\n\
+  \  (formation observation; ep_rew fell for 280k steps: stopped); with yaw dropped\
+  \ and the\n  shipped randomisation ranges (mass 0.25-0.5 kg, wind <= 2 m/s, gusts\
+  \ <= 1.5 m/s;\n  episodes shortened from 1,220 to 880 steps in 190k: stopped);\n\
+  - BC/DAgger of AT-DEA on the formation observation with the reference rate (6 rounds,\n\
+  \  400 s): training-distribution error 0.63 -> 0.14 m, but staircase 0.64 / 0.30\
+  \ / 0.69 m\n  (looked at once, not used for any choice): not pursued.\nWhat the\
+  \ curves suggest: the fast figure eight (4 s period, 6.9 m/s^2 in y, at the\ntraining\
+  \ draws' 7 m/s^2 cap) stays out of reach; its error is larger after this stage\n\
+  than after stage 2 while the training error halved. The per-vehicle policy (marl_track)\n\
+  has not been retrained with these fixes (no time left in the session).\n"

@@ -1,8 +1,9 @@
-# ppo_track, stage 2: shielded PPO on SlungLoad-v1 (feed-forward actions, formation-relative
-# observation) continued from stage 1's 800k-step checkpoint on a Lissajous-heavy reference mix
-# with 20 s episodes and milder wind (configs/training/ppo_track_stage1.yaml first):
+# ppo_track, stage 3 (the shipped agents/pretrained/ppo_track.zip): shielded PPO on SlungLoad-v1
+# continued from stage 2 (configs/training/ppo_track_stage2.yaml) with the hover policy's
+# misleading inputs dropped and the body rates made formation-relative (see notes):
 # python scripts/train_ppo.py --config configs/training/ppo_track.yaml --out runs/ppo_track
-# Trained on this 2-core machine (2026-12-15). The bars of issue 11 are NOT met: see notes.
+# The chain: ppo_shielded_hover.yaml -> ppo_track_stage1.yaml -> ppo_track_stage2.yaml -> this.
+# Trained on this 2-core machine (2026-12-15). The bars of issue 11 are NOT all met: see notes.
 algo: ppo
 env:
   env_id: SlungLoad-v1
@@ -12,11 +13,18 @@ env:
   tracking: {weights: {waypoints: 0.3, lissajous: 0.6, hover: 0.1}}
   domain_randomization: {payload_mass_kg: [0.30, 0.36], rotor_efficiency: [0.95, 1.0], noise_scale: [0.0, 0.5], wind_speed_m_s: [0.0, 1.0], gust_std_m_s: [0.0, 0.5]}
   command_rate: reference
-  observation: formation
+  observation: formation_rates   # body rates relative to the formation's turn rate too
   shield: true
   reward_weights: {alive: 4.0}
 ppo:
-  init_from: runs/ppo_track_stage1/checkpoints/model_800000_steps.zip
+  init_from: runs/ppo_track_stage2/model.zip
+  # Inputs the hover policy learnt under statistics that mislead on the tracking task:
+  # yaw (body x axes, body yaw rate: ~constant while hovering, so normalised to the +-10
+  # clip on a moving formation; yaw does not enter thrust-vector control) and the
+  # tensions (a heavier payload raises them; the hover policy, trained at one mass, read
+  # that as climbing and cut thrust: 2 of 3 Lissajous curve episodes sank to the ground).
+  init_drop_inputs: [uav_x_axis_0, uav_x_axis_1, "uav_body_rate_0[2]", "uav_body_rate_1[2]", tension_0, tension_1]
+  critic_warmup_steps: 50000
   learning_rate: 1.0e-4
   target_kl: 0.01
   n_steps: 2048
@@ -26,58 +34,76 @@ ppo:
   gae_lambda: 0.995
   net_arch: [64, 64]
 train:
-  total_timesteps: 400000      # the shipped model (constant lr: the run's 400k checkpoint)
+  total_timesteps: 1400000       # trained as 600k, then --resume of its 600k checkpoint to 1.4M
   n_envs: 4
   vec_env: dummy
   seed: 1
-  eval_freq: 200000
-  eval_scenario: figure8       # held-out: recorded for the curve only, never selected on
-  eval_seeds: [0]
-  checkpoint_freq: 200000
+  eval_freq: 0                   # no held-out evaluation during training
+  checkpoint_freq: 100000
 notes: |
-  STATUS: better than every earlier ppo_track by one to two orders of magnitude, but the bars
-  of issue 11 are NOT met. Held-out (python scripts/evaluate.py --controller
-  ppo:agents/pretrained/ppo_track.zip --scenario S --seed 0), RMSE x / y / z:
-    staircase  0.0319 / 0.0241 / 0.0588 m, 0 slack   (bar <= 0.05: z misses by 0.009 m)
-    figure8    0.833 / 2.238 / 0.411 m, 12 slack     (bar <= 0.10: missed)
-    hover      0.0454 / 0.0536 / 0.0621 m, 0 slack, no termination (met)
-  (The BC/DAgger ppo_track it replaces, configs/training/ppo_track_bc.yaml: staircase 7.1 /
-  5.4 / 23.7 m, figure8 5.0 / 4.5 / 8.7 m. Gust and seeds 0-2: results/comparison.)
-  The chain, each stage started from the previous one's weights (agents/warm_start.py):
-    hover      configs/training/ppo_shielded_hover.yaml, 1.1M steps, 570 s (shipped as
-               agents/pretrained/ppo_shielded_hover.zip)
-    stage 1    configs/training/ppo_track_stage1.yaml, 800k steps, 1,458 s
-    stage 2    this config, 400k steps, 577 s
-    total      2,605 s = 43 min of training (<= 90 min), two trainings sharing the 2 cores.
-  Checkpoint chosen on the training distribution of this config (python
-  scripts/tracking_curve.py --config configs/training/ppo_track.yaml --run runs/ppo_track
-  --episodes 6; stage 1: --run runs/ppo_track_stage1 --steps 400000 600000; the hover
-  policy: this config with init_from ppo_shielded_hover, --steps 0), RMS true payload error
-  over 6 episodes (env seeds 1000-1005, 20 s), crashes:
-    hover policy     0.764 m, 2 crashed   (feed-forward alone: 1.007 m, 6 crashed)
-    stage 1, 400k    0.767 m, 2 crashed
-    stage 1, 600k    0.749 m, 2 crashed
-    stage 1, 800k    0.736 m, 2 crashed   (= stage 2 at 0)
-    stage 2, 200k    0.688 m, 2 crashed
-    stage 2, 400k    0.670 m, 2 crashed   <- shipped
-    stage 2, 600k    0.710 m, 2 crashed
-    stage 2, 800k    0.711 m, 2 crashed   (the run was stopped after this checkpoint)
-  The three Lissajous episodes stay at 0.9-1.2 m; the waypoint and hover ones at 0.13-0.56 m.
-  Held-out figure8 during training (recorded, never selected on), x / y / z m by steps and
-  wall time: stage 1 5.73 / 6.17 / 0.43 at 200k (342 s), 0.42 / 0.80 / 0.30 at 400k (764 s),
-  1.73 / 1.72 / 0.62 at 600k, 1.96 / 2.54 / 1.16 at 800k (1,458 s); stage 2 2.09 / 2.44 / 0.57
-  at 200k (373 s), 0.83 / 2.24 / 0.41 at 400k (577 s), 2.74 / 20.6 / 9.0 at 600k, 9.5 / 2.9 /
-  0.8 at 800k.
-  0 hard-limit violations of the applied command in both stages (1.2M shielded steps).
-  Why stage 1 is set this way (all measured, docs/agents.md "Tracking policies from a hover
-  warm start"): from-scratch PPO did not learn the task (episodes stalled at ~1,050 of 2,000
-  steps); the hover policy, unchanged, flies the staircase at 0.028 / 0.038 / 0.041 m on the
-  formation-relative observation (0.128 / 0.103 / 0.088 m on the absolute one); adapting
-  the observation statistics rescaled the copied inputs (return -33 % in 100k steps with the
-  weights frozen), so they are kept fixed. Stage 2 (20 s episodes, Lissajous 0.6 of the
-  draws, wind <= 1 m/s, gusts <= 0.5 m/s): on stage 1's distribution the Lissajous episodes
-  were the worst (0.9-1.2 m) and the gusts made the return noisy.
-  What the curves suggest: the warm start carries hover and rest-to-rest moves; no stage
-  learnt the fast Lissajous regime, where the hover policy itself leaves the bound
-  (scripts/hover_policy_on_tracking.py). The staircase z error (0.059 m) is larger than the
-  warm start's (0.041 m): fine-tuning on the Lissajous-heavy mix traded some of it.
+  STATUS: the best ppo_track so far on its training distribution and on 6 of the 9
+  scripted scenarios, but the bars of issue 11 are NOT all met. Held-out, evaluated once
+  after the choice below (results/comparison, mean of seeds 0-2; python
+  scripts/evaluate.py --compare ppo_track=ppo:agents/pretrained/ppo_track.zip --seeds 0 1 2
+  --out results/comparison --workers 2 --update), RMSE x / y / z, stage 2 (the ppo_track
+  this replaces) in brackets:
+    staircase  0.024 / 0.019 / 0.034 m, 0 slack  (0.032 / 0.024 / 0.059)  bar <= 0.05: met
+    hover      0.051 / 0.051 / 0.056 m, 0 slack  (0.045 / 0.054 / 0.062)  no termination: met
+    gust       0.246 / 0.176 / 0.113 m, 0 slack  (0.445 / 0.288 / 0.325)  bar <= 0.15: x, y miss
+    figure8    3.035 / 2.983 / 0.862 m, 111 slack (0.833 / 2.238 / 0.411) bar <= 0.10: missed
+    heavy 0.302 / 0.186 / 0.484 (0.652 / 0.431 / 1.719), gust-heavy 0.757 / 0.383 / 0.621
+    (1.345 / 1.094 / 1.683), noise 0.020 / 0.016 / 0.036 (0.036 / 0.025 / 0.057), no slack
+    on these three now; cable-mismatch (a figure eight) 1.57 / 3.67 / 1.12 and rotor-loss
+    11.4 / 9.7 / 1.5 m, worse than stage 2's (2.69 / 2.16 / 1.16, 0.60 / 3.78 / 1.71).
+  What changed, and why (measured with the shipped hover and stage-2 policies flown
+  unchanged; feed-forward mode, command_rate reference, no randomisation):
+  - The warm start kept the hover run's observation statistics fixed. Inputs that hardly
+    move while hovering then read as huge on the tracking task: along a slow figure eight
+    (period 8 s) flown by the feed-forward alone, the body x axes sit at 5-10 standard
+    deviations and the body yaw rate at 2-10 (the reference acceleration at the +-10 clip,
+    which the warm start already zeroed). Yaw does not enter thrust-vector control, so
+    ppo.init_drop_inputs removes those inputs.
+  - On a moving formation the thrust axes must turn (up to ~1.6 rad/s on the figure eight)
+    and the hover policy damps every body rate it sees. observation: formation_rates reads
+    the body rates relative to the formation's turn rate. Stage 2's policy on that slow
+    figure eight: 0.080 / 0.154 / 0.184 m as trained, 0.072 / 0.072 / 0.046 with yaw
+    dropped, 0.019 / 0.023 / 0.043 with both (the feed-forward alone: 0.001 / 0.014 /
+    0.113 m over 40 s; on the 4 s figure eight it sags to the ground at 14.8 s).
+  - The tensions: the hover policy was trained at one payload mass, where a tension above
+    hover means climbing; with the randomised mass (0.30-0.36 kg) it cut thrust and 2 of the
+    3 Lissajous curve episodes sank to the ground (env seed 1000: z error -0.45 m at 1 s,
+    -1.56 m at 5 s). Dropped too: the same episodes finished, 0.43-0.55 m error at 19 s.
+  Zero-shot on this config's training distribution (6 episodes, env seeds 1000-1005):
+  stage 2 as shipped 0.670 m with 2 crashed; yaw dropped 0.783 m, 2 crashed; yaw dropped
+  and formation_rates 0.747 m, 2 crashed; also the tensions dropped 0.342 m, 0 crashed.
+  Curve (python scripts/tracking_curve.py --config configs/training/ppo_track.yaml --run
+  runs/ppo_track --episodes 6; agents/pretrained/ppo_track_summary.json), RMS true payload
+  error over all steps, 0 crashed at every point; wall = training time since the start,
+  two trainings (and these evaluations) sharing the 2 cores:
+    steps     0     200k   400k   600k   800k   1.0M   1.2M   1.3M   1.4M
+    wall s    0      270    519    799   1068   1418   1754   1909   2126
+    RMSE m  0.342  0.332  0.284  0.239  0.208  0.217  0.178  0.171  0.154  <- shipped
+  The run: 600k steps (799 s), then --resume of the 600k checkpoint with --timesteps 1.4M
+  (the curve was still falling); the shipped model is the 1.4M checkpoint (chosen on this
+  curve, the last and lowest; never on configs/scenarios). Stage 3 took 2,133 s; the chain
+  hover 570 s + stage 1 1,458 s + stage 2 577 s + stage 3 2,133 s = 4,738 s = 79 min
+  (<= 90 min). 1,409,024 shielded steps, 0 hard-limit violations of the applied command,
+  0 shield fallbacks, 742 corrections; 350 episodes, 4 crashed (ground contact 2, out of
+  bounds 1, UAV collision 1).
+  Tried beside it (2026-12-15, same machine):
+  - the same fixes from the hover policy, a new stage 1 (ppo_track_stage1.yaml with
+    formation_rates and the same drops, 800k steps, 969 s) and a new stage 2 from it (this
+    config's env): 0.288 m at stage 1's 800k, 0.257 / 0.253 / 0.246 / 0.224 / 0.214 / 0.207 m
+    at 100k-600k of stage 2 (969 s); stopped there, above this run at the same wall time;
+  - this config with the tensions kept (yaw dropped, formation_rates): 0.747 / 0.760 /
+    0.753 m at 0 / 100k / 200k, 2 crashed each: stopped; with the yaw inputs dropped only
+    (formation observation; ep_rew fell for 280k steps: stopped); with yaw dropped and the
+    shipped randomisation ranges (mass 0.25-0.5 kg, wind <= 2 m/s, gusts <= 1.5 m/s;
+    episodes shortened from 1,220 to 880 steps in 190k: stopped);
+  - BC/DAgger of AT-DEA on the formation observation with the reference rate (6 rounds,
+    400 s): training-distribution error 0.63 -> 0.14 m, but staircase 0.64 / 0.30 / 0.69 m
+    (looked at once, not used for any choice): not pursued.
+  What the curves suggest: the fast figure eight (4 s period, 6.9 m/s^2 in y, at the
+  training draws' 7 m/s^2 cap) stays out of reach; its error is larger after this stage
+  than after stage 2 while the training error halved. The per-vehicle policy (marl_track)
+  has not been retrained with these fixes (no time left in the session).

@@ -2,7 +2,7 @@
 # (ppo.init_from; agents/warm_start.py), feed-forward actions around the reference's formation
 # thrusts, formation-relative observation (slung_env/envs/formation_observation.py).
 # python scripts/train_ppo.py --config configs/training/ppo_track_stage1.yaml --out runs/ppo_track_stage1
-# Stage 2 (configs/training/ppo_track.yaml) starts from this run's 800k-step checkpoint
+# Stage 2 (configs/training/ppo_track_stage2.yaml) starts from this run's 800k-step checkpoint
 # (runs/ppo_track_stage1/checkpoints/model_800000_steps.zip): stop the run there or let it finish.
 algo: ppo
 env:
@@ -11,7 +11,7 @@ env:
   thrust_scale_n: 2.0
   episode_length_s: 10.0
   # shipped ranges except: milder mass / rotor loss / noise (a zero action crashes in 2-6 s at
-  # the full ranges; notes of ppo_track.yaml)
+  # the full ranges; notes of ppo_track_stage2.yaml)
   domain_randomization: {payload_mass_kg: [0.30, 0.36], rotor_efficiency: [0.95, 1.0], noise_scale: [0.0, 0.5]}
   command_rate: reference
   observation: formation
@@ -42,6 +42,6 @@ notes: |
   Trained on this 2-core machine (2026-12-15, seed 0, with another training on the second
   core); stopped after its 800k-step checkpoint (1,458 s), which stage 2 starts from. The
   curves of both stages, the checkpoint choice and the held-out results are in the notes of
-  configs/training/ppo_track.yaml. 0 hard-limit violations of the applied command in 800k
+  configs/training/ppo_track_stage2.yaml. 0 hard-limit violations of the applied command in 800k
   shielded steps. The first 100k steps train the value function alone (critic_warmup_steps):
   the copied hover critic was fit to another task.

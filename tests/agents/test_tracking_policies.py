@@ -14,6 +14,11 @@ from slung_env.resources import pretrained_file
 from slung_env.scenarios.scenario import load_scenario
 
 NAMES = {"ppo_track": "ppo", "marl_track": "marl"}
+#: The observation each was trained on (ppo_track's chain also drops the hover policy's yaw
+#: and tension inputs, ``ppo.init_drop_inputs``).
+OBSERVATION = {"ppo_track": "formation_rates", "marl_track": "formation"}
+CHAIN = {"ppo_track": ["hover", "stage1", "stage2", "stage3"],
+         "marl_track": ["hover", "stage1", "stage2"]}
 
 
 @pytest.mark.parametrize("name", sorted(NAMES))
@@ -21,10 +26,10 @@ def test_trained_as_shielded_feedforward_on_the_formation_observation(name):
     ctrl = make_policy_controller(f"{NAMES[name]}:{name}")
     env = ctrl.config.env
     assert (env.env_id, env.action_mode, env.observation, env.command_rate) == (
-        "SlungLoad-v1", "feedforward", "formation", "reference")
+        "SlungLoad-v1", "feedforward", OBSERVATION[name], "reference")
     assert env.shield and ctrl.config.ppo.init_from is not None
     summary = json.loads(pretrained_file(f"{name}_summary.json").read_text())
-    assert [s["stage"] for s in summary["chain"]] == ["hover", "stage1", "stage2"]
+    assert [s["stage"] for s in summary["chain"]] == CHAIN[name]
     assert all(v == 0 for v in summary["hard_limit_steps"].values())
 
 
