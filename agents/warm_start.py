@@ -9,12 +9,13 @@ layout, so an input the source had keeps its weights; the rest start at zero:
 - the columns of inputs the source never saw vary (variance below ``STATIC_VAR`` in its
   observation normaliser: the reference acceleration of a hover run). Their weights were
   never trained; normalised with a ~0 variance, any new value would hit the clip at +-10;
-- the columns of inputs named in ``drop_inputs`` (``ppo.init_drop_inputs``): inputs the
-  task does not need whose source statistics would mislead. A hover policy never saw its
-  UAVs' yaw move (body x axes, body yaw rate: std ~1e-3 of their range), so on a moving
-  formation those inputs, normalised by the hover statistics, sit at the +-10 clip;
-  with thrust-vector actions yaw does not enter the payload dynamics. Dropped inputs are
-  also hidden in the normaliser (mean 0, variance ``HIDDEN_VAR``), so they stay ~0;
+- the columns of inputs named in ``drop_inputs`` (``ppo.init_drop_inputs``): inputs whose
+  source statistics or learnt meaning mislead on the new task. A hover policy never saw
+  its UAVs' yaw move (body x axes, body yaw rate), so on a moving formation those inputs,
+  normalised by the hover statistics, sit at the +-10 clip, and with thrust-vector actions
+  yaw does not enter the payload dynamics; trained at one payload mass, it reads a high
+  tension as climbing (configs/training/ppo_track.yaml's notes). Dropped inputs are also
+  hidden in the normaliser (mean 0, variance ``HIDDEN_VAR``), so they stay ~0;
 - every other tensor (hidden layers, action and value heads, ``log_std``) is copied and
   must match in shape (same ``net_arch``, activation and action size), or a ``ValueError``
   names the tensor.

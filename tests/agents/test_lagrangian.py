@@ -70,11 +70,13 @@ def test_dual_update_is_projected_gradient_ascent(lam, mean, limit, lr):
         assert new == pytest.approx(lam + lr * (mean - limit))
     else:
         assert new == 0.0
-    # cost above the limit raises lambda, below lowers it (towards 0)
+    # cost above the limit raises lambda, below lowers it (towards 0); strictly so whenever
+    # the step is representable in floating point (1.0 + 1e-120 == 1.0)
+    moved = lam + lr * (mean - limit) != lam
     if mean > limit:
-        assert new > lam
+        assert new > lam or not moved
     elif mean < limit and lam > 0:
-        assert new < lam
+        assert new < lam or not moved
 
 
 def _callback_on(venv, cost_limit, lr, out_dir=None):
