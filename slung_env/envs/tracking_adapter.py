@@ -71,10 +71,8 @@ class TrackingAdapter:
             raise ValueError(f"observation must be one of {OBSERVATION_KINDS}; got "
                              f"{observation!r}")
         self.observation = observation
-        self._ff = np.zeros((2, 3))
-        self._ff_time: float | None = None
-        self._ff_rate = np.zeros((2, 3))
-        self._ff_rate_time: float | None = None
+        # per-step values of the reference: name -> (core time, value)
+        self._step_cache: dict[str, tuple[float, np.ndarray]] = {}
         if command_rate not in COMMAND_RATES:
             raise ValueError(f"command_rate must be one of {COMMAND_RATES}; got "
                              f"{command_rate!r}")
@@ -107,23 +105,27 @@ class TrackingAdapter:
                 core.set_command_rate(self._reference_rate)
         self.expert = ExpertLabeler(core.params) if expert else None
 
+    def _once_per_step(self, name: str, compute: Any) -> np.ndarray:
+        """``compute()`` at the core's time, computed once per step: the observation after a
+        step and the next step's command share it (``reset`` clears the cache)."""
+        t = self.core.time_s
+        hit = self._step_cache.get(name)
+        if hit is None or hit[0] != t:
+            hit = (t, compute())
+            self._step_cache[name] = hit
+        return hit[1]
+
     def _feedforward_now(self) -> np.ndarray:
-        """(2, 3) ``feedforward_thrust_w`` at the core's time, computed once per step (the
-        observation after a step and the next step's command share it)."""
+        """(2, 3) ``feedforward_thrust_w`` at the core's time (N)."""
         core = self.core
-        if self._ff_time != core.time_s:
-            self._ff = feedforward_thrust_w(core.reference.sample(core.time_s), core.params)
-            self._ff_time = core.time_s
-        return self._ff
+        return self._once_per_step("thrust", lambda: feedforward_thrust_w(
+            core.reference.sample(core.time_s), core.params))
 
     def _feedforward_rate_now(self) -> np.ndarray:
-        """(2, 3) ``feedforward_rate_w`` at the core's time, once per step (the next step's
-        command rate and the ``"formation_rates"`` observation share it)."""
+        """(2, 3) ``feedforward_rate_w`` at the core's time (N/s)."""
         core = self.core
-        if self._ff_rate_time != core.time_s:
-            self._ff_rate = feedforward_rate_w(core.reference, core.time_s, core.params)
-            self._ff_rate_time = core.time_s
-        return self._ff_rate
+        return self._once_per_step("rate", lambda: feedforward_rate_w(
+            core.reference, core.time_s, core.params))
 
     def _feedforward_command(self) -> tuple[np.ndarray, None, None]:
         return self._feedforward_now().copy(), None, None
@@ -177,8 +179,7 @@ class TrackingAdapter:
               ) -> tuple[np.ndarray, dict[str, Any]]:
         """Draw the episode from ``rng`` and reset the core; ``initial_offset_m`` overrides
         the drawn offset. Returns the v1 observation and the info."""
-        self._ff_time = None  # a new episode: a new reference, its time starts again
-        self._ff_rate_time = None
+        self._step_cache.clear()  # a new episode: a new reference, its time starts again
         offset = self.task.reset(rng)
         if initial_offset_m is not None:
             offset = initial_offset_m
