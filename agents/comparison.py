@@ -276,7 +276,9 @@ def write_table(rows: Sequence[dict[str, Any]], per_run: Sequence[dict[str, Any]
         md += ["Regenerate with:", "", "```bash", command, "```", ""]
     if updates:
         md += ["Updated with (these entries re-run, every other row kept):", "", "```bash",
-               *updates, "```", ""]
+               *updates, "```", "",
+               "The plots (`plots/`), if any, are the first command's: an update draws none, "
+               "so the re-run entries' curves in them are the old ones.", ""]
     md += ["Policies: " + "; ".join(f"`{k}` = `{v}`" for k, v in specs.items()), "",
            "RMSEs and means are averaged over seeds; maxima, minima and counts are the worst /"
            " total. Metrics: `slung_env.metrics.summarize` (the numbers of scripts/evaluate.py).",

@@ -102,6 +102,7 @@ def test_update_replaces_and_adds_entries_and_keeps_the_rest(tmp_path):
     assert data["command"] == "first" and data["updates"] == ["second"]
     md = (out / "comparison.md").read_text()
     assert "Updated with" in md and "second" in md and "first" in md
+    assert "an update draws none" in md  # the plots are said to be the first command's
     with pytest.raises(ValueError, match="seeds"):
         run_comparison(["pd"], ["hover"], out_dir=out, update=True, seeds=[1], verbose=False)
 

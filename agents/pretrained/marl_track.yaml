@@ -36,7 +36,7 @@ env:
   expert: false
   command_rate: reference
   rate_scale_n_s: 40.0
-  observation: formation
+  observation: formation_rates
 ppo:
   learning_rate: 0.0001
   lr_schedule: constant
@@ -58,18 +58,25 @@ ppo:
   use_sde: false
   sde_sample_freq: -1
   zero_init_action: false
-  init_from: runs/marl_track_stage1/checkpoints/model_1200000_steps.zip
-  critic_warmup_steps: 0
+  init_from: runs/marl_track_stage2/model.zip
+  init_drop_inputs:
+  - uav_x_axis_0
+  - uav_x_axis_1
+  - uav_body_rate_0[2]
+  - uav_body_rate_1[2]
+  - tension_0
+  - tension_1
+  critic_warmup_steps: 50000
 train:
-  total_timesteps: 400000
+  total_timesteps: 1600000
   n_envs: 2
   vec_env: dummy
   seed: 1
   normalize_obs: true
   normalize_reward: true
   clip_obs: 10.0
-  eval_freq: 200000
-  eval_scenario: figure8
+  eval_freq: 0
+  eval_scenario: hover
   eval_seeds:
   - 0
   checkpoint_freq: 200000
@@ -77,34 +84,48 @@ train:
 bc: null
 lagrangian: null
 notes: "STATUS: marl_track meets the staircase bar and misses the figure-eight bar\
-  \ by far.\nHeld-out (python scripts/evaluate.py --controller marl:agents/pretrained/marl_track.zip\n\
-  --scenario S --seed 0; deterministic scenarios), RMSE x / y / z:\n  staircase  0.0486\
-  \ / 0.0596 / 0.0311 m   (bar <= 0.08: met)\n  figure8    14.60 / 34.11 / 0.90 m\
-  \        (bar <= 0.15: missed; it leaves the 3 m bound)\n  hover      0.0439 / 0.0547\
-  \ / 0.0428 m\nThe chain, each stage started from the previous one's weights (agents/warm_start.py):\n\
-  \  hover      configs/training/marl_hover.yaml, 3.0M agent-steps, 1,299 s (shipped\
-  \ as\n             agents/pretrained/marl_hover.zip)\n  stage 1    configs/training/marl_track_stage1.yaml,\
-  \ 1.2M agent-steps, 1,531 s\n  stage 2    this config, 400k agent-steps, 375 s\n\
-  \  total      3,205 s = 53 min of training (<= 90 min), two trainings sharing the\
-  \ 2 cores.\nCheckpoint chosen on the training distribution of this config (python\n\
-  scripts/tracking_curve.py --config configs/training/marl_track.yaml --run runs/marl_track\n\
-  --episodes 6; stage 1's checkpoints with --run runs/marl_track_stage1 --steps ...),\
-  \ RMS\ntrue payload error over 6 episodes (env seeds 1000-1005, 20 s), crashes:\n\
-  \  stage 1, 800k   0.741 m, 2 crashed\n  stage 1, 1.2M   0.714 m, 1 crashed   (=\
-  \ stage 2 at 0)\n  stage 2, 200k   0.732 m, 1 crashed\n  stage 2, 400k   0.679 m,\
-  \ 0 crashed   <- shipped\nThe three Lissajous episodes of the six stay at 0.83-1.0\
-  \ m; the waypoint and hover ones\nat 0.15-0.32 m. Held-out figure8 during training\
-  \ (recorded, never selected on), by\nagent-steps and wall time: stage 1 2.5 / 5.0\
-  \ / 1.0 m at 200k (225 s), 1.9 / 3.4 / 1.5 m\nat 800k (1,062 s), 10.2 / 4.3 / 1.9\
-  \ m at 1.2M (1,531 s); stage 2 9.3 / 5.1 / 1.1 m at\n200k, 14.6 / 34.1 / 0.9 m at\
-  \ 400k.\n0 hard-limit violations of the applied command in both stages (1.6M shielded\
-  \ agent-steps).\nWhy stage 2 differs from stage 1 (20 s episodes, Lissajous 0.6\
-  \ of the draws, wind <= 1\nm/s, gusts <= 0.5 m/s): on stage 1's distribution the\
-  \ Lissajous episodes were the worst\n(0.9-1.2 m) and the gusts made the return noisy;\
-  \ the 10 s episodes gave 4-7 s at full\nspeed after the 3-6 s ramp. The run was\
-  \ stopped at 560k agent-steps to free a core; its\nconfig is constant-lr, so total_timesteps\
-  \ 400000 reproduces the 400k checkpoint.\nWhat the curves suggest: the warm start\
-  \ carries hover and rest-to-rest moves, but no\nstage learnt the fast Lissajous\
-  \ regime, where the hover policy itself leaves the bound\n(scripts/hover_policy_on_tracking.py,\
-  \ docs/agents.md); more samples of that regime, or a\nformation reference that includes\
-  \ the cables' swing, are the next things to try.\n"
+  \ (much closer\nthan stage 2). Held-out, evaluated once after the choice below (results/comparison,\
+  \ mean\nof seeds 0-2; python scripts/evaluate.py --compare\nmarl_track=marl:agents/pretrained/marl_track.zip\
+  \ --seeds 0 1 2 --out results/comparison\n--workers 2 --update, 129 s), RMSE x /\
+  \ y / z, stage 2 (the marl_track this replaces) in\nbrackets:\n  staircase  0.013\
+  \ / 0.067 / 0.043 m, 0 slack   (0.049 / 0.060 / 0.031)  bar <= 0.08: met\n  figure8\
+  \    1.67 / 2.71 / 0.48 m, 51 slack     (14.6 / 34.1 / 0.90, 114 slack) bar <= 0.15:\
+  \ missed\n  hover      0.041 / 0.056 / 0.068 m            (0.044 / 0.055 / 0.043)\n\
+  \  gust       0.199 / 0.333 / 0.197 m            (0.208 / 0.319 / 0.216)\n  heavy\
+  \      0.019 / 0.157 / 0.682 m, 0 slack   (0.231 / 0.548 / 1.561, 312 slack)\n \
+  \ gust-heavy 0.347 / 0.550 / 1.063 m, 41 slack  (10.1 / 4.32 / 1.38, 265 slack)\n\
+  \  noise      0.015 / 0.083 / 0.038 m            (0.061 / 0.063 / 0.025)\n  rotor-loss\
+  \ 5.59 / 2.25 / 1.66 m, 225 slack    (20.9 / 19.1 / 1.73, 186 slack)\n  cable-mismatch\
+  \ (a figure eight) 0.176 / 0.339 / 0.420 m, 0 slack (5.12 / 8.35 / 1.50, 78 slack)\n\
+  What changed: the fixes of ppo_track's stage 3 (configs/training/ppo_track.yaml's\
+  \ notes),\napplied to stage 2's policy: the yaw inputs and the tensions dropped\n\
+  (ppo.init_drop_inputs; the dropped set maps onto itself under the second agent's\
+  \ mirrored\nview, tests/agents/test_tracking_policies.py) and observation formation_rates.\
+  \ Zero-shot\non this config's training distribution that alone took the error from\
+  \ 0.679 m (stage 2\nas shipped, formation observation) to 0.369 m, 0 crashed.\n\
+  Curve (python scripts/tracking_curve.py --config configs/training/marl_track.yaml\
+  \ --run\nruns/marl_track --episodes 6; agents/pretrained/marl_track_summary.json),\
+  \ RMS true\npayload error over all steps, env seeds 1000-1005, 0 crashed at every\
+  \ point; wall =\ntraining time since the start, another training and these evaluations\
+  \ sharing the cores:\n  agent-steps  0      200k   400k   600k   800k   1.0M   1.2M\
+  \   1.4M   1.6M\n  wall s       0       148    309    462    613    778    948 \
+  \  1096   1250\n  RMSE m     0.369  0.296  0.280  0.321  0.322  0.325  0.308  0.302\
+  \  0.298  <- shipped\nThe run: 1.6M agent-steps (802,816 env steps of two agents),\
+  \ 1,255 s. Chain: hover\n1,299 s + stage 1 1,531 s + stage 2 375 s + stage 3 1,255\
+  \ s = 4,460 s = 74 min\n(<= 90 min). 0 hard-limit violations of the applied command,\
+  \ 0 shield fallbacks, 250\ncorrections; 200 episodes, 1 ended early (ground contact).\n\
+  Choice: beside this run, a candidate stage 3 with the Lissajous periods narrowed\
+  \ to\n3-8 s (more fast draws) and env.shield_penalty_per_n 0.2 (the policy pays\
+  \ for the\nshield's corrections) trained 1.6M agent-steps (1,405 s). Every candidate\
+  \ checkpoint\nwas flown on both distributions (6 episodes each, env seeds 1000-1005)\
+  \ and the lowest\nmean of the two was shipped, fixed before looking:\n  this run\
+  \       200k 0.296 / 0.364, 400k 0.280 / 0.339, 1.6M 0.298 / 0.290 (mean 0.294)\n\
+  \  the candidate  400k 0.305 / 0.382, 800k 0.371 / 0.368, 1.2M 0.300 / 0.455,\n\
+  \                 1.6M 0.293 / 0.334 (mean 0.314)\n(this distribution / the candidate's).\
+  \ Never chosen on configs/scenarios.\nWhat the curves suggest: most of the gain\
+  \ is the dropped inputs (step 0) and the first\n200-400k agent-steps; after that\
+  \ the error is flat within the 6-episode noise. The\nfigure eight still ends in\
+  \ slack events, as ppo_track's does: flown through\nslung_env.evaluation.evaluate\
+  \ (seed 0), the first shield correction above 5 N comes at\n12.2 s with the payload\
+  \ still within 0.15 m of the reference (corrections up to 43 N\nfollow), and the\
+  \ first slack cable at 14.7 s.\n"

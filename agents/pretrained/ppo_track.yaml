@@ -149,4 +149,23 @@ notes: "STATUS: the best ppo_track so far on its training distribution and on 6 
   \ curves suggest: the fast figure eight (4 s period, 6.9 m/s^2 in y, at the\ntraining\
   \ draws' 7 m/s^2 cap) stays out of reach; its error is larger after this stage\n\
   than after stage 2 while the training error halved. The per-vehicle policy (marl_track)\n\
-  has not been retrained with these fixes (no time left in the session).\n"
+  was retrained with these fixes in session 8 (configs/training/marl_track.yaml).\n\
+  Tried after it (session 8, 2026-12-15; every choice on training distributions):\n\
+  - The figure eight on seed 0 (slung_env.evaluation.evaluate, a diagnostic, no choice\n\
+  \  made on it): tracked within 0.1 m for 6 s after the ramp, then the first shield\n\
+  \  correction above 5 N at 10.7 s (cable-angle and tilt rows; up to 41.5 N later)\
+  \ and the\n  first slack cable at 11.4 s. The deterministic actions flip sign every\
+  \ ~0.25 s by\n  +-0.4 before that. In the env without the shield the same policy\
+  \ flies all 20 s, but\n  at 0.37 / 0.82 / 0.15 m: the shield's step corrections\
+  \ end the flight, the policy\n  alone is not accurate there either.\n- Fast Lissajous\
+  \ alone (this env with tracking {weights: lissajous only, period_s [3, 5],\n  amplitude_xy_m\
+  \ [0.4, 1.8]}, 8 episodes): the feed-forward alone 1.02 m, 8 of 8 crashed;\n  this\
+  \ policy 0.303 m, 0 crashed.\n- A stage 4 from this policy on a harder mix (Lissajous\
+  \ periods 3-8 s, wind <= 2 m/s,\n  gusts <= 1.5 m/s), 400k steps, 439 s: on that\
+  \ mix 0.253 m at the start, then 0.271 /\n  0.252 / 0.261 / 0.258 m (100k-400k,\
+  \ 8 episodes): no gain.\n- Stage 3 again from stage 2 on that harder mix with env.shield_penalty_per_n\
+  \ 0.2:\n  0.469 / 0.435 / 0.411 m at 0 / 400k / 800k (1,013 s) on that mix, where\
+  \ this policy\n  flies 0.253 m: stopped.\n- This run continued with --resume to\
+  \ 1.8M steps (323 s more): 0.168 / 0.159 / 0.157 /\n  0.150 m at 1.5M-1.8M (6 episodes);\
+  \ on 12 episodes (env seeds 1000-1011) 0.1432 m at\n  1.4M and 0.1425 m at 1.8M:\
+  \ no real gain, not shipped.\n"

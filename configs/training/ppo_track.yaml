@@ -106,4 +106,24 @@ notes: |
   What the curves suggest: the fast figure eight (4 s period, 6.9 m/s^2 in y, at the
   training draws' 7 m/s^2 cap) stays out of reach; its error is larger after this stage
   than after stage 2 while the training error halved. The per-vehicle policy (marl_track)
-  has not been retrained with these fixes (no time left in the session).
+  was retrained with these fixes in session 8 (configs/training/marl_track.yaml).
+  Tried after it (session 8, 2026-12-15; every choice on training distributions):
+  - The figure eight on seed 0 (slung_env.evaluation.evaluate, a diagnostic, no choice
+    made on it): tracked within 0.1 m for 6 s after the ramp, then the first shield
+    correction above 5 N at 10.7 s (cable-angle and tilt rows; up to 41.5 N later) and the
+    first slack cable at 11.4 s. The deterministic actions flip sign every ~0.25 s by
+    +-0.4 before that. In the env without the shield the same policy flies all 20 s, but
+    at 0.37 / 0.82 / 0.15 m: the shield's step corrections end the flight, the policy
+    alone is not accurate there either.
+  - Fast Lissajous alone (this env with tracking {weights: lissajous only, period_s [3, 5],
+    amplitude_xy_m [0.4, 1.8]}, 8 episodes): the feed-forward alone 1.02 m, 8 of 8 crashed;
+    this policy 0.303 m, 0 crashed.
+  - A stage 4 from this policy on a harder mix (Lissajous periods 3-8 s, wind <= 2 m/s,
+    gusts <= 1.5 m/s), 400k steps, 439 s: on that mix 0.253 m at the start, then 0.271 /
+    0.252 / 0.261 / 0.258 m (100k-400k, 8 episodes): no gain.
+  - Stage 3 again from stage 2 on that harder mix with env.shield_penalty_per_n 0.2:
+    0.469 / 0.435 / 0.411 m at 0 / 400k / 800k (1,013 s) on that mix, where this policy
+    flies 0.253 m: stopped.
+  - This run continued with --resume to 1.8M steps (323 s more): 0.168 / 0.159 / 0.157 /
+    0.150 m at 1.5M-1.8M (6 episodes); on 12 episodes (env seeds 1000-1011) 0.1432 m at
+    1.4M and 0.1425 m at 1.8M: no real gain, not shipped.

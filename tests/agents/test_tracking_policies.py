@@ -7,18 +7,20 @@ import numpy as np
 import pytest
 
 from agents.policies import make_policy_controller
+from agents.warm_start import input_indices
 from slung_env.envs.core import SlungLoadCore
-from slung_env.envs.tracking import feedforward_thrust_w
+from slung_env.envs.observation import mirror_permutation
+from slung_env.envs.tracking import TRACKING_OBS, TRACKING_OBS_LAYOUT, feedforward_thrust_w
 from slung_env.model.params import SystemParams
 from slung_env.resources import pretrained_file
 from slung_env.scenarios.scenario import load_scenario
 
 NAMES = {"ppo_track": "ppo", "marl_track": "marl"}
-#: The observation each was trained on (ppo_track's chain also drops the hover policy's yaw
-#: and tension inputs, ``ppo.init_drop_inputs``).
-OBSERVATION = {"ppo_track": "formation_rates", "marl_track": "formation"}
+#: The observation each was trained on (both chains' stage 3 also drops the hover policy's
+#: yaw and tension inputs, ``ppo.init_drop_inputs``).
+OBSERVATION = {"ppo_track": "formation_rates", "marl_track": "formation_rates"}
 CHAIN = {"ppo_track": ["hover", "stage1", "stage2", "stage3"],
-         "marl_track": ["hover", "stage1", "stage2"]}
+         "marl_track": ["hover", "stage1", "stage2", "stage3"]}
 
 
 @pytest.mark.parametrize("name", sorted(NAMES))
@@ -31,6 +33,18 @@ def test_trained_as_shielded_feedforward_on_the_formation_observation(name):
     summary = json.loads(pretrained_file(f"{name}_summary.json").read_text())
     assert [s["stage"] for s in summary["chain"]] == CHAIN[name]
     assert all(v == 0 for v in summary["hard_limit_steps"].values())
+
+
+def test_per_vehicle_drops_are_the_same_physical_inputs_for_both_agents():
+    """marl_track's shared policy reads each agent's mirrored view (``obs[perm] * sign``);
+    its dropped inputs must map onto themselves under that view, or agent 0 and agent 1
+    would ignore different physical quantities (dropping only ``uav_x_axis_0`` would)."""
+    ctrl = make_policy_controller("marl:marl_track")
+    dropped = input_indices(ctrl.config.ppo.init_drop_inputs, TRACKING_OBS.size)
+    perm, _ = mirror_permutation(TRACKING_OBS_LAYOUT)
+    assert dropped.size and set(perm[dropped]) == set(dropped)
+    one_sided = input_indices(["uav_x_axis_0"], TRACKING_OBS.size)
+    assert set(perm[one_sided]) != set(one_sided)
 
 
 @pytest.mark.parametrize("name", sorted(NAMES))
