@@ -2,7 +2,7 @@
 # (ppo.init_from; agents/warm_start.py), feed-forward actions around the reference's formation
 # thrusts, formation-relative observation (slung_env/envs/formation_observation.py).
 # python scripts/train_marl.py --config configs/training/marl_track_stage1.yaml --out runs/marl_track_stage1
-# Stage 2 (configs/training/marl_track.yaml) starts from this run's 1.2M-agent-step checkpoint
+# Stage 2 (configs/training/marl_track_stage2.yaml) starts from this run's 1.2M-agent-step checkpoint
 # (runs/marl_track_stage1/checkpoints/model_1200000_steps.zip): stop the run there or let it finish.
 algo: marl
 env:
@@ -11,7 +11,7 @@ env:
   thrust_scale_n: 2.0
   episode_length_s: 10.0
   # shipped ranges except: milder mass / rotor loss / noise (a zero action crashes in 2-6 s at
-  # the full ranges; notes of marl_track.yaml)
+  # the full ranges; notes of marl_track_stage2.yaml)
   domain_randomization: {payload_mass_kg: [0.30, 0.36], rotor_efficiency: [0.95, 1.0], noise_scale: [0.0, 0.5]}
   command_rate: reference
   observation: formation
@@ -42,5 +42,5 @@ notes: |
   Trained on this 2-core machine (2026-12-15, seed 0, with another training on the second
   core); stopped after its 1.2M-agent-step checkpoint (1,531 s), which stage 2 starts from.
   The curves of both stages, the checkpoint choice and the held-out results are in the notes
-  of configs/training/marl_track.yaml. 0 hard-limit violations of the applied command in
+  of configs/training/marl_track_stage2.yaml. 0 hard-limit violations of the applied command in
   1.2M shielded agent-steps. The first 100k agent-steps train the value function alone.

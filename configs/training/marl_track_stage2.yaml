@@ -1,8 +1,10 @@
-# marl_track, stage 2 (configs/training/marl_track.yaml, stage 3, starts from it): per-vehicle
-# shielded PPO (one shared policy) on the SlungLoad-v1 PettingZoo env, continued from stage 1's 1.2M-agent-step checkpoint on a Lissajous-heavy
+# marl_track, stage 2: per-vehicle shielded PPO (one shared policy) on the SlungLoad-v1
+# PettingZoo env, continued from stage 1's 1.2M-agent-step checkpoint on a Lissajous-heavy
 # reference mix with 20 s episodes and milder wind (configs/training/marl_track_stage1.yaml first):
 # python scripts/train_marl.py --config configs/training/marl_track_stage2.yaml --out runs/marl_track_stage2
-# Trained on this 2-core machine (2026-12-15). The bars of issue 11 are NOT met: see notes.
+# Trained on this 2-core machine (2026-12-15, session 6), shipped as marl_track until stage 3
+# (configs/training/marl_track.yaml) replaced it; its 400k result (total_timesteps) is
+# stage 3's start. The notes below are that session's.
 algo: marl
 env:
   env_id: SlungLoad-v1
