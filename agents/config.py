@@ -27,7 +27,7 @@ from typing import Any, Literal
 
 import yaml
 
-from slung_env.envs.config import RESIDUAL_SCALE_N, THRUST_SCALE_N
+from slung_env.envs.config import COMMAND_FILTER_S, RESIDUAL_SCALE_N, THRUST_SCALE_N
 
 __all__ = ["EnvConfig", "PPOConfig", "TrainConfig", "BCConfig", "LagrangianConfig",
            "TrainingConfig", "load_config",
@@ -68,8 +68,10 @@ class EnvConfig:
         command_rate: v1: thrust-rate feed-forward of the command (``"finite_difference"``:
             backward difference, ``slung_env.envs.tracking.CommandRate``; ``"none"``;
             ``"action"``: six more action entries set it; ``"reference"``: the feed-forward's
-            analytic rate alone; ``TrackingAdapter``).
+            analytic rate alone; ``"filtered"``: the action low-passed, its rate added;
+            ``TrackingAdapter``).
         rate_scale_n_s: v1, ``command_rate: action``: N/s per unit of the rate entries.
+        command_filter_s: v1, ``command_rate: filtered``: the filter's time constant (s).
         observation: v1: ``"absolute"``, ``"formation"`` (the v0 block relative to the
             reference's formation) or ``"formation_rates"`` (the body rates too;
             ``slung_env.envs.formation_observation``).
@@ -89,16 +91,18 @@ class EnvConfig:
     tracking: dict[str, Any] | None = None
     domain_randomization: bool | dict[str, Any] = True
     expert: bool = False
-    command_rate: Literal["finite_difference", "none", "action", "reference"] = \
+    command_rate: Literal["finite_difference", "none", "action", "reference", "filtered"] = \
         "finite_difference"
     rate_scale_n_s: float = 40.0
+    command_filter_s: float = COMMAND_FILTER_S
     observation: Literal["absolute", "formation", "formation_rates"] = "absolute"
 
     def __post_init__(self) -> None:
         if self.env_id == "SlungLoad-v0":
             for name, default in (("tracking", None), ("domain_randomization", True),
                                   ("expert", False), ("command_rate", "finite_difference"),
-                                  ("rate_scale_n_s", 40.0), ("observation", "absolute")):
+                                  ("rate_scale_n_s", 40.0), ("observation", "absolute"),
+                                  ("command_filter_s", COMMAND_FILTER_S)):
                 if getattr(self, name) != default:
                     raise ValueError(f"env.{name} needs env.env_id SlungLoad-v1; got "
                                      f"{getattr(self, name)!r} with SlungLoad-v0")
@@ -106,6 +110,7 @@ class EnvConfig:
                 raise ValueError("env.action_mode 'feedforward' needs env.env_id SlungLoad-v1")
         _positive("env.thrust_scale_n", self.thrust_scale_n)
         _positive("env.residual_scale_n", self.residual_scale_n)
+        _positive("env.command_filter_s", self.command_filter_s)
         if self.episode_length_s is not None:
             _positive("env.episode_length_s", self.episode_length_s)
         if not (math.isfinite(self.shield_penalty_per_n) and self.shield_penalty_per_n >= 0):
@@ -132,6 +137,8 @@ class EnvConfig:
             kw["command_rate"] = self.command_rate
             kw["rate_scale_n_s"] = self.rate_scale_n_s
             kw["observation"] = self.observation
+            if self.command_rate == "filtered":
+                kw["command_filter_s"] = self.command_filter_s
         return kw
 
 

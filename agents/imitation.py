@@ -10,7 +10,8 @@ env's action mode, in ``info["expert_action"]`` for the state of every observati
    expert's action;
 2. after each round the observation normalisation is set from all states so far and the SB3
    policy's action mean is fitted to the labels (mean squared error, Adam);
-3. the cloned model (and its ``VecNormalize`` statistics) is saved as ``bc_model.zip`` and
+3. every round's model (and its ``VecNormalize`` statistics) is saved as
+   ``bc_round_<k>.zip``, the last one as ``bc_model.zip``, and
    ``agents.training.run_training`` continues from it with PPO (optionally with the policy
    frozen for ``critic_warmup_steps`` so the value function catches up first).
 
@@ -29,7 +30,14 @@ import numpy as np
 
 from agents.config import TrainingConfig
 from agents.policies import ObsNormalizer, PolicyController
-from agents.training import build_model, evaluate_policy_rmse, run_training, save_artefacts
+from agents.training import (
+    build_model,
+    count_hard_limits,
+    evaluate_policy_rmse,
+    new_hard_limit_counts,
+    run_training,
+    save_artefacts,
+)
 from agents.warm_start import CriticWarmup
 from slung_env.envs.observation import OBS
 
@@ -49,7 +57,8 @@ def _policy_action(model: Any, normalizer: ObsNormalizer, obs: np.ndarray) -> np
 
 
 def collect(envs: list[Any], steps: int, rng: np.random.Generator, model: Any = None,
-            normalizer: ObsNormalizer | None = None, expert_prob: float = 1.0
+            normalizer: ObsNormalizer | None = None, expert_prob: float = 1.0,
+            limits: dict[str, int] | None = None
             ) -> tuple[np.ndarray, np.ndarray, dict[str, int]]:
     """Roll out ``envs`` for ``steps`` env steps in total; label every state with the expert.
 
@@ -59,6 +68,8 @@ def collect(envs: list[Any], steps: int, rng: np.random.Generator, model: Any = 
         rng: draws the expert/policy choice per step.
         model, normalizer: the policy (None: expert only).
         expert_prob: probability of sending the expert's action instead of the policy's.
+        limits: ``agents.training.new_hard_limit_counts()`` to add every step's hard-limit
+            count to (the envs carry ``HardLimitMonitor``), or None.
 
     Returns:
         (observations (N, obs) float32, expert actions (N, 6) float32, counts of episode
@@ -84,6 +95,8 @@ def collect(envs: list[Any], steps: int, rng: np.random.Generator, model: Any = 
             actions[use_expert] = labels[use_expert]
         for k, env in enumerate(envs):
             obs, _, term, trunc, info = env.step(actions[k])
+            if limits is not None:
+                count_hard_limits(limits, info)
             if term or trunc:
                 reason = info.get("termination_reason") or "time_limit"
                 ends[reason] = ends.get(reason, 0) + 1
@@ -186,12 +199,13 @@ def train_with_bc(cfg: TrainingConfig, out_dir: str | Path, progress_bar: bool =
     envs = [make_env(ecfg, cfg.train.seed + 100 + k)() for k in range(bc.collect_envs)]
     rng = np.random.default_rng(cfg.train.seed)
     all_obs, all_act, curve = [], [], []
+    limits = new_hard_limit_counts()
     eval_s = 0.0
     normalizer = None
     for rnd in range(bc.rounds):
         prob = 1.0 if rnd == 0 else bc.beta ** rnd
         obs, act, ends = collect(envs, bc.steps_per_round, rng,
-                                 None if rnd == 0 else model, normalizer, prob)
+                                 None if rnd == 0 else model, normalizer, prob, limits)
         all_obs.append(obs)
         all_act.append(act)
         data_obs = np.concatenate(all_obs)
@@ -207,12 +221,14 @@ def train_with_bc(cfg: TrainingConfig, out_dir: str | Path, progress_bar: bool =
                  "bc_mse": round(loss, 5), "episode_ends": ends,
                  "validation_rmse_m": round(val["rmse_m"], 4),
                  "validation_terminations": val["terminations"],
+                 "hard_limit_counts": dict(limits),
                  **{f"heldout_rmse_{a}_m": round(held["rmse_m"][a], 4) for a in "xyz"},
                  "heldout_terminated": any(t is not None for t in held["terminated"]),
                  "wall_s": round(time.time() - t0 - eval_s, 1)}
         curve.append(point)
         print(f"[bc] {point}", flush=True)
         (out_dir / "bc_curve.json").write_text(json.dumps(curve, indent=1))
+        save_artefacts(model, cfg, out_dir / f"bc_round_{rnd}.zip", summary={"bc": curve})
     for env in envs:
         env.close()
     bc_wall = time.time() - t0 - eval_s

@@ -49,6 +49,7 @@ from slung_env.envs.observation import OBS, ObservationBuilder
 from slung_env.envs.tracking import (
     TRACKING_OBS,
     TRACKING_OBS_SIZE,
+    CommandFilter,
     CommandRate,
     feedforward_rate_w,
     feedforward_thrust_w,
@@ -195,6 +196,9 @@ class PolicyController:
                               if self._tracking and env.command_rate == "finite_difference"
                               and env.action_mode != "residual" else None)
         self._rate_a = np.zeros(ACTION_SIZE)
+        self._filter = (CommandFilter(self.params.rates.control_dt_s, env.command_filter_s,
+                                      ACTION_SIZE)
+                        if self._tracking and env.command_rate == "filtered" else None)
         self.name = name or f"{kind}{'+shield' if self.shield else ''}"
 
     def reset(self, state: SystemState | None = None) -> None:
@@ -203,6 +207,8 @@ class PolicyController:
         self._u_prev = self.params.hover_thrusts_w()
         if self._command_rate is not None:
             self._command_rate.reset()
+        if self._filter is not None:
+            self._filter.reset()
         if self._core.controller is not None:
             self._core.controller.reset(state)
 
@@ -235,6 +241,8 @@ class PolicyController:
         env = self.config.env
         obs = self.observation(t, state, reference)
         a = self._act(obs)
+        if self._filter is not None:  # the env's core is stepped with the filtered action
+            a = self._filter(a)
         rate = None
         if self._core.controller is not None:
             base = self._core.controller.compute(t, state, reference)
@@ -248,12 +256,14 @@ class PolicyController:
         u_nom = u_base + scale * a.reshape(2, 3)
         if self._command_rate is not None:
             rate = self._command_rate(u_nom, rate)
-        elif self._tracking and env.command_rate in ("action", "reference") \
+        elif self._tracking and env.command_rate in ("action", "reference", "filtered") \
                 and self._core.controller is None:
             rate = (feedforward_rate_w(reference, t, self.params) if self._feedforward
                     else np.zeros((2, 3)))
             if self._rate_action:
                 rate = rate + env.rate_scale_n_s * self._rate_a.reshape(2, 3)
+            elif self._filter is not None:
+                rate = rate + scale * self._filter.rate.reshape(2, 3)
         diagnostics = None
         u = u_nom
         if self._projector is not None:

@@ -68,6 +68,27 @@ def evaluate_policy_rmse(controller: PolicyController, scenario: str, seeds: tup
             "terminated": [r["terminated"] for r in rows]}
 
 
+def new_hard_limit_counts() -> dict[str, int]:
+    """Zeroed counts of ``count_hard_limits``."""
+    return {k: 0 for k in (*HARD_LIMIT_KINDS, "any", "steps", "shield_fallbacks",
+                           "shield_corrections")}
+
+
+def count_hard_limits(counts: dict[str, int], info: dict[str, Any]) -> None:
+    """Add one env step's ``info["hard_limit"]`` (and shield activity) to ``counts``; a step
+    without the monitor's entry is not counted."""
+    hl = info.get("hard_limit")
+    if hl is None:
+        return
+    counts["steps"] += 1
+    for k in (*HARD_LIMIT_KINDS, "any"):
+        counts[k] += int(hl[k])
+    sf = info.get("safety")
+    if sf is not None:
+        counts["shield_fallbacks"] += int(sf["fallback"] is not None)
+        counts["shield_corrections"] += int(sf["correction_norm_n"] > 1e-9)
+
+
 class HardLimitCounter(BaseCallback):
     """Counts steps whose applied command broke a hard limit (``info["hard_limit"]``).
 
@@ -88,8 +109,7 @@ class HardLimitCounter(BaseCallback):
                  initial_outcomes: dict[str, Any] | None = None) -> None:
         super().__init__()
         self.agents_per_env = agents_per_env
-        self.counts = {k: 0 for k in (*HARD_LIMIT_KINDS, "any", "steps", "shield_fallbacks",
-                                      "shield_corrections")}
+        self.counts = new_hard_limit_counts()
         if initial:
             for k, v in initial.items():
                 if k in self.counts:
@@ -111,16 +131,7 @@ class HardLimitCounter(BaseCallback):
                 reason = infos[i].get("termination_reason")
                 if reason is not None:
                     o["terminations"][reason] = o["terminations"].get(reason, 0) + 1
-            hl = infos[i].get("hard_limit")
-            if hl is None:
-                continue
-            c["steps"] += 1
-            for k in (*HARD_LIMIT_KINDS, "any"):
-                c[k] += int(hl[k])
-            sf = infos[i].get("safety")
-            if sf is not None:
-                c["shield_fallbacks"] += int(sf["fallback"] is not None)
-                c["shield_corrections"] += int(sf["correction_norm_n"] > 1e-9)
+            count_hard_limits(c, infos[i])
         if self.n_calls % 256 == 0:
             for k, v in c.items():
                 self.logger.record(f"safety/{k}", v)

@@ -23,6 +23,8 @@ __all__ = ["RewardWeights", "CostWeights", "TerminationConfig", "Randomization",
 # configs (``agents.config.EnvConfig``). A training YAML that sets them states its own choice.
 THRUST_SCALE_N = 10.0    # thrust mode: u = u_hover + THRUST_SCALE_N a
 RESIDUAL_SCALE_N = 2.0   # residual mode: u = u_base + RESIDUAL_SCALE_N a
+#: Default time constant (s) of SlungLoad-v1's ``command_rate="filtered"`` (``CommandFilter``).
+COMMAND_FILTER_S = 0.06
 
 
 def check(cond: bool, field: str, allowed: str, value: Any) -> None:

@@ -21,13 +21,14 @@ Pieces (each used by the single-agent env, the PettingZoo env and the policy ada
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from slung_env.envs.config import OBSERVATION_SCALES
+from slung_env.envs.config import COMMAND_FILTER_S, OBSERVATION_SCALES, check, is_num
 from slung_env.envs.core import OBS_SIZE, SlungLoadCore
 from slung_env.envs.formation_observation import FORMATION_KINDS, formation_relative
 from slung_env.envs.layout import FlatLayout
@@ -47,7 +48,7 @@ from slung_env.scenarios.tracking_config import TrackingConfig, load_tracking_co
 __all__ = ["LOOKAHEAD_S", "TRACKING_OBS", "TRACKING_OBS_LAYOUT", "TRACKING_OBS_SIZE",
            "LOOKAHEAD_SIZE", "lookahead_features", "feedforward_thrust_w", "TrackingTask",
            "ExpertLabeler", "tracking_observation", "EXPERT_CONTROLLER", "CommandRate",
-           "feedforward_rate_w", "RATE_ACTION_SCALE_N_S"]
+           "feedforward_rate_w", "RATE_ACTION_SCALE_N_S", "CommandFilter", "COMMAND_FILTER_S"]
 
 #: Lookahead horizons (s) of the reference positions in the observation.
 LOOKAHEAD_S = (0.1, 0.25, 0.5, 1.0)
@@ -238,6 +239,39 @@ class TrackingTask:
             out["noise_scale"] = self.domain.disturbances.noise.position_m / max(
                 self.randomization.noise_unit.position_m, 1e-12)
         return out
+
+
+class CommandFilter:
+    """First-order low-pass of a policy's action with the rate of its output.
+
+    ``c_k = c_{k-1} + alpha (a_k - c_{k-1})``, ``alpha = 1 - exp(-dt / tau)``; the rate is the
+    backward difference ``(c_k - c_{k-1}) / dt`` (1/s), so the command's rate feed-forward is
+    that of the command actually sent: the filter makes it smooth, and an exploration step of
+    size d sends ``alpha d / dt``, not ``d / dt``. Measured through SlungLoad-v1's interface
+    (feed-forward mode, 2 N per unit, shielded; scripts/expert_ceiling.py): AT-DEA's own
+    command flies figure8 at 0.14 / 0.11 / 0.09 m with the reference's rate alone (an
+    oscillation grows after 13 s), 0.008 / 0.011 / 0.008 m through this filter at tau 0.06 s.
+    """
+
+    def __init__(self, dt: float, tau_s: float, size: int = 6) -> None:
+        check(is_num(tau_s) and tau_s > 0, "command_filter_s", "a finite number > 0 (s)",
+              tau_s)
+        self.dt = float(dt)
+        self.tau_s = float(tau_s)
+        self.alpha = 1.0 - math.exp(-self.dt / self.tau_s)
+        self.value = np.zeros(size)
+        self.rate = np.zeros(size)
+
+    def reset(self) -> None:
+        self.value[:] = 0.0
+        self.rate[:] = 0.0
+
+    def __call__(self, action: np.ndarray) -> np.ndarray:
+        """Advance by one step towards ``action`` (size,); returns the filtered action."""
+        step = self.alpha * (np.asarray(action, dtype=float) - self.value)
+        self.value += step
+        self.rate[:] = step / self.dt
+        return self.value.copy()
 
 
 class CommandRate:

@@ -16,7 +16,9 @@ import numpy as np
 from slung_env.envs.core import ACTION_SIZE, SlungLoadCore, StepResult
 from slung_env.envs.formation_observation import FORMATION_KINDS, OBSERVATION_KINDS
 from slung_env.envs.tracking import (
+    COMMAND_FILTER_S,
     RATE_ACTION_SCALE_N_S,
+    CommandFilter,
     CommandRate,
     ExpertLabeler,
     TrackingTask,
@@ -28,7 +30,7 @@ from slung_env.envs.tracking import (
 __all__ = ["TrackingAdapter", "V1_ACTION_MODES", "COMMAND_RATES", "core_action_mode"]
 
 V1_ACTION_MODES = ("feedforward", "thrust", "residual")
-COMMAND_RATES = ("finite_difference", "none", "action", "reference")
+COMMAND_RATES = ("finite_difference", "none", "action", "reference", "filtered")
 
 
 def core_action_mode(action_mode: str) -> str:
@@ -54,18 +56,23 @@ class TrackingAdapter:
             mode, where the base controller's rate is kept): ``"finite_difference"``
             (``CommandRate``), ``"none"``, or ``"action"``: the action gains six entries
             (12 in all), ``du = du_base + rate_scale_n_s a[6:12]`` with ``du_base`` the
-            feed-forward's analytic rate (feedforward mode) or 0 (thrust mode).
+            feed-forward's analytic rate (feedforward mode) or 0 (thrust mode);
+            ``"reference"``: ``du_base`` alone; ``"filtered"``: the action passes a first-order
+            low-pass (``CommandFilter``, time constant ``command_filter_s``) before the core
+            sees it, and ``du = du_base + scale dc/dt`` with ``c`` the filtered action.
         rate_scale_n_s: N/s per unit of the rate half of the action.
         observation: ``"absolute"`` (the v1 default), ``"formation"``: the v0 block made
             relative to the reference's formation, or ``"formation_rates"``: the body rates
             too (``slung_env.envs.formation_observation``).
+        command_filter_s: time constant (s) of ``command_rate="filtered"``.
     """
 
     def __init__(self, core: SlungLoadCore, action_mode: str = "feedforward",
                  tracking: Any = None, domain_randomization: Any = None, expert: bool = False,
                  command_rate: str = "finite_difference",
                  rate_scale_n_s: float = RATE_ACTION_SCALE_N_S,
-                 observation: str = "absolute") -> None:
+                 observation: str = "absolute",
+                 command_filter_s: float = COMMAND_FILTER_S) -> None:
         core_action_mode(action_mode)
         if observation not in OBSERVATION_KINDS:
             raise ValueError(f"observation must be one of {OBSERVATION_KINDS}; got "
@@ -86,8 +93,9 @@ class TrackingAdapter:
         self.task = TrackingTask(core, tracking, domain_randomization)
         if action_mode == "feedforward":
             core.set_base_command(self._feedforward_command)
-        if command_rate == "action" and action_mode == "residual":
-            raise ValueError("command_rate 'action' needs action_mode 'feedforward' or 'thrust'")
+        if command_rate in ("action", "filtered") and action_mode == "residual":
+            raise ValueError(f"command_rate {command_rate!r} needs action_mode 'feedforward' "
+                             "or 'thrust'")
         if not (np.isfinite(rate_scale_n_s) and rate_scale_n_s > 0):
             raise ValueError(f"rate_scale_n_s must be a finite number > 0 (N/s); got "
                              f"{rate_scale_n_s!r}")
@@ -96,6 +104,8 @@ class TrackingAdapter:
         self.action_size = 2 * ACTION_SIZE if command_rate == "action" else ACTION_SIZE
         self._rate_a = np.zeros(ACTION_SIZE)
         self.rate = CommandRate(core.dt)
+        self.filter = (CommandFilter(core.dt, command_filter_s, ACTION_SIZE)
+                       if command_rate == "filtered" else None)
         if action_mode != "residual":
             if command_rate == "finite_difference":
                 core.set_command_rate(self.rate)
@@ -103,6 +113,8 @@ class TrackingAdapter:
                 core.set_command_rate(self._action_rate)
             elif command_rate == "reference":
                 core.set_command_rate(self._reference_rate)
+            elif command_rate == "filtered":
+                core.set_command_rate(self._filtered_rate)
         self.expert = ExpertLabeler(core.params) if expert else None
 
     def _once_per_step(self, name: str, compute: Any) -> np.ndarray:
@@ -152,6 +164,9 @@ class TrackingAdapter:
     def _action_rate(self, u_nominal: np.ndarray, base_rate: Any = None) -> np.ndarray:
         return self.base_rate_w() + self.rate_scale_n_s * self._rate_a.reshape(2, 3)
 
+    def _filtered_rate(self, u_nominal: np.ndarray, base_rate: Any = None) -> np.ndarray:
+        return self.base_rate_w() + self.core.thrust_scale_n * self.filter.rate.reshape(2, 3)
+
     @property
     def action_scale_n(self) -> float:
         """N per unit action of this mode."""
@@ -185,6 +200,8 @@ class TrackingAdapter:
             offset = initial_offset_m
         obs, info = self.core.reset(rng, offset)
         self.rate.reset()
+        if self.filter is not None:
+            self.filter.reset()
         info.update(self.task.info())
         if self.expert is not None:
             self.expert.reset(self.core)
@@ -197,15 +214,18 @@ class TrackingAdapter:
         Raises:
             ValueError: wrong action shape or a non-finite entry (named).
         """
-        if self.command_rate == "action":
+        if self.command_rate in ("action", "filtered"):
             a = np.asarray(action, dtype=np.float64)
             if a.shape != (self.action_size,):
                 raise ValueError(f"action must have shape ({self.action_size},); got {a.shape}")
             bad = np.flatnonzero(~np.isfinite(a))
             if bad.size:
                 raise ValueError(f"action[{bad[0]}] must be finite; got {a[bad[0]]}")
-            self._rate_a[:] = np.clip(a[ACTION_SIZE:], -1.0, 1.0)
-            action = a[:ACTION_SIZE]
+            if self.filter is not None:  # the core sees (and observes) the filtered action
+                action = self.filter(np.clip(a, -1.0, 1.0))
+            else:
+                self._rate_a[:] = np.clip(a[ACTION_SIZE:], -1.0, 1.0)
+                action = a[:ACTION_SIZE]
         r = self.core.step(action)
         if not r.terminated:
             self._label(r.info)

@@ -10,7 +10,12 @@ from gymnasium import spaces
 from slung_env.envs.config import THRUST_SCALE_N
 from slung_env.envs.core import _warn_unknown_options
 from slung_env.envs.single_agent import SlungLoadEnv
-from slung_env.envs.tracking import RATE_ACTION_SCALE_N_S, TRACKING_OBS_SIZE, TrackingTask
+from slung_env.envs.tracking import (
+    COMMAND_FILTER_S,
+    RATE_ACTION_SCALE_N_S,
+    TRACKING_OBS_SIZE,
+    TrackingTask,
+)
 from slung_env.envs.tracking_adapter import (
     COMMAND_RATES,
     V1_ACTION_MODES,
@@ -70,7 +75,9 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     mismatch-free base when ``tracking`` is on), plus ``tracking`` (TrackingConfig, mapping,
     YAML path, None = shipped, False = off), ``domain_randomization`` (same forms, False =
     off), ``expert`` (bool), ``command_rate`` (``"finite_difference"``, ``"none"``,
-    ``"action"``, ``"reference"``), ``rate_scale_n_s``, ``observation`` (``"absolute"``,
+    ``"action"``, ``"reference"``, ``"filtered"``: the action is low-passed with time constant
+    ``command_filter_s`` and the rate is the filtered action's, ``TrackingAdapter``),
+    ``rate_scale_n_s``, ``observation`` (``"absolute"``,
     ``"formation"``: the v0 block relative to the reference's formation, or
     ``"formation_rates"``: the body rates too; ``slung_env.envs.formation_observation``).
     ``episode_length_s`` defaults to 20 s.
@@ -86,12 +93,14 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
                  expert: bool = False, episode_length_s: float | None = V1_EPISODE_LENGTH_S,
                  command_rate: str = "finite_difference",
                  rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, observation: str = "absolute",
+                 command_filter_s: float = COMMAND_FILTER_S,
                  **kwargs: Any) -> None:
         super().__init__(scenario=scenario, thrust_scale_n=thrust_scale_n,
                          action_mode=core_action_mode(action_mode),
                          episode_length_s=episode_length_s, **kwargs)
         self.v1 = TrackingAdapter(self.core, action_mode, tracking, domain_randomization,
-                                  expert, command_rate, rate_scale_n_s, observation)
+                                  expert, command_rate, rate_scale_n_s, observation,
+                                  command_filter_s)
         self.action_space = spaces.Box(-1.0, 1.0, (self.v1.action_size,), np.float32)
         self.action_mode = action_mode
         self.observation_space = spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,), np.float32)

@@ -17,6 +17,7 @@ from slung_env.envs.config import THRUST_SCALE_N
 from slung_env.envs.core import mirror_permutation
 from slung_env.envs.multi_agent import AGENTS, SlungLoadParallelEnv
 from slung_env.envs.tracking import (
+    COMMAND_FILTER_S,
     RATE_ACTION_SCALE_N_S,
     TRACKING_OBS_LAYOUT,
     TRACKING_OBS_SIZE,
@@ -32,7 +33,8 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
 
     Arguments: those of ``SlungLoadParallelEnv`` plus ``action_mode`` (default
     ``"feedforward"``), ``tracking``, ``domain_randomization``, ``expert``, ``command_rate``,
-    ``observation`` as in ``SlungLoadTrackingEnv``; ``episode_length_s`` defaults to 20 s.
+    ``observation``, ``command_filter_s`` as in ``SlungLoadTrackingEnv``; ``episode_length_s``
+    defaults to 20 s.
 
     ## Version history
     - v1: tracking task, lookahead observation, feed-forward action mode.
@@ -44,6 +46,7 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
                  domain_randomization: Any = None, expert: bool = False,
                  command_rate: str = "finite_difference",
                  rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, observation: str = "absolute",
+                 command_filter_s: float = COMMAND_FILTER_S,
                  episode_length_s: float | None = V1_EPISODE_LENGTH_S,
                  thrust_scale_n: float = THRUST_SCALE_N, **kwargs: Any) -> None:
         if command_rate == "action":
@@ -52,7 +55,8 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
                          episode_length_s=episode_length_s, thrust_scale_n=thrust_scale_n,
                          **kwargs)
         self.v1 = TrackingAdapter(self.core, action_mode, tracking, domain_randomization,
-                                  expert, command_rate, rate_scale_n_s, observation)
+                                  expert, command_rate, rate_scale_n_s, observation,
+                                  command_filter_s)
         self.observation_spaces = {a: spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,),
                                                  np.float32) for a in AGENTS}
         self.state_space = spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,), np.float32)

@@ -89,6 +89,10 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         if command_rate not in COMMAND_RATES:
             raise ValueError(f"command_rate must be one of {COMMAND_RATES}; got "
                              f"{command_rate!r}")
+        if command_rate == "filtered":
+            raise ValueError("command_rate 'filtered' is not in the native vector env (the "
+                             "filter state is per env: use vectorization_mode='sync' or "
+                             "vec_env dummy)")
         super().__init__(num_envs, action_mode=core_mode, episode_length_s=episode_length_s,
                          **kwargs)
         n = self.num_envs

@@ -54,6 +54,8 @@ def test_unknown_keys_are_named(data, key):
     ({"ppo": {"lr_schedule": "cosine"}}, "ppo.lr_schedule"),
     ({"env": {"randomization": {"initial_offset_m": [-1, 0, 0]}}}, "initial_offset_m"),
     ({"env": "hover"}, "env"),
+    ({"env": {"env_id": "SlungLoad-v1", "command_filter_s": 0.0}}, "env.command_filter_s"),
+    ({"env": {"command_filter_s": 0.1}}, "env.command_filter_s needs env.env_id SlungLoad-v1"),
 ])
 def test_ill_typed_values_are_named(data, key):
     with pytest.raises(ValueError, match=key):

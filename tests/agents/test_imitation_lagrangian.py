@@ -93,3 +93,20 @@ def test_critic_warmup_freezes_only_the_actor():
 def torch_equal(a, b):
     import torch
     return bool(torch.equal(a, b.detach()))
+
+
+def test_collect_counts_the_hard_limits_of_every_shielded_step():
+    """BC's data collection is shielded training too: its steps are counted like PPO's."""
+    from agents.common import make_env
+    from agents.config import parse_config
+    from agents.imitation import collect
+    from agents.training import new_hard_limit_counts
+    cfg = parse_config({"algo": "ppo", "env": {
+        "env_id": "SlungLoad-v1", "expert": True, "shield": True, "episode_length_s": 0.1,
+        "command_rate": "filtered", "domain_randomization": False}})
+    envs = [make_env(cfg, 3)(), make_env(cfg, 4)()]
+    limits = new_hard_limit_counts()
+    obs, act, ends = collect(envs, 60, np.random.default_rng(0), limits=limits)
+    assert obs.shape == (60, 62) and act.shape == (60, 6)
+    assert limits["steps"] == 60 and limits["any"] == 0
+    assert ends == {"time_limit": 2}   # 20-step episodes, 30 steps per env

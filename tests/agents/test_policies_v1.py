@@ -22,7 +22,8 @@ class ScriptedModel:
 
     def predict(self, obs, deterministic=True):
         self.seen.append(np.array(obs))
-        return self.rng.uniform(-0.2, 0.2, self.action_space.shape[0]).astype(np.float32), None
+        self.last = self.rng.uniform(-0.2, 0.2, self.action_space.shape[0]).astype(np.float32)
+        return self.last, None
 
 
 @pytest.mark.parametrize("mode,rate,observation", [("feedforward", "finite_difference", "absolute"),
@@ -30,7 +31,9 @@ class ScriptedModel:
                                                    ("feedforward", "action", "absolute"),
                                                    ("feedforward", "reference", "absolute"),
                                                    ("feedforward", "reference", "formation"),
-                                                   ("feedforward", "reference", "formation_rates")])
+                                                   ("feedforward", "reference", "formation_rates"),
+                                                   ("feedforward", "filtered", "formation_rates"),
+                                                   ("thrust", "filtered", "absolute")])
 def test_v1_observation_command_and_rate_match_the_env(mode, rate, observation):
     cfg = parse_config({"algo": "ppo", "env": {
         "env_id": "SlungLoad-v1", "action_mode": mode, "shield": False, "command_rate": rate,
@@ -53,7 +56,8 @@ def test_v1_observation_command_and_rate_match_the_env(mode, rate, observation):
     for _ in range(30):
         out = ctrl.compute(core.time_s, core.measured, core.reference)
         np.testing.assert_allclose(model.seen[-1], obs, atol=1e-6)
-        action = ctrl._a if rate != "action" else np.concatenate([ctrl._a, ctrl._rate_a])
+        action = {"action": np.concatenate([ctrl._a, ctrl._rate_a]),
+                  "filtered": model.last}.get(rate, ctrl._a)  # the env filters it itself
         obs, _, term, _, info = env.step(action)
         np.testing.assert_allclose(out.thrust_w, info["thrust_w"], atol=1e-9)
         if out.thrust_rate_w is None:

@@ -12,6 +12,7 @@ from slung_env.envs.tracking import (
     LOOKAHEAD_S,
     TRACKING_OBS_LAYOUT,
     TRACKING_OBS_SIZE,
+    CommandFilter,
     CommandRate,
     feedforward_rate_w,
     feedforward_thrust_w,
@@ -80,6 +81,57 @@ def test_command_rate_is_backward_difference() -> None:
     np.testing.assert_allclose(rate(u0 + 0.01), np.full((2, 3), 2.0))
     rate.reset()
     assert rate(u0) is None
+
+
+def test_command_filter_is_a_first_order_lag_with_the_rate_of_its_output() -> None:
+    dt, tau = 0.005, 0.06
+    filt = CommandFilter(dt, tau, size=2)
+    alpha = 1.0 - np.exp(-dt / tau)
+    prev = np.zeros(2)
+    for k in range(1, 40):  # a unit step on entry 0: c_k = 1 - (1 - alpha)^k
+        out = filt(np.array([1.0, 0.0]))
+        np.testing.assert_allclose(out, [1.0 - (1.0 - alpha) ** k, 0.0], rtol=1e-12)
+        np.testing.assert_allclose(filt.rate, (out - prev) / dt, rtol=1e-9, atol=1e-12)
+        prev = out
+    filt.reset()
+    np.testing.assert_array_equal(filt.value, 0.0)
+    np.testing.assert_array_equal(filt.rate, 0.0)
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(ValueError, match="command_filter_s"):
+            CommandFilter(dt, bad)
+
+
+def test_filtered_rate_steps_the_core_with_the_filtered_action_and_its_rate() -> None:
+    """command_rate='filtered': the core gets the low-passed action (and observes it as the
+    last action); the rate sent is the feed-forward's analytic rate plus scale dc/dt."""
+    env = gymnasium.make("SlungLoad-v1", tracking=False, domain_randomization=False,
+                         scenario="figure8", command_rate="filtered", command_filter_s=0.03,
+                         thrust_scale_n=2.0, episode_length_s=1.0)
+    env.reset(seed=0)
+    core = env.unwrapped.core
+    sent = []
+    orig = core.sim.step
+    core.sim.step = lambda u, rate=None, *a, **k: (sent.append((u, rate)),
+                                                   orig(u, rate, *a, **k))[1]
+    ref = CommandFilter(core.dt, 0.03)
+    rng = np.random.default_rng(3)
+    for _ in range(60):
+        t = core.time_s
+        a = rng.uniform(-0.3, 0.3, 6)
+        obs, *_ = env.step(a)
+        c = ref(a)
+        u, rate = sent[-1]
+        ff = feedforward_thrust_w(core.reference.sample(t), core.params)
+        np.testing.assert_allclose(u, ff + 2.0 * c.reshape(2, 3), atol=1e-9)
+        np.testing.assert_allclose(rate, feedforward_rate_w(core.reference, t, core.params)
+                                   + 2.0 * ref.rate.reshape(2, 3), atol=1e-9)
+        np.testing.assert_allclose(obs[41:47], c, atol=1e-6)  # last_action_0, _1
+    with pytest.raises(ValueError, match=r"action\[2\] must be finite"):
+        env.step(np.array([0.0, 0.0, np.nan, 0.0, 0.0, 0.0]))
+    with pytest.raises(ValueError, match="needs action_mode"):
+        gymnasium.make("SlungLoad-v1", action_mode="residual", command_rate="filtered")
+    with pytest.raises(ValueError, match="command_filter_s"):
+        gymnasium.make("SlungLoad-v1", command_rate="filtered", command_filter_s=0.0)
 
 
 def test_v1_spaces_and_v0_unchanged() -> None:

@@ -40,12 +40,15 @@ def test_mirrored_episodes_swap_the_agents_views_v1():
         assert ra["uav_0"] == pytest.approx(rb["uav_0"], abs=1e-6)
 
 
-@pytest.mark.parametrize("observation", ["absolute", "formation_rates"])
-def test_same_task_as_the_single_agent_v1_env(observation):
+@pytest.mark.parametrize("observation,rate", [("absolute", "finite_difference"),
+                                              ("formation_rates", "finite_difference"),
+                                              ("formation_rates", "filtered")])
+def test_same_task_as_the_single_agent_v1_env(observation, rate):
     rng = np.random.default_rng(1)
     acts = rng.uniform(-0.5, 0.5, (100, 2, 3)).astype(np.float32)
-    par = tracking_parallel_env(thrust_scale_n=4.0, observation=observation)
-    single = gym.make("SlungLoad-v1", thrust_scale_n=4.0, observation=observation)
+    par = tracking_parallel_env(thrust_scale_n=4.0, observation=observation, command_rate=rate)
+    single = gym.make("SlungLoad-v1", thrust_scale_n=4.0, observation=observation,
+                      command_rate=rate)
     obs_p, _ = par.reset(seed=7)
     obs_s, _ = single.reset(seed=7)
     np.testing.assert_array_equal(obs_p["uav_0"], obs_s)

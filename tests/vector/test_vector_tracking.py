@@ -168,6 +168,8 @@ def test_bad_arguments_raise():
         SlungLoadTrackingVectorEnv(2, action_mode="hover")
     with pytest.raises(ValueError, match="command_rate"):
         SlungLoadTrackingVectorEnv(2, command_rate="spline")
+    with pytest.raises(ValueError, match="'filtered' is not in the native vector env"):
+        SlungLoadTrackingVectorEnv(2, command_rate="filtered")
     with pytest.raises(ValueError, match="rate_scale_n_s"):
         SlungLoadTrackingVectorEnv(1, rate_scale_n_s=0.0)
     with pytest.raises(TypeError, match="wrong_name"):
