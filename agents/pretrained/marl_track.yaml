@@ -97,7 +97,7 @@ notes: "STATUS: marl_track meets the staircase bar and misses the figure-eight b
   \  noise      0.015 / 0.083 / 0.038 m            (0.061 / 0.063 / 0.025)\n  rotor-loss\
   \ 5.59 / 2.25 / 1.66 m, 225 slack    (20.9 / 19.1 / 1.73, 186 slack)\n  cable-mismatch\
   \ (a figure eight) 0.176 / 0.339 / 0.420 m, 0 slack (5.12 / 8.35 / 1.50, 78 slack)\n\
-  What changed: the fixes of ppo_track's stage 3 (configs/training/ppo_track.yaml's\
+  What changed: the fixes of ppo_track's stage 3 (configs/training/ppo_track_stage3.yaml's\
   \ notes),\napplied to stage 2's policy: the yaw inputs and the tensions dropped\n\
   (ppo.init_drop_inputs; the dropped set maps onto itself under the second agent's\
   \ mirrored\nview, tests/agents/test_tracking_policies.py) and observation formation_rates.\

@@ -34,8 +34,9 @@ env:
     - 0.0
     - 0.5
   expert: false
-  command_rate: reference
+  command_rate: filtered
   rate_scale_n_s: 40.0
+  command_filter_s: 0.06
   observation: formation_rates
 ppo:
   learning_rate: 0.0001
@@ -51,24 +52,18 @@ ppo:
   max_grad_norm: 0.5
   target_kl: 0.01
   net_arch:
-  - 64
-  - 64
+  - 256
+  - 256
   activation: tanh
-  log_std_init: -0.5
+  log_std_init: -2.5
   use_sde: false
   sde_sample_freq: -1
   zero_init_action: false
-  init_from: runs/ppo_track_stage2/model.zip
-  init_drop_inputs:
-  - uav_x_axis_0
-  - uav_x_axis_1
-  - uav_body_rate_0[2]
-  - uav_body_rate_1[2]
-  - tension_0
-  - tension_1
-  critic_warmup_steps: 50000
+  init_from: null
+  init_drop_inputs: []
+  critic_warmup_steps: 0
 train:
-  total_timesteps: 1400000
+  total_timesteps: 1
   n_envs: 4
   vec_env: dummy
   seed: 1
@@ -79,93 +74,88 @@ train:
   eval_scenario: hover
   eval_seeds:
   - 0
-  checkpoint_freq: 100000
+  checkpoint_freq: 0
   device: cpu
-bc: null
+bc:
+  rounds: 8
+  steps_per_round: 40000
+  collect_envs: 4
+  beta: 0.7
+  epochs: 15
+  batch_size: 512
+  learning_rate: 0.001
+  critic_warmup_steps: 0
+  hide_last_action: true
 lagrangian: null
-notes: "STATUS: the best ppo_track so far on its training distribution and on 6 of\
-  \ the 9\nscripted scenarios, but the bars of issue 11 are NOT all met. Held-out,\
-  \ evaluated once\nafter the choice below (results/comparison, mean of seeds 0-2;\
-  \ python\nscripts/evaluate.py --compare ppo_track=ppo:agents/pretrained/ppo_track.zip\
-  \ --seeds 0 1 2\n--out results/comparison --workers 2 --update), RMSE x / y / z,\
-  \ stage 2 (the ppo_track\nthis replaces) in brackets:\n  staircase  0.024 / 0.019\
-  \ / 0.034 m, 0 slack  (0.032 / 0.024 / 0.059)  bar <= 0.05: met\n  hover      0.051\
-  \ / 0.051 / 0.056 m, 0 slack  (0.045 / 0.054 / 0.062)  no termination: met\n  gust\
-  \       0.246 / 0.176 / 0.113 m, 0 slack  (0.445 / 0.288 / 0.325)  bar <= 0.15:\
-  \ x, y miss\n  figure8    3.035 / 2.983 / 0.862 m, 111 slack (0.833 / 2.238 / 0.411)\
-  \ bar <= 0.10: missed\n  heavy 0.302 / 0.186 / 0.484 (0.652 / 0.431 / 1.719), gust-heavy\
-  \ 0.757 / 0.383 / 0.621\n  (1.345 / 1.094 / 1.683), noise 0.020 / 0.016 / 0.036\
-  \ (0.036 / 0.025 / 0.057), no slack\n  on these three now; cable-mismatch (a figure\
-  \ eight) 1.57 / 3.67 / 1.12 and rotor-loss\n  11.4 / 9.7 / 1.5 m, worse than stage\
-  \ 2's (2.69 / 2.16 / 1.16, 0.60 / 3.78 / 1.71).\nWhat changed, and why (measured\
-  \ with the shipped hover and stage-2 policies flown\nunchanged; feed-forward mode,\
-  \ command_rate reference, no randomisation):\n- The warm start kept the hover run's\
-  \ observation statistics fixed. Inputs that hardly\n  move while hovering then read\
-  \ as huge on the tracking task: along a slow figure eight\n  (period 8 s) flown\
-  \ by the feed-forward alone, the body x axes sit at 5-10 standard\n  deviations\
-  \ and the body yaw rate at 2-10 (the reference acceleration at the +-10 clip,\n\
-  \  which the warm start already zeroed). Yaw does not enter thrust-vector control,\
-  \ so\n  ppo.init_drop_inputs removes those inputs.\n- On a moving formation the\
-  \ thrust axes must turn (up to ~1.6 rad/s on the figure eight)\n  and the hover\
-  \ policy damps every body rate it sees. observation: formation_rates reads\n  the\
-  \ body rates relative to the formation's turn rate. Stage 2's policy on that slow\n\
-  \  figure eight: 0.080 / 0.154 / 0.184 m as trained, 0.072 / 0.072 / 0.046 with\
-  \ yaw\n  dropped, 0.019 / 0.023 / 0.043 with both (the feed-forward alone: 0.001\
-  \ / 0.014 /\n  0.113 m over 40 s; on the 4 s figure eight it sags to the ground\
-  \ at 14.8 s).\n- The tensions: the hover policy was trained at one payload mass,\
-  \ where a tension above\n  hover means climbing; with the randomised mass (0.30-0.36\
-  \ kg) it cut thrust and 2 of the\n  3 Lissajous curve episodes sank to the ground\
-  \ (env seed 1000: z error -0.45 m at 1 s,\n  -1.56 m at 5 s). Dropped too: the same\
-  \ episodes finished, 0.43-0.55 m error at 19 s.\nZero-shot on this config's training\
-  \ distribution (6 episodes, env seeds 1000-1005):\nstage 2 as shipped 0.670 m with\
-  \ 2 crashed; yaw dropped 0.783 m, 2 crashed; yaw dropped\nand formation_rates 0.747\
-  \ m, 2 crashed; also the tensions dropped 0.342 m, 0 crashed.\nCurve (python scripts/tracking_curve.py\
-  \ --config configs/training/ppo_track.yaml --run\nruns/ppo_track --episodes 6; agents/pretrained/ppo_track_summary.json),\
-  \ RMS true payload\nerror over all steps, 0 crashed at every point; wall = training\
-  \ time since the start,\ntwo trainings (and these evaluations) sharing the 2 cores:\n\
-  \  steps     0     200k   400k   600k   800k   1.0M   1.2M   1.3M   1.4M\n  wall\
-  \ s    0      270    519    799   1068   1418   1754   1909   2126\n  RMSE m  0.342\
-  \  0.332  0.284  0.239  0.208  0.217  0.178  0.171  0.154  <- shipped\nThe run:\
-  \ 600k steps (799 s), then --resume of the 600k checkpoint with --timesteps 1.4M\n\
-  (the curve was still falling); the shipped model is the 1.4M checkpoint (chosen\
-  \ on this\ncurve, the last and lowest; never on configs/scenarios). Stage 3 took\
-  \ 2,133 s; the chain\nhover 570 s + stage 1 1,458 s + stage 2 577 s + stage 3 2,133\
-  \ s = 4,738 s = 79 min\n(<= 90 min). 1,409,024 shielded steps, 0 hard-limit violations\
-  \ of the applied command,\n0 shield fallbacks, 742 corrections; 350 episodes, 4\
-  \ crashed (ground contact 2, out of\nbounds 1, UAV collision 1).\nTried beside it\
-  \ (2026-12-15, same machine):\n- the same fixes from the hover policy, a new stage\
-  \ 1 (ppo_track_stage1.yaml with\n  formation_rates and the same drops, 800k steps,\
-  \ 969 s) and a new stage 2 from it (this\n  config's env): 0.288 m at stage 1's\
-  \ 800k, 0.257 / 0.253 / 0.246 / 0.224 / 0.214 / 0.207 m\n  at 100k-600k of stage\
-  \ 2 (969 s); stopped there, above this run at the same wall time;\n- this config\
-  \ with the tensions kept (yaw dropped, formation_rates): 0.747 / 0.760 /\n  0.753\
-  \ m at 0 / 100k / 200k, 2 crashed each: stopped; with the yaw inputs dropped only\n\
-  \  (formation observation; ep_rew fell for 280k steps: stopped); with yaw dropped\
-  \ and the\n  shipped randomisation ranges (mass 0.25-0.5 kg, wind <= 2 m/s, gusts\
-  \ <= 1.5 m/s;\n  episodes shortened from 1,220 to 880 steps in 190k: stopped);\n\
-  - BC/DAgger of AT-DEA on the formation observation with the reference rate (6 rounds,\n\
-  \  400 s): training-distribution error 0.63 -> 0.14 m, but staircase 0.64 / 0.30\
-  \ / 0.69 m\n  (looked at once, not used for any choice): not pursued.\nWhat the\
-  \ curves suggest: the fast figure eight (4 s period, 6.9 m/s^2 in y, at the\ntraining\
-  \ draws' 7 m/s^2 cap) stays out of reach; its error is larger after this stage\n\
-  than after stage 2 while the training error halved. The per-vehicle policy (marl_track)\n\
-  was retrained with these fixes in session 8 (configs/training/marl_track.yaml).\n\
-  Tried after it (session 8, 2026-12-15; every choice on training distributions):\n\
-  - The figure eight on seed 0 (slung_env.evaluation.evaluate, a diagnostic, no choice\n\
-  \  made on it): tracked within 0.1 m for 6 s after the ramp, then the first shield\n\
-  \  correction above 5 N at 10.7 s (cable-angle and tilt rows; up to 41.5 N later)\
-  \ and the\n  first slack cable at 11.4 s. The deterministic actions flip sign every\
-  \ ~0.25 s by\n  +-0.4 before that. In the env without the shield the same policy\
-  \ flies all 20 s, but\n  at 0.37 / 0.82 / 0.15 m: the shield's step corrections\
-  \ end the flight, the policy\n  alone is not accurate there either.\n- Fast Lissajous\
-  \ alone (this env with tracking {weights: lissajous only, period_s [3, 5],\n  amplitude_xy_m\
-  \ [0.4, 1.8]}, 8 episodes): the feed-forward alone 1.02 m, 8 of 8 crashed;\n  this\
-  \ policy 0.303 m, 0 crashed.\n- A stage 4 from this policy on a harder mix (Lissajous\
-  \ periods 3-8 s, wind <= 2 m/s,\n  gusts <= 1.5 m/s), 400k steps, 439 s: on that\
-  \ mix 0.253 m at the start, then 0.271 /\n  0.252 / 0.261 / 0.258 m (100k-400k,\
-  \ 8 episodes): no gain.\n- Stage 3 again from stage 2 on that harder mix with env.shield_penalty_per_n\
-  \ 0.2:\n  0.469 / 0.435 / 0.411 m at 0 / 400k / 800k (1,013 s) on that mix, where\
-  \ this policy\n  flies 0.253 m: stopped.\n- This run continued with --resume to\
-  \ 1.8M steps (323 s more): 0.168 / 0.159 / 0.157 /\n  0.150 m at 1.5M-1.8M (6 episodes);\
-  \ on 12 episodes (env seeds 1000-1011) 0.1432 m at\n  1.4M and 0.1425 m at 1.8M:\
-  \ no real gain, not shipped.\n"
+notes: "STATUS: the best ppo_track found on its training distribution, and better\
+  \ than the stage 3\nit replaces on 5 of the 9 scripted scenarios (gust, figure8,\
+  \ heavy, gust-heavy,\ncable-mismatch; worse on staircase, hover, noise and rotor-loss).\
+  \ The bars of issue 11 are\nNOT all met (figure8). Held-out, evaluated once\nafter\
+  \ the choice below (results/comparison, mean of seeds 0-2; python scripts/evaluate.py\n\
+  --compare ppo_track=ppo:agents/pretrained/ppo_track.zip --seeds 0 1 2 --out\nresults/comparison\
+  \ --workers 2 --update, 276 s), RMSE x / y / z, the pure-RL stage 3 it\nreplaces\
+  \ (configs/training/ppo_track_stage3.yaml) in brackets:\n  staircase  0.044 / 0.025\
+  \ / 0.034 m, 0 slack  (0.024 / 0.019 / 0.034)  bar <= 0.05: met\n  hover      0.073\
+  \ / 0.047 / 0.050 m, 0 slack  (0.051 / 0.051 / 0.056)  no termination: met\n  gust\
+  \       0.123 / 0.085 / 0.097 m, 0 slack  (0.246 / 0.176 / 0.113)  bar <= 0.15:\
+  \ met\n  figure8    0.197 / 0.215 / 0.271 m, 0 slack  (3.04 / 2.98 / 0.86, 111 slack)\n\
+  \             bar <= 0.10: missed by 2-2.7x; no termination or slack: met\n  heavy\
+  \ 0.047 / 0.062 / 0.217 (0.302 / 0.186 / 0.484), gust-heavy 0.191 / 0.124 / 0.371\n\
+  \  (0.757 / 0.383 / 0.621), noise 0.039 / 0.022 / 0.031 (0.020 / 0.016 / 0.036),\n\
+  \  cable-mismatch 0.267 / 0.216 / 0.318 with 21 slack events (1.57 / 3.67 / 1.12,\
+  \ 45\n  slack); rotor-loss 58.8 / 20.3 / 3.4 m, 183 slack (11.4 / 9.7 / 1.5): it\
+  \ leaves the\n  bound. Its training draws keep both rotors at 95-100 %; rotor-loss\
+  \ flies 85 %.\nWhy this interface (measured with python scripts/expert_ceiling.py\
+  \ --config THIS or the\nstage-3 config, AT-DEA's own command sent as the action,\
+  \ feed-forward mode, 2 N per unit,\nshielded, seed 0): with command_rate reference\
+  \ (stage 3's) AT-DEA flies figure8 at\n0.141 / 0.109 / 0.089 m (25 % of the steps\
+  \ clipped: an oscillation grows after 13 s);\nwith finite_difference 0.018 / 0.017\
+  \ / 0.020; with its own rate (action) 0.006 / 0.011 /\n0.007; through this filter\
+  \ (60 ms) 0.008 / 0.011 / 0.008 m. gust: 0.062 / 0.068 / 0.067\n(reference), 0.063\
+  \ / 0.067 / 0.069 (filter). Training distribution (4 episodes): 0.02-0.09\nm per\
+  \ axis with either.\nDAgger curve on this config's training distribution (wall =\
+  \ collection and fitting, with\nanother training sharing the 2 cores; validation\
+  \ = mean of 4 episodes' RMS, env seeds\n1000-1003; \"12 ep\" = pooled RMS of 12\
+  \ episodes, env seeds 1000-1011, tracking_curve.fly):\n  round  expert p  samples\
+  \  bc_mse   validation  12 ep (crashed)  wall\n    0     1.0       40k     0.00029\
+  \   0.168 m    0.278 m (1)       69 s\n    1     0.7       80k     0.00022   0.144\
+  \      0.137 (0)        131 s\n    2     0.49     120k     0.00025   0.128     \
+  \ 0.132 (0)        173 s\n    3     0.34     160k     0.00025   0.132      0.132\
+  \ (0)        259 s\n    4     0.24     200k     0.00037   0.267      0.255 (0) \
+  \       330 s\n    5     0.17     240k     0.00047   0.148      0.136 (0)      \
+  \  389 s\n    6     0.12     280k     0.00054   0.142      0.123 (0)        460\
+  \ s\n    7     0.08     320k     0.00062   0.136      0.121 (0)        524 s  <-\
+  \ shipped\nSafety: 320,000 shielded env steps collected, 0 hard-limit violations\
+  \ of the applied\ncommand, 0 shield fallbacks, 0 corrections (agents/pretrained/ppo_track_summary.json).\n\
+  Choice rule (fixed before looking): the lowest 12-episode RMSE with 0 crashed, over\
+  \ every\ncandidate below, on that distribution (stage 3's, in its own interface\
+  \ for stage 3):\n  stage 3 as shipped in session 8 (reference rate)            \
+  \        0.143 m\n  stage 3 through this filter, zero-shot / continued with PPO\
+  \ 600k    0.160 / 0.147 m\n  a first DAgger run ([128, 128], 6 rounds of 30k, beta\
+  \ 0.5): rounds\n    0-5 0.412 (2 crashed) / 0.236 / 0.126 / 0.184 / 0.137 / 0.132\
+  \ m\n  that run's round 5 + 600k steps of PPO (critic warm-up 60k, lr 3e-5):\n \
+  \   0.237 / 0.310 / 0.292 m at 200k / 400k / 600k (the return fell too)\n  this\
+  \ run's rounds (table above); best: round 7, 0.121 m.\nPure RL on the same interface\
+  \ and budget (the first DAgger run's config with --no-bc, PPO\nfrom a random network):\
+  \ 0.936 / 0.973 / 0.956 m at 200k / 400k / 606k steps (201 / 429 /\n651 s), 12 of\
+  \ 12 episodes crashed at every checkpoint.\nTried and dropped (this session; diagnostics\
+  \ on training distributions):\n- This config on the shipped randomisation ranges\
+  \ (mass 0.25-0.5 kg, one rotor at 75-100 %,\n  wind <= 2 m/s, gusts <= 1.5 m/s,\
+  \ cables +-6 %; noise <= 1x): AT-DEA itself crashed in 8\n  of its 15 round-0 episodes\
+  \ (ground contact 6, tilt 2); validation 0.778 / 0.605 /\n  0.617 m after rounds\
+  \ 0-2: stopped.\n- DAgger from stage 3 itself (its weights and statistics kept,\
+  \ reference rate): validation\n  1.72 / 1.08 m after rounds 0 / 1 (3 and 4 of 4\
+  \ crashed), bc_mse rising 0.025 -> 0.094.\n  The labels come from an AT-DEA that\
+  \ runs in the shadow of the learner: its extension\n  state (mu, dmu) integrates\
+  \ its own commands, not the ones flown.\n- Re-syncing that state to the flown command\
+  \ each cycle (mu = q.u + m L |w|^2) breaks\n  AT-DEA itself: 4 of 4 fast Lissajous\
+  \ episodes crashed, 1 of 4 with the dmu dt advance\n  added (the others 0.13-0.67\
+  \ m in x), and figure8 left the bound at 7.5 s / 9.2 s.\n- Stage 3 with a 3 s leaky\
+  \ integral of the payload error fed through its own position\n  gain, zero-shot\
+  \ on windy waypoints (wind 1-2 m/s, gusts 1-1.5, 8 episodes): 0.358 m\n  without,\
+  \ 0.340 / 0.468 / 1.161 m (7 crashed) at gains 0.5 / 1 / 2 per s.\n- An EMA (0.5)\
+  \ on stage 3's actions on fast Lissajous (periods 3-5 s): 0.322 against\n  0.320\
+  \ m; the shield never corrected by more than 5 N there, shielded = unshielded.\n\
+  - command_rate finite_difference for stage 3: 0.368 m zero-shot on its distribution,\
+  \ and\n  400k steps of PPO in it crashed most training episodes (length ~850 of\
+  \ 4000 steps).\n"

@@ -18,7 +18,7 @@ env:
   reward_weights: {alive: 4.0}
 ppo:
   init_from: runs/marl_track_stage2/model.zip
-  # The inputs dropped in ppo_track's stage 3 (configs/training/ppo_track.yaml's notes): yaw
+  # The inputs dropped in ppo_track's stage 3 (configs/training/ppo_track_stage3.yaml's notes): yaw
   # (body x axes, body yaw rate) and the tensions. The per-agent observation has the same
   # layout as the single-agent one (each agent's own UAV first after the mirror), so the
   # same names drop both vehicles' entries.
@@ -55,7 +55,7 @@ notes: |
     noise      0.015 / 0.083 / 0.038 m            (0.061 / 0.063 / 0.025)
     rotor-loss 5.59 / 2.25 / 1.66 m, 225 slack    (20.9 / 19.1 / 1.73, 186 slack)
     cable-mismatch (a figure eight) 0.176 / 0.339 / 0.420 m, 0 slack (5.12 / 8.35 / 1.50, 78 slack)
-  What changed: the fixes of ppo_track's stage 3 (configs/training/ppo_track.yaml's notes),
+  What changed: the fixes of ppo_track's stage 3 (configs/training/ppo_track_stage3.yaml's notes),
   applied to stage 2's policy: the yaw inputs and the tensions dropped
   (ppo.init_drop_inputs; the dropped set maps onto itself under the second agent's mirrored
   view, tests/agents/test_tracking_policies.py) and observation formation_rates. Zero-shot

@@ -1,129 +1,141 @@
-# ppo_track, stage 3 (the shipped agents/pretrained/ppo_track.zip): shielded PPO on SlungLoad-v1
-# continued from stage 2 (configs/training/ppo_track_stage2.yaml) with the hover policy's
-# misleading inputs dropped and the body rates made formation-relative (see notes):
+# ppo_track (the shipped agents/pretrained/ppo_track.zip): DAgger of the env's expert (AT-DEA)
+# through SlungLoad-v1's filtered command interface, collected in shielded envs
+# (agents/imitation.py; PPO fine-tuning from it made it worse, see notes):
 # python scripts/train_ppo.py --config configs/training/ppo_track.yaml --out runs/ppo_track
-# The chain: ppo_shielded_hover.yaml -> ppo_track_stage1.yaml -> ppo_track_stage2.yaml -> this.
-# Trained on this 2-core machine (2026-12-15). The bars of issue 11 are NOT all met: see notes.
+# No warm start: 8 rounds of 40k shielded env steps, 524 s (a rerun for the hard-limit
+# counts: 570 s, identical weights). The pure-RL chain that this replaces is
+# configs/training/ppo_track_stage3.yaml (79 min). Trained on this 2-core machine
+# (2026-12-15, session 9). The bars of issue 11 are NOT all met: see notes.
 algo: ppo
 env:
   env_id: SlungLoad-v1
   action_mode: feedforward
   thrust_scale_n: 2.0
   episode_length_s: 20.0
-  tracking: {weights: {waypoints: 0.3, lissajous: 0.6, hover: 0.1}}
-  domain_randomization: {payload_mass_kg: [0.30, 0.36], rotor_efficiency: [0.95, 1.0], noise_scale: [0.0, 0.5], wind_speed_m_s: [0.0, 1.0], gust_std_m_s: [0.0, 0.5]}
-  command_rate: reference
-  observation: formation_rates   # body rates relative to the formation's turn rate too
+  tracking:
+    weights:
+      waypoints: 0.3
+      lissajous: 0.6
+      hover: 0.1
+  domain_randomization:
+    payload_mass_kg:
+    - 0.3
+    - 0.36
+    rotor_efficiency:
+    - 0.95
+    - 1.0
+    noise_scale:
+    - 0.0
+    - 0.5
+    wind_speed_m_s:
+    - 0.0
+    - 1.0
+    gust_std_m_s:
+    - 0.0
+    - 0.5
+  observation: formation_rates
   shield: true
-  reward_weights: {alive: 4.0}
+  reward_weights:
+    alive: 4.0
+  command_rate: filtered      # the action low-passed (60 ms), its rate sent with the command
+  command_filter_s: 0.06
 ppo:
-  init_from: runs/ppo_track_stage2/model.zip
-  # Inputs the hover policy learnt under statistics that mislead on the tracking task:
-  # yaw (body x axes, body yaw rate: ~constant while hovering, so normalised to the +-10
-  # clip on a moving formation; yaw does not enter thrust-vector control) and the
-  # tensions (a heavier payload raises them; the hover policy, trained at one mass, read
-  # that as climbing and cut thrust: 2 of 3 Lissajous curve episodes sank to the ground).
-  init_drop_inputs: [uav_x_axis_0, uav_x_axis_1, "uav_body_rate_0[2]", "uav_body_rate_1[2]", tension_0, tension_1]
-  critic_warmup_steps: 50000
-  learning_rate: 1.0e-4
-  target_kl: 0.01
+  learning_rate: 0.0001
   n_steps: 2048
   batch_size: 1024
   n_epochs: 10
   gamma: 0.998
   gae_lambda: 0.995
-  net_arch: [64, 64]
+  target_kl: 0.01
+  net_arch:
+  - 256
+  - 256
+  log_std_init: -2.5
+bc:
+  rounds: 8
+  steps_per_round: 40000
+  collect_envs: 4
+  beta: 0.7
+  epochs: 15
+  batch_size: 512
+  hide_last_action: true       # the last action is the filter's state: a clone would copy it
+  learning_rate: 0.001
 train:
-  total_timesteps: 1400000       # trained as 600k, then --resume of its 600k checkpoint to 1.4M
+  total_timesteps: 1            # DAgger only: PPO fine-tuning from it made it worse (notes)
   n_envs: 4
   vec_env: dummy
   seed: 1
-  eval_freq: 0                   # no held-out evaluation during training
-  checkpoint_freq: 100000
+  eval_freq: 0
+  checkpoint_freq: 0
 notes: |
-  STATUS: the best ppo_track so far on its training distribution and on 6 of the 9
-  scripted scenarios, but the bars of issue 11 are NOT all met. Held-out, evaluated once
-  after the choice below (results/comparison, mean of seeds 0-2; python
-  scripts/evaluate.py --compare ppo_track=ppo:agents/pretrained/ppo_track.zip --seeds 0 1 2
-  --out results/comparison --workers 2 --update), RMSE x / y / z, stage 2 (the ppo_track
-  this replaces) in brackets:
-    staircase  0.024 / 0.019 / 0.034 m, 0 slack  (0.032 / 0.024 / 0.059)  bar <= 0.05: met
-    hover      0.051 / 0.051 / 0.056 m, 0 slack  (0.045 / 0.054 / 0.062)  no termination: met
-    gust       0.246 / 0.176 / 0.113 m, 0 slack  (0.445 / 0.288 / 0.325)  bar <= 0.15: x, y miss
-    figure8    3.035 / 2.983 / 0.862 m, 111 slack (0.833 / 2.238 / 0.411) bar <= 0.10: missed
-    heavy 0.302 / 0.186 / 0.484 (0.652 / 0.431 / 1.719), gust-heavy 0.757 / 0.383 / 0.621
-    (1.345 / 1.094 / 1.683), noise 0.020 / 0.016 / 0.036 (0.036 / 0.025 / 0.057), no slack
-    on these three now; cable-mismatch (a figure eight) 1.57 / 3.67 / 1.12 and rotor-loss
-    11.4 / 9.7 / 1.5 m, worse than stage 2's (2.69 / 2.16 / 1.16, 0.60 / 3.78 / 1.71).
-  What changed, and why (measured with the shipped hover and stage-2 policies flown
-  unchanged; feed-forward mode, command_rate reference, no randomisation):
-  - The warm start kept the hover run's observation statistics fixed. Inputs that hardly
-    move while hovering then read as huge on the tracking task: along a slow figure eight
-    (period 8 s) flown by the feed-forward alone, the body x axes sit at 5-10 standard
-    deviations and the body yaw rate at 2-10 (the reference acceleration at the +-10 clip,
-    which the warm start already zeroed). Yaw does not enter thrust-vector control, so
-    ppo.init_drop_inputs removes those inputs.
-  - On a moving formation the thrust axes must turn (up to ~1.6 rad/s on the figure eight)
-    and the hover policy damps every body rate it sees. observation: formation_rates reads
-    the body rates relative to the formation's turn rate. Stage 2's policy on that slow
-    figure eight: 0.080 / 0.154 / 0.184 m as trained, 0.072 / 0.072 / 0.046 with yaw
-    dropped, 0.019 / 0.023 / 0.043 with both (the feed-forward alone: 0.001 / 0.014 /
-    0.113 m over 40 s; on the 4 s figure eight it sags to the ground at 14.8 s).
-  - The tensions: the hover policy was trained at one payload mass, where a tension above
-    hover means climbing; with the randomised mass (0.30-0.36 kg) it cut thrust and 2 of the
-    3 Lissajous curve episodes sank to the ground (env seed 1000: z error -0.45 m at 1 s,
-    -1.56 m at 5 s). Dropped too: the same episodes finished, 0.43-0.55 m error at 19 s.
-  Zero-shot on this config's training distribution (6 episodes, env seeds 1000-1005):
-  stage 2 as shipped 0.670 m with 2 crashed; yaw dropped 0.783 m, 2 crashed; yaw dropped
-  and formation_rates 0.747 m, 2 crashed; also the tensions dropped 0.342 m, 0 crashed.
-  Curve (python scripts/tracking_curve.py --config configs/training/ppo_track.yaml --run
-  runs/ppo_track --episodes 6; agents/pretrained/ppo_track_summary.json), RMS true payload
-  error over all steps, 0 crashed at every point; wall = training time since the start,
-  two trainings (and these evaluations) sharing the 2 cores:
-    steps     0     200k   400k   600k   800k   1.0M   1.2M   1.3M   1.4M
-    wall s    0      270    519    799   1068   1418   1754   1909   2126
-    RMSE m  0.342  0.332  0.284  0.239  0.208  0.217  0.178  0.171  0.154  <- shipped
-  The run: 600k steps (799 s), then --resume of the 600k checkpoint with --timesteps 1.4M
-  (the curve was still falling); the shipped model is the 1.4M checkpoint (chosen on this
-  curve, the last and lowest; never on configs/scenarios). Stage 3 took 2,133 s; the chain
-  hover 570 s + stage 1 1,458 s + stage 2 577 s + stage 3 2,133 s = 4,738 s = 79 min
-  (<= 90 min). 1,409,024 shielded steps, 0 hard-limit violations of the applied command,
-  0 shield fallbacks, 742 corrections; 350 episodes, 4 crashed (ground contact 2, out of
-  bounds 1, UAV collision 1).
-  Tried beside it (2026-12-15, same machine):
-  - the same fixes from the hover policy, a new stage 1 (ppo_track_stage1.yaml with
-    formation_rates and the same drops, 800k steps, 969 s) and a new stage 2 from it (this
-    config's env): 0.288 m at stage 1's 800k, 0.257 / 0.253 / 0.246 / 0.224 / 0.214 / 0.207 m
-    at 100k-600k of stage 2 (969 s); stopped there, above this run at the same wall time;
-  - this config with the tensions kept (yaw dropped, formation_rates): 0.747 / 0.760 /
-    0.753 m at 0 / 100k / 200k, 2 crashed each: stopped; with the yaw inputs dropped only
-    (formation observation; ep_rew fell for 280k steps: stopped); with yaw dropped and the
-    shipped randomisation ranges (mass 0.25-0.5 kg, wind <= 2 m/s, gusts <= 1.5 m/s;
-    episodes shortened from 1,220 to 880 steps in 190k: stopped);
-  - BC/DAgger of AT-DEA on the formation observation with the reference rate (6 rounds,
-    400 s): training-distribution error 0.63 -> 0.14 m, but staircase 0.64 / 0.30 / 0.69 m
-    (looked at once, not used for any choice): not pursued.
-  What the curves suggest: the fast figure eight (4 s period, 6.9 m/s^2 in y, at the
-  training draws' 7 m/s^2 cap) stays out of reach; its error is larger after this stage
-  than after stage 2 while the training error halved. The per-vehicle policy (marl_track)
-  was retrained with these fixes in session 8 (configs/training/marl_track.yaml).
-  Tried after it (session 8, 2026-12-15; every choice on training distributions):
-  - The figure eight on seed 0 (slung_env.evaluation.evaluate, a diagnostic, no choice
-    made on it): tracked within 0.1 m for 6 s after the ramp, then the first shield
-    correction above 5 N at 10.7 s (cable-angle and tilt rows; up to 41.5 N later) and the
-    first slack cable at 11.4 s. The deterministic actions flip sign every ~0.25 s by
-    +-0.4 before that. In the env without the shield the same policy flies all 20 s, but
-    at 0.37 / 0.82 / 0.15 m: the shield's step corrections end the flight, the policy
-    alone is not accurate there either.
-  - Fast Lissajous alone (this env with tracking {weights: lissajous only, period_s [3, 5],
-    amplitude_xy_m [0.4, 1.8]}, 8 episodes): the feed-forward alone 1.02 m, 8 of 8 crashed;
-    this policy 0.303 m, 0 crashed.
-  - A stage 4 from this policy on a harder mix (Lissajous periods 3-8 s, wind <= 2 m/s,
-    gusts <= 1.5 m/s), 400k steps, 439 s: on that mix 0.253 m at the start, then 0.271 /
-    0.252 / 0.261 / 0.258 m (100k-400k, 8 episodes): no gain.
-  - Stage 3 again from stage 2 on that harder mix with env.shield_penalty_per_n 0.2:
-    0.469 / 0.435 / 0.411 m at 0 / 400k / 800k (1,013 s) on that mix, where this policy
-    flies 0.253 m: stopped.
-  - This run continued with --resume to 1.8M steps (323 s more): 0.168 / 0.159 / 0.157 /
-    0.150 m at 1.5M-1.8M (6 episodes); on 12 episodes (env seeds 1000-1011) 0.1432 m at
-    1.4M and 0.1425 m at 1.8M: no real gain, not shipped.
+  STATUS: the best ppo_track found on its training distribution, and better than the stage 3
+  it replaces on 5 of the 9 scripted scenarios (gust, figure8, heavy, gust-heavy,
+  cable-mismatch; worse on staircase, hover, noise and rotor-loss). The bars of issue 11 are
+  NOT all met (figure8). Held-out, evaluated once
+  after the choice below (results/comparison, mean of seeds 0-2; python scripts/evaluate.py
+  --compare ppo_track=ppo:agents/pretrained/ppo_track.zip --seeds 0 1 2 --out
+  results/comparison --workers 2 --update, 276 s), RMSE x / y / z, the pure-RL stage 3 it
+  replaces (configs/training/ppo_track_stage3.yaml) in brackets:
+    staircase  0.044 / 0.025 / 0.034 m, 0 slack  (0.024 / 0.019 / 0.034)  bar <= 0.05: met
+    hover      0.073 / 0.047 / 0.050 m, 0 slack  (0.051 / 0.051 / 0.056)  no termination: met
+    gust       0.123 / 0.085 / 0.097 m, 0 slack  (0.246 / 0.176 / 0.113)  bar <= 0.15: met
+    figure8    0.197 / 0.215 / 0.271 m, 0 slack  (3.04 / 2.98 / 0.86, 111 slack)
+               bar <= 0.10: missed by 2-2.7x; no termination or slack: met
+    heavy 0.047 / 0.062 / 0.217 (0.302 / 0.186 / 0.484), gust-heavy 0.191 / 0.124 / 0.371
+    (0.757 / 0.383 / 0.621), noise 0.039 / 0.022 / 0.031 (0.020 / 0.016 / 0.036),
+    cable-mismatch 0.267 / 0.216 / 0.318 with 21 slack events (1.57 / 3.67 / 1.12, 45
+    slack); rotor-loss 58.8 / 20.3 / 3.4 m, 183 slack (11.4 / 9.7 / 1.5): it leaves the
+    bound. Its training draws keep both rotors at 95-100 %; rotor-loss flies 85 %.
+  Why this interface (measured with python scripts/expert_ceiling.py --config THIS or the
+  stage-3 config, AT-DEA's own command sent as the action, feed-forward mode, 2 N per unit,
+  shielded, seed 0): with command_rate reference (stage 3's) AT-DEA flies figure8 at
+  0.141 / 0.109 / 0.089 m (25 % of the steps clipped: an oscillation grows after 13 s);
+  with finite_difference 0.018 / 0.017 / 0.020; with its own rate (action) 0.006 / 0.011 /
+  0.007; through this filter (60 ms) 0.008 / 0.011 / 0.008 m. gust: 0.062 / 0.068 / 0.067
+  (reference), 0.063 / 0.067 / 0.069 (filter). Training distribution (4 episodes): 0.02-0.09
+  m per axis with either.
+  DAgger curve on this config's training distribution (wall = collection and fitting, with
+  another training sharing the 2 cores; validation = mean of 4 episodes' RMS, env seeds
+  1000-1003; "12 ep" = pooled RMS of 12 episodes, env seeds 1000-1011, tracking_curve.fly):
+    round  expert p  samples  bc_mse   validation  12 ep (crashed)  wall
+      0     1.0       40k     0.00029   0.168 m    0.278 m (1)       69 s
+      1     0.7       80k     0.00022   0.144      0.137 (0)        131 s
+      2     0.49     120k     0.00025   0.128      0.132 (0)        173 s
+      3     0.34     160k     0.00025   0.132      0.132 (0)        259 s
+      4     0.24     200k     0.00037   0.267      0.255 (0)        330 s
+      5     0.17     240k     0.00047   0.148      0.136 (0)        389 s
+      6     0.12     280k     0.00054   0.142      0.123 (0)        460 s
+      7     0.08     320k     0.00062   0.136      0.121 (0)        524 s  <- shipped
+  Safety: 320,000 shielded env steps collected, 0 hard-limit violations of the applied
+  command, 0 shield fallbacks, 0 corrections (agents/pretrained/ppo_track_summary.json).
+  Choice rule (fixed before looking): the lowest 12-episode RMSE with 0 crashed, over every
+  candidate below, on that distribution (stage 3's, in its own interface for stage 3):
+    stage 3 as shipped in session 8 (reference rate)                    0.143 m
+    stage 3 through this filter, zero-shot / continued with PPO 600k    0.160 / 0.147 m
+    a first DAgger run ([128, 128], 6 rounds of 30k, beta 0.5): rounds
+      0-5 0.412 (2 crashed) / 0.236 / 0.126 / 0.184 / 0.137 / 0.132 m
+    that run's round 5 + 600k steps of PPO (critic warm-up 60k, lr 3e-5):
+      0.237 / 0.310 / 0.292 m at 200k / 400k / 600k (the return fell too)
+    this run's rounds (table above); best: round 7, 0.121 m.
+  Pure RL on the same interface and budget (the first DAgger run's config with --no-bc, PPO
+  from a random network): 0.936 / 0.973 / 0.956 m at 200k / 400k / 606k steps (201 / 429 /
+  651 s), 12 of 12 episodes crashed at every checkpoint.
+  Tried and dropped (this session; diagnostics on training distributions):
+  - This config on the shipped randomisation ranges (mass 0.25-0.5 kg, one rotor at 75-100 %,
+    wind <= 2 m/s, gusts <= 1.5 m/s, cables +-6 %; noise <= 1x): AT-DEA itself crashed in 8
+    of its 15 round-0 episodes (ground contact 6, tilt 2); validation 0.778 / 0.605 /
+    0.617 m after rounds 0-2: stopped.
+  - DAgger from stage 3 itself (its weights and statistics kept, reference rate): validation
+    1.72 / 1.08 m after rounds 0 / 1 (3 and 4 of 4 crashed), bc_mse rising 0.025 -> 0.094.
+    The labels come from an AT-DEA that runs in the shadow of the learner: its extension
+    state (mu, dmu) integrates its own commands, not the ones flown.
+  - Re-syncing that state to the flown command each cycle (mu = q.u + m L |w|^2) breaks
+    AT-DEA itself: 4 of 4 fast Lissajous episodes crashed, 1 of 4 with the dmu dt advance
+    added (the others 0.13-0.67 m in x), and figure8 left the bound at 7.5 s / 9.2 s.
+  - Stage 3 with a 3 s leaky integral of the payload error fed through its own position
+    gain, zero-shot on windy waypoints (wind 1-2 m/s, gusts 1-1.5, 8 episodes): 0.358 m
+    without, 0.340 / 0.468 / 1.161 m (7 crashed) at gains 0.5 / 1 / 2 per s.
+  - An EMA (0.5) on stage 3's actions on fast Lissajous (periods 3-5 s): 0.322 against
+    0.320 m; the shield never corrected by more than 5 N there, shielded = unshielded.
+  - command_rate finite_difference for stage 3: 0.368 m zero-shot on its distribution, and
+    400k steps of PPO in it crashed most training episodes (length ~850 of 4000 steps).

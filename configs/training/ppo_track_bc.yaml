@@ -1,6 +1,8 @@
 # Shielded PPO on SlungLoad-v1 (tracking task) with a BC / DAgger warm start from AT-DEA
 # (agents/imitation.py; python scripts/train_ppo.py --config configs/training/ppo_track_bc.yaml).
 # Found by training on this 2-core machine (2026-12-15) -- targets NOT met; see `notes`.
+# Session 5's attempt, shipped as ppo_track until session 6. The notes are that session's; the
+# DAgger that works is configs/training/ppo_track.yaml (the filtered interface, session 9).
 algo: ppo
 env:
   env_id: SlungLoad-v1

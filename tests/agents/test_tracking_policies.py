@@ -1,5 +1,6 @@
-"""The shipped tracking policies from a hover warm start (ppo_track, marl_track): what they
-were trained as, and that their command is the feed-forward plus at most one action scale."""
+"""The shipped tracking policies (ppo_track: DAgger of AT-DEA; marl_track: from a hover warm
+start): what they were trained as, and that their command is the feed-forward plus at most one
+action scale."""
 
 import json
 
@@ -16,23 +17,34 @@ from slung_env.resources import pretrained_file
 from slung_env.scenarios.scenario import load_scenario
 
 NAMES = {"ppo_track": "ppo", "marl_track": "marl"}
-#: The observation each was trained on (both chains' stage 3 also drops the hover policy's
+#: The observation each was trained on (marl_track's stage 3 also drops the hover policy's
 #: yaw and tension inputs, ``ppo.init_drop_inputs``).
 OBSERVATION = {"ppo_track": "formation_rates", "marl_track": "formation_rates"}
-CHAIN = {"ppo_track": ["hover", "stage1", "stage2", "stage3"],
-         "marl_track": ["hover", "stage1", "stage2", "stage3"]}
+#: The command's rate feed-forward: ppo_track clones AT-DEA through the filtered interface,
+#: where AT-DEA's own command keeps its accuracy (scripts/expert_ceiling.py).
+COMMAND_RATE = {"ppo_track": "filtered", "marl_track": "reference"}
 
 
 @pytest.mark.parametrize("name", sorted(NAMES))
 def test_trained_as_shielded_feedforward_on_the_formation_observation(name):
     ctrl = make_policy_controller(f"{NAMES[name]}:{name}")
-    env = ctrl.config.env
+    cfg = ctrl.config
+    env = cfg.env
     assert (env.env_id, env.action_mode, env.observation, env.command_rate) == (
-        "SlungLoad-v1", "feedforward", OBSERVATION[name], "reference")
-    assert env.shield and ctrl.config.ppo.init_from is not None
+        "SlungLoad-v1", "feedforward", OBSERVATION[name], COMMAND_RATE[name])
+    assert env.shield
     summary = json.loads(pretrained_file(f"{name}_summary.json").read_text())
-    assert [s["stage"] for s in summary["chain"]] == CHAIN[name]
-    assert all(v == 0 for v in summary["hard_limit_steps"].values())
+    if name == "marl_track":  # a chain of warm-started PPO stages
+        assert cfg.ppo.init_from is not None
+        assert [s["stage"] for s in summary["chain"]] == ["hover", "stage1", "stage2", "stage3"]
+        assert all(v == 0 for v in summary["hard_limit_steps"].values())
+    else:  # DAgger from a random network; every collected step shielded and counted
+        assert cfg.bc is not None and cfg.ppo.init_from is None
+        rounds = summary["bc"]
+        assert len(rounds) == cfg.bc.rounds
+        counts = rounds[-1]["hard_limit_counts"]
+        assert counts["steps"] == cfg.bc.rounds * cfg.bc.steps_per_round
+        assert counts["any"] == 0 and counts["shield_fallbacks"] == 0
 
 
 def test_per_vehicle_drops_are_the_same_physical_inputs_for_both_agents():
