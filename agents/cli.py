@@ -84,8 +84,11 @@ Train one shared per-vehicle PPO policy on the PettingZoo env (SuperSuit paramet
     slung-train-marl [--config configs/training/marl_hover.yaml]
         [--out runs/marl_hover] [--timesteps N] [--seed N] [--n-envs N] [--no-shield]
         [--resume runs/marl_hover/checkpoints/model_200000_steps.zip] [--no-progress]
+        [--no-bc]
 
-(``python scripts/train_marl.py`` takes the same arguments.)
+(``python scripts/train_marl.py`` takes the same arguments.) A config with a ``bc`` section
+(e.g. configs/training/marl_track.yaml) clones the env's expert (AT-DEA) into the shared
+policy by DAgger first (agents/imitation.py); --no-bc trains it by PPO alone.
 
 Timesteps count agent-steps (2 per env step); outputs as slung-train-ppo (agents/marl.py).
 """
@@ -226,9 +229,8 @@ def _train_main(algo: str, doc: str, default_config: str, default_out: Path,
     ap.add_argument("--no-shield", action="store_true", help="train without SafetyProjection")
     ap.add_argument("--resume", type=Path, default=None, help="checkpoint .zip to continue")
     ap.add_argument("--no-progress", action="store_true", help="no progress bar")
-    if algo == "ppo":
-        ap.add_argument("--no-bc", action="store_true",
-                        help="ignore the config's behaviour-cloning warm start (pure RL)")
+    ap.add_argument("--no-bc", action="store_true",
+                    help="ignore the config's behaviour-cloning warm start (pure RL)")
     args = ap.parse_args(argv)
     config = args.config if args.config is not None else resources.config_file(default_config)
     cfg = apply_overrides(load_config(config), total_timesteps=args.timesteps,
@@ -236,10 +238,10 @@ def _train_main(algo: str, doc: str, default_config: str, default_out: Path,
                           shield=False if args.no_shield else None)
     if cfg.algo != algo:
         ap.error(f"{config} is an algo {cfg.algo!r} config; this script trains {algo!r}")
-    if algo == "ppo" and cfg.bc is not None and args.no_bc:
+    if cfg.bc is not None and args.no_bc:
         import dataclasses
         cfg = dataclasses.replace(cfg, bc=None)
-    use_bc = algo == "ppo" and cfg.bc is not None and args.resume is None
+    use_bc = cfg.bc is not None and args.resume is None
     try:
         if use_bc:
             from agents.imitation import train_with_bc
@@ -254,7 +256,11 @@ def _train_main(algo: str, doc: str, default_config: str, default_out: Path,
         ap.error(f"training needs the train extra ({missing} is missing): "
                  "pip install 'slung-env[train]'")
     if use_bc:
-        summary = train_with_bc(cfg, args.out, progress_bar=not args.no_progress)
+        vec_env = None
+        if algo == "marl":
+            from agents.marl import make_vec_env as vec_env
+        summary = train_with_bc(cfg, args.out, progress_bar=not args.no_progress,
+                                make_vec_env=vec_env)
         summary.pop("curve", None)
         print(json.dumps(summary, indent=1))
         return

@@ -271,6 +271,9 @@ class BCConfig:
         hide_last_action: give the last-action observation entries a huge normalisation
             variance, so the cloned policy cannot copy its previous action (the copycat
             failure of BC with action history). VecNormalize keeps updating them in PPO.
+        cosine_lr: anneal each round's step size from ``learning_rate`` to 0 over its
+            epochs (cosine), so every round ends on a settled fit rather than wherever the
+            last constant-size steps left it.
     """
 
     rounds: int = 3
@@ -282,6 +285,7 @@ class BCConfig:
     learning_rate: float = 1e-3
     critic_warmup_steps: int = 0
     hide_last_action: bool = False
+    cosine_lr: bool = False
 
     def __post_init__(self) -> None:
         for name in ("rounds", "steps_per_round", "collect_envs", "epochs", "batch_size"):
@@ -293,6 +297,9 @@ class BCConfig:
         if self.critic_warmup_steps < 0:
             raise ValueError("bc.critic_warmup_steps must be >= 0; got "
                              f"{self.critic_warmup_steps}")
+        for name in ("hide_last_action", "cosine_lr"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"bc.{name} must be true or false; got {getattr(self, name)!r}")
 
 
 @dataclasses.dataclass(frozen=True)

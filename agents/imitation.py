@@ -15,6 +15,14 @@ env's action mode, in ``info["expert_action"]`` for the state of every observati
    ``agents.training.run_training`` continues from it with PPO (optionally with the policy
    frozen for ``critic_warmup_steps`` so the value function catches up first).
 
+``algo: marl`` clones one policy shared by both vehicles (``agents.marl``): the data are
+still collected in the single-agent env (the PettingZoo env equals it step for step), each
+state is turned into both agents' views (``agent_views``: ``uav_1`` sees the mirrored
+observation and is labelled with its half of the expert's command, mirrored back), and the
+joint action of the shared policy is ``[pi(o), M pi(mirror(o))]`` (``joint_action``), as
+``PolicyController(kind="marl")`` and the PettingZoo env apply it (both functions are in
+``agents.policies``).
+
 The held-out evaluation of each round (``train.eval_scenario``) only records the curve.
 """
 
@@ -23,13 +31,14 @@ from __future__ import annotations
 import dataclasses
 import json
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from agents.config import TrainingConfig
-from agents.policies import ObsNormalizer, PolicyController
+from agents.policies import ObsNormalizer, PolicyController, agent_views, joint_action
 from agents.training import (
     build_model,
     count_hard_limits,
@@ -48,17 +57,13 @@ HIDDEN_VAR = 1e8
 #: The last-action entries of the observation (both UAVs' blocks of the v0 layout, consecutive).
 LAST_ACTION = slice(OBS.last_action_0, OBS["last_action_1"].stop)
 
-__all__ = ["collect", "fit_policy", "CriticWarmup", "train_with_bc", "validation_rmse"]
-
-
-def _policy_action(model: Any, normalizer: ObsNormalizer, obs: np.ndarray) -> np.ndarray:
-    a, _ = model.predict(normalizer(obs), deterministic=True)
-    return np.clip(np.asarray(a, dtype=np.float64), -1.0, 1.0)
+__all__ = ["agent_views", "collect", "fit_policy", "CriticWarmup", "joint_action",
+           "train_with_bc", "validation_rmse"]
 
 
 def collect(envs: list[Any], steps: int, rng: np.random.Generator, model: Any = None,
             normalizer: ObsNormalizer | None = None, expert_prob: float = 1.0,
-            limits: dict[str, int] | None = None
+            limits: dict[str, int] | None = None, kind: str = "ppo"
             ) -> tuple[np.ndarray, np.ndarray, dict[str, int]]:
     """Roll out ``envs`` for ``steps`` env steps in total; label every state with the expert.
 
@@ -70,6 +75,7 @@ def collect(envs: list[Any], steps: int, rng: np.random.Generator, model: Any = 
         expert_prob: probability of sending the expert's action instead of the policy's.
         limits: ``agents.training.new_hard_limit_counts()`` to add every step's hard-limit
             count to (the envs carry ``HardLimitMonitor``), or None.
+        kind: the policy's kind, ``"ppo"`` or ``"marl"`` (``agents.policies.joint_action``).
 
     Returns:
         (observations (N, obs) float32, expert actions (N, 6) float32, counts of episode
@@ -90,7 +96,7 @@ def collect(envs: list[Any], steps: int, rng: np.random.Generator, model: Any = 
         if model is None:
             actions = labels.astype(np.float64)
         else:
-            actions = _policy_action(model, normalizer, obs_now)
+            actions = joint_action(model, normalizer, obs_now, kind)
             use_expert = rng.random(len(envs)) < expert_prob
             actions[use_expert] = labels[use_expert]
         for k, env in enumerate(envs):
@@ -109,8 +115,10 @@ def collect(envs: list[Any], steps: int, rng: np.random.Generator, model: Any = 
 
 
 def fit_policy(model: Any, obs_n: np.ndarray, actions: np.ndarray, epochs: int,
-               batch_size: int, learning_rate: float, seed: int = 0) -> float:
-    """Fit the SB3 policy's action mean to ``actions`` on normalised observations ``obs_n``.
+               batch_size: int, learning_rate: float, seed: int = 0,
+               cosine_lr: bool = False) -> float:
+    """Fit the SB3 policy's action mean to ``actions`` on normalised observations ``obs_n``
+    (Adam; ``cosine_lr``: step size annealed to 0 over the ``epochs``).
 
     Returns:
         Mean squared error of the last epoch (action units^2).
@@ -122,6 +130,8 @@ def fit_policy(model: Any, obs_n: np.ndarray, actions: np.ndarray, epochs: int,
     x = torch.as_tensor(obs_n, dtype=torch.float32)
     y = torch.as_tensor(actions, dtype=torch.float32)
     gen = torch.Generator().manual_seed(seed)
+    steps = epochs * -(-x.shape[0] // batch_size)
+    schedule = torch.optim.lr_scheduler.CosineAnnealingLR(opt, steps) if cosine_lr else None
     loss_sum = 0.0
     policy.train()
     for _ in range(epochs):
@@ -134,6 +144,8 @@ def fit_policy(model: Any, obs_n: np.ndarray, actions: np.ndarray, epochs: int,
             opt.zero_grad()
             loss.backward()
             opt.step()
+            if schedule is not None:
+                schedule.step()
             loss_sum += loss.item()
             batches += 1
         loss_sum /= max(batches, 1)
@@ -153,7 +165,8 @@ def validation_rmse(model: Any, normalizer: ObsNormalizer, cfg: TrainingConfig,
         obs, _ = env.reset(seed=seed)
         e, reason = [], None
         while True:
-            obs, _, term, trunc, info = env.step(_policy_action(model, normalizer, obs))
+            action = joint_action(model, normalizer, obs[None], cfg.algo)[0]
+            obs, _, term, trunc, info = env.step(action)
             e.append(info["position_error_m"])
             if term or trunc:
                 reason = info.get("termination_reason")
@@ -177,14 +190,31 @@ def _set_obs_rms(venv: Any, obs: np.ndarray, hide: slice | None = None) -> ObsNo
 
 
 def train_with_bc(cfg: TrainingConfig, out_dir: str | Path, progress_bar: bool = False,
-                  tb: bool = True) -> dict[str, Any]:
+                  tb: bool = True, make_vec_env: Callable[[TrainingConfig], Any] | None = None
+                  ) -> dict[str, Any]:
     """BC / DAgger per ``cfg.bc``, then PPO per ``cfg.ppo`` / ``cfg.train`` (``run_training``).
 
     Writes ``bc_model.zip`` (+ companions) and ``bc_curve.json`` besides ``run_training``'s
     files; the summary gains ``bc`` (per-round losses, validation and held-out RMSE, wall s).
+
+    Args:
+        make_vec_env: builds the training vec env of ``cfg`` (the model's spaces and
+            normaliser, and PPO's env): ``agents.marl.make_vec_env`` for ``algo: marl``
+            (the caller picks the algorithm's module); None: the single-agent
+            ``agents.common.make_vec_env``.
+
+    Raises:
+        ValueError: no ``bc`` section, env not ``SlungLoad-v1``, or ``algo: marl`` without
+            ``make_vec_env``.
     """
-    from agents.common import make_env, make_vec_env
+    from agents.common import make_env
     from agents.training import wrap_normalize
+    kind = cfg.algo
+    if make_vec_env is None:
+        if kind == "marl":
+            raise ValueError("train_with_bc with algo 'marl' needs make_vec_env="
+                             "agents.marl.make_vec_env (the per-agent training env)")
+        from agents.common import make_vec_env
     if cfg.bc is None:
         raise ValueError("train_with_bc needs a `bc` section in the training config")
     if cfg.env.env_id != "SlungLoad-v1":
@@ -193,6 +223,8 @@ def train_with_bc(cfg: TrainingConfig, out_dir: str | Path, progress_bar: bool =
     out_dir.mkdir(parents=True, exist_ok=True)
     bc = cfg.bc
     t0 = time.time()
+    # the model's spaces and VecNormalize are the training env's (per agent for marl); the
+    # data come from single-agent envs with the expert's labels either way
     venv = wrap_normalize(cfg, make_vec_env(cfg), None)
     model = build_model(cfg, venv, None)
     ecfg = dataclasses.replace(cfg, env=dataclasses.replace(cfg.env, expert=True))
@@ -205,16 +237,19 @@ def train_with_bc(cfg: TrainingConfig, out_dir: str | Path, progress_bar: bool =
     for rnd in range(bc.rounds):
         prob = 1.0 if rnd == 0 else bc.beta ** rnd
         obs, act, ends = collect(envs, bc.steps_per_round, rng,
-                                 None if rnd == 0 else model, normalizer, prob, limits)
+                                 None if rnd == 0 else model, normalizer, prob, limits, kind)
+        if kind == "marl":
+            obs, act = agent_views(obs, act)
         all_obs.append(obs)
         all_act.append(act)
         data_obs = np.concatenate(all_obs)
         normalizer = _set_obs_rms(venv, data_obs, LAST_ACTION if bc.hide_last_action else None)
         loss = fit_policy(model, normalizer(data_obs), np.concatenate(all_act), bc.epochs,
-                          bc.batch_size, bc.learning_rate, cfg.train.seed + rnd)
+                          bc.batch_size, bc.learning_rate, cfg.train.seed + rnd,
+                          bc.cosine_lr)
         t_eval = time.time()
         val = validation_rmse(model, normalizer, cfg)
-        held = evaluate_policy_rmse(PolicyController(model, cfg, "ppo", normalizer),
+        held = evaluate_policy_rmse(PolicyController(model, cfg, kind, normalizer),
                                     cfg.train.eval_scenario, cfg.train.eval_seeds)
         eval_s += time.time() - t_eval
         point = {"round": rnd, "expert_prob": prob, "samples": int(data_obs.shape[0]),
@@ -237,7 +272,8 @@ def train_with_bc(cfg: TrainingConfig, out_dir: str | Path, progress_bar: bool =
     summary: dict[str, Any] = {"bc": curve, "bc_wall_s": round(bc_wall, 1)}
     if cfg.train.total_timesteps > 1:
         extra = [CriticWarmup(bc.critic_warmup_steps)] if bc.critic_warmup_steps else []
-        summary.update(run_training(cfg, out_dir, make_vec_env(cfg), "ppo", 1,
+        summary.update(run_training(cfg, out_dir, make_vec_env(cfg), kind,
+                                    2 if kind == "marl" else 1,
                                     out_dir / "bc_model.zip", progress_bar, tb,
                                     extra_callbacks=extra, wall_offset_s=bc_wall))
     (out_dir / "bc_summary.json").write_text(json.dumps(summary, indent=1))

@@ -45,6 +45,7 @@ from slung_env.envs.core import (
     SlungLoadCore,
     mirror_permutation,
 )
+from slung_env.envs.multi_agent import MIRROR_ACTION
 from slung_env.envs.observation import OBS, ObservationBuilder
 from slung_env.envs.tracking import (
     TRACKING_OBS,
@@ -59,12 +60,11 @@ from slung_env.model.params import SystemParams
 from slung_env.safety.feedforward import corrected_thrust_rate
 from slung_env.sim.state import SystemState
 
-__all__ = ["PolicyController", "ObsNormalizer", "load_policy", "make_policy_controller",
-           "make_controller_from_spec", "evaluate_any", "POLICY_KINDS", "is_policy_spec",
-           "resolve_policy_path", "shipped_policies"]
+__all__ = ["PolicyController", "ObsNormalizer", "agent_views", "joint_action", "load_policy",
+           "make_policy_controller", "make_controller_from_spec", "evaluate_any", "POLICY_KINDS",
+           "is_policy_spec", "resolve_policy_path", "shipped_policies"]
 
 POLICY_KINDS = ("ppo", "marl")
-_MIRROR_ACTION = np.array([-1.0, 1.0, 1.0])
 #: Accepted spec prefixes: a kind, optionally forcing the shield on (+) or off (-).
 POLICY_HEADS = tuple(k + s for k in POLICY_KINDS for s in ("", "+shield", "-shield"))
 #: Exported RLlib policies (``agents.rllib.export``): ``rllib:DIR`` (+shield / -shield too).
@@ -100,6 +100,45 @@ class ObsNormalizer:
     def load(cls, path: str | Path) -> ObsNormalizer:
         with np.load(path) as d:
             return cls(d["mean"], d["var"], float(d["clip_obs"]), float(d["epsilon"]))
+
+
+#: Each layout's mirror (``uav_1``'s view of a state is ``obs[perm] * sign``), by size.
+_MIRRORS = {layout.size: mirror_permutation(layout) for layout in (OBS, TRACKING_OBS)}
+
+
+def agent_views(obs: np.ndarray, labels: np.ndarray | None = None
+                ) -> tuple[np.ndarray, np.ndarray | None]:
+    """Both agents' views of single-env states, for the shared per-vehicle policy.
+
+    Args:
+        obs: (N, n) world-frame observations (n = 47 for SlungLoad-v0, 62 for v1).
+        labels: (N, 6) joint actions (world frame, UAV 0 then UAV 1) or None.
+
+    Returns:
+        ((2N, n) observations: ``uav_0``'s N, then ``uav_1``'s mirrored N, as the PettingZoo
+        env gives them; (2N, 3) actions: UAV 0's half, then UAV 1's half in its mirrored
+        frame, or None).
+    """
+    perm, sign = _MIRRORS[obs.shape[-1]]
+    views = np.concatenate([obs, obs[:, perm] * sign])
+    if labels is None:
+        return views, None
+    return views, np.concatenate([labels[:, :3], labels[:, 3:] * MIRROR_ACTION])
+
+
+def joint_action(model: Any, normalizer: ObsNormalizer | None, obs: np.ndarray,
+                 kind: str = "ppo") -> np.ndarray:
+    """Deterministic world-frame actions in [-1, 1] of ``model`` for (N, n) states: the
+    single-agent policy's own (N, 6) (or (N, 12) with the rate in the action), or
+    (``kind="marl"``) the (N, 6) of the shared policy acting for both agents,
+    ``[pi(o), M pi(mirror(o))]``."""
+    x = agent_views(obs)[0] if kind == "marl" else obs
+    a, _ = model.predict(x if normalizer is None else normalizer(x), deterministic=True)
+    a = np.clip(np.asarray(a, dtype=np.float64), -1.0, 1.0)
+    if kind == "marl":
+        n = obs.shape[0]
+        a = np.concatenate([a[:n], a[n:] * MIRROR_ACTION], axis=1)
+    return a
 
 
 def expected_spaces(kind: str, env_id: str = "SlungLoad-v0", rate_action: bool = False
@@ -187,7 +226,6 @@ class PolicyController:
             from slung_env.safety.projection import SafetyProjector
             self._projector = SafetyProjector(self.params)
         self._observe = ObservationBuilder(self.params)
-        self._perm, self._sign = mirror_permutation(TRACKING_OBS if self._tracking else OBS)
         self._a = np.zeros(ACTION_SIZE)
         self._a_prev = np.zeros(ACTION_SIZE)
         self._u_prev = self.params.hover_thrusts_w()
@@ -223,19 +261,10 @@ class PolicyController:
 
     def _act(self, obs: np.ndarray) -> np.ndarray:
         """World-frame (6,) action in [-1, 1] for the world-frame observation."""
-        if self.kind == "ppo":
-            x = obs if self.normalizer is None else self.normalizer(obs)
-            a, _ = self.model.predict(x, deterministic=True)
-            a = np.clip(np.asarray(a, dtype=float).ravel(), -1.0, 1.0)
-            if self._rate_action:
-                self._rate_a = a[ACTION_SIZE:]
-            return a[:ACTION_SIZE]
-        per_agent = np.stack([obs, obs[self._perm] * self._sign])
-        if self.normalizer is not None:
-            per_agent = self.normalizer(per_agent)
-        a, _ = self.model.predict(per_agent, deterministic=True)
-        a = np.clip(np.asarray(a, dtype=float).reshape(2, 3), -1.0, 1.0)
-        return np.concatenate([a[0], a[1] * _MIRROR_ACTION])
+        a = joint_action(self.model, self.normalizer, obs[None], self.kind)[0]
+        if self._rate_action:
+            self._rate_a = a[ACTION_SIZE:]
+        return a[:ACTION_SIZE]
 
     def compute(self, t: float, state: SystemState, reference: Any) -> ControlOutput:
         env = self.config.env

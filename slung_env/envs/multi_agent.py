@@ -32,11 +32,11 @@ from slung_env.envs.core import (
 from slung_env.envs.rendering import RENDER_MODES, MujocoRendering
 from slung_env.model.params import SystemParams
 
-__all__ = ["SlungLoadParallelEnv", "parallel_env", "env", "AGENTS"]
+__all__ = ["SlungLoadParallelEnv", "parallel_env", "env", "AGENTS", "MIRROR_ACTION"]
 
 AGENTS = ("uav_0", "uav_1")
 # Reflection through the y-z plane, applied to UAV 1's actions (its frame -> world).
-_MIRROR_ACTION = np.array([-1.0, 1.0, 1.0])
+MIRROR_ACTION = np.array([-1.0, 1.0, 1.0])
 
 
 class SlungLoadParallelEnv(ParallelEnv):
@@ -150,7 +150,7 @@ class SlungLoadParallelEnv(ParallelEnv):
             bad = np.flatnonzero(~np.isfinite(a))
             if bad.size:
                 raise ValueError(f"actions[{agent!r}][{bad[0]}] must be finite; got {a[bad[0]]}")
-            act[3 * i:3 * i + 3] = a if i == 0 else a * _MIRROR_ACTION
+            act[3 * i:3 * i + 3] = a if i == 0 else a * MIRROR_ACTION
         r = self._core_step(act)
         if self.render_mode == "human":
             self._rendering.render()

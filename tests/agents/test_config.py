@@ -56,6 +56,8 @@ def test_unknown_keys_are_named(data, key):
     ({"env": "hover"}, "env"),
     ({"env": {"env_id": "SlungLoad-v1", "command_filter_s": 0.0}}, "env.command_filter_s"),
     ({"env": {"command_filter_s": 0.1}}, "env.command_filter_s needs env.env_id SlungLoad-v1"),
+    ({"env": {"env_id": "SlungLoad-v1"}, "bc": {"cosine_lr": "yes"}}, "bc.cosine_lr"),
+    ({"env": {"env_id": "SlungLoad-v1"}, "bc": {"hide_last_action": 1}}, "bc.hide_last_action"),
 ])
 def test_ill_typed_values_are_named(data, key):
     with pytest.raises(ValueError, match=key):

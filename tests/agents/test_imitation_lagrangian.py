@@ -110,3 +110,35 @@ def test_collect_counts_the_hard_limits_of_every_shielded_step():
     assert obs.shape == (60, 62) and act.shape == (60, 6)
     assert limits["steps"] == 60 and limits["any"] == 0
     assert ends == {"time_limit": 2}   # 20-step episodes, 30 steps per env
+
+
+def test_cosine_lr_anneals_the_fit_to_a_stop():
+    """The step size of every Adam step: constant without ``cosine_lr``; with it, falling
+    from ``learning_rate`` to ~0 over the fit's 4 epochs x 8 minibatches."""
+    import torch
+    from stable_baselines3 import PPO
+
+    from agents.imitation import fit_policy
+    rng = np.random.default_rng(1)
+    x = rng.uniform(-1, 1, (512, 2)).astype(np.float32)
+    y = np.sin(3 * x[:, :1]).astype(np.float32)
+    lrs = {}
+    for cosine in (False, True):
+        torch.manual_seed(0)
+        model = PPO("MlpPolicy", DummyVecEnv([_CostEnv]), seed=0, device="cpu")
+        lrs[cosine] = []
+        original = torch.optim.Adam.step
+
+        def spy(self, *a, seen=lrs[cosine], step=original, **k):
+            seen.append(self.param_groups[0]["lr"])
+            return step(self, *a, **k)
+        torch.optim.Adam.step = spy
+        try:
+            fit_policy(model, x, y, epochs=4, batch_size=64, learning_rate=1e-3,
+                       cosine_lr=cosine)
+        finally:
+            torch.optim.Adam.step = original
+    assert len(lrs[True]) == len(lrs[False]) == 4 * 8
+    assert all(v == 1e-3 for v in lrs[False])
+    assert lrs[True][0] == pytest.approx(1e-3)
+    assert lrs[True][-1] < 0.01 * 1e-3 and np.all(np.diff(lrs[True]) <= 0)

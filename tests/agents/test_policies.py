@@ -46,7 +46,7 @@ def test_observation_and_command_match_the_env(mode):
     for _ in range(40):
         t = core.time_s
         out = ctrl.compute(t, core.measured, core.reference)
-        np.testing.assert_allclose(model.seen[-1], obs, atol=1e-6)
+        np.testing.assert_allclose(model.seen[-1][0], obs, atol=1e-6)
         obs, _, term, trunc, info = env.step(ctrl._a)
         np.testing.assert_allclose(out.thrust_w, info["thrust_w"], atol=1e-9)
         assert not term

@@ -23,7 +23,7 @@ class ScriptedModel:
     def predict(self, obs, deterministic=True):
         self.seen.append(np.array(obs))
         self.last = self.rng.uniform(-0.2, 0.2, self.action_space.shape[0]).astype(np.float32)
-        return self.last, None
+        return self.last.reshape(*np.shape(obs)[:-1], -1), None
 
 
 @pytest.mark.parametrize("mode,rate,observation", [("feedforward", "finite_difference", "absolute"),
@@ -55,7 +55,7 @@ def test_v1_observation_command_and_rate_match_the_env(mode, rate, observation):
     core.sim.step = spy
     for _ in range(30):
         out = ctrl.compute(core.time_s, core.measured, core.reference)
-        np.testing.assert_allclose(model.seen[-1], obs, atol=1e-6)
+        np.testing.assert_allclose(model.seen[-1][0], obs, atol=1e-6)
         action = {"action": np.concatenate([ctrl._a, ctrl._rate_a]),
                   "filtered": model.last}.get(rate, ctrl._a)  # the env filters it itself
         obs, _, term, _, info = env.step(action)
