@@ -34,8 +34,9 @@ env:
     - 0.0
     - 0.5
   expert: false
-  command_rate: reference
+  command_rate: filtered
   rate_scale_n_s: 40.0
+  command_filter_s: 0.06
   observation: formation_rates
 ppo:
   learning_rate: 0.0001
@@ -51,24 +52,18 @@ ppo:
   max_grad_norm: 0.5
   target_kl: 0.01
   net_arch:
-  - 64
-  - 64
+  - 256
+  - 256
   activation: tanh
-  log_std_init: -0.5
+  log_std_init: -2.5
   use_sde: false
   sde_sample_freq: -1
   zero_init_action: false
-  init_from: runs/marl_track_stage2/model.zip
-  init_drop_inputs:
-  - uav_x_axis_0
-  - uav_x_axis_1
-  - uav_body_rate_0[2]
-  - uav_body_rate_1[2]
-  - tension_0
-  - tension_1
-  critic_warmup_steps: 50000
+  init_from: null
+  init_drop_inputs: []
+  critic_warmup_steps: 0
 train:
-  total_timesteps: 1600000
+  total_timesteps: 1
   n_envs: 2
   vec_env: dummy
   seed: 1
@@ -79,53 +74,56 @@ train:
   eval_scenario: hover
   eval_seeds:
   - 0
-  checkpoint_freq: 200000
+  checkpoint_freq: 0
   device: cpu
-bc: null
+bc:
+  rounds: 4
+  steps_per_round: 40000
+  collect_envs: 4
+  beta: 0.7
+  epochs: 15
+  batch_size: 512
+  learning_rate: 0.001
+  critic_warmup_steps: 0
+  hide_last_action: true
+  cosine_lr: false
 lagrangian: null
-notes: "STATUS: marl_track meets the staircase bar and misses the figure-eight bar\
-  \ (much closer\nthan stage 2). Held-out, evaluated once after the choice below (results/comparison,\
-  \ mean\nof seeds 0-2; python scripts/evaluate.py --compare\nmarl_track=marl:agents/pretrained/marl_track.zip\
-  \ --seeds 0 1 2 --out results/comparison\n--workers 2 --update, 129 s), RMSE x /\
-  \ y / z, stage 2 (the marl_track this replaces) in\nbrackets:\n  staircase  0.013\
-  \ / 0.067 / 0.043 m, 0 slack   (0.049 / 0.060 / 0.031)  bar <= 0.08: met\n  figure8\
-  \    1.67 / 2.71 / 0.48 m, 51 slack     (14.6 / 34.1 / 0.90, 114 slack) bar <= 0.15:\
-  \ missed\n  hover      0.041 / 0.056 / 0.068 m            (0.044 / 0.055 / 0.043)\n\
-  \  gust       0.199 / 0.333 / 0.197 m            (0.208 / 0.319 / 0.216)\n  heavy\
-  \      0.019 / 0.157 / 0.682 m, 0 slack   (0.231 / 0.548 / 1.561, 312 slack)\n \
-  \ gust-heavy 0.347 / 0.550 / 1.063 m, 41 slack  (10.1 / 4.32 / 1.38, 265 slack)\n\
-  \  noise      0.015 / 0.083 / 0.038 m            (0.061 / 0.063 / 0.025)\n  rotor-loss\
-  \ 5.59 / 2.25 / 1.66 m, 225 slack    (20.9 / 19.1 / 1.73, 186 slack)\n  cable-mismatch\
-  \ (a figure eight) 0.176 / 0.339 / 0.420 m, 0 slack (5.12 / 8.35 / 1.50, 78 slack)\n\
-  What changed: the fixes of ppo_track's stage 3 (configs/training/ppo_track_stage3.yaml's\
-  \ notes),\napplied to stage 2's policy: the yaw inputs and the tensions dropped\n\
-  (ppo.init_drop_inputs; the dropped set maps onto itself under the second agent's\
-  \ mirrored\nview, tests/agents/test_tracking_policies.py) and observation formation_rates.\
-  \ Zero-shot\non this config's training distribution that alone took the error from\
-  \ 0.679 m (stage 2\nas shipped, formation observation) to 0.369 m, 0 crashed.\n\
-  Curve (python scripts/tracking_curve.py --config configs/training/marl_track.yaml\
-  \ --run\nruns/marl_track --episodes 6; agents/pretrained/marl_track_summary.json),\
-  \ RMS true\npayload error over all steps, env seeds 1000-1005, 0 crashed at every\
-  \ point; wall =\ntraining time since the start, another training and these evaluations\
-  \ sharing the cores:\n  agent-steps  0      200k   400k   600k   800k   1.0M   1.2M\
-  \   1.4M   1.6M\n  wall s       0       148    309    462    613    778    948 \
-  \  1096   1250\n  RMSE m     0.369  0.296  0.280  0.321  0.322  0.325  0.308  0.302\
-  \  0.298  <- shipped\nThe run: 1.6M agent-steps (802,816 env steps of two agents),\
-  \ 1,255 s. Chain: hover\n1,299 s + stage 1 1,531 s + stage 2 375 s + stage 3 1,255\
-  \ s = 4,460 s = 74 min\n(<= 90 min). 0 hard-limit violations of the applied command,\
-  \ 0 shield fallbacks, 250\ncorrections; 200 episodes, 1 ended early (ground contact).\n\
-  Choice: beside this run, a candidate stage 3 with the Lissajous periods narrowed\
-  \ to\n3-8 s (more fast draws) and env.shield_penalty_per_n 0.2 (the policy pays\
-  \ for the\nshield's corrections) trained 1.6M agent-steps (1,405 s). Every candidate\
-  \ checkpoint\nwas flown on both distributions (6 episodes each, env seeds 1000-1005)\
-  \ and the lowest\nmean of the two was shipped, fixed before looking:\n  this run\
-  \       200k 0.296 / 0.364, 400k 0.280 / 0.339, 1.6M 0.298 / 0.290 (mean 0.294)\n\
-  \  the candidate  400k 0.305 / 0.382, 800k 0.371 / 0.368, 1.2M 0.300 / 0.455,\n\
-  \                 1.6M 0.293 / 0.334 (mean 0.314)\n(this distribution / the candidate's).\
-  \ Never chosen on configs/scenarios.\nWhat the curves suggest: most of the gain\
-  \ is the dropped inputs (step 0) and the first\n200-400k agent-steps; after that\
-  \ the error is flat within the 6-episode noise. The\nfigure eight still ends in\
-  \ slack events, as ppo_track's does: flown through\nslung_env.evaluation.evaluate\
-  \ (seed 0), the first shield correction above 5 N comes at\n12.2 s with the payload\
-  \ still within 0.15 m of the reference (corrections up to 43 N\nfollow), and the\
-  \ first slack cable at 14.7 s.\n"
+notes: "STATUS: meets both marl_track bars of issue 11 (staircase, figure8); worse\
+  \ than the PPO\nchain it replaces under gusts and on rotor-loss. Held-out, evaluated\
+  \ once after the choice\nbelow (results/comparison, mean of seeds 0-2; python scripts/evaluate.py\
+  \ --compare\nmarl_track=marl:agents/pretrained/marl_track.zip --seeds 0 1 2 --out\
+  \ results/comparison\n--workers 2 --update, 292 s), RMSE x / y / z, the PPO-chain\
+  \ stage 3 it replaces\n(configs/training/marl_track_stage3.yaml) in brackets:\n\
+  \  staircase  0.022 / 0.023 / 0.051 m, 0 slack  (0.013 / 0.067 / 0.043)  bar <=\
+  \ 0.08: met\n  figure8    0.030 / 0.050 / 0.097 m, 0 slack  (1.67 / 2.71 / 0.48,\
+  \ 51 slack)\n             bar <= 0.15: met\n  hover      0.045 / 0.049 / 0.060 m,\
+  \ 0 slack  (0.041 / 0.056 / 0.068)\n  noise 0.024 / 0.016 / 0.034 (0.015 / 0.083\
+  \ / 0.038), heavy 0.075 / 0.148 / 0.379\n  (0.019 / 0.157 / 0.682), cable-mismatch\
+  \ 0.322 / 0.053 / 0.298, 0 slack (0.176 / 0.339 /\n  0.420);\n  gust 0.864 / 0.127\
+  \ / 0.228 m (0.199 / 0.333 / 0.197): x drifts 0.43-1.63 m by seed;\n  gust-heavy\
+  \ 4.05 / 0.24 / 1.36 m, 79 slack (0.347 / 0.550 / 1.063, 41 slack);\n  rotor-loss\
+  \ 28.8 / 5.7 / 1.2 m, 177 slack (5.59 / 2.25 / 1.66, 225 slack).\n  The gust scenarios'\
+  \ mean wind (1.58 m/s) and gusts (1.5 m/s) lie outside this config's\n  draws (<=\
+  \ 1 m/s, <= 0.5 m/s), as rotor-loss's 85 % rotor does (95-100 %); the drift is\n\
+  \  along x, the cables' plane, which the mirror flips between the two agents.\n\
+  DAgger curve (bc_curve in agents/pretrained/marl_track_summary.json; samples = both\n\
+  agents' views; validation = mean of 4 episodes' RMS, this distribution, env seeds\n\
+  1000-1003; wall = collection and fitting, beside other jobs):\n  round    0    \
+  \  1      2      3\n  samples 80k   160k   240k   320k\n  valid. 0.160  0.254  0.247\
+  \  0.113 m  <- shipped\n  wall s   60    143    267    383\nRounds 4-7 of the same\
+  \ run (rounds: 8) gave 0.202 / 0.130 / 0.116 / 0.122 m.\nSafety: 160,000 shielded\
+  \ env steps collected, 0 hard-limit violations of the applied\ncommand, 0 shield\
+  \ fallbacks, 0 corrections.\nChoice rule (fixed before looking; the same as ppo_track's,\
+  \ configs/training/ppo_track.yaml):\nevery run's three rounds of lowest validation\
+  \ and the shipped PPO-chain marl_track, flown\n12 episodes on each of D1 (session\
+  \ 9's ppo_track distribution, env seeds 1000-1011) and D2\n(Lissajous only, periods\
+  \ 3-6 s, env seeds 2000-2011); shipped: the lowest mean, 0 crashed.\nD1 / D2 (m):\n\
+  \  PPO-chain marl_track (stage 3, reference rate)                     0.254 / 0.410\n\
+  \  this config (rounds: 8): round 3 / 7 / 6       0.106 / 0.114, 0.110 / 0.122,\
+  \ 0.113 / 0.125\n  ppo_track's session-10 distribution, 10 rounds, bc.cosine_lr:\
+  \ round 4 / 9 / 6\n                                                 0.115 / 0.132,\
+  \ 0.134 / 0.149, 0.154 / 0.141\n  the same without bc.cosine_lr: round 3 / 4 / 8\
+  \  0.115 / 0.131, 0.124 / 0.135, 0.158 / 0.171\nThis config with rounds: 4 is the\
+  \ first 4 rounds of that 8-round run: a rerun of this\nconfig (368 s) gave bit-identical\
+  \ weights and normaliser to the shipped round 3.\nTraining wall time 383 s (bar\
+  \ <= 90 min); the PPO chain took 74 min.\n"

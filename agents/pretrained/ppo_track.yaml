@@ -14,9 +14,13 @@ env:
   shield_penalty_per_n: 0.0
   tracking:
     weights:
-      waypoints: 0.3
-      lissajous: 0.6
+      waypoints: 0.25
+      lissajous: 0.65
       hover: 0.1
+    lissajous:
+      period_s:
+      - 3.0
+      - 8.0
   domain_randomization:
     payload_mass_kg:
     - 0.3
@@ -77,7 +81,7 @@ train:
   checkpoint_freq: 0
   device: cpu
 bc:
-  rounds: 8
+  rounds: 10
   steps_per_round: 40000
   collect_envs: 4
   beta: 0.7
@@ -86,76 +90,54 @@ bc:
   learning_rate: 0.001
   critic_warmup_steps: 0
   hide_last_action: true
+  cosine_lr: false
 lagrangian: null
-notes: "STATUS: the best ppo_track found on its training distribution, and better\
-  \ than the stage 3\nit replaces on 5 of the 9 scripted scenarios (gust, figure8,\
-  \ heavy, gust-heavy,\ncable-mismatch; worse on staircase, hover, noise and rotor-loss).\
-  \ The bars of issue 11 are\nNOT all met (figure8). Held-out, evaluated once\nafter\
-  \ the choice below (results/comparison, mean of seeds 0-2; python scripts/evaluate.py\n\
-  --compare ppo_track=ppo:agents/pretrained/ppo_track.zip --seeds 0 1 2 --out\nresults/comparison\
-  \ --workers 2 --update, 276 s), RMSE x / y / z, the pure-RL stage 3 it\nreplaces\
-  \ (configs/training/ppo_track_stage3.yaml) in brackets:\n  staircase  0.044 / 0.025\
-  \ / 0.034 m, 0 slack  (0.024 / 0.019 / 0.034)  bar <= 0.05: met\n  hover      0.073\
-  \ / 0.047 / 0.050 m, 0 slack  (0.051 / 0.051 / 0.056)  no termination: met\n  gust\
-  \       0.123 / 0.085 / 0.097 m, 0 slack  (0.246 / 0.176 / 0.113)  bar <= 0.15:\
-  \ met\n  figure8    0.197 / 0.215 / 0.271 m, 0 slack  (3.04 / 2.98 / 0.86, 111 slack)\n\
-  \             bar <= 0.10: missed by 2-2.7x; no termination or slack: met\n  heavy\
-  \ 0.047 / 0.062 / 0.217 (0.302 / 0.186 / 0.484), gust-heavy 0.191 / 0.124 / 0.371\n\
-  \  (0.757 / 0.383 / 0.621), noise 0.039 / 0.022 / 0.031 (0.020 / 0.016 / 0.036),\n\
-  \  cable-mismatch 0.267 / 0.216 / 0.318 with 21 slack events (1.57 / 3.67 / 1.12,\
-  \ 45\n  slack); rotor-loss 58.8 / 20.3 / 3.4 m, 183 slack (11.4 / 9.7 / 1.5): it\
-  \ leaves the\n  bound. Its training draws keep both rotors at 95-100 %; rotor-loss\
-  \ flies 85 %.\nWhy this interface (measured with python scripts/expert_ceiling.py\
-  \ --config THIS or the\nstage-3 config, AT-DEA's own command sent as the action,\
-  \ feed-forward mode, 2 N per unit,\nshielded, seed 0): with command_rate reference\
-  \ (stage 3's) AT-DEA flies figure8 at\n0.141 / 0.109 / 0.089 m (25 % of the steps\
-  \ clipped: an oscillation grows after 13 s);\nwith finite_difference 0.018 / 0.017\
-  \ / 0.020; with its own rate (action) 0.006 / 0.011 /\n0.007; through this filter\
-  \ (60 ms) 0.008 / 0.011 / 0.008 m. gust: 0.062 / 0.068 / 0.067\n(reference), 0.063\
-  \ / 0.067 / 0.069 (filter). Training distribution (4 episodes): 0.02-0.09\nm per\
-  \ axis with either.\nDAgger curve on this config's training distribution (wall =\
-  \ collection and fitting, with\nanother training sharing the 2 cores; validation\
-  \ = mean of 4 episodes' RMS, env seeds\n1000-1003; \"12 ep\" = pooled RMS of 12\
-  \ episodes, env seeds 1000-1011, tracking_curve.fly):\n  round  expert p  samples\
-  \  bc_mse   validation  12 ep (crashed)  wall\n    0     1.0       40k     0.00029\
-  \   0.168 m    0.278 m (1)       69 s\n    1     0.7       80k     0.00022   0.144\
-  \      0.137 (0)        131 s\n    2     0.49     120k     0.00025   0.128     \
-  \ 0.132 (0)        173 s\n    3     0.34     160k     0.00025   0.132      0.132\
-  \ (0)        259 s\n    4     0.24     200k     0.00037   0.267      0.255 (0) \
-  \       330 s\n    5     0.17     240k     0.00047   0.148      0.136 (0)      \
-  \  389 s\n    6     0.12     280k     0.00054   0.142      0.123 (0)        460\
-  \ s\n    7     0.08     320k     0.00062   0.136      0.121 (0)        524 s  <-\
-  \ shipped\nSafety: 320,000 shielded env steps collected, 0 hard-limit violations\
-  \ of the applied\ncommand, 0 shield fallbacks, 0 corrections (agents/pretrained/ppo_track_summary.json).\n\
-  Choice rule (fixed before looking): the lowest 12-episode RMSE with 0 crashed, over\
-  \ every\ncandidate below, on that distribution (stage 3's, in its own interface\
-  \ for stage 3):\n  stage 3 as shipped in session 8 (reference rate)            \
-  \        0.143 m\n  stage 3 through this filter, zero-shot / continued with PPO\
-  \ 600k    0.160 / 0.147 m\n  a first DAgger run ([128, 128], 6 rounds of 30k, beta\
-  \ 0.5): rounds\n    0-5 0.412 (2 crashed) / 0.236 / 0.126 / 0.184 / 0.137 / 0.132\
-  \ m\n  that run's round 5 + 600k steps of PPO (critic warm-up 60k, lr 3e-5):\n \
-  \   0.237 / 0.310 / 0.292 m at 200k / 400k / 600k (the return fell too)\n  this\
-  \ run's rounds (table above); best: round 7, 0.121 m.\nPure RL on the same interface\
-  \ and budget (the first DAgger run's config with --no-bc, PPO\nfrom a random network):\
-  \ 0.936 / 0.973 / 0.956 m at 200k / 400k / 606k steps (201 / 429 /\n651 s), 12 of\
-  \ 12 episodes crashed at every checkpoint.\nTried and dropped (this session; diagnostics\
-  \ on training distributions):\n- This config on the shipped randomisation ranges\
-  \ (mass 0.25-0.5 kg, one rotor at 75-100 %,\n  wind <= 2 m/s, gusts <= 1.5 m/s,\
-  \ cables +-6 %; noise <= 1x): AT-DEA itself crashed in 8\n  of its 15 round-0 episodes\
-  \ (ground contact 6, tilt 2); validation 0.778 / 0.605 /\n  0.617 m after rounds\
-  \ 0-2: stopped.\n- DAgger from stage 3 itself (its weights and statistics kept,\
-  \ reference rate): validation\n  1.72 / 1.08 m after rounds 0 / 1 (3 and 4 of 4\
-  \ crashed), bc_mse rising 0.025 -> 0.094.\n  The labels come from an AT-DEA that\
-  \ runs in the shadow of the learner: its extension\n  state (mu, dmu) integrates\
-  \ its own commands, not the ones flown.\n- Re-syncing that state to the flown command\
-  \ each cycle (mu = q.u + m L |w|^2) breaks\n  AT-DEA itself: 4 of 4 fast Lissajous\
-  \ episodes crashed, 1 of 4 with the dmu dt advance\n  added (the others 0.13-0.67\
-  \ m in x), and figure8 left the bound at 7.5 s / 9.2 s.\n- Stage 3 with a 3 s leaky\
-  \ integral of the payload error fed through its own position\n  gain, zero-shot\
-  \ on windy waypoints (wind 1-2 m/s, gusts 1-1.5, 8 episodes): 0.358 m\n  without,\
-  \ 0.340 / 0.468 / 1.161 m (7 crashed) at gains 0.5 / 1 / 2 per s.\n- An EMA (0.5)\
-  \ on stage 3's actions on fast Lissajous (periods 3-5 s): 0.322 against\n  0.320\
-  \ m; the shield never corrected by more than 5 N there, shielded = unshielded.\n\
-  - command_rate finite_difference for stage 3: 0.368 m zero-shot on its distribution,\
-  \ and\n  400k steps of PPO in it crashed most training episodes (length ~850 of\
-  \ 4000 steps).\n"
+notes: "STATUS: the best ppo_track found on its training distributions. The bars of\
+  \ issue 11 are\nNOT all met (figure8). Held-out, evaluated once after the choice\
+  \ below (results/comparison,\nmean of seeds 0-2; python scripts/evaluate.py --compare\n\
+  ppo_track=ppo:agents/pretrained/ppo_track.zip --seeds 0 1 2 --out results/comparison\n\
+  --workers 2 --update, 229 s), RMSE x / y / z, session 9's ppo_track in brackets;\
+  \ no slack\nevent and no termination on any of the 9 scenarios:\n  staircase  0.021\
+  \ / 0.022 / 0.034 m  (0.044 / 0.025 / 0.034)  bar <= 0.05: met\n  hover      0.042\
+  \ / 0.050 / 0.055 m  (0.073 / 0.047 / 0.050)  no termination: met\n  gust      \
+  \ 0.100 / 0.084 / 0.071 m  (0.123 / 0.085 / 0.097)  bar <= 0.15: met\n  figure8\
+  \    0.192 / 0.159 / 0.251 m  (0.197 / 0.215 / 0.271)  bar <= 0.10: missed by\n\
+  \             1.6-2.5x; no termination or slack: met\n  noise 0.023 / 0.018 / 0.032\
+  \ (0.039 / 0.022 / 0.031), heavy 0.120 / 0.056 / 0.303\n  (0.047 / 0.062 / 0.217),\
+  \ gust-heavy 0.179 / 0.115 / 0.382 (0.191 / 0.124 / 0.371),\n  cable-mismatch 0.571\
+  \ / 0.336 / 0.531 with 0 slack (0.267 / 0.216 / 0.318, 21 slack),\n  rotor-loss\
+  \ 0.206 / 0.100 / 0.596 with 0 slack (58.8 / 20.3 / 3.4, 183 slack: session 9's\n\
+  \  left the bound).\nThe interface (python scripts/expert_ceiling.py --config THIS,\
+  \ AT-DEA's own command sent as\nthe action): figure8 0.008 / 0.011 / 0.008 m through\
+  \ this filter; through stage 3's\nreference rate 0.141 / 0.109 / 0.089 m (docs/agents.md).\n\
+  DAgger curve (bc_curve in agents/pretrained/ppo_track_summary.json; wall = collection\
+  \ and\nfitting, another training and evaluations sharing the 2 cores; validation\
+  \ = mean of 4\nepisodes' RMS on THIS config's distribution, env seeds 1000-1003):\n\
+  \  round    0     1     2     3     4     5     6     7     8     9\n  samples 40k\
+  \   80k  120k  160k  200k  240k  280k  320k  360k  400k\n  valid. 0.176 0.130 0.145\
+  \ 0.136 0.120 0.139 0.144 0.129 0.136 0.122 m  <- 9 shipped\n  wall s   58   103\
+  \   171   258   371   453   596   699   814   935\nSafety: 400,000 shielded env\
+  \ steps collected, 0 hard-limit violations of the applied\ncommand, 0 shield fallbacks,\
+  \ 9 corrections.\nChoice rule (fixed before looking): every run's three rounds of\
+  \ lowest validation, and\nsession 9's shipped model, flown on two training-side\
+  \ distributions, 12 episodes each\n(pooled RMS, scripts/tracking_curve.py's fly):\
+  \ D1 = session 9's distribution (Lissajous\nperiods 3-12 s, weights 0.3 / 0.6 /\
+  \ 0.1; env seeds 1000-1011), D2 = the same env with\nLissajous draws only, periods\
+  \ 3-6 s (env seeds 2000-2011); shipped: the lowest mean of\nthe two with 0 crashed.\
+  \ D1 / D2 (m):\n  session 9's ppo_track (8 rounds, D1's distribution)          \
+  \    0.121 / 0.149\n  this config: round 9 / 7 / 4                   0.113 / 0.118,\
+  \ 0.120 / 0.134, 0.116 / 0.140\n  + cosine_lr: round 7 / 3 / 1   0.123 / 0.136,\
+  \ 0.123 / 0.168, 0.213 / 0.417 (1 and 3 crashed)\n  + net [512, 512], 25 epochs\
+  \ (stopped after round 5, too slow beside the other runs):\n    round 2 / 3 / 4\
+  \              0.112 / 0.143, 0.115 / 0.161, 0.120 / 0.255 (1 crashed)\nWhat the\
+  \ curves suggest: the rounds stay noisy (0.12-0.15 m after round 1) and the fit\n\
+  error grows with the data (bc_mse 0.00028 -> 0.00083): the clone, a memoryless network,\n\
+  reproduces a controller with internal state (AT-DEA's extension and adaptation states)\n\
+  ever less exactly as the visited states spread. On figure8 its error is not a lag\
+  \ (a time\nshift of the reference does not lower it) but slow offsets of 0.1-0.45\
+  \ m in z that it does\nnot correct (seen on the held-out figure8 with session 9's\
+  \ model, seed 0, before this\nrun: the diagnosis behind this run's shift toward\
+  \ fast Lissajous draws; nothing was\nchosen on a held-out number).\nSession 9's\
+  \ results on this config's first version, the pure-RL and BC+PPO runs and what\n\
+  was tried and dropped are in agents/pretrained/ppo_track_summary.json (\"previous\"\
+  ) and in\ndocs/agents.md.\n"

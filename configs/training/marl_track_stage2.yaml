@@ -3,7 +3,7 @@
 # reference mix with 20 s episodes and milder wind (configs/training/marl_track_stage1.yaml first):
 # python scripts/train_marl.py --config configs/training/marl_track_stage2.yaml --out runs/marl_track_stage2
 # Trained on this 2-core machine (2026-12-15, session 6), shipped as marl_track until stage 3
-# (configs/training/marl_track.yaml) replaced it; its 400k result (total_timesteps) is
+# (configs/training/marl_track_stage3.yaml) replaced it; its 400k result (total_timesteps) is
 # stage 3's start. The notes below are that session's.
 algo: marl
 env:

@@ -109,7 +109,7 @@ notes: |
   What the curves suggest: the fast figure eight (4 s period, 6.9 m/s^2 in y, at the
   training draws' 7 m/s^2 cap) stays out of reach; its error is larger after this stage
   than after stage 2 while the training error halved. The per-vehicle policy (marl_track)
-  was retrained with these fixes in session 8 (configs/training/marl_track.yaml).
+  was retrained with these fixes in session 8 (configs/training/marl_track_stage3.yaml).
   Tried after it (session 8, 2026-12-15; every choice on training distributions):
   - The figure eight on seed 0 (slung_env.evaluation.evaluate, a diagnostic, no choice
     made on it): tracked within 0.1 m for 6 s after the ramp, then the first shield

@@ -1,28 +1,26 @@
-"""The shipped tracking policies (ppo_track: DAgger of AT-DEA; marl_track: from a hover warm
-start): what they were trained as, and that their command is the feed-forward plus at most one
-action scale."""
+"""The shipped tracking policies (ppo_track and marl_track: DAgger of AT-DEA through the
+filtered command): what they were trained as, and that their command is the feed-forward plus
+at most one action scale."""
 
 import json
 
 import numpy as np
 import pytest
 
+from agents.config import load_config
 from agents.policies import make_policy_controller
 from agents.warm_start import input_indices
 from slung_env.envs.core import SlungLoadCore
 from slung_env.envs.observation import mirror_permutation
 from slung_env.envs.tracking import TRACKING_OBS, TRACKING_OBS_LAYOUT, feedforward_thrust_w
 from slung_env.model.params import SystemParams
-from slung_env.resources import pretrained_file
+from slung_env.resources import config_file, pretrained_file
 from slung_env.scenarios.scenario import load_scenario
 
 NAMES = {"ppo_track": "ppo", "marl_track": "marl"}
-#: The observation each was trained on (marl_track's stage 3 also drops the hover policy's
-#: yaw and tension inputs, ``ppo.init_drop_inputs``).
-OBSERVATION = {"ppo_track": "formation_rates", "marl_track": "formation_rates"}
-#: The command's rate feed-forward: ppo_track clones AT-DEA through the filtered interface,
-#: where AT-DEA's own command keeps its accuracy (scripts/expert_ceiling.py).
-COMMAND_RATE = {"ppo_track": "filtered", "marl_track": "reference"}
+#: Both clone AT-DEA through the filtered interface, where AT-DEA's own command keeps its
+#: accuracy (scripts/expert_ceiling.py), on the formation observation with relative rates.
+OBSERVATION, COMMAND_RATE = "formation_rates", "filtered"
 
 
 @pytest.mark.parametrize("name", sorted(NAMES))
@@ -31,32 +29,16 @@ def test_trained_as_shielded_feedforward_on_the_formation_observation(name):
     cfg = ctrl.config
     env = cfg.env
     assert (env.env_id, env.action_mode, env.observation, env.command_rate) == (
-        "SlungLoad-v1", "feedforward", OBSERVATION[name], COMMAND_RATE[name])
+        "SlungLoad-v1", "feedforward", OBSERVATION, COMMAND_RATE)
     assert env.shield
     summary = json.loads(pretrained_file(f"{name}_summary.json").read_text())
-    if name == "marl_track":  # a chain of warm-started PPO stages
-        assert cfg.ppo.init_from is not None
-        assert [s["stage"] for s in summary["chain"]] == ["hover", "stage1", "stage2", "stage3"]
-        assert all(v == 0 for v in summary["hard_limit_steps"].values())
-    else:  # DAgger from a random network; every collected step shielded and counted
-        assert cfg.bc is not None and cfg.ppo.init_from is None
-        rounds = summary["bc"]
-        assert len(rounds) == cfg.bc.rounds
-        counts = rounds[-1]["hard_limit_counts"]
-        assert counts["steps"] == cfg.bc.rounds * cfg.bc.steps_per_round
-        assert counts["any"] == 0 and counts["shield_fallbacks"] == 0
-
-
-def test_per_vehicle_drops_are_the_same_physical_inputs_for_both_agents():
-    """marl_track's shared policy reads each agent's mirrored view (``obs[perm] * sign``);
-    its dropped inputs must map onto themselves under that view, or agent 0 and agent 1
-    would ignore different physical quantities (dropping only ``uav_x_axis_0`` would)."""
-    ctrl = make_policy_controller("marl:marl_track")
-    dropped = input_indices(ctrl.config.ppo.init_drop_inputs, TRACKING_OBS.size)
-    perm, _ = mirror_permutation(TRACKING_OBS_LAYOUT)
-    assert dropped.size and set(perm[dropped]) == set(dropped)
-    one_sided = input_indices(["uav_x_axis_0"], TRACKING_OBS.size)
-    assert set(perm[one_sided]) != set(one_sided)
+    # DAgger from a random network; every collected env step shielded and counted
+    assert cfg.bc is not None and cfg.ppo.init_from is None
+    rounds = summary["bc"]
+    assert len(rounds) == cfg.bc.rounds
+    counts = rounds[-1]["hard_limit_counts"]
+    assert counts["steps"] == cfg.bc.rounds * cfg.bc.steps_per_round
+    assert counts["any"] == 0 and counts["shield_fallbacks"] == 0
 
 
 @pytest.mark.parametrize("name", sorted(NAMES))
@@ -77,3 +59,16 @@ def test_unshielded_command_is_the_feedforward_plus_at_most_one_scale(name):
         assert np.all(np.abs(u - u_ff) <= scale + 1e-9)
         moved = max(moved, float(np.abs(u - u_ff).max()))
     assert moved > 1e-3
+
+
+def test_marl_stage3_drops_the_same_physical_inputs_for_both_agents():
+    """The pure-RL marl_track stage 3 (configs/training/marl_track_stage3.yaml) warm-starts a
+    shared policy that reads each agent's mirrored view (``obs[perm] * sign``); its dropped
+    inputs must map onto themselves under that view, or agent 0 and agent 1 would ignore
+    different physical quantities (dropping only ``uav_x_axis_0`` would)."""
+    cfg = load_config(config_file("training/marl_track_stage3.yaml"))
+    dropped = input_indices(cfg.ppo.init_drop_inputs, TRACKING_OBS.size)
+    perm, _ = mirror_permutation(TRACKING_OBS_LAYOUT)
+    assert dropped.size and set(perm[dropped]) == set(dropped)
+    one_sided = input_indices(["uav_x_axis_0"], TRACKING_OBS.size)
+    assert set(perm[one_sided]) != set(one_sided)
