@@ -118,8 +118,9 @@ notes: "STATUS: the best ppo_track found on its training distributions. The bars
   \ 0.136 0.120 0.139 0.144 0.129 0.136 0.122 m  <- 9 shipped\n  wall s   58   103\
   \   171   258   371   453   596   699   814   935\nSafety: 400,000 shielded env\
   \ steps collected, 0 hard-limit violations of the applied\ncommand, 0 shield fallbacks,\
-  \ 9 corrections.\nChoice rule (fixed before looking): every run's three rounds of\
-  \ lowest validation, and\nsession 9's shipped model, flown on two training-side\
+  \ 9 corrections.\nA rerun of this config as committed (975 s) gave bit-identical\
+  \ weights and normaliser.\nChoice rule (fixed before looking): every run's three\
+  \ rounds of lowest validation, and\nsession 9's shipped model, flown on two training-side\
   \ distributions, 12 episodes each\n(pooled RMS, scripts/tracking_curve.py's fly):\
   \ D1 = session 9's distribution (Lissajous\nperiods 3-12 s, weights 0.3 / 0.6 /\
   \ 0.1; env seeds 1000-1011), D2 = the same env with\nLissajous draws only, periods\

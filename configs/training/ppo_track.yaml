@@ -99,6 +99,7 @@ notes: |
     wall s   58   103   171   258   371   453   596   699   814   935
   Safety: 400,000 shielded env steps collected, 0 hard-limit violations of the applied
   command, 0 shield fallbacks, 9 corrections.
+  A rerun of this config as committed (975 s) gave bit-identical weights and normaliser.
   Choice rule (fixed before looking): every run's three rounds of lowest validation, and
   session 9's shipped model, flown on two training-side distributions, 12 episodes each
   (pooled RMS, scripts/tracking_curve.py's fly): D1 = session 9's distribution (Lissajous
