@@ -57,8 +57,7 @@ HIDDEN_VAR = 1e8
 #: The last-action entries of the observation (both UAVs' blocks of the v0 layout, consecutive).
 LAST_ACTION = slice(OBS.last_action_0, OBS["last_action_1"].stop)
 
-__all__ = ["agent_views", "collect", "fit_policy", "CriticWarmup", "joint_action",
-           "train_with_bc", "validation_rmse"]
+__all__ = ["collect", "fit_policy", "CriticWarmup", "train_with_bc", "validation_rmse"]
 
 
 def collect(envs: list[Any], steps: int, rng: np.random.Generator, model: Any = None,

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from agents.imitation import agent_views, joint_action
+from agents.policies import agent_views, joint_action
 
 ENV = {"action_mode": "feedforward", "command_rate": "filtered", "observation": "formation_rates",
        "domain_randomization": False, "episode_length_s": 2.0}
