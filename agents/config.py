@@ -75,6 +75,8 @@ class EnvConfig:
         observation: v1: ``"absolute"``, ``"formation"`` (the v0 block relative to the
             reference's formation) or ``"formation_rates"`` (the body rates too;
             ``slung_env.envs.formation_observation``).
+        error_integral: v1: append the integral of the payload position error to the
+            observation (``slung_env.envs.error_integral``; 65 entries).
     """
 
     env_id: Literal["SlungLoad-v0", "SlungLoad-v1"] = "SlungLoad-v0"
@@ -96,13 +98,15 @@ class EnvConfig:
     rate_scale_n_s: float = 40.0
     command_filter_s: float = COMMAND_FILTER_S
     observation: Literal["absolute", "formation", "formation_rates"] = "absolute"
+    error_integral: bool = False
 
     def __post_init__(self) -> None:
         if self.env_id == "SlungLoad-v0":
             for name, default in (("tracking", None), ("domain_randomization", True),
                                   ("expert", False), ("command_rate", "finite_difference"),
                                   ("rate_scale_n_s", 40.0), ("observation", "absolute"),
-                                  ("command_filter_s", COMMAND_FILTER_S)):
+                                  ("command_filter_s", COMMAND_FILTER_S),
+                                  ("error_integral", False)):
                 if getattr(self, name) != default:
                     raise ValueError(f"env.{name} needs env.env_id SlungLoad-v1; got "
                                      f"{getattr(self, name)!r} with SlungLoad-v0")
@@ -139,6 +143,8 @@ class EnvConfig:
             kw["observation"] = self.observation
             if self.command_rate == "filtered":
                 kw["command_filter_s"] = self.command_filter_s
+            if self.error_integral:  # only when on: configs of older runs build as before
+                kw["error_integral"] = True
         return kw
 
 
@@ -161,6 +167,9 @@ class PPOConfig:
     ``"uav_body_rate_0[2]"``) the warm start zeroes and hides (``agents.warm_start``).
     ``critic_warmup_steps``: env steps at the start with the policy frozen, only the value
     function learning (``agents.warm_start.CriticWarmup``; for ``init_from``).
+    ``mirror_equivariant``: the actor is one per-vehicle network applied to both vehicles'
+    mirrored views, ``a(o) = [f(o), M f(P o)]`` (``agents.mirror_policy``; ``algo: ppo``
+    with the 6-action interface only).
     """
 
     learning_rate: float = 3e-4
@@ -184,9 +193,13 @@ class PPOConfig:
     init_from: str | None = None
     init_drop_inputs: tuple[str, ...] = ()
     critic_warmup_steps: int = 0
+    mirror_equivariant: bool = False
 
     def __post_init__(self) -> None:
         _positive("ppo.learning_rate", self.learning_rate)
+        if not isinstance(self.mirror_equivariant, bool):
+            raise ValueError("ppo.mirror_equivariant must be true or false; got "
+                             f"{self.mirror_equivariant!r}")
         if self.init_drop_inputs and self.init_from is None:
             raise ValueError("ppo.init_drop_inputs needs ppo.init_from (it edits a warm start)")
         for name in ("n_steps", "batch_size", "n_epochs"):
@@ -344,6 +357,12 @@ class TrainingConfig:
         if self.lagrangian is not None and (self.algo != "ppo" or self.bc is not None):
             raise ValueError("lagrangian needs algo 'ppo' without a bc section; got algo "
                              f"{self.algo!r}" + (" with bc" if self.bc is not None else ""))
+        if self.ppo.mirror_equivariant and (self.algo != "ppo"
+                                            or self.env.command_rate == "action"):
+            raise ValueError("ppo.mirror_equivariant needs algo 'ppo' and the 6-action "
+                             f"interface; got algo {self.algo!r}, env.command_rate "
+                             f"{self.env.command_rate!r} (algo marl shares its per-vehicle "
+                             "network already)")
 
 
 # --------------------------------------------------------------------------- parsing

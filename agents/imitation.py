@@ -177,10 +177,18 @@ def validation_rmse(model: Any, normalizer: ObsNormalizer, cfg: TrainingConfig,
             "terminations": ends}
 
 
-def _set_obs_rms(venv: Any, obs: np.ndarray, hide: slice | None = None) -> ObsNormalizer:
-    venv.obs_rms.mean = obs.mean(axis=0).astype(np.float64)
+def _set_obs_rms(venv: Any, obs: np.ndarray, hide: slice | None = None,
+                 mirror_symmetric: bool = False) -> ObsNormalizer:
+    """Set ``venv``'s normalisation from ``obs``; ``mirror_symmetric``: from ``obs`` pooled
+    with its mirror image (``agents.mirror_policy.symmetric_statistics``)."""
+    if mirror_symmetric:
+        from agents.mirror_policy import symmetric_statistics
+        mean, var = symmetric_statistics(obs)
+    else:
+        mean, var = obs.mean(axis=0), obs.var(axis=0)
+    venv.obs_rms.mean = mean.astype(np.float64)
     # floor: an entry that hardly varies in the data must not blow up when it does at test
-    venv.obs_rms.var = np.maximum(obs.var(axis=0), VAR_FLOOR).astype(np.float64)
+    venv.obs_rms.var = np.maximum(var, VAR_FLOOR).astype(np.float64)
     if hide is not None:  # normalised to ~0: the policy cannot lean on these entries
         venv.obs_rms.mean[hide] = 0.0
         venv.obs_rms.var[hide] = HIDDEN_VAR
@@ -242,7 +250,8 @@ def train_with_bc(cfg: TrainingConfig, out_dir: str | Path, progress_bar: bool =
         all_obs.append(obs)
         all_act.append(act)
         data_obs = np.concatenate(all_obs)
-        normalizer = _set_obs_rms(venv, data_obs, LAST_ACTION if bc.hide_last_action else None)
+        normalizer = _set_obs_rms(venv, data_obs, LAST_ACTION if bc.hide_last_action else None,
+                                  cfg.ppo.mirror_equivariant)
         loss = fit_policy(model, normalizer(data_obs), np.concatenate(all_act), bc.epochs,
                           bc.batch_size, bc.learning_rate, cfg.train.seed + rnd,
                           bc.cosine_lr)

@@ -45,6 +45,7 @@ from slung_env.envs.core import (
     SlungLoadCore,
     mirror_permutation,
 )
+from slung_env.envs.error_integral import TRACKING_OBS_INTEGRAL, ErrorIntegral, with_integral
 from slung_env.envs.multi_agent import MIRROR_ACTION
 from slung_env.envs.observation import OBS, ObservationBuilder
 from slung_env.envs.tracking import (
@@ -62,7 +63,7 @@ from slung_env.sim.state import SystemState
 
 __all__ = ["PolicyController", "ObsNormalizer", "agent_views", "joint_action", "load_policy",
            "make_policy_controller", "make_controller_from_spec", "evaluate_any", "POLICY_KINDS",
-           "is_policy_spec", "resolve_policy_path", "shipped_policies"]
+           "is_policy_spec", "resolve_policy_path", "shipped_policies", "mirror_of"]
 
 POLICY_KINDS = ("ppo", "marl")
 #: Accepted spec prefixes: a kind, optionally forcing the shield on (+) or off (-).
@@ -103,7 +104,18 @@ class ObsNormalizer:
 
 
 #: Each layout's mirror (``uav_1``'s view of a state is ``obs[perm] * sign``), by size.
-_MIRRORS = {layout.size: mirror_permutation(layout) for layout in (OBS, TRACKING_OBS)}
+_MIRRORS = {layout.size: mirror_permutation(layout)
+            for layout in (OBS, TRACKING_OBS, TRACKING_OBS_INTEGRAL)}
+
+
+def mirror_of(size: int) -> tuple[np.ndarray, np.ndarray]:
+    """(perm, sign) of the observation layout with ``size`` entries (47: SlungLoad-v0,
+    62: v1, 65: v1 with ``error_integral``): ``uav_1``'s view of ``obs`` is
+    ``obs[..., perm] * sign``."""
+    if size not in _MIRRORS:
+        raise ValueError(f"no observation layout has {size} entries (known: "
+                         f"{sorted(_MIRRORS)})")
+    return _MIRRORS[size]
 
 
 def agent_views(obs: np.ndarray, labels: np.ndarray | None = None
@@ -119,7 +131,7 @@ def agent_views(obs: np.ndarray, labels: np.ndarray | None = None
         env gives them; (2N, 3) actions: UAV 0's half, then UAV 1's half in its mirrored
         frame, or None).
     """
-    perm, sign = _MIRRORS[obs.shape[-1]]
+    perm, sign = mirror_of(obs.shape[-1])
     views = np.concatenate([obs, obs[:, perm] * sign])
     if labels is None:
         return views, None
@@ -141,21 +153,23 @@ def joint_action(model: Any, normalizer: ObsNormalizer | None, obs: np.ndarray,
     return a
 
 
-def expected_spaces(kind: str, env_id: str = "SlungLoad-v0", rate_action: bool = False
-                    ) -> tuple[spaces.Box, spaces.Box]:
+def expected_spaces(kind: str, env_id: str = "SlungLoad-v0", rate_action: bool = False,
+                    error_integral: bool = False) -> tuple[spaces.Box, spaces.Box]:
     """(observation, action) spaces of the env a ``kind`` policy acts in."""
     if kind not in POLICY_KINDS:
         raise ValueError(f"policy kind must be one of {POLICY_KINDS}; got {kind!r}")
     act = (2 * ACTION_SIZE if rate_action else ACTION_SIZE) if kind == "ppo" else 3
-    size = TRACKING_OBS_SIZE if env_id == "SlungLoad-v1" else OBS_SIZE
+    size = OBS_SIZE if env_id != "SlungLoad-v1" else (
+        TRACKING_OBS_INTEGRAL.size if error_integral else TRACKING_OBS_SIZE)
     return (spaces.Box(-np.inf, np.inf, (size,), np.float32),
             spaces.Box(-1.0, 1.0, (act,), np.float32))
 
 
 def check_spaces(model: Any, kind: str, where: str = "model",
-                 env_id: str = "SlungLoad-v0", rate_action: bool = False) -> None:
+                 env_id: str = "SlungLoad-v0", rate_action: bool = False,
+                 error_integral: bool = False) -> None:
     """Raise ``ValueError`` if ``model``'s spaces differ from the env's for ``kind``."""
-    obs_space, act_space = expected_spaces(kind, env_id, rate_action)
+    obs_space, act_space = expected_spaces(kind, env_id, rate_action, error_integral)
     env_name = env_id if kind == "ppo" else f"the PettingZoo env (per agent, {env_id})"
     mo, ma = model.observation_space, model.action_space
     if not isinstance(mo, spaces.Box) or mo.shape != obs_space.shape:
@@ -196,7 +210,8 @@ class PolicyController:
                  shield: bool | None = None, name: str = "") -> None:
         env = config.env
         self._rate_action = env.env_id == "SlungLoad-v1" and env.command_rate == "action"
-        check_spaces(model, kind, env_id=env.env_id, rate_action=self._rate_action)
+        check_spaces(model, kind, env_id=env.env_id, rate_action=self._rate_action,
+                     error_integral=env.error_integral)
         torch = sys.modules.get("torch")  # an SB3 model has loaded it; a numpy export has not
         if torch is not None:
             torch.set_num_threads(1)
@@ -237,6 +252,9 @@ class PolicyController:
         self._filter = (CommandFilter(self.params.rates.control_dt_s, env.command_filter_s,
                                       ACTION_SIZE)
                         if self._tracking and env.command_rate == "filtered" else None)
+        self._integral = (ErrorIntegral(self.params.rates.control_dt_s)
+                          if self._tracking and env.error_integral else None)
+        self._episode_start = True
         self.name = name or f"{kind}{'+shield' if self.shield else ''}"
 
     def reset(self, state: SystemState | None = None) -> None:
@@ -247,16 +265,22 @@ class PolicyController:
             self._command_rate.reset()
         if self._filter is not None:
             self._filter.reset()
+        self._episode_start = True
         if self._core.controller is not None:
             self._core.controller.reset(state)
 
     def observation(self, t: float, state: SystemState, reference: Any) -> np.ndarray:
         """The env's world-frame observation of ``state`` at time ``t`` (float32; 47 entries
-        for SlungLoad-v0, 62 for v1)."""
+        for SlungLoad-v0, 62 for v1, 65 with ``error_integral``: then it advances the error
+        integral, so call it once per control cycle, as ``compute`` does)."""
         obs = self._observe(state, reference.sample(t), self._a)
         if self._tracking:
             obs = tracking_observation(self._core, obs, reference, t, state.payload_pos_w,
                                        self.config.env.observation)
+        if self._integral is not None:
+            step = self._integral.reset if self._episode_start else self._integral.advance
+            obs = with_integral(obs, step(obs))
+        self._episode_start = False
         return obs
 
     def _act(self, obs: np.ndarray) -> np.ndarray:
@@ -354,7 +378,8 @@ def load_policy(path: str | Path, kind: str | None = None) -> tuple[Any, Trainin
                           "and torch: pip install 'slung-env[train]'") from e
     model = PPO.load(files["model"], device="cpu")
     check_spaces(model, kind, str(files["model"]), cfg.env.env_id,
-                 cfg.env.env_id == "SlungLoad-v1" and cfg.env.command_rate == "action")
+                 cfg.env.env_id == "SlungLoad-v1" and cfg.env.command_rate == "action",
+                 cfg.env.error_integral)
     normalizer = ObsNormalizer.load(files["obs_norm"]) if files["obs_norm"].is_file() else None
     if normalizer is None and cfg.train.normalize_obs:
         raise FileNotFoundError(f"{files['model']} was trained with normalize_obs but "

@@ -248,7 +248,11 @@ def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,
     # SB3 calls a schedule with the remaining progress, 1 -> 0 over total_timesteps.
     lr = p.learning_rate if p.lr_schedule == "constant" else get_linear_fn(p.learning_rate,
                                                                             0.0, 1.0)
-    model = PPO("MlpPolicy", venv, learning_rate=lr, n_steps=p.n_steps,
+    policy: Any = "MlpPolicy"
+    if p.mirror_equivariant:
+        from agents.mirror_policy import MirrorEquivariantPolicy
+        policy = MirrorEquivariantPolicy
+    model = PPO(policy, venv, learning_rate=lr, n_steps=p.n_steps,
                batch_size=p.batch_size, n_epochs=p.n_epochs, gamma=p.gamma,
                gae_lambda=p.gae_lambda, clip_range=p.clip_range, ent_coef=p.ent_coef,
                vf_coef=p.vf_coef, max_grad_norm=p.max_grad_norm, target_kl=p.target_kl,

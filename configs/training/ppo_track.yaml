@@ -1,12 +1,12 @@
 # ppo_track (the shipped agents/pretrained/ppo_track.zip): DAgger of the env's expert (AT-DEA)
 # through SlungLoad-v1's filtered command interface, collected in shielded envs
-# (agents/imitation.py; PPO fine-tuning from a clone made it worse, see notes):
+# (agents/imitation.py; PPO fine-tuning from a clone made it worse, see notes), with the
+# integral of the payload error in the observation (env.error_integral: AT-DEA's own
+# integral state) and a mirror-equivariant actor (ppo.mirror_equivariant):
 # python scripts/train_ppo.py --config configs/training/ppo_track.yaml --out runs/ppo_track
-# No warm start: 10 rounds of 40k shielded env steps, 935 s (beside other jobs on the 2
-# cores). Session 10 (2026-12-22) replaced session 9's run of this config (8 rounds, the
-# Lissajous periods 3-12 s at weight 0.6) with more fast Lissajous draws and 2 more rounds.
-# The pure-RL chain is configs/training/ppo_track_stage3.yaml (79 min). The bars of issue 11
-# are NOT all met: see notes.
+# No warm start: 10 rounds of 40k shielded env steps, 1,161 s (beside other jobs on the 2
+# cores; 2026-12-22, session 11). The pure-RL chain is configs/training/ppo_track_stage3.yaml
+# (79 min).
 algo: ppo
 env:
   env_id: SlungLoad-v1
@@ -42,6 +42,7 @@ env:
     alive: 4.0
   command_rate: filtered      # the action low-passed (60 ms), its rate sent with the command
   command_filter_s: 0.06
+  error_integral: true        # the integral of the payload error: AT-DEA's integral state
 ppo:
   learning_rate: 0.0001
   n_steps: 2048
@@ -54,6 +55,7 @@ ppo:
   - 256
   - 256
   log_std_init: -2.5
+  mirror_equivariant: true      # one per-vehicle actor on both mirrored views (agents/mirror_policy.py)
 bc:
   rounds: 10
   steps_per_round: 40000
@@ -71,54 +73,60 @@ train:
   eval_freq: 0
   checkpoint_freq: 0
 notes: |
-  STATUS: the best ppo_track found on its training distributions. The bars of issue 11 are
-  NOT all met (figure8). Held-out, evaluated once after the choice below (results/comparison,
-  mean of seeds 0-2; python scripts/evaluate.py --compare
+  STATUS: meets every ppo_track bar of issue 11. Held-out, evaluated once after the choice
+  below (results/comparison, mean of seeds 0-2; python scripts/evaluate.py --compare
   ppo_track=ppo:agents/pretrained/ppo_track.zip --seeds 0 1 2 --out results/comparison
-  --workers 2 --update, 229 s), RMSE x / y / z, session 9's ppo_track in brackets; no slack
-  event and no termination on any of the 9 scenarios:
-    staircase  0.021 / 0.022 / 0.034 m  (0.044 / 0.025 / 0.034)  bar <= 0.05: met
-    hover      0.042 / 0.050 / 0.055 m  (0.073 / 0.047 / 0.050)  no termination: met
-    gust       0.100 / 0.084 / 0.071 m  (0.123 / 0.085 / 0.097)  bar <= 0.15: met
-    figure8    0.192 / 0.159 / 0.251 m  (0.197 / 0.215 / 0.271)  bar <= 0.10: missed by
-               1.6-2.5x; no termination or slack: met
-    noise 0.023 / 0.018 / 0.032 (0.039 / 0.022 / 0.031), heavy 0.120 / 0.056 / 0.303
-    (0.047 / 0.062 / 0.217), gust-heavy 0.179 / 0.115 / 0.382 (0.191 / 0.124 / 0.371),
-    cable-mismatch 0.571 / 0.336 / 0.531 with 0 slack (0.267 / 0.216 / 0.318, 21 slack),
-    rotor-loss 0.206 / 0.100 / 0.596 with 0 slack (58.8 / 20.3 / 3.4, 183 slack: session 9's
-    left the bound).
-  The interface (python scripts/expert_ceiling.py --config THIS, AT-DEA's own command sent as
-  the action): figure8 0.008 / 0.011 / 0.008 m through this filter; through stage 3's
-  reference rate 0.141 / 0.109 / 0.089 m (docs/agents.md).
+  --workers 2 --update, 299 s beside a training), RMSE x / y / z, session 10's ppo_track
+  (no integral, a plain MLP actor) in brackets:
+    staircase  0.003 / 0.006 / 0.006 m  (0.021 / 0.022 / 0.034)  bar <= 0.05: met
+    figure8    0.029 / 0.013 / 0.010 m  (0.192 / 0.159 / 0.251)  bar <= 0.10: met
+    gust       0.075 / 0.083 / 0.092 m  (0.100 / 0.084 / 0.071)  bar <= 0.15: met
+    hover      0.046 / 0.047 / 0.048 m  (0.042 / 0.050 / 0.055)
+    no slack event and no termination on hover, staircase, figure8: met
+    noise 0.003 / 0.005 / 0.005 (0.023 / 0.018 / 0.032), heavy 0.020 / 0.015 / 0.091
+    (0.120 / 0.056 / 0.303), gust-heavy 0.206 / 0.092 / 0.302 (0.179 / 0.115 / 0.382),
+    cable-mismatch 0.025 / 0.012 / 0.020 (0.571 / 0.336 / 0.531), all without a slack event;
+    rotor-loss 22.3 / 4.2 / 1.1 m with 240 slack events: it loses the load (session 10's
+    flew 0.206 / 0.100 / 0.596 without one). Rotor-loss's 85 % rotor lies outside this
+    config's draws (95-100 %), and the choice below looked at no rotor loss.
+  What changed (session 11): env.error_integral appends the integral of the payload
+  position error, which equals minus AT-DEA's own integral state (the DEA's payload channels
+  have integral action): without it the expert's command depends on a history the clone
+  cannot see. The fit error stopped growing with the data (bc_mse 0.0002 over all rounds,
+  was 0.00028 -> 0.00083) and the rounds stopped jumping. ppo.mirror_equivariant makes the
+  actor one per-vehicle network on both mirrored views (agents/mirror_policy.py).
   DAgger curve (bc_curve in agents/pretrained/ppo_track_summary.json; wall = collection and
-  fitting, another training and evaluations sharing the 2 cores; validation = mean of 4
+  fitting, other trainings and evaluations sharing the 2 cores; validation = mean of 4
   episodes' RMS on THIS config's distribution, env seeds 1000-1003):
     round    0     1     2     3     4     5     6     7     8     9
     samples 40k   80k  120k  160k  200k  240k  280k  320k  360k  400k
-    valid. 0.176 0.130 0.145 0.136 0.120 0.139 0.144 0.129 0.136 0.122 m  <- 9 shipped
-    wall s   58   103   171   258   371   453   596   699   814   935
+    valid. 0.110 0.097 0.096 0.093 0.093 0.092 0.093 0.094 0.093 0.092 m  <- 9 shipped
+    wall s  104   199   280   372   474   591   715   847   997  1161
   Safety: 400,000 shielded env steps collected, 0 hard-limit violations of the applied
-  command, 0 shield fallbacks, 9 corrections.
-  A rerun of this config as committed (975 s) gave bit-identical weights and normaliser.
-  Choice rule (fixed before looking): every run's three rounds of lowest validation, and
-  session 9's shipped model, flown on two training-side distributions, 12 episodes each
-  (pooled RMS, scripts/tracking_curve.py's fly): D1 = session 9's distribution (Lissajous
-  periods 3-12 s, weights 0.3 / 0.6 / 0.1; env seeds 1000-1011), D2 = the same env with
-  Lissajous draws only, periods 3-6 s (env seeds 2000-2011); shipped: the lowest mean of
-  the two with 0 crashed. D1 / D2 (m):
-    session 9's ppo_track (8 rounds, D1's distribution)              0.121 / 0.149
-    this config: round 9 / 7 / 4                   0.113 / 0.118, 0.120 / 0.134, 0.116 / 0.140
-    + cosine_lr: round 7 / 3 / 1   0.123 / 0.136, 0.123 / 0.168, 0.213 / 0.417 (1 and 3 crashed)
-    + net [512, 512], 25 epochs (stopped after round 5, too slow beside the other runs):
-      round 2 / 3 / 4              0.112 / 0.143, 0.115 / 0.161, 0.120 / 0.255 (1 crashed)
-  What the curves suggest: the rounds stay noisy (0.12-0.15 m after round 1) and the fit
-  error grows with the data (bc_mse 0.00028 -> 0.00083): the clone, a memoryless network,
-  reproduces a controller with internal state (AT-DEA's extension and adaptation states)
-  ever less exactly as the visited states spread. On figure8 its error is not a lag (a time
-  shift of the reference does not lower it) but slow offsets of 0.1-0.45 m in z that it does
-  not correct (seen on the held-out figure8 with session 9's model, seed 0, before this
-  run: the diagnosis behind this run's shift toward fast Lissajous draws; nothing was
-  chosen on a held-out number).
-  Session 9's results on this config's first version, the pure-RL and BC+PPO runs and what
-  was tried and dropped are in agents/pretrained/ppo_track_summary.json ("previous") and in
-  docs/agents.md.
+  command, 0 shield fallbacks, 0 corrections.
+  Choice rule (fixed before any candidate was flown): every run's three rounds of lowest
+  validation, and session 10's shipped model, flown on three training-side distributions,
+  12 episodes each (pooled RMS, scripts/tracking_curve.py's fly, each candidate through its
+  own interface and observation): D1 = session 9's ppo_track distribution (Lissajous
+  periods 3-12 s, weights 0.3 / 0.6 / 0.1, this config's randomisation; env seeds
+  1000-1011), D2 = the same with Lissajous draws only, periods 3-6 s (2000-2011), D3 = D1
+  with wind up to 2 m/s and gusts up to 1.5 m/s (4000-4011); shipped: the lowest mean of
+  the three with 0 crashed. D1 / D2 / D3 (m):
+    AT-DEA's own command through the same interface (reference)  0.088 / 0.084 / 0.098
+    session 10's ppo_track                                       0.113 / 0.118 / 0.127
+    THIS config: round 9 / 5 / 4       0.089 / 0.087 / 0.104, 0.089 / 0.088 / 0.106,
+                                       0.089 / 0.090 / 0.110                 <- 9 shipped
+    - mirror_equivariant (plain MLP actor, error_integral; 809 s):
+      round 8 / 6 / 4                  0.091 / 0.089 / 0.101, 0.091 / 0.090 / 0.103,
+                                       0.091 / 0.093 / 0.118
+    mirror_equivariant without error_integral, wind <= 2 m/s and gusts <= 1.5 m/s in the
+    draws (bc_mse grew to 0.003; rounds jumped 0.15-0.70 m):
+      Lissajous 3-8 s at 0.65, 10 rounds, 1,283 s: round 4 / 3 / 7  0.128 / 0.127 / 0.149,
+        0.126 / 0.136 / 0.159, 0.177 / 0.140 / 0.323 (1 crashed)
+      weights 0.3 / 0.6 / 0.1, 8 rounds, 934 s:   round 3 / 7 / 6  0.116 / 0.125 / 0.138,
+        0.169 / 0.191 / 0.219, 0.193 / 0.217 / 0.220
+  The shipped round and the plain-MLP run's best differ by 0.3 % on the mean: the integral
+  made the difference, the mirror-equivariant actor hardly any on this rule.
+  Session 10's results on this config's earlier versions, the pure-RL and BC+PPO runs and
+  what was tried and dropped are in agents/pretrained/ppo_track_summary.json ("previous")
+  and in docs/agents.md.

@@ -14,10 +14,12 @@ from typing import Any
 import numpy as np
 
 from slung_env.envs.core import ACTION_SIZE, SlungLoadCore, StepResult
+from slung_env.envs.error_integral import TRACKING_OBS_INTEGRAL, ErrorIntegral, with_integral
 from slung_env.envs.formation_observation import FORMATION_KINDS, OBSERVATION_KINDS
 from slung_env.envs.tracking import (
     COMMAND_FILTER_S,
     RATE_ACTION_SCALE_N_S,
+    TRACKING_OBS,
     CommandFilter,
     CommandRate,
     ExpertLabeler,
@@ -65,6 +67,11 @@ class TrackingAdapter:
             relative to the reference's formation, or ``"formation_rates"``: the body rates
             too (``slung_env.envs.formation_observation``).
         command_filter_s: time constant (s) of ``command_rate="filtered"``.
+        error_integral: append the integral of the payload position error (3 entries,
+            ``slung_env.envs.error_integral``: the history AT-DEA's integral action uses).
+
+    Attributes:
+        layout: the observation's ``FlatLayout`` (62 entries, 65 with ``error_integral``).
     """
 
     def __init__(self, core: SlungLoadCore, action_mode: str = "feedforward",
@@ -72,8 +79,13 @@ class TrackingAdapter:
                  command_rate: str = "finite_difference",
                  rate_scale_n_s: float = RATE_ACTION_SCALE_N_S,
                  observation: str = "absolute",
-                 command_filter_s: float = COMMAND_FILTER_S) -> None:
+                 command_filter_s: float = COMMAND_FILTER_S,
+                 error_integral: bool = False) -> None:
         core_action_mode(action_mode)
+        if not isinstance(error_integral, bool):
+            raise ValueError(f"error_integral must be a bool; got {error_integral!r}")
+        self.integral = ErrorIntegral(core.dt) if error_integral else None
+        self.layout = TRACKING_OBS_INTEGRAL if error_integral else TRACKING_OBS
         if observation not in OBSERVATION_KINDS:
             raise ValueError(f"observation must be one of {OBSERVATION_KINDS}; got "
                              f"{observation!r}")
@@ -173,12 +185,18 @@ class TrackingAdapter:
         core = self.core
         return core.residual_scale_n if self.action_mode == "residual" else core.thrust_scale_n
 
-    def _observation(self, obs_v0: np.ndarray) -> np.ndarray:
+    def _observation(self, obs_v0: np.ndarray, first: bool = False) -> np.ndarray:
+        """The v1 observation of the core's state (``first``: an episode's first, which
+        starts the error integral)."""
         core = self.core
         ff = self._feedforward_now() if self.observation in FORMATION_KINDS else None
         rate = self._feedforward_rate_now() if self.observation == "formation_rates" else None
-        return tracking_observation(core, obs_v0, core.reference, core.time_s,
-                                    core.measured.payload_pos_w, self.observation, ff, rate)
+        obs = tracking_observation(core, obs_v0, core.reference, core.time_s,
+                                   core.measured.payload_pos_w, self.observation, ff, rate)
+        if self.integral is None:
+            return obs
+        step = self.integral.reset if first else self.integral.advance
+        return with_integral(obs, step(obs))
 
     def _label(self, info: dict[str, Any]) -> None:
         if self.expert is not None:
@@ -206,7 +224,7 @@ class TrackingAdapter:
         if self.expert is not None:
             self.expert.reset(self.core)
             self._label(info)
-        return self._observation(obs), info
+        return self._observation(obs, first=True), info
 
     def step(self, action: Any) -> StepResult:
         """One core step with the v1 observation (and the expert's label unless terminated).

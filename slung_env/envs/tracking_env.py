@@ -13,7 +13,6 @@ from slung_env.envs.single_agent import SlungLoadEnv
 from slung_env.envs.tracking import (
     COMMAND_FILTER_S,
     RATE_ACTION_SCALE_N_S,
-    TRACKING_OBS_SIZE,
     TrackingTask,
 )
 from slung_env.envs.tracking_adapter import (
@@ -63,7 +62,9 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     | 47-58 | ``P_ref(t + h) - P_L`` for h = 0.1, 0.25, 0.5, 1.0 s | / 1 m |
     | 59-61 | reference velocity ``dP_ref(t)`` | / 2 m/s |
 
-    (the reference acceleration is v0's entries 6-8, / g).
+    (the reference acceleration is v0's entries 6-8, / g). ``error_integral=True`` appends
+    entries 62-64: the integral of the payload position error over the episode (m s,
+    ``slung_env.envs.error_integral``), ``(65,)`` in all.
 
     ## Expert
     ``expert=True``: ``info["expert_action"]`` (6,) is AT-DEA's command for the state of the
@@ -79,7 +80,8 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     ``command_filter_s`` and the rate is the filtered action's, ``TrackingAdapter``),
     ``rate_scale_n_s``, ``observation`` (``"absolute"``,
     ``"formation"``: the v0 block relative to the reference's formation, or
-    ``"formation_rates"``: the body rates too; ``slung_env.envs.formation_observation``).
+    ``"formation_rates"``: the body rates too; ``slung_env.envs.formation_observation``),
+    ``error_integral`` (bool, default False).
     ``episode_length_s`` defaults to 20 s.
 
     ## Version history
@@ -93,17 +95,18 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
                  expert: bool = False, episode_length_s: float | None = V1_EPISODE_LENGTH_S,
                  command_rate: str = "finite_difference",
                  rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, observation: str = "absolute",
-                 command_filter_s: float = COMMAND_FILTER_S,
+                 command_filter_s: float = COMMAND_FILTER_S, error_integral: bool = False,
                  **kwargs: Any) -> None:
         super().__init__(scenario=scenario, thrust_scale_n=thrust_scale_n,
                          action_mode=core_action_mode(action_mode),
                          episode_length_s=episode_length_s, **kwargs)
         self.v1 = TrackingAdapter(self.core, action_mode, tracking, domain_randomization,
                                   expert, command_rate, rate_scale_n_s, observation,
-                                  command_filter_s)
+                                  command_filter_s, error_integral)
         self.action_space = spaces.Box(-1.0, 1.0, (self.v1.action_size,), np.float32)
         self.action_mode = action_mode
-        self.observation_space = spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,), np.float32)
+        self.observation_space = spaces.Box(-np.inf, np.inf, (self.v1.layout.size,),
+                                            np.float32)
 
     @property
     def task(self) -> TrackingTask:

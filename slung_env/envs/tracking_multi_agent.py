@@ -19,8 +19,6 @@ from slung_env.envs.multi_agent import AGENTS, SlungLoadParallelEnv
 from slung_env.envs.tracking import (
     COMMAND_FILTER_S,
     RATE_ACTION_SCALE_N_S,
-    TRACKING_OBS_LAYOUT,
-    TRACKING_OBS_SIZE,
 )
 from slung_env.envs.tracking_adapter import TrackingAdapter, core_action_mode
 from slung_env.envs.tracking_env import V1_EPISODE_LENGTH_S
@@ -29,12 +27,13 @@ __all__ = ["SlungLoadTrackingParallelEnv", "tracking_parallel_env"]
 
 
 class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
-    """Two cooperating agents on the v1 tracking task (observation ``(62,)`` per agent).
+    """Two cooperating agents on the v1 tracking task (observation ``(62,)`` per agent,
+    ``(65,)`` with ``error_integral``).
 
     Arguments: those of ``SlungLoadParallelEnv`` plus ``action_mode`` (default
     ``"feedforward"``), ``tracking``, ``domain_randomization``, ``expert``, ``command_rate``,
-    ``observation``, ``command_filter_s`` as in ``SlungLoadTrackingEnv``; ``episode_length_s``
-    defaults to 20 s.
+    ``observation``, ``command_filter_s``, ``error_integral`` as in ``SlungLoadTrackingEnv``;
+    ``episode_length_s`` defaults to 20 s.
 
     ## Version history
     - v1: tracking task, lookahead observation, feed-forward action mode.
@@ -46,7 +45,7 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
                  domain_randomization: Any = None, expert: bool = False,
                  command_rate: str = "finite_difference",
                  rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, observation: str = "absolute",
-                 command_filter_s: float = COMMAND_FILTER_S,
+                 command_filter_s: float = COMMAND_FILTER_S, error_integral: bool = False,
                  episode_length_s: float | None = V1_EPISODE_LENGTH_S,
                  thrust_scale_n: float = THRUST_SCALE_N, **kwargs: Any) -> None:
         if command_rate == "action":
@@ -56,12 +55,13 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
                          **kwargs)
         self.v1 = TrackingAdapter(self.core, action_mode, tracking, domain_randomization,
                                   expert, command_rate, rate_scale_n_s, observation,
-                                  command_filter_s)
-        self.observation_spaces = {a: spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,),
-                                                 np.float32) for a in AGENTS}
-        self.state_space = spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,), np.float32)
-        self._perm, self._sign = mirror_permutation(TRACKING_OBS_LAYOUT)
-        self._obs = np.zeros(TRACKING_OBS_SIZE, dtype=np.float32)
+                                  command_filter_s, error_integral)
+        size = self.v1.layout.size
+        self.observation_spaces = {a: spaces.Box(-np.inf, np.inf, (size,), np.float32)
+                                   for a in AGENTS}
+        self.state_space = spaces.Box(-np.inf, np.inf, (size,), np.float32)
+        self._perm, self._sign = mirror_permutation(self.v1.layout)
+        self._obs = np.zeros(size, dtype=np.float32)
 
     def _core_reset(self, initial_offset_m: Any) -> tuple[np.ndarray, dict[str, Any]]:
         return self.v1.reset(self.np_random, initial_offset_m)

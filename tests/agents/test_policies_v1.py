@@ -14,8 +14,8 @@ from slung_env.envs.tracking import TRACKING_OBS_SIZE
 class ScriptedModel:
     """Stands in for an SB3 model: v1 spaces, smooth pseudo-random actions."""
 
-    def __init__(self, seed=0, n_act=6):
-        self.observation_space = spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,), np.float32)
+    def __init__(self, seed=0, n_act=6, n_obs=TRACKING_OBS_SIZE):
+        self.observation_space = spaces.Box(-np.inf, np.inf, (n_obs,), np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (n_act,), np.float32)
         self.rng = np.random.default_rng(seed)
         self.seen = []
@@ -26,21 +26,23 @@ class ScriptedModel:
         return self.last.reshape(*np.shape(obs)[:-1], -1), None
 
 
-@pytest.mark.parametrize("mode,rate,observation", [("feedforward", "finite_difference", "absolute"),
-                                                   ("thrust", "finite_difference", "absolute"),
-                                                   ("feedforward", "action", "absolute"),
-                                                   ("feedforward", "reference", "absolute"),
-                                                   ("feedforward", "reference", "formation"),
-                                                   ("feedforward", "reference", "formation_rates"),
-                                                   ("feedforward", "filtered", "formation_rates"),
-                                                   ("thrust", "filtered", "absolute")])
-def test_v1_observation_command_and_rate_match_the_env(mode, rate, observation):
+@pytest.mark.parametrize("mode,rate,observation,integral", [
+    ("feedforward", "finite_difference", "absolute", False),
+    ("thrust", "finite_difference", "absolute", False),
+    ("feedforward", "action", "absolute", False),
+    ("feedforward", "reference", "absolute", False),
+    ("feedforward", "reference", "formation", False),
+    ("feedforward", "reference", "formation_rates", False),
+    ("feedforward", "filtered", "formation_rates", False),
+    ("feedforward", "filtered", "formation_rates", True),
+    ("thrust", "filtered", "absolute", False)])
+def test_v1_observation_command_and_rate_match_the_env(mode, rate, observation, integral):
     cfg = parse_config({"algo": "ppo", "env": {
         "env_id": "SlungLoad-v1", "action_mode": mode, "shield": False, "command_rate": rate,
-        "observation": observation,
+        "observation": observation, "error_integral": integral,
         "episode_length_s": 1.0, "domain_randomization": False, "thrust_scale_n": 4.0}})
     env = gymnasium.make("SlungLoad-v1", **cfg.env.env_kwargs())
-    model = ScriptedModel(n_act=env.action_space.shape[0])
+    model = ScriptedModel(n_act=env.action_space.shape[0], n_obs=env.observation_space.shape[0])
     ctrl = PolicyController(model, cfg, "ppo")
     obs, _ = env.reset(seed=4)
     core = env.unwrapped.core
@@ -65,6 +67,8 @@ def test_v1_observation_command_and_rate_match_the_env(mode, rate, observation):
         else:
             np.testing.assert_allclose(out.thrust_rate_w, sent[-1], atol=1e-6)
         assert not term
+    if integral:  # the integral moved: a controller that did not keep it would differ
+        assert np.abs(obs[TRACKING_OBS_SIZE:]).max() > 1e-4
     assert (sent[0] is None) == (rate == "finite_difference") and sent[-1] is not None
 
 
@@ -73,3 +77,21 @@ def test_v0_options_rejected_with_v1_keys():
         parse_config({"algo": "ppo", "env": {"action_mode": "feedforward"}})
     with pytest.raises(ValueError, match="env.expert"):
         parse_config({"algo": "ppo", "env": {"expert": True}})
+
+
+def test_the_error_integral_of_the_controller_restarts_at_every_reset():
+    cfg = parse_config({"algo": "ppo", "env": {
+        "env_id": "SlungLoad-v1", "shield": False, "command_rate": "filtered",
+        "error_integral": True, "episode_length_s": 1.0, "domain_randomization": False}})
+    env = gymnasium.make("SlungLoad-v1", **cfg.env.env_kwargs())
+    model = ScriptedModel(n_obs=env.observation_space.shape[0])
+    ctrl = PolicyController(model, cfg, "ppo")
+    core = env.unwrapped.core
+    for seed in (4, 5):
+        obs, _ = env.reset(seed=seed)
+        ctrl.reset(core.measured)
+        for _ in range(40):
+            ctrl.compute(core.time_s, core.measured, core.reference)
+            np.testing.assert_allclose(model.seen[-1][0], obs, atol=1e-6)
+            obs, *_ = env.step(model.last)
+        assert np.abs(obs[TRACKING_OBS_SIZE:]).max() > 1e-3
