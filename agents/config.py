@@ -77,6 +77,11 @@ class EnvConfig:
             ``slung_env.envs.formation_observation``).
         error_integral: v1: append the integral of the payload position error to the
             observation (``slung_env.envs.error_integral``; 65 entries).
+        expert_model: v1: what the expert of ``expert`` (and of BC/DAgger) knows:
+            ``"nominal"``; ``"true"``, AT-DEA with the episode's true payload mass and cable
+            lengths (a privileged teacher); ``"true_rotors"``, also told the rotor
+            efficiencies (``slung_env.envs.tracking.ExpertLabeler``). Residual mode needs
+            one of the last two.
     """
 
     env_id: Literal["SlungLoad-v0", "SlungLoad-v1"] = "SlungLoad-v0"
@@ -99,6 +104,7 @@ class EnvConfig:
     command_filter_s: float = COMMAND_FILTER_S
     observation: Literal["absolute", "formation", "formation_rates"] = "absolute"
     error_integral: bool = False
+    expert_model: Literal["nominal", "true", "true_rotors"] = "nominal"
 
     def __post_init__(self) -> None:
         if self.env_id == "SlungLoad-v0":
@@ -106,7 +112,7 @@ class EnvConfig:
                                   ("expert", False), ("command_rate", "finite_difference"),
                                   ("rate_scale_n_s", 40.0), ("observation", "absolute"),
                                   ("command_filter_s", COMMAND_FILTER_S),
-                                  ("error_integral", False)):
+                                  ("error_integral", False), ("expert_model", "nominal")):
                 if getattr(self, name) != default:
                     raise ValueError(f"env.{name} needs env.env_id SlungLoad-v1; got "
                                      f"{getattr(self, name)!r} with SlungLoad-v0")
@@ -145,6 +151,8 @@ class EnvConfig:
                 kw["command_filter_s"] = self.command_filter_s
             if self.error_integral:  # only when on: configs of older runs build as before
                 kw["error_integral"] = True
+            if self.expert_model != "nominal":
+                kw["expert_model"] = self.expert_model
         return kw
 
 

@@ -1,6 +1,6 @@
 # residual_track, second attempt (2026-12-15, session 7): residual PPO on AT-DEA trained on
-# the disturbance mix itself. NOT shipped: a null result (see notes); the shipped
-# agents/pretrained/residual_track.zip is still configs/training/residual_track.yaml's.
+# the disturbance mix itself. NOT shipped: a null result (see notes); the model shipped then
+# was configs/training/residual_track_ppo.yaml's.
 # python scripts/train_ppo.py --config configs/training/residual_track_disturbance.yaml --out runs/residual_track_disturbance
 algo: ppo
 env:

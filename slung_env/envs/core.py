@@ -247,6 +247,7 @@ class SlungLoadCore:
             self._base_command = self._hover_command
         else:
             self.controller = self._make_base(base_controller, base_controller_config)
+            self._base_spec = (base_controller, base_controller_config)
             self._scale = self.residual_scale_n
             self._base_command = self._residual_command
         self._k = self._pack_constants()
@@ -275,6 +276,23 @@ class SlungLoadCore:
                "base_controller", "a controller name or an object with reset() and compute()",
                base)
         return base
+
+    def base_twin(self) -> Controller:
+        """A new controller built like the residual base (same name and config): fed the same
+        measured states, it computes the base command of the next step without touching the
+        base's own state (adaptation, extension, filters).
+
+        Raises:
+            ValueError: not residual mode, or the base was given as an object (no recipe).
+        """
+        spec = getattr(self, "_base_spec", None)
+        if spec is None:
+            raise ValueError("base_twin needs action_mode 'residual'")
+        base, config = spec
+        if base is not None and not isinstance(base, str):
+            raise ValueError("base_twin needs base_controller given by name (an object "
+                             f"cannot be rebuilt); got {type(base).__name__}")
+        return self._make_base(base, config)
 
     @property
     def hover_thrust_w(self) -> np.ndarray:

@@ -48,7 +48,8 @@ from slung_env.scenarios.tracking_config import TrackingConfig, load_tracking_co
 __all__ = ["LOOKAHEAD_S", "TRACKING_OBS", "TRACKING_OBS_LAYOUT", "TRACKING_OBS_SIZE",
            "LOOKAHEAD_SIZE", "lookahead_features", "feedforward_thrust_w", "TrackingTask",
            "ExpertLabeler", "tracking_observation", "EXPERT_CONTROLLER", "CommandRate",
-           "feedforward_rate_w", "RATE_ACTION_SCALE_N_S", "CommandFilter", "COMMAND_FILTER_S"]
+           "feedforward_rate_w", "RATE_ACTION_SCALE_N_S", "CommandFilter", "COMMAND_FILTER_S",
+           "EXPERT_MODELS"]
 
 #: Lookahead horizons (s) of the reference positions in the observation.
 LOOKAHEAD_S = (0.1, 0.25, 0.5, 1.0)
@@ -67,6 +68,8 @@ TRACKING_OBS_LAYOUT: tuple[tuple[int, int, str, str], ...] = tuple(
 RATE_ACTION_SCALE_N_S = 40.0
 #: The expert the env can carry (``expert=True``).
 EXPERT_CONTROLLER = "at-dea"
+#: What the expert's model knows (``ExpertLabeler``): the nominal or the episode's true one.
+EXPERT_MODELS = ("nominal", "true", "true_rotors")
 
 _TIMES = np.array((0.0, *LOOKAHEAD_S))
 
@@ -307,22 +310,47 @@ class ExpertLabeler:
     ``base_w`` (2, 3) the env adds the action to. The controller keeps its own state
     (adaptation, filters), so it must see every step: call ``reset`` with the episode and
     ``action`` once per control cycle.
+
+    ``model`` is what the expert knows: ``"nominal"``, the env's nominal model (the paper's
+    controller as deployed); ``"true"``, a privileged teacher rebuilt at every ``reset``
+    from the episode's true parameters (``core.sim_params``: the drawn payload mass and
+    cable lengths; wind and gusts stay unknown to it); ``"true_rotors"``, that teacher
+    also told each vehicle's rotor efficiency ``e_i``, its command (and rate) divided by
+    ``e_i`` so that the vehicle delivers the thrust the law asks for. Its labels are for
+    a student that has to infer from its observation (tensions, the error integral) what
+    the teacher is told.
+
+    Raises:
+        ValueError: ``model`` not one of ``EXPERT_MODELS`` (named).
     """
 
-    def __init__(self, params: SystemParams, name: str = EXPERT_CONTROLLER) -> None:
+    def __init__(self, params: SystemParams, name: str = EXPERT_CONTROLLER,
+                 model: str = "nominal") -> None:
         from slung_env.control.registry import make_controller
+        check(model in EXPERT_MODELS, "expert_model", f"one of {EXPERT_MODELS}", model)
+        self.name = name
+        self.model = model
         self.controller = make_controller(name, params, None)
         self.thrust_w = np.zeros((2, 3))
         self.thrust_rate_w = np.zeros((2, 3))
+        self._gain: np.ndarray | None = None  # (2, 1) rotor efficiencies ("true_rotors")
 
     def reset(self, core: SlungLoadCore) -> None:
+        if self.model != "nominal":
+            from slung_env.control.registry import make_controller
+            self.controller = make_controller(self.name, core.sim_params, None)
         self.controller.reset(core.measured)
+        self._gain = (np.asarray(core.sim.rotor_efficiency, dtype=float).reshape(2, 1)
+                      if self.model == "true_rotors" else None)
 
     def action(self, core: SlungLoadCore, base_w: np.ndarray, scale: float) -> np.ndarray:
         out = self.controller.compute(core.time_s, core.measured, core.reference)
         self.thrust_w = np.asarray(out.thrust_w, dtype=float)
         rate = out.thrust_rate_w
         self.thrust_rate_w = np.zeros((2, 3)) if rate is None else np.asarray(rate, dtype=float)
+        if self._gain is not None:
+            self.thrust_w = self.thrust_w / self._gain
+            self.thrust_rate_w = self.thrust_rate_w / self._gain
         a = (self.thrust_w - base_w).ravel() / scale
         return np.clip(a, -1.0, 1.0).astype(np.float32)
 

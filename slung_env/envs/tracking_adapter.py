@@ -54,6 +54,12 @@ class TrackingAdapter:
         action_mode: ``"feedforward"``, ``"thrust"`` or ``"residual"``.
         tracking, domain_randomization: see ``TrackingTask``.
         expert: label every observation with AT-DEA's action (``info["expert_action"]``).
+        expert_model: what that expert knows (``ExpertLabeler``): ``"nominal"``, ``"true"``
+            (the episode's true payload mass and cable lengths: a privileged teacher) or
+            ``"true_rotors"`` (and the rotor efficiencies). Residual mode takes only the
+            privileged ones (the nominal expert is the base itself); its labels
+            are ``(u_teacher - u_base) / residual_scale_n`` with ``u_base`` from a twin of
+            the base controller (``SlungLoadCore.base_twin``).
         command_rate: the thrust-rate feed-forward sent with the command (not in residual
             mode, where the base controller's rate is kept): ``"finite_difference"``
             (``CommandRate``), ``"none"``, or ``"action"``: the action gains six entries
@@ -80,7 +86,7 @@ class TrackingAdapter:
                  rate_scale_n_s: float = RATE_ACTION_SCALE_N_S,
                  observation: str = "absolute",
                  command_filter_s: float = COMMAND_FILTER_S,
-                 error_integral: bool = False) -> None:
+                 error_integral: bool = False, expert_model: str = "nominal") -> None:
         core_action_mode(action_mode)
         if not isinstance(error_integral, bool):
             raise ValueError(f"error_integral must be a bool; got {error_integral!r}")
@@ -97,9 +103,10 @@ class TrackingAdapter:
                              f"{command_rate!r}")
         if not isinstance(expert, bool):
             raise ValueError(f"expert must be a bool; got {expert!r}")
-        if expert and action_mode == "residual":
-            raise ValueError("expert labels need action_mode 'feedforward' or 'thrust' (in "
-                             "residual mode the base controller is the expert)")
+        if expert and action_mode == "residual" and expert_model == "nominal":
+            raise ValueError("expert labels in action_mode 'residual' need expert_model "
+                             "'true' or 'true_rotors' (the nominal expert is the base "
+                             f"itself); got {expert_model!r}")
         self.core = core
         self.action_mode = action_mode
         self.task = TrackingTask(core, tracking, domain_randomization)
@@ -127,7 +134,10 @@ class TrackingAdapter:
                 core.set_command_rate(self._reference_rate)
             elif command_rate == "filtered":
                 core.set_command_rate(self._filtered_rate)
-        self.expert = ExpertLabeler(core.params) if expert else None
+        self.expert = ExpertLabeler(core.params, model=expert_model) if expert else None
+        # the base's command for a label, computed without advancing the base's own state
+        self._base_twin = (core.base_twin() if expert and action_mode == "residual"
+                           else None)
 
     def _once_per_step(self, name: str, compute: Any) -> np.ndarray:
         """``compute()`` at the core's time, computed once per step: the observation after a
@@ -161,7 +171,9 @@ class TrackingAdapter:
             return self._feedforward_now().copy()
         if self.action_mode == "thrust":
             return core.hover_thrust_w
-        out = core.controller.compute(core.time_s, core.measured, core.reference)
+        if self._base_twin is None:  # computing with the base would advance its state
+            raise RuntimeError("base_command_w in residual mode needs the expert's base twin")
+        out = self._base_twin.compute(core.time_s, core.measured, core.reference)
         return np.asarray(out.thrust_w, dtype=float)
 
     def base_rate_w(self) -> np.ndarray:
@@ -223,6 +235,8 @@ class TrackingAdapter:
         info.update(self.task.info())
         if self.expert is not None:
             self.expert.reset(self.core)
+            if self._base_twin is not None:
+                self._base_twin.reset(self.core.measured)
             self._label(info)
         return self._observation(obs, first=True), info
 

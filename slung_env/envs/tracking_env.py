@@ -69,7 +69,9 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     ## Expert
     ``expert=True``: ``info["expert_action"]`` (6,) is AT-DEA's command for the state of the
     returned observation, expressed as an action of this mode (clipped to [-1, 1]), and
-    ``info["expert_thrust_w"]`` the command itself (also in the reset info).
+    ``info["expert_thrust_w"]`` the command itself (also in the reset info). In residual
+    mode (a privileged ``expert_model``) the action is the residual that turns the base's command
+    into the teacher's.
 
     ## Arguments
     Those of ``SlungLoadEnv`` (``scenario`` default ``"hover"`` only supplies the model
@@ -81,7 +83,10 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     ``rate_scale_n_s``, ``observation`` (``"absolute"``,
     ``"formation"``: the v0 block relative to the reference's formation, or
     ``"formation_rates"``: the body rates too; ``slung_env.envs.formation_observation``),
-    ``error_integral`` (bool, default False).
+    ``error_integral`` (bool, default False), ``expert_model`` (``"nominal"``; ``"true"``:
+    the expert is AT-DEA with the episode's true payload mass and cable lengths, a
+    privileged teacher; ``"true_rotors"``: also told the rotor efficiencies; residual mode
+    takes only these two).
     ``episode_length_s`` defaults to 20 s.
 
     ## Version history
@@ -96,13 +101,13 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
                  command_rate: str = "finite_difference",
                  rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, observation: str = "absolute",
                  command_filter_s: float = COMMAND_FILTER_S, error_integral: bool = False,
-                 **kwargs: Any) -> None:
+                 expert_model: str = "nominal", **kwargs: Any) -> None:
         super().__init__(scenario=scenario, thrust_scale_n=thrust_scale_n,
                          action_mode=core_action_mode(action_mode),
                          episode_length_s=episode_length_s, **kwargs)
         self.v1 = TrackingAdapter(self.core, action_mode, tracking, domain_randomization,
                                   expert, command_rate, rate_scale_n_s, observation,
-                                  command_filter_s, error_integral)
+                                  command_filter_s, error_integral, expert_model)
         self.action_space = spaces.Box(-1.0, 1.0, (self.v1.action_size,), np.float32)
         self.action_mode = action_mode
         self.observation_space = spaces.Box(-np.inf, np.inf, (self.v1.layout.size,),

@@ -19,6 +19,10 @@ rotor efficiency   one UAV (each with probability 1/2) at a factor in ``rotor_ef
 initial offset     each axis uniform in [-h, h], h = ``initial_offset_m``
 =================  ===========================================================================
 
+With probability ``nominal_fraction`` an episode keeps every nominal value instead (only the
+initial offset is drawn): a policy that must leave a nominal plant alone (a residual on
+AT-DEA) then sees it often, not only as the corner of a wide box.
+
 A range set to ``None`` keeps the nominal value (the model's, no wind, no noise, healthy
 rotors). ``violations(spec)`` lists what of a scenario lies outside the ranges: every shipped
 disturbed scenario lies inside them (tested).
@@ -109,6 +113,8 @@ class DomainRandomization:
         noise_unit: the measurement noise at factor 1.
         rotor_efficiency: thrust factor of one random UAV's rotors, in (0, 1].
         initial_offset_m: (3,) half-widths of the uniform initial payload offset (m), >= 0.
+        nominal_fraction: probability in [0, 1] of a nominal episode (every range ignored but
+            the initial offset's); 0 draws exactly as before the field existed.
     """
 
     payload_mass_kg: tuple[float, float] | None = (0.25, 0.50)
@@ -120,6 +126,7 @@ class DomainRandomization:
     noise_unit: NoiseConfig = NOISE_SCENARIO_UNIT
     rotor_efficiency: tuple[float, float] | None = (0.75, 1.0)
     initial_offset_m: tuple[float, float, float] = (0.3, 0.3, 0.3)
+    nominal_fraction: float = 0.0
 
     def __post_init__(self) -> None:
         o = "DomainRandomization"
@@ -141,6 +148,10 @@ class DomainRandomization:
             raise ValueError(f"{o}.initial_offset_m must be three half-widths in [0, 10] m; "
                              f"got {off!r}")
         object.__setattr__(self, "initial_offset_m", tuple(float(x) for x in off))
+        p = self.nominal_fraction
+        if not (_num(p) and 0.0 <= p <= 1.0):
+            raise ValueError(f"{o}.nominal_fraction must be a number in [0, 1]; got {p!r}")
+        object.__setattr__(self, "nominal_fraction", float(p))
 
     @classmethod
     def from_mapping(cls, data: Mapping[str, Any], where: str = "randomization config"
@@ -165,6 +176,14 @@ class DomainRandomization:
                 ``SystemParams()`` if None.
         """
         params = model_params or SystemParams()
+        half = np.asarray(self.initial_offset_m)
+        # only drawn when on, so that configs without the field keep their episode streams
+        if self.nominal_fraction > 0.0 and rng.random() < self.nominal_fraction:
+            offset = tuple(float(x) for x in rng.uniform(-half, half))
+            return DomainSample(disturbances=DisturbanceConfig(),
+                                payload_mass_kg=params.payload.mass_kg,
+                                cable_length_m=tuple(float(x) for x in params.cable_length_m),
+                                initial_offset_m=offset)
 
         def draw(rng_range: tuple[float, float] | None, nominal: float) -> float:
             return nominal if rng_range is None else float(rng.uniform(*rng_range))
@@ -184,7 +203,6 @@ class DomainRandomization:
         efficiency = [1.0, 1.0]
         weak = int(rng.integers(2))
         efficiency[weak] = draw(self.rotor_efficiency, 1.0)
-        half = np.asarray(self.initial_offset_m)
         offset = tuple(float(x) for x in rng.uniform(-half, half))
         return DomainSample(
             disturbances=DisturbanceConfig(wind=wind, noise=noise,

@@ -1,4 +1,4 @@
-"""The shipped residual_track policy: residual PPO on AT-DEA."""
+"""The shipped residual_track policy: a residual on AT-DEA cloned from a privileged teacher."""
 
 import json
 
@@ -17,10 +17,13 @@ def test_shipped_residual_track_is_residual_on_at_dea():
     env = ctrl.config.env
     assert (env.env_id, env.action_mode, env.base_controller) == ("SlungLoad-v1", "residual",
                                                                   "at-dea")
+    assert env.expert_model == "true" and env.error_integral
     assert ctrl.config.env.shield  # trained shielded; "ppo-shield:" only forces it off here
     summary = json.loads(pretrained_file("residual_track_summary.json").read_text())
-    assert summary["run"]["hard_limit_counts"]["any"] == 0
-    assert summary["curve"][0]["policy"] == "at-dea"
+    assert summary["method"] == "dagger"
+    assert all(p["hard_limit_counts"]["any"] == 0 for p in summary["bc"])
+    shipped = summary["choice"]["shipped"]
+    assert shipped["N_mean"] <= 1.10 * summary["choice"]["at-dea"]["N_mean"]
 
 
 def test_residual_track_command_stays_within_its_scale_of_at_dea():

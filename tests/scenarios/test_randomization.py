@@ -176,7 +176,29 @@ def test_sample_feeds_the_simulator_types() -> None:
     ({"wind_speed_m_s": 2.0}, "DomainRandomization.wind_speed_m_s"),
     ({"initial_offset_m": [0.3, 0.3]}, "DomainRandomization.initial_offset_m"),
     ({"noise_unit": {"position": 0.1}}, r"noise_unit: unknown key\(s\) \['position'\]"),
+    ({"nominal_fraction": 1.5}, r"DomainRandomization.nominal_fraction .* \[0, 1\]"),
+    ({"nominal_fraction": "half"}, "DomainRandomization.nominal_fraction"),
 ])
 def test_bad_config_names_the_field(data, match) -> None:
     with pytest.raises(ValueError, match=match):
         DomainRandomization.from_mapping(data)
+
+
+def _is_nominal(s: DomainSample) -> bool:
+    return (s.payload_mass_kg == PARAMS.payload.mass_kg
+            and s.cable_length_m == tuple(PARAMS.cable_length_m)
+            and s.disturbances == DisturbanceConfig())
+
+
+def test_nominal_fraction_draws_that_share_of_nominal_episodes() -> None:
+    rng = np.random.default_rng(7)
+    always = dataclasses.replace(DR, nominal_fraction=1.0)
+    draws = [always.sample(rng, PARAMS) for _ in range(200)]
+    assert all(_is_nominal(s) for s in draws)
+    offsets = np.array([s.initial_offset_m for s in draws])  # the offset is still drawn
+    assert np.all(np.abs(offsets) <= 0.3) and offsets.std(axis=0).min() > 0.1
+    share = dataclasses.replace(DR, nominal_fraction=0.3)
+    n = 2000
+    k = sum(_is_nominal(share.sample(rng, PARAMS)) for _ in range(n))
+    assert stats.binomtest(k, n, 0.3).pvalue > 1e-3  # k = 600 +- 20
+    assert not any(_is_nominal(DR.sample(rng, PARAMS)) for _ in range(200))  # 0: never
