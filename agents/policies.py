@@ -45,7 +45,7 @@ from slung_env.envs.core import (
     SlungLoadCore,
     mirror_permutation,
 )
-from slung_env.envs.error_integral import TRACKING_OBS_INTEGRAL, ErrorIntegral, with_integral
+from slung_env.envs.error_integral import TRACKING_OBS_INTEGRAL, ErrorIntegral
 from slung_env.envs.multi_agent import MIRROR_ACTION
 from slung_env.envs.observation import OBS, ObservationBuilder
 from slung_env.envs.tracking import (
@@ -278,8 +278,7 @@ class PolicyController:
             obs = tracking_observation(self._core, obs, reference, t, state.payload_pos_w,
                                        self.config.env.observation)
         if self._integral is not None:
-            step = self._integral.reset if self._episode_start else self._integral.advance
-            obs = with_integral(obs, step(obs))
+            obs = self._integral.extend(obs, self._episode_start)
         self._episode_start = False
         return obs
 

@@ -36,34 +36,12 @@ import json
 import time
 from pathlib import Path
 
-import gymnasium
 import numpy as np
 from tracking_curve import fly, load
 
 import slung_env  # noqa: F401  (registers the envs)
 from agents.common import vecnormalize_for
 from agents.config import TrainingConfig, load_config
-from slung_env.wrappers import SafetyProjection
-
-
-def fly_teacher(cfg: TrainingConfig, episodes: int, seed0: int) -> dict:
-    """``fly`` for the env's expert: every step sends ``info["expert_action"]``."""
-    env = gymnasium.make(cfg.env.env_id, **{**cfg.env.env_kwargs(), "expert": True})
-    env = SafetyProjection(env) if cfg.env.shield else env
-    sq, per_ep, crashes = [], [], 0
-    for k in range(episodes):
-        _, info = env.reset(seed=seed0 + k)
-        errs, done = [], False
-        while not done:
-            _, _, term, trunc, info = env.step(info["expert_action"])
-            errs.append(info["position_error_m"])
-            done = term or trunc
-        crashes += int(term)
-        sq.append(np.square(errs))
-        per_ep.append(round(float(np.sqrt(sq[-1].mean())), 4))
-    env.close()
-    return {"rmse_m": round(float(np.sqrt(np.concatenate(sq).mean())), 4),
-            "episode_rmse_m": per_ep, "crashes": crashes}
 
 
 def choice_sets(cfg: TrainingConfig, sets: TrainingConfig | None = None
@@ -107,8 +85,7 @@ def main() -> None:
         for name, episodes, seed0 in plan:
             if args.only and name not in args.only:
                 continue
-            r = (fly_teacher(cfgs[name], episodes, seed0) if model == "teacher"
-                 else fly(cfgs[name], policy, episodes, seed0))
+            r = fly(cfgs[name], policy, episodes, seed0, expert=model == "teacher")
             row.update({f"{name}_mean": round(float(np.mean(r["episode_rmse_m"])), 5),
                         f"{name}_crashes": r["crashes"], name: r["episode_rmse_m"]})
         row["wall_s"] = round(time.time() - t0)

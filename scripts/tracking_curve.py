@@ -1,7 +1,7 @@
 """Training-distribution tracking error of a run's checkpoints (single-agent or per-vehicle).
 
-    python scripts/tracking_curve.py --config configs/training/residual_track.yaml \
-        --run runs/residual_track [--episodes 8] [--seed0 1000] [--json OUT]
+    python scripts/tracking_curve.py --config configs/training/residual_track_ppo.yaml \
+        --run runs/residual_track_ppo [--episodes 8] [--seed0 1000] [--json OUT]
 
 Every checkpoint ``RUN/checkpoints/model_<n>_steps.zip`` (and ``RUN/model.zip``, and with
 ``ppo.init_from`` the warm-started policy before training, as step 0) flies the
@@ -20,6 +20,7 @@ The wall time of a checkpoint is its file's modification time minus the run's st
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import re
 from pathlib import Path
@@ -38,10 +39,13 @@ def _single_agent_env(cfg):
     return SafetyProjection(env) if cfg.env.shield else env
 
 
-def fly(cfg, policy, episodes: int, seed0: int) -> dict:
+def fly(cfg, policy, episodes: int, seed0: int, expert: bool = False) -> dict:
     """RMS position error (m) of ``policy(obs) -> action`` (None: zero action) on the env;
-    ``algo: marl``: ``policy`` maps the (2, n) per-agent observations to (2, 3) actions."""
+    ``algo: marl``: ``policy`` maps the (2, n) per-agent observations to (2, 3) actions.
+    ``expert`` (single-agent): fly the env's expert instead, ``info["expert_action"]``."""
     marl = cfg.algo == "marl"
+    if expert:
+        cfg = dataclasses.replace(cfg, env=dataclasses.replace(cfg.env, expert=True))
     if marl:
         from agents.marl import make_parallel_env
         env = make_parallel_env(cfg)
@@ -49,7 +53,7 @@ def fly(cfg, policy, episodes: int, seed0: int) -> dict:
         env = _single_agent_env(cfg)
     sq, per_ep, crashes = [], [], 0
     for k in range(episodes):
-        obs, _ = env.reset(seed=seed0 + k)
+        obs, info = env.reset(seed=seed0 + k)
         errs, done = [], False
         while not done:
             if marl:
@@ -63,7 +67,8 @@ def fly(cfg, policy, episodes: int, seed0: int) -> dict:
                 info = infos[agents[0]]
                 term, trunc = any(terms.values()), any(truncs.values())
             else:
-                a = (np.zeros(env.action_space.shape, np.float32) if policy is None
+                a = (info["expert_action"] if expert
+                     else np.zeros(env.action_space.shape, np.float32) if policy is None
                      else policy(obs))
                 obs, _, term, trunc, info = env.step(a)
             errs.append(info["position_error_m"])

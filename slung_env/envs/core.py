@@ -243,6 +243,7 @@ class SlungLoadCore:
         self._thrust_gain: np.ndarray | None = None  # base controller's, for the inner loop
         if action_mode == "thrust":
             self.controller: Controller | None = None
+            self._base_spec: tuple[Any, Any] | None = None  # what base_twin rebuilds
             self._scale = self.thrust_scale_n
             self._base_command = self._hover_command
         else:
@@ -285,7 +286,7 @@ class SlungLoadCore:
         Raises:
             ValueError: not residual mode, or the base was given as an object (no recipe).
         """
-        spec = getattr(self, "_base_spec", None)
+        spec = self._base_spec
         if spec is None:
             raise ValueError("base_twin needs action_mode 'residual'")
         base, config = spec

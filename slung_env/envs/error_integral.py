@@ -63,6 +63,11 @@ class ErrorIntegral:
         self._error[:] = self._position_error(obs)
         return self.value
 
+    def extend(self, obs: np.ndarray, first: bool) -> np.ndarray:
+        """(65,) ``obs`` (62,) followed by the integral: ``reset`` on an episode's ``first``
+        observation, else ``advance``; call it once per observation."""
+        return with_integral(obs, self.reset(obs) if first else self.advance(obs))
+
     @staticmethod
     def _position_error(obs: np.ndarray) -> np.ndarray:
         e = np.asarray(obs[_POS], dtype=np.float64) * OBSERVATION_SCALES.position_m

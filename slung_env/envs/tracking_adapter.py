@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from slung_env.envs.core import ACTION_SIZE, SlungLoadCore, StepResult
-from slung_env.envs.error_integral import TRACKING_OBS_INTEGRAL, ErrorIntegral, with_integral
+from slung_env.envs.error_integral import TRACKING_OBS_INTEGRAL, ErrorIntegral
 from slung_env.envs.formation_observation import FORMATION_KINDS, OBSERVATION_KINDS
 from slung_env.envs.tracking import (
     COMMAND_FILTER_S,
@@ -205,10 +205,7 @@ class TrackingAdapter:
         rate = self._feedforward_rate_now() if self.observation == "formation_rates" else None
         obs = tracking_observation(core, obs_v0, core.reference, core.time_s,
                                    core.measured.payload_pos_w, self.observation, ff, rate)
-        if self.integral is None:
-            return obs
-        step = self.integral.reset if first else self.integral.advance
-        return with_integral(obs, step(obs))
+        return obs if self.integral is None else self.integral.extend(obs, first)
 
     def _label(self, info: dict[str, Any]) -> None:
         if self.expert is not None:
