@@ -80,8 +80,9 @@ class EnvConfig:
         expert_model: v1: what the expert of ``expert`` (and of BC/DAgger) knows:
             ``"nominal"``; ``"true"``, AT-DEA with the episode's true payload mass and cable
             lengths (a privileged teacher); ``"true_rotors"``, also told the rotor
-            efficiencies (``slung_env.envs.tracking.ExpertLabeler``). Residual mode needs
-            one of the last two.
+            efficiencies; ``"true_wind"``, ``"true"`` cancelling the last step's wind force
+            (``slung_env.envs.tracking.ExpertLabeler``). Residual mode needs a privileged
+            one.
     """
 
     env_id: Literal["SlungLoad-v0", "SlungLoad-v1"] = "SlungLoad-v0"
@@ -104,7 +105,7 @@ class EnvConfig:
     command_filter_s: float = COMMAND_FILTER_S
     observation: Literal["absolute", "formation", "formation_rates"] = "absolute"
     error_integral: bool = False
-    expert_model: Literal["nominal", "true", "true_rotors"] = "nominal"
+    expert_model: Literal["nominal", "true", "true_rotors", "true_wind"] = "nominal"
 
     def __post_init__(self) -> None:
         if self.env_id == "SlungLoad-v0":
@@ -292,6 +293,10 @@ class BCConfig:
         hide_last_action: give the last-action observation entries a huge normalisation
             variance, so the cloned policy cannot copy its previous action (the copycat
             failure of BC with action history). VecNormalize keeps updating them in PPO.
+        hide_inputs: observation blocks or entries (``agents.warm_start.input_indices``,
+            e.g. ``uav_x_axis_0``) hidden the same way: inputs the student must not lean on
+            because the task does not depend on them (the vehicles' yaw, to a payload layer
+            that commands thrust vectors) and its data cannot cover them.
         cosine_lr: anneal each round's step size from ``learning_rate`` to 0 over its
             epochs (cosine), so every round ends on a settled fit rather than wherever the
             last constant-size steps left it.
@@ -306,6 +311,7 @@ class BCConfig:
     learning_rate: float = 1e-3
     critic_warmup_steps: int = 0
     hide_last_action: bool = False
+    hide_inputs: tuple[str, ...] = ()
     cosine_lr: bool = False
 
     def __post_init__(self) -> None:
@@ -321,6 +327,11 @@ class BCConfig:
         for name in ("hide_last_action", "cosine_lr"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"bc.{name} must be true or false; got {getattr(self, name)!r}")
+        hidden = self.hide_inputs
+        if isinstance(hidden, str) or not all(isinstance(n, str) for n in hidden):
+            raise ValueError("bc.hide_inputs must be a list of observation blocks or entries "
+                             f"(e.g. [uav_x_axis_0, 'uav_body_rate_0[2]']); got {hidden!r}")
+        object.__setattr__(self, "hide_inputs", tuple(hidden))
 
 
 @dataclasses.dataclass(frozen=True)

@@ -37,7 +37,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.config import TrainingConfig
+from agents.config import BCConfig, TrainingConfig
 from agents.policies import ObsNormalizer, PolicyController, agent_views, joint_action
 from agents.training import (
     build_model,
@@ -47,15 +47,12 @@ from agents.training import (
     run_training,
     save_artefacts,
 )
-from agents.warm_start import CriticWarmup
-from slung_env.envs.observation import OBS
+from agents.warm_start import HIDDEN_VAR, CriticWarmup, input_indices
 
 #: Smallest variance of an observation entry in the normalisation set from BC data.
 VAR_FLOOR = 1e-4
-#: Variance given to hidden entries (``bc.hide_last_action``): normalised values ~1e-4 a.
-HIDDEN_VAR = 1e8
-#: The last-action entries of the observation (both UAVs' blocks of the v0 layout, consecutive).
-LAST_ACTION = slice(OBS.last_action_0, OBS["last_action_1"].stop)
+#: The last-action fields of the observation (both UAVs' blocks of the v0 layout).
+LAST_ACTION = ("last_action_0", "last_action_1")
 
 __all__ = ["collect", "fit_policy", "CriticWarmup", "train_with_bc", "validation_rmse"]
 
@@ -177,7 +174,19 @@ def validation_rmse(model: Any, normalizer: ObsNormalizer, cfg: TrainingConfig,
             "terminations": ends}
 
 
-def _set_obs_rms(venv: Any, obs: np.ndarray, hide: slice | None = None,
+def hidden_entries(bc: BCConfig, size: int) -> np.ndarray | None:
+    """Indices of the entries ``bc`` hides (``hide_last_action``, ``hide_inputs``) in an
+    observation of ``size`` entries; None if it hides none.
+
+    Raises:
+        ValueError: from ``agents.warm_start.input_indices`` (unknown name, or beyond
+            ``size``).
+    """
+    names = (LAST_ACTION if bc.hide_last_action else ()) + bc.hide_inputs
+    return input_indices(names, size, "bc.hide_inputs") if names else None
+
+
+def _set_obs_rms(venv: Any, obs: np.ndarray, hide: np.ndarray | None = None,
                  mirror_symmetric: bool = False) -> ObsNormalizer:
     """Set ``venv``'s normalisation from ``obs``; ``mirror_symmetric``: from ``obs`` pooled
     with its mirror image (``agents.mirror_policy.symmetric_statistics``)."""
@@ -233,6 +242,7 @@ def train_with_bc(cfg: TrainingConfig, out_dir: str | Path, progress_bar: bool =
     # the model's spaces and VecNormalize are the training env's (per agent for marl); the
     # data come from single-agent envs with the expert's labels either way
     venv = wrap_normalize(cfg, make_vec_env(cfg), None)
+    hidden = hidden_entries(bc, venv.observation_space.shape[0])  # bad names fail here
     model = build_model(cfg, venv, None)
     ecfg = dataclasses.replace(cfg, env=dataclasses.replace(cfg.env, expert=True))
     envs = [make_env(ecfg, cfg.train.seed + 100 + k)() for k in range(bc.collect_envs)]
@@ -250,8 +260,7 @@ def train_with_bc(cfg: TrainingConfig, out_dir: str | Path, progress_bar: bool =
         all_obs.append(obs)
         all_act.append(act)
         data_obs = np.concatenate(all_obs)
-        normalizer = _set_obs_rms(venv, data_obs, LAST_ACTION if bc.hide_last_action else None,
-                                  cfg.ppo.mirror_equivariant)
+        normalizer = _set_obs_rms(venv, data_obs, hidden, cfg.ppo.mirror_equivariant)
         loss = fit_policy(model, normalizer(data_obs), np.concatenate(all_act), bc.epochs,
                           bc.batch_size, bc.learning_rate, cfg.train.seed + rnd,
                           bc.cosine_lr)

@@ -48,10 +48,12 @@ STATIC_VAR = 1e-6
 HIDDEN_VAR = 1e8
 
 
-def input_indices(names: tuple[str, ...] | list[str], size: int) -> np.ndarray:
+def input_indices(names: tuple[str, ...] | list[str], size: int,
+                  option: str = "ppo.init_drop_inputs") -> np.ndarray:
     """Observation indices of ``names``: a block of ``SlungLoad-v1``'s layout
     (``slung_env.envs.tracking.TRACKING_OBS``, e.g. ``"uav_x_axis_0"``) or one entry of it
-    (``"uav_body_rate_0[2]"``), for an observation of ``size`` entries.
+    (``"uav_body_rate_0[2]"``), for an observation of ``size`` entries; ``option`` is the
+    config entry the names come from (in the errors).
 
     Raises:
         ValueError: an unknown block (the known ones are listed), an entry index outside
@@ -64,18 +66,18 @@ def input_indices(names: tuple[str, ...] | list[str], size: int) -> np.ndarray:
         try:
             field = TRACKING_OBS[block]
         except KeyError:
-            raise ValueError(f"ppo.init_drop_inputs: unknown observation block {block!r}; "
+            raise ValueError(f"{option}: unknown observation block {block!r}; "
                              f"known: {list(TRACKING_OBS.names())}") from None
         if rest:
             k = rest.rstrip("]")
             if not k.isdigit() or int(k) >= field.stop - field.start:
-                raise ValueError(f"ppo.init_drop_inputs: {name!r}: the entry index must be "
+                raise ValueError(f"{option}: {name!r}: the entry index must be "
                                  f"in [0, {field.stop - field.start - 1}]")
             idx = [field.start + int(k)]
         else:
             idx = list(range(field.start, field.stop))
         if max(idx) >= size:
-            raise ValueError(f"ppo.init_drop_inputs: {name!r} is beyond the model's {size} "
+            raise ValueError(f"{option}: {name!r} is beyond the model's {size} "
                              "observations")
         out.extend(idx)
     return np.array(sorted(set(out)), dtype=int)

@@ -29,6 +29,7 @@ import gymnasium
 import numpy as np
 
 import slung_env  # noqa: F401  (registers the envs)
+from agents.common import artefact_paths
 from agents.config import load_config
 from agents.policies import ObsNormalizer
 from slung_env.wrappers import SafetyProjection
@@ -92,6 +93,8 @@ def load(path: Path, vecnorm: Path | None):
         import pickle
         with open(vecnorm, "rb") as f:
             norm = ObsNormalizer.from_vecnormalize(pickle.load(f))
+    elif artefact_paths(path)["obs_norm"].is_file():  # a shipped policy keeps only the npz
+        norm = ObsNormalizer.load(artefact_paths(path)["obs_norm"])
     def policy(obs):
         o = norm(obs) if norm is not None else obs
         return model.predict(o, deterministic=True)[0]

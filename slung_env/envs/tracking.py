@@ -69,7 +69,7 @@ RATE_ACTION_SCALE_N_S = 40.0
 #: The expert the env can carry (``expert=True``).
 EXPERT_CONTROLLER = "at-dea"
 #: What the expert's model knows (``ExpertLabeler``): the nominal or the episode's true one.
-EXPERT_MODELS = ("nominal", "true", "true_rotors")
+EXPERT_MODELS = ("nominal", "true", "true_rotors", "true_wind")
 
 _TIMES = np.array((0.0, *LOOKAHEAD_S))
 
@@ -318,7 +318,11 @@ class ExpertLabeler:
     also told each vehicle's rotor efficiency ``e_i``, its command (and rate) divided by
     ``e_i`` so that the vehicle delivers the thrust the law asks for. Its labels are for
     a student that has to infer from its observation (tensions, the error integral) what
-    the teacher is told.
+    the teacher is told. ``"true_wind"``: the ``"true"`` teacher also told the wind force
+    of the last step (``core.sim.wind_force_n``), which it cancels: each vehicle's command
+    minus the force on it and half the force on the payload (the cables carry that half
+    at the formation's equal tensions). Rates are left as the law gives them: the gusts
+    have no rate the teacher could know.
 
     Raises:
         ValueError: ``model`` not one of ``EXPERT_MODELS`` (named).
@@ -351,6 +355,9 @@ class ExpertLabeler:
         if self._gain is not None:
             self.thrust_w = self.thrust_w / self._gain
             self.thrust_rate_w = self.thrust_rate_w / self._gain
+        if self.model == "true_wind":
+            f = core.sim.wind_force_n
+            self.thrust_w = self.thrust_w - f[1:] - 0.5 * f[0]
         a = (self.thrust_w - base_w).ravel() / scale
         return np.clip(a, -1.0, 1.0).astype(np.float32)
 

@@ -56,7 +56,8 @@ class TrackingAdapter:
         expert: label every observation with AT-DEA's action (``info["expert_action"]``).
         expert_model: what that expert knows (``ExpertLabeler``): ``"nominal"``, ``"true"``
             (the episode's true payload mass and cable lengths: a privileged teacher) or
-            ``"true_rotors"`` (and the rotor efficiencies). Residual mode takes only the
+            ``"true_rotors"`` (and the rotor efficiencies) or ``"true_wind"`` (and the
+            last step's wind force, which it cancels). Residual mode takes only the
             privileged ones (the nominal expert is the base itself); its labels
             are ``(u_teacher - u_base) / residual_scale_n`` with ``u_base`` from a twin of
             the base controller (``SlungLoadCore.base_twin``).
@@ -105,7 +106,7 @@ class TrackingAdapter:
             raise ValueError(f"expert must be a bool; got {expert!r}")
         if expert and action_mode == "residual" and expert_model == "nominal":
             raise ValueError("expert labels in action_mode 'residual' need expert_model "
-                             "'true' or 'true_rotors' (the nominal expert is the base "
+                             "'true', 'true_rotors' or 'true_wind' (the nominal expert is the base "
                              f"itself); got {expert_model!r}")
         self.core = core
         self.action_mode = action_mode

@@ -85,8 +85,9 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     ``"formation_rates"``: the body rates too; ``slung_env.envs.formation_observation``),
     ``error_integral`` (bool, default False), ``expert_model`` (``"nominal"``; ``"true"``:
     the expert is AT-DEA with the episode's true payload mass and cable lengths, a
-    privileged teacher; ``"true_rotors"``: also told the rotor efficiencies; residual mode
-    takes only these two).
+    privileged teacher; ``"true_rotors"``: also told the rotor efficiencies;
+    ``"true_wind"``: ``"true"`` that also cancels the last step's wind force; residual mode
+    takes only the privileged ones).
     ``episode_length_s`` defaults to 20 s.
 
     ## Version history

@@ -292,6 +292,12 @@ class Simulator:
         self._check_warnings()
         return self.state()
 
+    @property
+    def wind_force_n(self) -> np.ndarray:
+        """(3, 3) wind force on the payload, uav0 and uav1 (rows; N, world) applied over the
+        last step: zeros after ``reset`` and without wind. A copy (fancy indexing)."""
+        return self.data.xfrc_applied[self._body_ids, :3]
+
     def set_rotor_efficiency(self, efficiency: tuple[float, float] | np.ndarray) -> None:
         """Set each UAV's rotor efficiency (thrust factor in (0, 1] on its four rotors) from
         now on, e.g. for a mid-run failure; ``reset`` restores the configured one.

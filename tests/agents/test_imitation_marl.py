@@ -75,12 +75,24 @@ def test_a_tiny_dagger_run_saves_every_round_and_loads_as_a_policy(tmp_path, alg
     cfg = parse_config({
         "algo": algo, "env": {"env_id": "SlungLoad-v1", "shield": True, **ENV},
         "ppo": {"net_arch": [16, 16]},
-        "bc": {"rounds": 2, "steps_per_round": 200, "collect_envs": 2, "epochs": 2},
+        "bc": {"rounds": 2, "steps_per_round": 200, "collect_envs": 2, "epochs": 2,
+               "hide_last_action": True, "hide_inputs": ["uav_x_axis_0", "uav_x_axis_1"]},
         "train": {"total_timesteps": 1, "n_envs": 1, "vec_env": "dummy", "eval_freq": 0,
                   "checkpoint_freq": 0}})
     from agents.marl import make_vec_env
     summary = train_with_bc(cfg, tmp_path, tb=False,
                             make_vec_env=make_vec_env if algo == "marl" else None)
+    # hidden inputs: normalised to ~0 whatever their value; the others are scaled as data
+    from agents.policies import ObsNormalizer
+    from agents.warm_start import HIDDEN_VAR
+    from slung_env.envs.tracking import TRACKING_OBS
+    norm = ObsNormalizer.load(tmp_path / "bc_model_obs_norm.npz")
+    hidden = np.zeros(TRACKING_OBS.size, dtype=bool)
+    for name in ("uav_x_axis_0", "uav_x_axis_1", "last_action_0", "last_action_1"):
+        hidden[TRACKING_OBS.slice(name)] = True
+    np.testing.assert_array_equal(norm.var[hidden], HIDDEN_VAR)
+    np.testing.assert_array_equal(norm.mean[hidden], 0.0)
+    assert np.all(norm.var[~hidden] < 1e3)
     rounds = summary["bc"]
     assert [r["round"] for r in rounds] == [0, 1]
     per_state = 2 if algo == "marl" else 1   # samples: both agents' views of every state
@@ -90,6 +102,19 @@ def test_a_tiny_dagger_run_saves_every_round_and_loads_as_a_policy(tmp_path, alg
     ctrl = make_policy_controller(f"{algo}:{tmp_path / 'bc_model.zip'}")
     s, _ = evaluate(ctrl, "hover", duration_s=0.5)
     assert s["cycles"] == 100
+
+
+def test_an_unknown_hidden_input_is_refused_before_any_collection(tmp_path):
+    from agents.config import parse_config
+    from agents.imitation import train_with_bc
+    cfg = parse_config({"env": {"env_id": "SlungLoad-v1", **ENV}, "ppo": {"net_arch": [8]},
+                        "bc": {"rounds": 1, "steps_per_round": 10, "hide_inputs": ["yaw"]},
+                        "train": {"n_envs": 1, "vec_env": "dummy"}})
+    with pytest.raises(ValueError, match=r"bc.hide_inputs: unknown observation block 'yaw'"):
+        train_with_bc(cfg, tmp_path, tb=False)
+    assert not list(tmp_path.glob("bc_round_*"))
+    with pytest.raises(ValueError, match="bc.hide_inputs must be a list"):
+        parse_config({"env": {"env_id": "SlungLoad-v1"}, "bc": {"hide_inputs": "uav_x_axis_0"}})
 
 
 def test_marl_dagger_needs_the_per_agent_env():

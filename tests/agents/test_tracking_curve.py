@@ -55,3 +55,21 @@ def test_a_policy_is_called_with_the_observation_and_its_action_is_flown():
     pushed = tc.fly(cfg, policy, 1, 1000)
     assert seen and set(seen) == {(2, 62)}
     assert pushed["rmse_m"] != tc.fly(cfg, None, 1, 1000)["rmse_m"]
+
+
+def test_a_shipped_policy_is_flown_with_its_saved_normaliser(tmp_path):
+    # a shipped policy keeps its statistics in MODEL_obs_norm.npz only (no VecNormalize pickle)
+    from stable_baselines3 import PPO
+
+    from agents.policies import ObsNormalizer
+    env = gymnasium.make("SlungLoad-v1")
+    model = PPO("MlpPolicy", env, policy_kwargs={"net_arch": [8]}, n_steps=8, device="cpu")
+    path = tmp_path / "policy.zip"
+    model.save(path)
+    rng = np.random.default_rng(0)
+    norm = ObsNormalizer(rng.normal(size=62), rng.uniform(0.5, 4.0, 62))
+    norm.save(tmp_path / "policy_obs_norm.npz")
+    obs = rng.normal(size=62).astype(np.float32)
+    flown = tc.load(path, None)(obs)
+    np.testing.assert_allclose(flown, model.predict(norm(obs), deterministic=True)[0])
+    assert not np.allclose(flown, model.predict(obs, deterministic=True)[0])

@@ -103,3 +103,28 @@ def test_the_rotor_teacher_divides_its_command_by_each_vehicles_rotor_efficiency
     np.testing.assert_allclose(info["expert_action"], want, atol=1e-6)
     weak = int(np.argmin(eff))
     assert info["expert_action"][3 * weak + 2] > 0.5  # ~ 16 N x 0.25 / 2 N more lift
+
+
+def test_the_wind_teacher_cancels_the_last_steps_wind_force():
+    # the "true" teacher's command minus each vehicle's wind force and half the payload's
+    dr = {"payload_mass_kg": [0.4, 0.4], "wind_speed_m_s": [1.5, 1.5],
+          "gust_std_m_s": [1.0, 1.0], "noise_scale": [0.0, 0.0]}
+    wind_env = _residual_env(domain_randomization=dr, expert_model="true_wind")
+    true_env = _residual_env(domain_randomization=dr, expert_model="true")
+    _, iw = wind_env.reset(seed=4)
+    _, it = true_env.reset(seed=4)
+    np.testing.assert_array_equal(iw["expert_thrust_w"], it["expert_thrust_w"])  # no wind yet
+    pushed = 0
+    for k in range(60):
+        a = np.full(6, 0.2 * np.sin(k / 7.0))  # the same actions: the same states
+        _, _, _, _, iw = wind_env.step(a)
+        _, _, _, _, it = true_env.step(a)
+        f = wind_env.core.sim.wind_force_n
+        np.testing.assert_allclose(f, true_env.core.sim.wind_force_n, atol=1e-12)
+        want = it["expert_thrust_w"] - f[1:] - 0.5 * f[0]
+        np.testing.assert_allclose(iw["expert_thrust_w"], want, atol=1e-9)
+        # the same base command in both: the labels differ by the cancelled force
+        np.testing.assert_allclose(iw["expert_action"] - it["expert_action"],
+                                   -(f[1:] + 0.5 * f[0]).ravel() / SCALE_N, atol=1e-6)
+        pushed += np.linalg.norm(f[1:]) > 0.1
+    assert pushed > 50  # the wind was there to cancel

@@ -113,10 +113,18 @@ def test_simulator_wind_follows_the_process(params):
     sim.reset(rng=np.random.default_rng(7))
     oracle = WindProcess(wind, params.rates.control_dt_s, np.random.default_rng(7))
     u = params.hover_thrusts_w()
+    np.testing.assert_array_equal(sim.wind_force_n, 0.0)  # nothing applied before a step
     for _ in range(20):
         sim.step(u)
-        np.testing.assert_allclose(sim.data.xfrc_applied[_body_ids(sim), :3], oracle.step(),
+        force = oracle.step()
+        np.testing.assert_allclose(sim.data.xfrc_applied[_body_ids(sim), :3], force,
                                    atol=1e-12)
+        # the public view of the last step's force: (payload, uav0, uav1) rows, a copy
+        np.testing.assert_allclose(sim.wind_force_n, force, atol=1e-12)
+        sim.wind_force_n[:] = 0.0
+        np.testing.assert_allclose(sim.wind_force_n, force, atol=1e-12)
+    sim.reset(rng=np.random.default_rng(7))
+    np.testing.assert_array_equal(sim.wind_force_n, 0.0)
 
 
 def test_rotor_efficiency_scales_delivered_thrust(params):
