@@ -89,12 +89,13 @@ def load(path: Path, vecnorm: Path | None):
     torch.set_num_threads(1)  # one small MLP per step: more threads only contend
     model = PPO.load(path, device="cpu")
     norm = None
+    npz = artefact_paths(path)["obs_norm"]  # a shipped policy keeps only this one
     if vecnorm is not None and vecnorm.is_file():
         import pickle
         with open(vecnorm, "rb") as f:
             norm = ObsNormalizer.from_vecnormalize(pickle.load(f))
-    elif artefact_paths(path)["obs_norm"].is_file():  # a shipped policy keeps only the npz
-        norm = ObsNormalizer.load(artefact_paths(path)["obs_norm"])
+    elif npz.is_file():
+        norm = ObsNormalizer.load(npz)
     def policy(obs):
         o = norm(obs) if norm is not None else obs
         return model.predict(o, deterministic=True)[0]

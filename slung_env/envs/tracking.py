@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from slung_env.control.registry import make_controller
 from slung_env.envs.config import COMMAND_FILTER_S, OBSERVATION_SCALES, check, is_num
 from slung_env.envs.core import OBS_SIZE, SlungLoadCore
 from slung_env.envs.formation_observation import FORMATION_KINDS, formation_relative
@@ -330,7 +331,6 @@ class ExpertLabeler:
 
     def __init__(self, params: SystemParams, name: str = EXPERT_CONTROLLER,
                  model: str = "nominal") -> None:
-        from slung_env.control.registry import make_controller
         check(model in EXPERT_MODELS, "expert_model", f"one of {EXPERT_MODELS}", model)
         self.name = name
         self.model = model
@@ -341,7 +341,6 @@ class ExpertLabeler:
 
     def reset(self, core: SlungLoadCore) -> None:
         if self.model != "nominal":
-            from slung_env.control.registry import make_controller
             self.controller = make_controller(self.name, core.sim_params, None)
         self.controller.reset(core.measured)
         self._gain = (np.asarray(core.sim.rotor_efficiency, dtype=float).reshape(2, 1)
