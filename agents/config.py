@@ -77,10 +77,13 @@ class EnvConfig:
             ``slung_env.envs.formation_observation``).
         error_integral: v1: append the integral of the payload position error to the
             observation (``slung_env.envs.error_integral``; 65 entries).
+        external_force: v1: append the low-passed estimate of the force the nominal model
+            does not explain on each body (``slung_env.envs.external_force``; 9 entries).
         expert_model: v1: what the expert of ``expert`` (and of BC/DAgger) knows:
             ``"nominal"``; ``"true"``, AT-DEA with the episode's true payload mass and cable
             lengths (a privileged teacher); ``"true_rotors"``, also told the rotor
-            efficiencies; ``"true_wind"``, ``"true"`` cancelling the last step's wind force
+            efficiencies; ``"true_wind"``, ``"true"`` cancelling the last step's wind force;
+            ``"true_rotors_wind"``, both
             (``slung_env.envs.tracking.ExpertLabeler``). Residual mode needs a privileged
             one.
     """
@@ -105,7 +108,9 @@ class EnvConfig:
     command_filter_s: float = COMMAND_FILTER_S
     observation: Literal["absolute", "formation", "formation_rates"] = "absolute"
     error_integral: bool = False
-    expert_model: Literal["nominal", "true", "true_rotors", "true_wind"] = "nominal"
+    expert_model: Literal["nominal", "true", "true_rotors", "true_wind",
+                          "true_rotors_wind"] = "nominal"
+    external_force: bool = False
 
     def __post_init__(self) -> None:
         if self.env_id == "SlungLoad-v0":
@@ -113,7 +118,8 @@ class EnvConfig:
                                   ("expert", False), ("command_rate", "finite_difference"),
                                   ("rate_scale_n_s", 40.0), ("observation", "absolute"),
                                   ("command_filter_s", COMMAND_FILTER_S),
-                                  ("error_integral", False), ("expert_model", "nominal")):
+                                  ("error_integral", False), ("expert_model", "nominal"),
+                                  ("external_force", False)):
                 if getattr(self, name) != default:
                     raise ValueError(f"env.{name} needs env.env_id SlungLoad-v1; got "
                                      f"{getattr(self, name)!r} with SlungLoad-v0")
@@ -152,6 +158,8 @@ class EnvConfig:
                 kw["command_filter_s"] = self.command_filter_s
             if self.error_integral:  # only when on: configs of older runs build as before
                 kw["error_integral"] = True
+            if self.external_force:
+                kw["external_force"] = True
             if self.expert_model != "nominal":
                 kw["expert_model"] = self.expert_model
         return kw

@@ -45,12 +45,11 @@ from slung_env.envs.core import (
     SlungLoadCore,
     mirror_permutation,
 )
-from slung_env.envs.error_integral import TRACKING_OBS_INTEGRAL, ErrorIntegral
+from slung_env.envs.error_integral import ErrorIntegral
+from slung_env.envs.external_force import ExternalForceEstimate, tracking_layout
 from slung_env.envs.multi_agent import MIRROR_ACTION
 from slung_env.envs.observation import OBS, ObservationBuilder
 from slung_env.envs.tracking import (
-    TRACKING_OBS,
-    TRACKING_OBS_SIZE,
     CommandFilter,
     CommandRate,
     feedforward_rate_w,
@@ -105,13 +104,14 @@ class ObsNormalizer:
 
 #: Each layout's mirror (``uav_1``'s view of a state is ``obs[perm] * sign``), by size.
 _MIRRORS = {layout.size: mirror_permutation(layout)
-            for layout in (OBS, TRACKING_OBS, TRACKING_OBS_INTEGRAL)}
+            for layout in (OBS, *(tracking_layout(i, f) for i in (False, True)
+                                  for f in (False, True)))}
 
 
 def mirror_of(size: int) -> tuple[np.ndarray, np.ndarray]:
     """(perm, sign) of the observation layout with ``size`` entries (47: SlungLoad-v0,
-    62: v1, 65: v1 with ``error_integral``): ``uav_1``'s view of ``obs`` is
-    ``obs[..., perm] * sign``."""
+    62: v1, 65: v1 with ``error_integral``, 71 with ``external_force``, 74 with both):
+    ``uav_1``'s view of ``obs`` is ``obs[..., perm] * sign``."""
     if size not in _MIRRORS:
         raise ValueError(f"no observation layout has {size} entries (known: "
                          f"{sorted(_MIRRORS)})")
@@ -154,22 +154,24 @@ def joint_action(model: Any, normalizer: ObsNormalizer | None, obs: np.ndarray,
 
 
 def expected_spaces(kind: str, env_id: str = "SlungLoad-v0", rate_action: bool = False,
-                    error_integral: bool = False) -> tuple[spaces.Box, spaces.Box]:
+                    error_integral: bool = False, external_force: bool = False
+                    ) -> tuple[spaces.Box, spaces.Box]:
     """(observation, action) spaces of the env a ``kind`` policy acts in."""
     if kind not in POLICY_KINDS:
         raise ValueError(f"policy kind must be one of {POLICY_KINDS}; got {kind!r}")
     act = (2 * ACTION_SIZE if rate_action else ACTION_SIZE) if kind == "ppo" else 3
-    size = OBS_SIZE if env_id != "SlungLoad-v1" else (
-        TRACKING_OBS_INTEGRAL.size if error_integral else TRACKING_OBS_SIZE)
+    size = OBS_SIZE if env_id != "SlungLoad-v1" else tracking_layout(error_integral,
+                                                                      external_force).size
     return (spaces.Box(-np.inf, np.inf, (size,), np.float32),
             spaces.Box(-1.0, 1.0, (act,), np.float32))
 
 
 def check_spaces(model: Any, kind: str, where: str = "model",
                  env_id: str = "SlungLoad-v0", rate_action: bool = False,
-                 error_integral: bool = False) -> None:
+                 error_integral: bool = False, external_force: bool = False) -> None:
     """Raise ``ValueError`` if ``model``'s spaces differ from the env's for ``kind``."""
-    obs_space, act_space = expected_spaces(kind, env_id, rate_action, error_integral)
+    obs_space, act_space = expected_spaces(kind, env_id, rate_action, error_integral,
+                                           external_force)
     env_name = env_id if kind == "ppo" else f"the PettingZoo env (per agent, {env_id})"
     mo, ma = model.observation_space, model.action_space
     if not isinstance(mo, spaces.Box) or mo.shape != obs_space.shape:
@@ -211,7 +213,7 @@ class PolicyController:
         env = config.env
         self._rate_action = env.env_id == "SlungLoad-v1" and env.command_rate == "action"
         check_spaces(model, kind, env_id=env.env_id, rate_action=self._rate_action,
-                     error_integral=env.error_integral)
+                     error_integral=env.error_integral, external_force=env.external_force)
         torch = sys.modules.get("torch")  # an SB3 model has loaded it; a numpy export has not
         if torch is not None:
             torch.set_num_threads(1)
@@ -254,6 +256,8 @@ class PolicyController:
                         if self._tracking and env.command_rate == "filtered" else None)
         self._integral = (ErrorIntegral(self.params.rates.control_dt_s)
                           if self._tracking and env.error_integral else None)
+        self._force = (ExternalForceEstimate(self.params, self.params.rates.control_dt_s)
+                       if self._tracking and env.external_force else None)
         self._episode_start = True
         self.name = name or f"{kind}{'+shield' if self.shield else ''}"
 
@@ -271,14 +275,17 @@ class PolicyController:
 
     def observation(self, t: float, state: SystemState, reference: Any) -> np.ndarray:
         """The env's world-frame observation of ``state`` at time ``t`` (float32; 47 entries
-        for SlungLoad-v0, 62 for v1, 65 with ``error_integral``: then it advances the error
-        integral, so call it once per control cycle, as ``compute`` does)."""
+        for SlungLoad-v0, 62 for v1, 65 with ``error_integral``, 71 with ``external_force``,
+        74 with both: then it advances the error integral and the force estimate, so call it
+        once per control cycle, as ``compute`` does)."""
         obs = self._observe(state, reference.sample(t), self._a)
         if self._tracking:
             obs = tracking_observation(self._core, obs, reference, t, state.payload_pos_w,
                                        self.config.env.observation)
         if self._integral is not None:
             obs = self._integral.extend(obs, self._episode_start)
+        if self._force is not None:
+            obs = self._force.extend(obs, state, self._episode_start)
         self._episode_start = False
         return obs
 
@@ -378,7 +385,7 @@ def load_policy(path: str | Path, kind: str | None = None) -> tuple[Any, Trainin
     model = PPO.load(files["model"], device="cpu")
     check_spaces(model, kind, str(files["model"]), cfg.env.env_id,
                  cfg.env.env_id == "SlungLoad-v1" and cfg.env.command_rate == "action",
-                 cfg.env.error_integral)
+                 cfg.env.error_integral, cfg.env.external_force)
     normalizer = ObsNormalizer.load(files["obs_norm"]) if files["obs_norm"].is_file() else None
     if normalizer is None and cfg.train.normalize_obs:
         raise FileNotFoundError(f"{files['model']} was trained with normalize_obs but "

@@ -70,7 +70,10 @@ RATE_ACTION_SCALE_N_S = 40.0
 #: The expert the env can carry (``expert=True``).
 EXPERT_CONTROLLER = "at-dea"
 #: What the expert's model knows (``ExpertLabeler``): the nominal or the episode's true one.
-EXPERT_MODELS = ("nominal", "true", "true_rotors", "true_wind")
+EXPERT_MODELS = ("nominal", "true", "true_rotors", "true_wind", "true_rotors_wind")
+#: The models told the rotor efficiencies / the wind force.
+_ROTOR_MODELS = ("true_rotors", "true_rotors_wind")
+_WIND_MODELS = ("true_wind", "true_rotors_wind")
 
 _TIMES = np.array((0.0, *LOOKAHEAD_S))
 
@@ -323,7 +326,8 @@ class ExpertLabeler:
     of the last step (``core.sim.wind_force_n``), which it cancels: each vehicle's command
     minus the force on it and half the force on the payload (the cables carry that half
     at the formation's equal tensions). Rates are left as the law gives them: the gusts
-    have no rate the teacher could know.
+    have no rate the teacher could know. ``"true_rotors_wind"``: both, the wind-cancelling
+    command divided by ``e_i``.
 
     Raises:
         ValueError: ``model`` not one of ``EXPERT_MODELS`` (named).
@@ -344,19 +348,19 @@ class ExpertLabeler:
             self.controller = make_controller(self.name, core.sim_params, None)
         self.controller.reset(core.measured)
         self._gain = (np.asarray(core.sim.rotor_efficiency, dtype=float).reshape(2, 1)
-                      if self.model == "true_rotors" else None)
+                      if self.model in _ROTOR_MODELS else None)
 
     def action(self, core: SlungLoadCore, base_w: np.ndarray, scale: float) -> np.ndarray:
         out = self.controller.compute(core.time_s, core.measured, core.reference)
         self.thrust_w = np.asarray(out.thrust_w, dtype=float)
         rate = out.thrust_rate_w
         self.thrust_rate_w = np.zeros((2, 3)) if rate is None else np.asarray(rate, dtype=float)
+        if self.model in _WIND_MODELS:
+            f = core.sim.wind_force_n
+            self.thrust_w = self.thrust_w - f[1:] - 0.5 * f[0]
         if self._gain is not None:
             self.thrust_w = self.thrust_w / self._gain
             self.thrust_rate_w = self.thrust_rate_w / self._gain
-        if self.model == "true_wind":
-            f = core.sim.wind_force_n
-            self.thrust_w = self.thrust_w - f[1:] - 0.5 * f[0]
         a = (self.thrust_w - base_w).ravel() / scale
         return np.clip(a, -1.0, 1.0).astype(np.float32)
 

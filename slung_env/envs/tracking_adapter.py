@@ -14,12 +14,12 @@ from typing import Any
 import numpy as np
 
 from slung_env.envs.core import ACTION_SIZE, SlungLoadCore, StepResult
-from slung_env.envs.error_integral import TRACKING_OBS_INTEGRAL, ErrorIntegral
+from slung_env.envs.error_integral import ErrorIntegral
+from slung_env.envs.external_force import ExternalForceEstimate, tracking_layout
 from slung_env.envs.formation_observation import FORMATION_KINDS, OBSERVATION_KINDS
 from slung_env.envs.tracking import (
     COMMAND_FILTER_S,
     RATE_ACTION_SCALE_N_S,
-    TRACKING_OBS,
     CommandFilter,
     CommandRate,
     ExpertLabeler,
@@ -57,10 +57,10 @@ class TrackingAdapter:
         expert_model: what that expert knows (``ExpertLabeler``): ``"nominal"``, ``"true"``
             (the episode's true payload mass and cable lengths: a privileged teacher) or
             ``"true_rotors"`` (and the rotor efficiencies) or ``"true_wind"`` (and the
-            last step's wind force, which it cancels). Residual mode takes only the
-            privileged ones (the nominal expert is the base itself); its labels
-            are ``(u_teacher - u_base) / residual_scale_n`` with ``u_base`` from a twin of
-            the base controller (``SlungLoadCore.base_twin``).
+            last step's wind force, which it cancels) or ``"true_rotors_wind"`` (both).
+            Residual mode takes only the privileged ones (the nominal expert is the base
+            itself); its labels are ``(u_teacher - u_base) / residual_scale_n`` with
+            ``u_base`` from a twin of the base controller (``SlungLoadCore.base_twin``).
         command_rate: the thrust-rate feed-forward sent with the command (not in residual
             mode, where the base controller's rate is kept): ``"finite_difference"``
             (``CommandRate``), ``"none"``, or ``"action"``: the action gains six entries
@@ -76,9 +76,14 @@ class TrackingAdapter:
         command_filter_s: time constant (s) of ``command_rate="filtered"``.
         error_integral: append the integral of the payload position error (3 entries,
             ``slung_env.envs.error_integral``: the history AT-DEA's integral action uses).
+        external_force: append the low-passed estimate of the force the nominal model does
+            not explain on the payload and on each UAV (9 entries, N,
+            ``slung_env.envs.external_force``: what tells a gust or a weak rotor from a
+            manoeuvre).
 
     Attributes:
-        layout: the observation's ``FlatLayout`` (62 entries, 65 with ``error_integral``).
+        layout: the observation's ``FlatLayout`` (62 entries; 65 with ``error_integral``,
+            71 with ``external_force``, 74 with both).
     """
 
     def __init__(self, core: SlungLoadCore, action_mode: str = "feedforward",
@@ -87,12 +92,16 @@ class TrackingAdapter:
                  rate_scale_n_s: float = RATE_ACTION_SCALE_N_S,
                  observation: str = "absolute",
                  command_filter_s: float = COMMAND_FILTER_S,
-                 error_integral: bool = False, expert_model: str = "nominal") -> None:
+                 error_integral: bool = False, expert_model: str = "nominal",
+                 external_force: bool = False) -> None:
         core_action_mode(action_mode)
-        if not isinstance(error_integral, bool):
-            raise ValueError(f"error_integral must be a bool; got {error_integral!r}")
+        for name, value in (("error_integral", error_integral),
+                            ("external_force", external_force)):
+            if not isinstance(value, bool):
+                raise ValueError(f"{name} must be a bool; got {value!r}")
         self.integral = ErrorIntegral(core.dt) if error_integral else None
-        self.layout = TRACKING_OBS_INTEGRAL if error_integral else TRACKING_OBS
+        self.force = ExternalForceEstimate(core.params, core.dt) if external_force else None
+        self.layout = tracking_layout(error_integral, external_force)
         if observation not in OBSERVATION_KINDS:
             raise ValueError(f"observation must be one of {OBSERVATION_KINDS}; got "
                              f"{observation!r}")
@@ -106,7 +115,8 @@ class TrackingAdapter:
             raise ValueError(f"expert must be a bool; got {expert!r}")
         if expert and action_mode == "residual" and expert_model == "nominal":
             raise ValueError("expert labels in action_mode 'residual' need expert_model "
-                             "'true', 'true_rotors' or 'true_wind' (the nominal expert is the base "
+                             "'true', 'true_rotors', 'true_wind' or 'true_rotors_wind' (the "
+                             "nominal expert is the base "
                              f"itself); got {expert_model!r}")
         self.core = core
         self.action_mode = action_mode
@@ -206,7 +216,11 @@ class TrackingAdapter:
         rate = self._feedforward_rate_now() if self.observation == "formation_rates" else None
         obs = tracking_observation(core, obs_v0, core.reference, core.time_s,
                                    core.measured.payload_pos_w, self.observation, ff, rate)
-        return obs if self.integral is None else self.integral.extend(obs, first)
+        if self.integral is not None:
+            obs = self.integral.extend(obs, first)
+        if self.force is not None:
+            obs = self.force.extend(obs, core.measured, first)
+        return obs
 
     def _label(self, info: dict[str, Any]) -> None:
         if self.expert is not None:

@@ -64,7 +64,9 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
 
     (the reference acceleration is v0's entries 6-8, / g). ``error_integral=True`` appends
     entries 62-64: the integral of the payload position error over the episode (m s,
-    ``slung_env.envs.error_integral``), ``(65,)`` in all.
+    ``slung_env.envs.error_integral``), ``(65,)`` in all. ``external_force=True`` appends 9
+    more: the low-passed force the nominal model does not explain on the payload and on each
+    UAV (N, ``slung_env.envs.external_force``), ``(71,)`` or ``(74,)`` in all.
 
     ## Expert
     ``expert=True``: ``info["expert_action"]`` (6,) is AT-DEA's command for the state of the
@@ -83,10 +85,12 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     ``rate_scale_n_s``, ``observation`` (``"absolute"``,
     ``"formation"``: the v0 block relative to the reference's formation, or
     ``"formation_rates"``: the body rates too; ``slung_env.envs.formation_observation``),
-    ``error_integral`` (bool, default False), ``expert_model`` (``"nominal"``; ``"true"``:
+    ``error_integral`` (bool, default False), ``external_force`` (bool, default False),
+    ``expert_model`` (``"nominal"``; ``"true"``:
     the expert is AT-DEA with the episode's true payload mass and cable lengths, a
     privileged teacher; ``"true_rotors"``: also told the rotor efficiencies;
-    ``"true_wind"``: ``"true"`` that also cancels the last step's wind force; residual mode
+    ``"true_wind"``: ``"true"`` that also cancels the last step's wind force;
+    ``"true_rotors_wind"``: both; residual mode
     takes only the privileged ones).
     ``episode_length_s`` defaults to 20 s.
 
@@ -102,13 +106,15 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
                  command_rate: str = "finite_difference",
                  rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, observation: str = "absolute",
                  command_filter_s: float = COMMAND_FILTER_S, error_integral: bool = False,
-                 expert_model: str = "nominal", **kwargs: Any) -> None:
+                 expert_model: str = "nominal", external_force: bool = False,
+                 **kwargs: Any) -> None:
         super().__init__(scenario=scenario, thrust_scale_n=thrust_scale_n,
                          action_mode=core_action_mode(action_mode),
                          episode_length_s=episode_length_s, **kwargs)
         self.v1 = TrackingAdapter(self.core, action_mode, tracking, domain_randomization,
                                   expert, command_rate, rate_scale_n_s, observation,
-                                  command_filter_s, error_integral, expert_model)
+                                  command_filter_s, error_integral, expert_model,
+                                  external_force)
         self.action_space = spaces.Box(-1.0, 1.0, (self.v1.action_size,), np.float32)
         self.action_mode = action_mode
         self.observation_space = spaces.Box(-np.inf, np.inf, (self.v1.layout.size,),

@@ -28,11 +28,12 @@ __all__ = ["SlungLoadTrackingParallelEnv", "tracking_parallel_env"]
 
 class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
     """Two cooperating agents on the v1 tracking task (observation ``(62,)`` per agent,
-    ``(65,)`` with ``error_integral``).
+    ``(65,)`` with ``error_integral``, ``(71,)`` with ``external_force``, ``(74,)`` with both).
 
     Arguments: those of ``SlungLoadParallelEnv`` plus ``action_mode`` (default
     ``"feedforward"``), ``tracking``, ``domain_randomization``, ``expert``, ``command_rate``,
-    ``observation``, ``command_filter_s``, ``error_integral`` as in ``SlungLoadTrackingEnv``;
+    ``observation``, ``command_filter_s``, ``error_integral``, ``external_force`` as in
+    ``SlungLoadTrackingEnv``;
     ``episode_length_s`` defaults to 20 s.
 
     ## Version history
@@ -46,6 +47,7 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
                  command_rate: str = "finite_difference",
                  rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, observation: str = "absolute",
                  command_filter_s: float = COMMAND_FILTER_S, error_integral: bool = False,
+                 external_force: bool = False,
                  episode_length_s: float | None = V1_EPISODE_LENGTH_S,
                  thrust_scale_n: float = THRUST_SCALE_N, **kwargs: Any) -> None:
         if command_rate == "action":
@@ -55,7 +57,8 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
                          **kwargs)
         self.v1 = TrackingAdapter(self.core, action_mode, tracking, domain_randomization,
                                   expert, command_rate, rate_scale_n_s, observation,
-                                  command_filter_s, error_integral)
+                                  command_filter_s, error_integral,
+                                  external_force=external_force)
         size = self.v1.layout.size
         self.observation_spaces = {a: spaces.Box(-np.inf, np.inf, (size,), np.float32)
                                    for a in AGENTS}

@@ -128,3 +128,24 @@ def test_the_wind_teacher_cancels_the_last_steps_wind_force():
                                    -(f[1:] + 0.5 * f[0]).ravel() / SCALE_N, atol=1e-6)
         pushed += np.linalg.norm(f[1:]) > 0.1
     assert pushed > 50  # the wind was there to cancel
+
+
+def test_the_rotor_and_wind_teacher_divides_the_wind_cancelling_command_by_the_efficiency():
+    dr = {"wind_speed_m_s": [1.5, 1.5], "gust_std_m_s": [1.0, 1.0],
+          "rotor_efficiency": [0.8, 0.8], "noise_scale": [0.0, 0.0]}
+    both_env = _residual_env(domain_randomization=dr, expert_model="true_rotors_wind")
+    true_env = _residual_env(domain_randomization=dr, expert_model="true")
+    both_env.reset(seed=6)
+    true_env.reset(seed=6)
+    eff = np.asarray(both_env.core.sim.rotor_efficiency)[:, None]
+    assert sorted(eff.ravel()) == pytest.approx([0.8, 1.0])
+    for k in range(40):
+        a = np.full(6, 0.2 * np.sin(k / 7.0))
+        _, _, _, _, ib = both_env.step(a)
+        _, _, _, _, it = true_env.step(a)
+        f = both_env.core.sim.wind_force_n
+        want = (it["expert_thrust_w"] - f[1:] - 0.5 * f[0]) / eff
+        np.testing.assert_allclose(ib["expert_thrust_w"], want, atol=1e-9)
+        np.testing.assert_allclose(ib["expert_thrust_rate_w"], it["expert_thrust_rate_w"] / eff,
+                                   atol=1e-9)
+    assert np.linalg.norm(f[1:]) > 0.1

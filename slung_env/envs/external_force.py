@@ -1,0 +1,131 @@
+"""The external-force estimate of ``SlungLoad-v1``'s ``external_force=True`` observation.
+
+A memoryless policy sees a gust, a weak rotor or a heavier load only through the tracking
+error it causes, and a manoeuvre causes the same error. What tells them apart is the force
+the nominal model does not explain. From the measured state alone (the nominal masses,
+the measured tensions and cable directions, each UAV's accelerometer, attitude and motor
+state) it is, per body (world frame, N, z up):
+
+==========================  =====  ======  ==============================================
+name                        size   kind    raw value (before the filter)
+==========================  =====  ======  ==============================================
+external_force_payload      3      vector  ``m_L (a_L + g e3) - sum_i T_i q_i``
+external_force_uav_0, _1    3 + 3  vector  ``m_i R_i s_i - f_i R_i e3 + T_i q_i``
+==========================  =====  ======  ==============================================
+
+with ``a_L = (v_L,k - v_L,k-1) / dt`` the backward difference of the measured payload
+velocity (0 at ``reset``: episodes start at rest), ``s_i`` the accelerometer's specific
+force (body frame), ``f_i`` the sum of the UAV's four rotor thrusts (the motor state,
+``SystemState.rotor_thrust_n``) and ``m``, ``g`` the nominal model's. Since
+``m_i ddP_i = eta_i f_i R_i e3 - T_i q_i - m_i g e3 + w_i`` (``eta_i`` the rotor efficiency,
+``w_i`` the wind force), the UAV entry is ``w_i - (1 - eta_i) f_i R_i e3``: the wind minus
+the thrust a weak rotor fails to deliver. The payload entry is ``w_L + (m_L - m_L,true)
+(a_L + g e3)``: its wind plus what a mass mismatch leaves unexplained. Each is passed
+through a first-order low-pass, ``y_k = y_k-1 + (1 - exp(-dt / tau)) (raw_k - y_k-1)``,
+``tau = force_filter_s`` (``y_0 = raw_0``), against sensor noise and the backward
+difference's. A non-finite raw value (a terminal state) holds the last estimate.
+
+The entries follow the rest of the observation, ``/ 1 N`` (``EXTERNAL_FORCE_SCALE_N``);
+they are world-frame vectors, so ``uav_1`` sees them mirrored with the UAV blocks swapped.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from slung_env.envs.error_integral import TRACKING_OBS_INTEGRAL
+from slung_env.envs.layout import FlatLayout
+from slung_env.envs.tracking import TRACKING_OBS
+from slung_env.model.params import SystemParams
+from slung_env.sim.state import SystemState
+
+__all__ = ["EXTERNAL_FORCE_FIELDS", "EXTERNAL_FORCE_SCALE_N", "FORCE_FILTER_S",
+           "ExternalForceEstimate", "raw_external_force_n", "tracking_layout"]
+
+#: The appended blocks (name, size, mirror kind), in order.
+EXTERNAL_FORCE_FIELDS = (("external_force_payload", 3, "vector"),
+                         ("external_force_uav_0", 3, "vector"),
+                         ("external_force_uav_1", 3, "vector"))
+#: N per unit of the appended entries.
+EXTERNAL_FORCE_SCALE_N = 1.0
+#: Default time constant of the low-pass (s).
+FORCE_FILTER_S = 0.1
+
+
+def tracking_layout(error_integral: bool = False, external_force: bool = False) -> FlatLayout:
+    """The v1 observation layout: ``TRACKING_OBS`` (62), then the error integral (3) and
+    the external-force estimate (9) when on: 62, 65, 71 or 74 entries."""
+    base = TRACKING_OBS_INTEGRAL if error_integral else TRACKING_OBS
+    if not external_force:
+        return base
+    return FlatLayout([*((f.name, f.size, f.kind) for f in base.fields),
+                       *EXTERNAL_FORCE_FIELDS])
+
+
+def raw_external_force_n(state: SystemState, params: SystemParams,
+                         payload_acc_w: np.ndarray) -> np.ndarray:
+    """(3, 3) the unexplained force on the payload, UAV 0 and UAV 1 (rows; N, world): the
+    module docstring's raw values for the measured ``state`` and the payload acceleration
+    ``payload_acc_w`` (3,) (m/s^2).
+
+    Raises:
+        ValueError: the state has no accelerometer reading (``uav_specific_force_b``).
+    """
+    if state.uav_specific_force_b is None:
+        raise ValueError("state.uav_specific_force_b is None: the external-force estimate "
+                         "needs each UAV's accelerometer")
+    g = params.gravity_m_s2
+    pull = np.asarray(state.tension_n, dtype=float)[:, None] * np.asarray(state.cable_dir)
+    rot = np.asarray(state.uav_rot_w, dtype=float)
+    out = np.empty((3, 3))
+    out[0] = params.payload.mass_kg * np.asarray(payload_acc_w, dtype=float) - pull.sum(axis=0)
+    out[0, 2] += params.payload.mass_kg * g
+    specific_w = np.einsum("ijk,ik->ij", rot, np.asarray(state.uav_specific_force_b))
+    thrust = np.asarray(state.rotor_thrust_n, dtype=float).sum(axis=1)
+    out[1:] = params.uav_mass_kg[:, None] * specific_w - thrust[:, None] * rot[:, :, 2] + pull
+    return out
+
+
+class ExternalForceEstimate:
+    """The low-passed external-force estimate along an episode's measured states.
+
+    Args:
+        params: the nominal model (masses, g).
+        dt: control period (s).
+        tau: the low-pass time constant (s), > 0.
+    """
+
+    def __init__(self, params: SystemParams, dt: float, tau: float = FORCE_FILTER_S) -> None:
+        if not (isinstance(tau, (int, float)) and math.isfinite(tau) and tau > 0):
+            raise ValueError(f"force_filter_s must be a finite number > 0 (s); got {tau!r}")
+        self.params = params
+        self.dt = float(dt)
+        self.gain = 1.0 - math.exp(-self.dt / tau)
+        self.value = np.zeros((3, 3))   # (payload, uav0, uav1) x xyz, N
+        self._vel = np.zeros(3)         # last finite payload velocity (m/s)
+
+    def reset(self, state: SystemState) -> np.ndarray:
+        """Start at ``state`` (at rest); returns the (3, 3) estimate (its raw value)."""
+        self._vel[:] = state.payload_vel_w
+        raw = raw_external_force_n(state, self.params, np.zeros(3))
+        self.value[:] = np.where(np.isfinite(raw), raw, 0.0)
+        return self.value
+
+    def advance(self, state: SystemState) -> np.ndarray:
+        """One control step to ``state``; returns the (3, 3) estimate (N)."""
+        vel = np.asarray(state.payload_vel_w, dtype=float)
+        raw = raw_external_force_n(state, self.params, (vel - self._vel) / self.dt)
+        ok = np.isfinite(raw)
+        self.value[ok] += self.gain * (raw[ok] - self.value[ok])
+        if np.all(np.isfinite(vel)):
+            self._vel[:] = vel
+        return self.value
+
+    def extend(self, obs: np.ndarray, state: SystemState, first: bool) -> np.ndarray:
+        """float32 ``obs`` followed by the 9 entries: ``reset`` on an episode's ``first``
+        observation, else ``advance``; call it once per observation."""
+        value = self.reset(state) if first else self.advance(state)
+        return np.concatenate([np.asarray(obs, dtype=np.float32),
+                               (value.ravel() / EXTERNAL_FORCE_SCALE_N).astype(np.float32)])
