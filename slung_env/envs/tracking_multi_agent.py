@@ -32,8 +32,8 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
 
     Arguments: those of ``SlungLoadParallelEnv`` plus ``action_mode`` (default
     ``"feedforward"``), ``tracking``, ``domain_randomization``, ``expert``, ``command_rate``,
-    ``observation``, ``command_filter_s``, ``error_integral``, ``external_force`` as in
-    ``SlungLoadTrackingEnv``;
+    ``observation``, ``command_filter_s``, ``error_integral``, ``external_force``,
+    ``expert_model`` as in ``SlungLoadTrackingEnv``;
     ``episode_length_s`` defaults to 20 s.
 
     ## Version history
@@ -47,7 +47,7 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
                  command_rate: str = "finite_difference",
                  rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, observation: str = "absolute",
                  command_filter_s: float = COMMAND_FILTER_S, error_integral: bool = False,
-                 external_force: bool = False,
+                 external_force: bool = False, expert_model: str = "nominal",
                  episode_length_s: float | None = V1_EPISODE_LENGTH_S,
                  thrust_scale_n: float = THRUST_SCALE_N, **kwargs: Any) -> None:
         if command_rate == "action":
@@ -57,8 +57,8 @@ class SlungLoadTrackingParallelEnv(SlungLoadParallelEnv):
                          **kwargs)
         self.v1 = TrackingAdapter(self.core, action_mode, tracking, domain_randomization,
                                   expert, command_rate, rate_scale_n_s, observation,
-                                  command_filter_s, error_integral,
-                                  external_force=external_force)
+                                  command_filter_s, error_integral, expert_model,
+                                  external_force)
         size = self.v1.layout.size
         self.observation_spaces = {a: spaces.Box(-np.inf, np.inf, (size,), np.float32)
                                    for a in AGENTS}

@@ -149,3 +149,17 @@ def test_the_rotor_and_wind_teacher_divides_the_wind_cancelling_command_by_the_e
         np.testing.assert_allclose(ib["expert_thrust_rate_w"], it["expert_thrust_rate_w"] / eff,
                                    atol=1e-9)
     assert np.linalg.norm(f[1:]) > 0.1
+
+
+def test_the_pettingzoo_tracking_env_carries_the_same_privileged_teacher():
+    from slung_env.envs.tracking_multi_agent import tracking_parallel_env
+    dr = {"payload_mass_kg": [0.45, 0.45], "noise_scale": [0.0, 0.0]}
+    par = tracking_parallel_env(action_mode="residual", base_controller="at-dea", expert=True,
+                                expert_model="true", residual_scale_n=SCALE_N,
+                                domain_randomization=dr)
+    single = _residual_env(domain_randomization=dr)
+    _, infos = par.reset(seed=1)
+    _, info = single.reset(seed=1)
+    np.testing.assert_allclose(infos["uav_0"]["expert_action"], info["expert_action"],
+                               atol=1e-6)
+    assert info["expert_action"][2] > 0.05   # the heavier load: a nonzero label
