@@ -22,7 +22,7 @@ force (body frame), ``f_i`` the sum of the UAV's four rotor thrusts (the motor s
 the thrust a weak rotor fails to deliver. The payload entry is ``w_L + (m_L - m_L,true)
 (a_L + g e3)``: its wind plus what a mass mismatch leaves unexplained. Each is passed
 through a first-order low-pass, ``y_k = y_k-1 + (1 - exp(-dt / tau)) (raw_k - y_k-1)``,
-``tau = force_filter_s`` (``y_0 = raw_0``), against sensor noise and the backward
+``tau = FORCE_FILTER_S`` = 0.1 s (``y_0 = raw_0``), against sensor noise and the backward
 difference's. A non-finite raw value (a terminal state) holds the last estimate.
 
 The entries follow the rest of the observation, ``/ 1 N`` (``EXTERNAL_FORCE_SCALE_N``);
@@ -99,7 +99,8 @@ class ExternalForceEstimate:
 
     def __init__(self, params: SystemParams, dt: float, tau: float = FORCE_FILTER_S) -> None:
         if not (isinstance(tau, (int, float)) and math.isfinite(tau) and tau > 0):
-            raise ValueError(f"force_filter_s must be a finite number > 0 (s); got {tau!r}")
+            raise ValueError(f"tau (the force filter's time constant) must be a finite "
+                             f"number > 0 (s); got {tau!r}")
         self.params = params
         self.dt = float(dt)
         self.gain = 1.0 - math.exp(-self.dt / tau)

@@ -76,11 +76,14 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
                  episode_length_s: float | None = V1_EPISODE_LENGTH_S,
                  command_rate: str = "finite_difference",
                  rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, observation: str = "absolute",
-                 error_integral: bool = False, **kwargs: Any) -> None:
-        if error_integral is not False:
-            raise ValueError(f"error_integral must be False for the native vector env; got "
-                             f"{error_integral!r} (the integral is kept per env: use "
-                             "vectorization_mode='sync' or vec_env dummy)")
+                 error_integral: bool = False, external_force: bool = False,
+                 **kwargs: Any) -> None:
+        for name, value in (("error_integral", error_integral),
+                            ("external_force", external_force)):
+            if value is not False:
+                raise ValueError(f"{name} must be False for the native vector env; got "
+                                 f"{value!r} (its state is kept per env: use "
+                                 "vectorization_mode='sync' or vec_env dummy)")
         if observation != "absolute":
             raise ValueError(f"observation must be 'absolute' for the native vector env; got "
                              f"{observation!r} (the formation-relative observation is computed "

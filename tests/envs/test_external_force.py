@@ -160,9 +160,12 @@ def test_bad_values_are_refused_with_the_field_named():
         gymnasium.make("SlungLoad-v1", external_force=1)
     with pytest.raises(ValueError, match="external_force.*SlungLoad-v1"):
         EnvConfig(env_id="SlungLoad-v0", external_force=True)
-    with pytest.raises(ValueError, match="force_filter_s"):
+    with pytest.raises(ValueError, match="tau .* must be a finite number > 0"):
         ExternalForceEstimate(SystemParams(), 0.005, tau=0.0)
     params = SystemParams()
     with pytest.raises(ValueError, match="uav_specific_force_b"):
         raw_external_force_n(_state(params)._replace(uav_specific_force_b=None), params,
                              np.zeros(3))
+    from slung_env.vector import SlungLoadTrackingVectorEnv
+    with pytest.raises(ValueError, match="external_force must be False for the native"):
+        SlungLoadTrackingVectorEnv(2, external_force=True)
