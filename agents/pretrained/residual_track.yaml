@@ -40,7 +40,8 @@ env:
   command_filter_s: 0.06
   observation: formation
   error_integral: true
-  expert_model: 'true'
+  expert_model: true_rotors_wind
+  external_force: true
 ppo:
   learning_rate: 0.0003
   lr_schedule: constant
@@ -81,7 +82,7 @@ train:
   checkpoint_freq: 0
   device: cpu
 bc:
-  rounds: 8
+  rounds: 12
   steps_per_round: 40000
   collect_envs: 4
   beta: 0.7
@@ -95,46 +96,42 @@ bc:
   - uav_x_axis_1
   cosine_lr: false
 lagrangian: null
-notes: "STATUS: the bar of issue 11 is NOT met. Held-out (seeds 0-2, mean RMSE over axes and seeds;\n\
-  `python scripts/evaluate.py --compare at-dea residual_track=ppo:agents/pretrained/residual_track.zip\n\
-  --seeds 0 1 2 --out results/comparison --workers 2 --update`, 189 s), AT-DEA ->\nresidual_track:\
-  \ gust 0.0641 -> 0.0640, gust-heavy 0.0673 -> 0.0573, heavy 0.0242 ->\n0.0071, rotor-loss 0.0281\
-  \ -> 0.0273, cable-mismatch 0.0109 -> 0.0154; over the five\n0.0389 -> 0.0342 m, -12.1 % (bar -15\
-  \ %: missed by 2.9 points). Staircase 0.0028 -> 0.0029\n(1.02x, bar met); figure8 0.0091 -> 0.0102\
-  \ m (1.12x, bar 1.10x: missed by 2 points);\nhover 0.0458 -> 0.0464, noise 0.0038 -> 0.0039. No\
-  \ slack event and no termination.\nSession 12's model (shipped before): five -10.7 %, figure8 2.77x,\
-  \ cable-mismatch 1.24x.\n\nTeacher: AT-DEA told the episode's true payload mass and cable lengths\
-  \ (wind, gusts and\nrotor efficiency stay unknown to it): on the choice's mix M it flies 0.1167\
-  \ m against\nAT-DEA's 0.1669 m. The student sees the load through the tensions and cable angles\n\
-  relative to the formation and through the error integral. bc.hide_inputs hides the\nvehicles' body\
-  \ x axes: on the held-out figure-eight session 12's student drove them\n(yaw) far outside its data\
-  \ (normalised |z| 6.7 RMS on uav 0, 2.1 under AT-DEA alone).\nWith them hidden alone (session 12's\
-  \ draws; run C below, round 6) the held-out was: five\n-13.8 %, cable-mismatch 0.99x, figure8 2.24x.\
-  \ The faster Lissajous draws (weight 0.35,\nperiods 3-8 s, amplitudes >= 0.4 m) cover more of the\
-  \ figure-eight's accelerations.\n\nChoice (scripts/residual_choice.py, --sets configs/training/residual_track_disturbance.yaml;\n\
-  all numbers in agents/pretrained/residual_track_summary.json): per run the three rounds of\nlowest\
-  \ validation; M = the disturbance mix, N = the same references on the nominal plant,\nN2 = nominal\
-  \ fast Lissajous (periods 3-6 s); pass = M crashes <= AT-DEA's (1 of 12) and\nN, N2 <= 1.10 x AT-DEA's\
-  \ (0.0108 / 0.00684 m); shipped: the lowest M that passes.\nSession 13's runs (8 rounds of 40k\
-  \ steps; M of the three rounds; which pass):\n  G: THIS                                       M\
-  \ 0.1118-0.1135, rounds 6, 7 pass\n  C: session 12's draws + hide_inputs           M 0.1106-0.1133,\
-  \ round 6 passes\n  H: C with train.seed 2                        M 0.1138-0.1169, none (N2 1.20-1.29x)\n\
-  \  A: THIS without hide_inputs                   M 0.1105-0.1146, rounds 5, 6 pass\n  B: teacher\
-  \ true_wind, Lissajous 3-6 s, amplitudes >= 0.6 m, peak 8.5 m/s^2\n                           \
-  \                     M 0.1068-0.1100, none (N2 1.15-1.48x)\n  D: C with teacher true_wind    \
-  \               M 0.1080-0.1086, none (N2 2.3-3.1x)\n  E: G with teacher true_wind            \
-  \       M 0.1046-0.1080, none (N2 1.50-1.73x)\n(\"true_wind\": the \"true\" teacher also cancels\
-  \ the last step's wind force; its students\ngain 5 % on M but fire on fast nominal manoeuvres:\
-  \ they read a gust from the velocity\nerror it causes, which a manoeuvre also makes.) Shipped:\
-  \ G round 6, M 0.11287 (1 crash,\nAT-DEA's own), N 0.0108, N2 0.00745 (1.09x). Runner-up C round\
-  \ 6 (M 0.1133) and session\n12's model (re-flown: M 0.11337). Session 12's runs are in the summary's\
-  \ `previous`.\n\nCurve (validation = 4 training-distribution episodes, seeds 1000-1003; wall =\
-  \ collection\n+ fitting, beside another training and the test suite): round 0 0.0770 m at 63 s,\n\
-  1 0.0724 at 164 s, 2 0.0745, 3 0.0735, 4 0.0741, 5 0.0725, 6 0.0716 at 806 s (shipped;\nheld-out\
-  \ above), 7 0.0709 at 948 s; bc_mse 2-5e-5. Safety: 320,000 shielded collection\nsteps, 0 hard-limit\
-  \ violations of the applied command, 0 shield fallbacks, 1,131\ncorrections.\n\nDisclosure: the\
-  \ held-out set has now been flown for four picks (session 12 twice; in\nsession 13 C round 6, then\
-  \ this one after G and H had been trained and chosen on the\nrule), and session 12's model was\
-  \ flown on the held-out figure-eight to find which inputs\nleave the data. Untried: a student with\
-  \ memory (to tell a gust or a weak rotor from a\nmanoeuvre), draws that reach the figure-eight's\
-  \ corner more often.\n"
+notes: "STATUS: the residual_track bars of issue 11 are met. Held-out (seeds 0-2, mean RMSE over\
+  \ axes\nand seeds; `python scripts/evaluate.py --compare at-dea residual_track=ppo:agents/pretrained/residual_track.zip\n\
+  --seeds 0 1 2 --out results/comparison --workers 2 --update`, 213 s), AT-DEA ->\nresidual_track:\
+  \ gust 0.0641 -> 0.0433, gust-heavy 0.0673 -> 0.0350, heavy 0.0242 ->\n0.0075, rotor-loss 0.0281\
+  \ -> 0.0135, cable-mismatch 0.0109 -> 0.0138; over the five\n0.0389 -> 0.0226 m, -41.9 % (bar -15\
+  \ %). Staircase 0.0028 -> 0.0029 (1.02x, bar 1.10x),\nfigure8 0.0091 -> 0.0095 m (1.04x, bar 1.10x);\
+  \ hover 0.0458 -> 0.0458, noise 0.0038 ->\n0.0054 (1.42x: the force estimate passes some sensor\
+  \ noise). No slack event and no\ntermination. Session 13's model (shipped before): five -12.1 %,\
+  \ figure8 1.12x.\n\nWhat changed from session 13 (run G): the student sees env.external_force,\
+  \ the low-passed\nforce the nominal model does not explain on the payload and on each UAV (from\
+  \ the\naccelerometers, motor states, tensions and cable directions; slung_env/envs/external_force.py),\n\
+  and the teacher is \"true_rotors_wind\": session 13's \"true\" teacher (true payload mass and\n\
+  cable lengths) that also cancels the last step's wind force and divides its command by each\nvehicle's\
+  \ rotor efficiency. A memoryless student could not tell a gust or a weak rotor from\na manoeuvre\
+  \ by the tracking error; the force estimate shows the one and not the other. And\n12 DAgger rounds\
+  \ instead of 8.\n\nChoice (scripts/residual_choice.py, --sets configs/training/residual_track_disturbance.yaml,\n\
+  session 12's rule, unchanged; all numbers in agents/pretrained/residual_track_summary.json):\n\
+  per run the three rounds of lowest validation; M = the disturbance mix, N = the same\nreferences\
+  \ on the nominal plant, N2 = nominal fast Lissajous (periods 3-6 s); pass = M\ncrashes <= AT-DEA's\
+  \ (1 of 12) and N, N2 <= 1.10 x AT-DEA's (0.0108 / 0.00684 m); shipped:\nthe lowest M that passes.\
+  \ AT-DEA on M: 0.1669 m; session 13's pick 0.1129.\nSession 14's runs (M of the three rounds; which\
+  \ pass):\n  I: session 13's config + external_force + teacher true_rotors_wind\n              \
+  \                                  M 0.0666-0.0693, none (N2 1.24-1.40x)\n  J: the same with teacher\
+  \ true_wind            M 0.1019-0.1040, none (N2 1.13-1.29x)\n  K: I with nominal_fraction 0.85\
+  \               M 0.0687-0.0836, round 5 passes\n  K2: K with train.seed 2                    \
+  \   M 0.0712-0.0724, none (N2 1.14-1.19x)\n  L: THIS (I with 12 rounds; rounds 0-7 are I's) M 0.0666-0.0775,\
+  \ rounds 9 and 11 pass\nShipped: L round 9, M 0.06666 (0 crashes), N 0.01085, N2 0.0064 (0.94x).\
+  \ Runner-up K\nround 5 (M 0.0707). N2 is where the runs differ: on a nominal plant the students\
+  \ send\nresiduals of ~0.01 N RMS that cost AT-DEA a few mm; seeds and rounds move N2 by +-15 %.\n\
+  \nCurve (validation = 4 training-distribution episodes, seeds 1000-1003; wall = collection\n+ fitting,\
+  \ beside another training or the choice): round 0 0.0561 m at 80 s, 1 0.0508 at\n155 s, 2 0.0530,\
+  \ 3 0.0533, 4 0.0509, 5 0.0497, 6 0.0506, 7 0.0486 at 896 s, 8 0.0493,\n9 0.0488 at 1,221 s (shipped;\
+  \ held-out above), 10 0.0498, 11 0.0483 at 1,607 s; bc_mse\n1.3-2.2e-4. Session 13's config validated\
+  \ at 0.0709-0.0770. Safety: 480,000 shielded\ncollection steps, 0 hard-limit violations of the\
+  \ applied command, 0 shield fallbacks,\n322 corrections.\n\nDisclosure: the held-out set has now\
+  \ been flown for five picks (session 12 twice, session\n13 twice, this one once, after the rule\
+  \ had picked it), and session 12's model was flown\non the held-out figure-eight to find which\
+  \ inputs leave the data. Not tried: a student\nwhose nominal residual is exactly zero by construction;\
+  \ cable-mismatch (the same path\nwith longer and shorter cables, 1.27x) stays worse than AT-DEA.\n"

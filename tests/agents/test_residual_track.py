@@ -17,13 +17,15 @@ def test_shipped_residual_track_is_residual_on_at_dea():
     env = ctrl.config.env
     assert (env.env_id, env.action_mode, env.base_controller) == ("SlungLoad-v1", "residual",
                                                                   "at-dea")
-    assert env.expert_model == "true" and env.error_integral
+    assert env.expert_model == "true_rotors_wind" and env.error_integral and env.external_force
+    assert ctrl.model.observation_space.shape == (74,)
     assert ctrl.config.env.shield  # trained shielded; "ppo-shield:" only forces it off here
     summary = json.loads(pretrained_file("residual_track_summary.json").read_text())
     assert summary["method"] == "dagger"
     assert all(p["hard_limit_counts"]["any"] == 0 for p in summary["bc"])
     shipped = summary["choice"]["shipped"]
-    assert shipped["N_mean"] <= 1.10 * summary["choice"]["at-dea"]["N_mean"]
+    for name in ("N_mean", "N2_mean"):  # the rule it was chosen by
+        assert shipped[name] <= 1.10 * summary["choice"]["at-dea"][name]
 
 
 def test_residual_track_command_stays_within_its_scale_of_at_dea():
