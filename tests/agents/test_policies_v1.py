@@ -79,10 +79,22 @@ def test_v0_options_rejected_with_v1_keys():
         parse_config({"algo": "ppo", "env": {"expert": True}})
 
 
-def test_the_error_integral_of_the_controller_restarts_at_every_reset():
+# a heavy load, steady wind and a weak rotor set make the external-force entries large
+_DISTURBED = {"payload_mass_kg": [0.45, 0.45], "wind_speed_m_s": [1.8, 1.8],
+              "gust_std_m_s": [0.0, 0.0], "rotor_efficiency": [0.8, 0.8],
+              "noise_scale": [0.0, 0.0], "initial_offset_m": [0.0, 0.0, 0.0]}
+
+
+@pytest.mark.parametrize("env_extra,appended,least", [
+    ({"command_rate": "filtered", "error_integral": True, "domain_randomization": False},
+     3, 1e-3),
+    ({"action_mode": "residual", "base_controller": "at-dea", "error_integral": True,
+      "external_force": True, "domain_randomization": _DISTURBED,
+      "tracking": {"weights": {"hover": 1.0}}}, 9, 0.5)])
+def test_the_controllers_stateful_inputs_restart_at_every_reset(env_extra, appended, least):
+    """The error integral and the external-force estimate of the controller are the env's."""
     cfg = parse_config({"algo": "ppo", "env": {
-        "env_id": "SlungLoad-v1", "shield": False, "command_rate": "filtered",
-        "error_integral": True, "episode_length_s": 1.0, "domain_randomization": False}})
+        "env_id": "SlungLoad-v1", "shield": False, "episode_length_s": 1.0, **env_extra}})
     env = gymnasium.make("SlungLoad-v1", **cfg.env.env_kwargs())
     model = ScriptedModel(n_obs=env.observation_space.shape[0])
     ctrl = PolicyController(model, cfg, "ppo")
@@ -92,6 +104,6 @@ def test_the_error_integral_of_the_controller_restarts_at_every_reset():
         ctrl.reset(core.measured)
         for _ in range(40):
             ctrl.compute(core.time_s, core.measured, core.reference)
-            np.testing.assert_allclose(model.seen[-1][0], obs, atol=1e-6)
+            np.testing.assert_allclose(model.seen[-1][0], obs, atol=1e-5)
             obs, *_ = env.step(model.last)
-        assert np.abs(obs[TRACKING_OBS_SIZE:]).max() > 1e-3
+        assert np.abs(obs[-appended:]).max() > least

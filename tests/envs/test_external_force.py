@@ -1,8 +1,8 @@
 """``external_force=True``: the appended estimate of the force the nominal model does not
 explain is, per body, the wind force minus what a weak rotor fails to deliver (UAVs) and
 the wind plus the mass mismatch's share (payload), low-passed by its stated filter; it is
-mirrored for ``uav_1``, the policy adapter computes the same numbers, and bad values are
-refused."""
+mirrored for ``uav_1``, and bad values are refused (the policy adapter's estimate is the
+env's: tests/agents/test_policies_v1.py)."""
 
 from __future__ import annotations
 
@@ -129,29 +129,6 @@ def test_uav_1_sees_the_estimate_mirrored_with_the_vehicles_swapped():
     own, other = obs["uav_0"][F].reshape(3, 3), obs["uav_1"][F].reshape(3, 3)
     assert np.abs(own).max() > 0.2
     np.testing.assert_allclose(other, own[[0, 2, 1]] * MIRROR_ACTION, atol=1e-6)
-
-
-def test_the_policy_adapter_computes_the_envs_estimate():
-    from agents.config import parse_config
-    from agents.policies import PolicyController
-    from tests.agents.test_policies_v1 import ScriptedModel
-    cfg = parse_config({"algo": "ppo", "env": {
-        "env_id": "SlungLoad-v1", "action_mode": "residual", "base_controller": "at-dea",
-        "shield": False, "error_integral": True, "external_force": True,
-        "episode_length_s": 1.0, "domain_randomization": DOMAIN,
-        "tracking": {"weights": {"hover": 1.0}}}})
-    env = gymnasium.make("SlungLoad-v1", **cfg.env.env_kwargs())
-    model = ScriptedModel(n_obs=74)
-    ctrl = PolicyController(model, cfg, "ppo")
-    core = env.unwrapped.core
-    for seed in (4, 5):   # and restarted at every reset
-        obs, _ = env.reset(seed=seed)
-        ctrl.reset(core.measured)
-        for _ in range(40):
-            ctrl.compute(core.time_s, core.measured, core.reference)
-            np.testing.assert_allclose(model.seen[-1][0], obs, atol=1e-5)
-            obs, *_ = env.step(model.last)
-        assert np.abs(obs[F]).max() > 0.5
 
 
 def test_bad_values_are_refused_with_the_field_named():
