@@ -116,8 +116,7 @@ class TrackingAdapter:
         if expert and action_mode == "residual" and expert_model == "nominal":
             raise ValueError("expert labels in action_mode 'residual' need expert_model "
                              "'true', 'true_rotors', 'true_wind' or 'true_rotors_wind' (the "
-                             "nominal expert is the base "
-                             f"itself); got {expert_model!r}")
+                             f"nominal expert is the base itself); got {expert_model!r}")
         self.core = core
         self.action_mode = action_mode
         self.task = TrackingTask(core, tracking, domain_randomization)

@@ -86,12 +86,10 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     ``"formation"``: the v0 block relative to the reference's formation, or
     ``"formation_rates"``: the body rates too; ``slung_env.envs.formation_observation``),
     ``error_integral`` (bool, default False), ``external_force`` (bool, default False),
-    ``expert_model`` (``"nominal"``; ``"true"``:
-    the expert is AT-DEA with the episode's true payload mass and cable lengths, a
-    privileged teacher; ``"true_rotors"``: also told the rotor efficiencies;
-    ``"true_wind"``: ``"true"`` that also cancels the last step's wind force;
-    ``"true_rotors_wind"``: both; residual mode
-    takes only the privileged ones).
+    ``expert_model`` (``"nominal"``; ``"true"``: the expert is AT-DEA with the episode's
+    true payload mass and cable lengths, a privileged teacher; ``"true_rotors"``: also told
+    the rotor efficiencies; ``"true_wind"``: ``"true"`` that also cancels the last step's
+    wind force; ``"true_rotors_wind"``: both; residual mode takes only the privileged ones).
     ``episode_length_s`` defaults to 20 s.
 
     ## Version history
