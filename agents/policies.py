@@ -45,8 +45,7 @@ from slung_env.envs.core import (
     SlungLoadCore,
     mirror_permutation,
 )
-from slung_env.envs.error_integral import ErrorIntegral
-from slung_env.envs.external_force import ExternalForceEstimate, tracking_layout
+from slung_env.envs.external_force import HistoryInputs, tracking_layout
 from slung_env.envs.multi_agent import MIRROR_ACTION
 from slung_env.envs.observation import OBS, ObservationBuilder
 from slung_env.envs.tracking import (
@@ -254,10 +253,9 @@ class PolicyController:
         self._filter = (CommandFilter(self.params.rates.control_dt_s, env.command_filter_s,
                                       ACTION_SIZE)
                         if self._tracking and env.command_rate == "filtered" else None)
-        self._integral = (ErrorIntegral(self.params.rates.control_dt_s)
-                          if self._tracking and env.error_integral else None)
-        self._force = (ExternalForceEstimate(self.params, self.params.rates.control_dt_s)
-                       if self._tracking and env.external_force else None)
+        self._history = (HistoryInputs(self.params, self.params.rates.control_dt_s,
+                                       env.error_integral, env.external_force)
+                         if self._tracking else None)
         self._episode_start = True
         self.name = name or f"{kind}{'+shield' if self.shield else ''}"
 
@@ -282,10 +280,8 @@ class PolicyController:
         if self._tracking:
             obs = tracking_observation(self._core, obs, reference, t, state.payload_pos_w,
                                        self.config.env.observation)
-        if self._integral is not None:
-            obs = self._integral.extend(obs, self._episode_start)
-        if self._force is not None:
-            obs = self._force.extend(obs, state, self._episode_start)
+        if self._history is not None:
+            obs = self._history.extend(obs, state, self._episode_start)
         self._episode_start = False
         return obs
 

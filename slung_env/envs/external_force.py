@@ -35,14 +35,14 @@ import math
 
 import numpy as np
 
-from slung_env.envs.error_integral import TRACKING_OBS_INTEGRAL
+from slung_env.envs.error_integral import TRACKING_OBS_INTEGRAL, ErrorIntegral
 from slung_env.envs.layout import FlatLayout
 from slung_env.envs.tracking import TRACKING_OBS
 from slung_env.model.params import SystemParams
 from slung_env.sim.state import SystemState
 
 __all__ = ["EXTERNAL_FORCE_FIELDS", "EXTERNAL_FORCE_SCALE_N", "FORCE_FILTER_S",
-           "ExternalForceEstimate", "raw_external_force_n", "tracking_layout"]
+           "ExternalForceEstimate", "HistoryInputs", "raw_external_force_n", "tracking_layout"]
 
 #: The appended blocks (name, size, mirror kind), in order.
 EXTERNAL_FORCE_FIELDS = (("external_force_payload", 3, "vector"),
@@ -130,3 +130,34 @@ class ExternalForceEstimate:
         value = self.reset(state) if first else self.advance(state)
         return np.concatenate([np.asarray(obs, dtype=np.float32),
                                (value.ravel() / EXTERNAL_FORCE_SCALE_N).astype(np.float32)])
+
+
+class HistoryInputs:
+    """The v1 observation's optional entries that depend on the episode so far: the error
+    integral, then the external-force estimate (the order of ``tracking_layout``). The env
+    and ``PolicyController`` each keep one, so both build the observation the same way.
+
+    Args:
+        params: the nominal model.
+        dt: control period (s).
+        error_integral, external_force: which of the two to append.
+
+    Attributes:
+        layout: the full observation's ``FlatLayout``.
+    """
+
+    def __init__(self, params: SystemParams, dt: float, error_integral: bool = False,
+                 external_force: bool = False) -> None:
+        self.integral = ErrorIntegral(dt) if error_integral else None
+        self.force = ExternalForceEstimate(params, dt) if external_force else None
+        self.layout = tracking_layout(error_integral, external_force)
+
+    def extend(self, obs: np.ndarray, state: SystemState, first: bool) -> np.ndarray:
+        """The (62,) ``obs`` of the measured ``state`` followed by the entries that are on
+        (``first``: an episode's first observation, which restarts them); call it once per
+        observation."""
+        if self.integral is not None:
+            obs = self.integral.extend(obs, first)
+        if self.force is not None:
+            obs = self.force.extend(obs, state, first)
+        return obs

@@ -14,8 +14,7 @@ from typing import Any
 import numpy as np
 
 from slung_env.envs.core import ACTION_SIZE, SlungLoadCore, StepResult
-from slung_env.envs.error_integral import ErrorIntegral
-from slung_env.envs.external_force import ExternalForceEstimate, tracking_layout
+from slung_env.envs.external_force import HistoryInputs
 from slung_env.envs.formation_observation import FORMATION_KINDS, OBSERVATION_KINDS
 from slung_env.envs.tracking import (
     COMMAND_FILTER_S,
@@ -99,9 +98,8 @@ class TrackingAdapter:
                             ("external_force", external_force)):
             if not isinstance(value, bool):
                 raise ValueError(f"{name} must be a bool; got {value!r}")
-        self.integral = ErrorIntegral(core.dt) if error_integral else None
-        self.force = ExternalForceEstimate(core.params, core.dt) if external_force else None
-        self.layout = tracking_layout(error_integral, external_force)
+        self.history = HistoryInputs(core.params, core.dt, error_integral, external_force)
+        self.layout = self.history.layout
         if observation not in OBSERVATION_KINDS:
             raise ValueError(f"observation must be one of {OBSERVATION_KINDS}; got "
                              f"{observation!r}")
@@ -215,11 +213,7 @@ class TrackingAdapter:
         rate = self._feedforward_rate_now() if self.observation == "formation_rates" else None
         obs = tracking_observation(core, obs_v0, core.reference, core.time_s,
                                    core.measured.payload_pos_w, self.observation, ff, rate)
-        if self.integral is not None:
-            obs = self.integral.extend(obs, first)
-        if self.force is not None:
-            obs = self.force.extend(obs, core.measured, first)
-        return obs
+        return self.history.extend(obs, core.measured, first)
 
     def _label(self, info: dict[str, Any]) -> None:
         if self.expert is not None:
