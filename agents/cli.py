@@ -33,13 +33,22 @@ One run:
     slung-evaluate --controller dea-nominal --scenario figure8 [--seed 0]
         [--json OUT] [--plots DIR] [--video OUT.mp4]
 
+On the tracking task's distribution (SlungLoad-v1's reference draws with full domain
+randomisation; draw k is the env's reset(seed=S + k); success = no termination and no slack
+event; slung_env.distribution):
+
+    slung-evaluate --controller at-dea --distribution 24 [--seed 1000000] [--json OUT]
+        [--workers 2] [--duration 20]
+
+Seeds >= 1,000,000 are the evaluation range (the default S); training never uses them.
+
 Comparison mode (one table for all entries x scenarios x seeds):
 
     slung-evaluate --compare at-dea dea pd \\
         ppo=ppo:agents/pretrained/ppo_shielded_hover.zip \\
         marl=marl:agents/pretrained/marl_hover.zip \\
         [--scenarios hover staircase ...] [--seeds 0 1] [--out results/comparison] [--no-plots]
-        [--videos] [--workers 2] [--update]
+        [--videos] [--workers 2] [--update] [--distribution N [--seed S]]
 
 (``python scripts/evaluate.py`` takes the same arguments.)
 
@@ -52,6 +61,7 @@ configs/scenarios/*.yaml (comparison default: all). The comparison writes
 OUT/comparison.{md,csv,json}, OUT/plots/ and, with ``--videos``,
 OUT/videos/<scenario>_<label>.mp4 of the first seed (``agents.comparison``). --update re-runs
 only the given entries and merges them into the table already in --out (no plots).
+--distribution N adds each entry's success rate on N task draws (seeds S .. S + N - 1).
 Videos render offscreen: set ``MUJOCO_GL=egl`` on a machine without a display.
 """
 
@@ -139,6 +149,26 @@ def _evaluate_one(args: argparse.Namespace) -> None:
         print(f"wrote {write_video(log, args.video)}")
 
 
+def _evaluate_distribution(args: argparse.Namespace) -> None:
+    import functools
+
+    from agents.policies import make_controller_from_spec
+    from slung_env.distribution import (
+        TaskDistribution,
+        evaluate_distribution,
+        format_distribution,
+        write_report,
+    )
+    dist = TaskDistribution()
+    factory = functools.partial(make_controller_from_spec, args.controller, dist.params)
+    report = evaluate_distribution(factory, args.distribution, args.seed, distribution=dist,
+                                   duration_s=args.duration, label=args.controller,
+                                   workers=args.workers)
+    print(format_distribution(report))
+    if args.json:
+        print(f"wrote {write_report(report, args.json)}")
+
+
 def _compare(args: argparse.Namespace, ap: argparse.ArgumentParser, command: str) -> None:
     from agents.comparison import parse_entry, run_comparison
     from slung_env.scenarios.scenario import scenario_names
@@ -148,13 +178,12 @@ def _compare(args: argparse.Namespace, ap: argparse.ArgumentParser, command: str
         ap.error(f"unknown scenario(s) {unknown}; available: {', '.join(scenario_names())}")
     t0 = time.perf_counter()
     entries = [parse_entry(p) for p in args.compare]
-    if args.workers < 1:
-        ap.error(f"--workers must be >= 1; got {args.workers}")
     if args.update and args.videos:
         ap.error("--update writes no plots or videos (they would show only these entries)")
     run_comparison(entries, scenarios, args.seeds, args.out, plots=not args.no_plots,
                    videos=args.videos, command=command, workers=args.workers,
-                   update=args.update)
+                   update=args.update, distribution=args.distribution,
+                   distribution_seed=args.seed, distribution_duration_s=args.duration)
     print(f"wrote {args.out}/comparison.{{md,csv,json}} in {time.perf_counter() - t0:.0f} s")
 
 
@@ -168,6 +197,7 @@ def evaluate_main(argv: Sequence[str] | None = None, command_name: str = "slung-
             "Regenerate with" line.
     """
     from slung_env.control.registry import CONTROLLER_NAMES
+    from slung_env.distribution import EVALUATION_SEED_START
     from slung_env.scenarios.scenario import scenario_names
     argv = list(sys.argv[1:] if argv is None else argv)
     ap = argparse.ArgumentParser(description=EVALUATE_DOC,
@@ -181,10 +211,18 @@ def evaluate_main(argv: Sequence[str] | None = None, command_name: str = "slung-
                       help="comparison mode: controllers / policy specs to compare")
     one = ap.add_argument_group("one run (--controller)")
     one.add_argument("--scenario", help=", ".join(scenario_names()))
-    one.add_argument("--seed", type=int, default=0)
+    one.add_argument("--seed", type=int, default=None,
+                     help="the run's seed (default 0); with --distribution the first draw's "
+                          f"(default {EVALUATION_SEED_START}, the evaluation range's start)")
     one.add_argument("--json", type=Path, default=None, help="write the summary here")
     one.add_argument("--plots", type=Path, default=None, help="write figures to this folder")
     one.add_argument("--video", type=Path, default=None, help="write an MP4 of the run here")
+    task = ap.add_argument_group("task distribution (with --controller or --compare)")
+    task.add_argument("--distribution", type=int, default=None, metavar="N",
+                      help="fly N draws of the tracking task, seeds --seed .. --seed + N - 1 "
+                           "(with --compare: add each entry's success rate on them)")
+    task.add_argument("--duration", type=float, default=None, metavar="S",
+                      help="episode length in s (default: the env's, 20 s)")
     many = ap.add_argument_group("comparison mode (--compare)")
     many.add_argument("--scenarios", nargs="+", default=None, help="default: all")
     many.add_argument("--seeds", nargs="+", type=int, default=[0])
@@ -194,13 +232,34 @@ def evaluate_main(argv: Sequence[str] | None = None, command_name: str = "slung-
     many.add_argument("--update", action="store_true",
                       help="merge into the table in --out: these entries' rows replaced or "
                            "added, the others kept (no plots)")
-    many.add_argument("--workers", type=int, default=1,
-                      help="processes for the runs (results do not depend on it; the "
-                           "wall-clock timing columns do when they share cores)")
+    ap.add_argument("--workers", type=int, default=1,
+                    help="processes for the runs (results do not depend on it; the "
+                         "wall-clock timing columns do when they share cores)")
     args = ap.parse_args(argv)
-    if args.controller is not None:
+    if args.workers < 1:
+        ap.error(f"--workers must be >= 1; got {args.workers}")
+    if args.distribution is not None:
+        if args.distribution < 1:
+            ap.error(f"--distribution must be >= 1 (draws); got {args.distribution}")
+        if args.seed is None:
+            args.seed = EVALUATION_SEED_START
+        elif args.seed < 0:
+            ap.error(f"--seed must be >= 0; got {args.seed}")
+        if args.duration is not None and not args.duration > 0:
+            ap.error(f"--duration must be > 0 (s); got {args.duration}")
+    else:
+        if args.duration is not None:
+            ap.error("--duration sets the episode length of --distribution")
+        if args.seed is None:
+            args.seed = 0
+    if args.controller is not None and args.distribution is not None:
+        if args.scenario is not None or args.plots or args.video:
+            ap.error("--distribution flies the task's draws: it takes no --scenario, --plots "
+                     "or --video")
+        _evaluate_distribution(args)
+    elif args.controller is not None:
         if args.scenario is None:
-            ap.error("--controller needs --scenario")
+            ap.error("--controller needs --scenario (or --distribution N)")
         _evaluate_one(args)
     else:
         if args.scenario is not None:

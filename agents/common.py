@@ -36,6 +36,7 @@ import gymnasium
 import numpy as np
 from numba import njit
 
+from slung_env.distribution import check_training_seeds
 from slung_env.envs.core import HookResult, SlungLoadCore
 from slung_env.model.kernels import (
     band_violation,
@@ -195,7 +196,13 @@ class SlimInfo(gymnasium.Wrapper):
 
 # --------------------------------------------------------------------------- single-agent envs
 def make_env(cfg: TrainingConfig, seed: int) -> Callable[[], Any]:
-    """A thunk building one (shielded, monitored) ``cfg.env.env_id`` env for ``cfg``."""
+    """A thunk building one (shielded, monitored) ``cfg.env.env_id`` env for ``cfg``.
+
+    Raises:
+        ValueError: ``seed`` in the evaluation range (``slung_env.distribution``).
+    """
+    check_training_seeds(seed, 1, "env seed")
+
     def thunk() -> Any:
         import slung_env  # noqa: F401  (registers SlungLoad-v0 and -v1)
         from slung_env.wrappers import SafetyProjection
@@ -216,10 +223,12 @@ def make_vec_env(cfg: TrainingConfig, seed: int | None = None) -> Any:
     with a Monitor.
 
     Raises:
-        ValueError: ``vec_env: native`` with an env that has no native vector env.
+        ValueError: ``vec_env: native`` with an env that has no native vector env, or
+            seeds reaching into the evaluation range (``slung_env.distribution``).
     """
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecMonitor
     seed = cfg.train.seed if seed is None else seed
+    check_training_seeds(seed, cfg.train.n_envs, "train.seed")
     if cfg.train.vec_env == "native":
         from slung_env.vector.sb3 import make_sb3_vec_env
         return VecMonitor(make_sb3_vec_env(

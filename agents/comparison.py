@@ -9,6 +9,10 @@ Each entry is a controller spec, optionally labelled ``LABEL=SPEC``:
 Every (entry, scenario, seed) run is ``slung_env.evaluation.evaluate``, so a row equals
 what ``scripts/evaluate.py`` prints for it. Over seeds, RMSEs and means are averaged and
 maxima / counts take the worst / sum.
+
+With ``distribution=N`` every entry also flies N draws of the tracking task
+(``slung_env.distribution.evaluate_distribution``, what ``slung-evaluate --controller SPEC
+--distribution N`` prints): one more table, success rate and RMSE quantiles per entry.
 """
 
 from __future__ import annotations
@@ -27,7 +31,7 @@ import numpy as np
 from slung_env.model.params import SystemParams
 
 __all__ = ["Entry", "parse_entry", "run_comparison", "COLUMNS", "aggregate", "write_table",
-           "merge_tables"]
+           "merge_tables", "distribution_rows", "merge_distribution"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -119,11 +123,69 @@ def _results(jobs: list[tuple[str, Entry, int, bool, SystemParams]], workers: in
         yield from pool.map(_run_one, jobs)
 
 
+def distribution_rows(entries: Sequence[Entry], draws: int, seed: int,
+                      params: SystemParams | None = None, workers: int = 1,
+                      verbose: bool = True, duration_s: float | None = None
+                      ) -> list[dict[str, Any]]:
+    """One row per entry: its success rate and RMSE quantiles on ``draws`` task draws from
+    ``seed`` (``slung_env.distribution.evaluate_distribution``; per-draw results under
+    ``"per_draw"``)."""
+    import functools
+
+    from agents.policies import make_controller_from_spec
+    from slung_env.distribution import TaskDistribution, evaluate_distribution
+    dist = TaskDistribution(params=params)
+    rows = []
+    for entry in entries:
+        factory = functools.partial(make_controller_from_spec, entry.spec, dist.params)
+        r = evaluate_distribution(factory, draws, seed, distribution=dist,
+                                  duration_s=duration_s, label=entry.label, workers=workers)
+        row = {"policy": entry.label, "spec": entry.spec, "draws": r["draws"],
+               "seeds": r["seeds"], "episode_length_s": r["episode_length_s"],
+               "success_rate": r["success_rate"],
+               "successes": r["successes"]}
+        for q in ("median", "p90", "max"):
+            row.update({f"rmse_{q}_{a}_m": r["rmse_m"][a][q] for a in "xyz"})
+        row.update(termination_reasons=r["termination_reasons"],
+                   draws_with_slack=r["draws_with_slack"], wall_s=r["wall_s"],
+                   per_draw=r["per_draw"])
+        rows.append(row)
+        if verbose:
+            print(f"{'distribution':>15} {entry.label:>24}: success {r['successes']}/"
+                  f"{r['draws']}, median RMSE x/y/z {row['rmse_median_x_m']:.3f}/"
+                  f"{row['rmse_median_y_m']:.3f}/{row['rmse_median_z_m']:.3f} m "
+                  f"({r['wall_s']:.1f} s)", flush=True)
+    return rows
+
+
+def merge_distribution(old: Sequence[dict[str, Any]], new: Sequence[dict[str, Any]]
+                       ) -> list[dict[str, Any]]:
+    """``old`` distribution rows with ``new`` ones replacing the same labels (order kept,
+    new labels last).
+
+    Raises:
+        ValueError: the new rows flew other draws (seeds, episode length) than the old ones.
+    """
+    def draws(rows: Sequence[dict[str, Any]]) -> set[tuple[Any, ...]]:
+        return {(*r["seeds"], r.get("episode_length_s")) for r in rows}
+
+    if old and new and draws(old) != draws(new):
+        raise ValueError(f"distribution seeds {new[0]['seeds']} / episode length "
+                         f"{new[0].get('episode_length_s')} s differ from the table's "
+                         f"{old[0]['seeds']} / {old[0].get('episode_length_s')} s: a merged "
+                         "table must fly the same draws")
+    merged = {r["policy"]: r for r in old}
+    merged.update({r["policy"]: r for r in new})
+    return list(merged.values())
+
+
 def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
                    seeds: Sequence[int] = (0,), out_dir: str | Path | None = None,
                    plots: bool = True, params: SystemParams | None = None,
                    verbose: bool = True, command: str = "", videos: bool = False,
-                   workers: int = 1, update: bool = False) -> list[dict[str, Any]]:
+                   workers: int = 1, update: bool = False, distribution: int | None = None,
+                   distribution_seed: int | None = None,
+                   distribution_duration_s: float | None = None) -> list[dict[str, Any]]:
     """Run every entry on every scenario and seed; write the table (and plots) to ``out_dir``.
 
     Args:
@@ -134,6 +196,10 @@ def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
             entries' rows are replaced or added, every other row and run is kept, and the
             command is recorded under "Updated with". No plots or videos (they would show
             only these entries).
+        distribution: also fly every entry on this many tracking-task draws
+            (``distribution_rows``; None: not).
+        distribution_seed: the first draw's seed (default: ``EVALUATION_SEED_START``).
+        distribution_duration_s: their episode length (s; default: the env's).
 
     Returns:
         Rows ``{"policy", "spec", "scenario", "seeds", <COLUMNS>, "terminated", "wall_s"}``.
@@ -185,12 +251,21 @@ def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
             for log in logs:  # an unlabelled policy's label is its spec, a path
                 name = re.sub(r"[^A-Za-z0-9_.+-]", "_", f"{spec.name}_{log.controller}")
                 write_video(log, out / "videos" / f"{name}.mp4")
+    dist_rows = None
+    if distribution is not None:
+        from slung_env.distribution import EVALUATION_SEED_START
+        first = EVALUATION_SEED_START if distribution_seed is None else distribution_seed
+        dist_rows = distribution_rows(entries, distribution, first, params, workers, verbose,
+                                      distribution_duration_s)
     if out is not None:
         if update:
             merged, runs, base_command, updates = merge_tables(out, rows, per_run)
-            write_table(merged, runs, out, base_command, [*updates, command])
+            old = json.loads((out / "comparison.json").read_text()).get("distribution", [])
+            if dist_rows is not None or old:
+                dist_rows = merge_distribution(old, dist_rows or [])
+            write_table(merged, runs, out, base_command, [*updates, command], dist_rows)
         else:
-            write_table(rows, per_run, out, command)
+            write_table(rows, per_run, out, command, distribution=dist_rows)
     return rows
 
 
@@ -247,11 +322,35 @@ def _fmt(v: Any) -> str:
     return str(v)
 
 
+def _distribution_table(rows: Sequence[dict[str, Any]]) -> list[str]:
+    """The markdown section of the distribution rows."""
+    first = rows[0]
+    lines = [f"## Tracking-task distribution ({first['draws']} draws, seeds "
+             f"{first['seeds'][0]}..{first['seeds'][1]}, {first['episode_length_s']:g} s "
+             "episodes)", "",
+             "SlungLoad-v1's reference draws with full domain randomisation "
+             "(`slung_env.distribution`); success: no termination and no slack event in the "
+             "episode. RMSE over each whole episode, quantiles over the draws.", "",
+             "| policy | success | RMSE median x / y / z (m) | RMSE p90 x / y / z (m) "
+             "| RMSE max x / y / z (m) | terminations | draws with slack |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        trip = [" / ".join(f"{r[f'rmse_{q}_{a}_m']:.3f}" for a in "xyz")
+                for q in ("median", "p90", "max")]
+        reasons = ", ".join(f"{k} {v}" for k, v in r["termination_reasons"].items()) or "-"
+        lines.append(f"| {r['policy']} | {r['successes']}/{r['draws']} "
+                     f"({100 * r['success_rate']:.0f} %) | {' | '.join(trip)} | {reasons} | "
+                     f"{r['draws_with_slack']} |")
+    return lines
+
+
 def write_table(rows: Sequence[dict[str, Any]], per_run: Sequence[dict[str, Any]],
-                out_dir: str | Path, command: str = "", updates: Sequence[str] = ()
-                ) -> dict[str, Path]:
+                out_dir: str | Path, command: str = "", updates: Sequence[str] = (),
+                distribution: Sequence[dict[str, Any]] | None = None) -> dict[str, Path]:
     """``comparison.md``, ``comparison.csv``, ``comparison.json`` (rows + per-seed runs);
-    ``updates``: the commands that re-ran some entries into this table since ``command``."""
+    ``updates``: the commands that re-ran some entries into this table since ``command``;
+    ``distribution``: the entries' ``distribution_rows`` (a second table in the markdown,
+    ``"distribution"`` in the JSON)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     keys = ["policy", "spec", "scenario", *[c[0] for c in COLUMNS], "terminated", "wall_s"]
@@ -283,9 +382,13 @@ def write_table(rows: Sequence[dict[str, Any]], per_run: Sequence[dict[str, Any]
            "RMSEs and means are averaged over seeds; maxima, minima and counts are the worst /"
            " total. Metrics: `slung_env.metrics.summarize` (the numbers of scripts/evaluate.py).",
            "", *lines, ""]
+    if distribution:
+        md += [*_distribution_table(distribution), ""]
     paths["md"].write_text("\n".join(md))
     doc = {"command": command, "rows": list(rows), "runs": list(per_run)}
     if updates:
         doc["updates"] = list(updates)
+    if distribution:
+        doc["distribution"] = list(distribution)
     paths["json"].write_text(json.dumps(doc, indent=1, default=float))
     return paths

@@ -27,6 +27,7 @@ from pettingzoo.utils.wrappers import BaseParallelWrapper
 from agents.common import install_monitor, slim_info
 from agents.config import TrainingConfig
 from agents.training import run_training
+from slung_env.distribution import check_training_seeds
 
 __all__ = ["make_parallel_env", "make_vec_env", "train", "SlimParallelInfo"]
 
@@ -74,6 +75,7 @@ def make_vec_env(cfg: TrainingConfig, seed: int | None = None) -> Any:
     from supersuit.vector.constructors import call_wrap
     from supersuit.vector.sb3_vector_wrapper import SB3VecEnvWrapper
     seed = cfg.train.seed if seed is None else seed
+    check_training_seeds(seed, cfg.train.n_envs, "train.seed")
     fns = [functools.partial(_markov_env, cfg) for _ in range(cfg.train.n_envs)]
     if cfg.train.vec_env == "subproc" and cfg.train.n_envs > 1:
         example = fns[0]()

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -16,6 +17,7 @@ from slung_env.control.base import Controller
 from slung_env.model.params import SystemParams
 from slung_env.scenarios import PayloadReference, formation_reference
 from slung_env.sim.simulator import Simulator
+from slung_env.sim.state import SystemState
 
 __all__ = ["RunLog", "run_closed_loop"]
 
@@ -96,8 +98,10 @@ def _projection_info(diagnostics: Any) -> Any:
 
 def run_closed_loop(controller: Controller, reference: PayloadReference, sim: Simulator,
                     model_params: SystemParams | None = None, *, scenario: str = "",
-                    seed: int = 0, duration_s: float | None = None,
-                    initial_offset_m: np.ndarray | None = None) -> RunLog:
+                    seed: int | np.random.Generator = 0, duration_s: float | None = None,
+                    initial_offset_m: np.ndarray | None = None,
+                    stop: Callable[[float, SystemState, Simulator], str | None] | None = None
+                    ) -> RunLog:
     """Run ``controller`` on ``sim`` tracking ``reference``.
 
     Args:
@@ -108,11 +112,15 @@ def run_closed_loop(controller: Controller, reference: PayloadReference, sim: Si
         model_params: the controller's model parameters, used for the formation reference
             in the log (default: ``sim.params``).
         scenario: name recorded in the log.
-        seed: seeds the simulator's disturbances and noise.
+        seed: seeds the simulator's disturbances and noise (a Generator is used as it is:
+            an env's ``np_random`` after its episode draws, ``slung_env.distribution``).
         initial_offset_m: (3,) start the formation this far from the reference (m).
+        stop: called after every step with the time (s) and the true state reached; a
+            returned reason ends the run (an env's termination, ``slung_env.distribution``).
 
     Returns:
-        The trimmed ``RunLog``; ``terminated`` names a simulator warning if one occurred.
+        The trimmed ``RunLog``; ``terminated`` names a simulator warning or the reason
+        ``stop`` returned, if either occurred.
     """
     params = model_params or sim.params
     dt = params.rates.control_dt_s
@@ -160,4 +168,9 @@ def run_closed_loop(controller: Controller, reference: PayloadReference, sim: Si
         if sim.warning is not None:
             log.terminated = sim.warning
             break
+        if stop is not None:
+            reason = stop(t + dt, state, sim)
+            if reason is not None:
+                log.terminated = reason
+                break
     return log.trimmed()

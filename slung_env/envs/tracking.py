@@ -14,7 +14,8 @@ Pieces (each used by the single-agent env, the PettingZoo env and the policy ada
   with each UAV riding its formation direction (``L_i ddq_i*`` is the UAV's acceleration
   relative to the payload).
 - ``TrackingTask``: draws one episode's reference (``TrackingSampler``) and domain
-  (``DomainRandomization``) from the env's ``np_random`` and hands them to the core.
+  (``DomainRandomization``) from the env's ``np_random`` (``sample_episode_task``) and hands
+  them to the core.
 - ``ExpertLabeler``: AT-DEA's command for the current measured state, as an action of the
   env's action mode (for behaviour cloning / DAgger).
 """
@@ -24,7 +25,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -50,7 +51,7 @@ __all__ = ["LOOKAHEAD_S", "TRACKING_OBS", "TRACKING_OBS_LAYOUT", "TRACKING_OBS_S
            "LOOKAHEAD_SIZE", "lookahead_features", "feedforward_thrust_w", "TrackingTask",
            "ExpertLabeler", "tracking_observation", "EXPERT_CONTROLLER", "CommandRate",
            "feedforward_rate_w", "RATE_ACTION_SCALE_N_S", "CommandFilter", "COMMAND_FILTER_S",
-           "EXPERT_MODELS"]
+           "EXPERT_MODELS", "EpisodeTask", "sample_episode_task"]
 
 #: Lookahead horizons (s) of the reference positions in the observation.
 LOOKAHEAD_S = (0.1, 0.25, 0.5, 1.0)
@@ -193,6 +194,49 @@ def _randomization(value: DomainRandomization | Mapping[str, Any] | str | Path |
                      f"path, True/None (the shipped config) or False (off); got {value!r}")
 
 
+class EpisodeTask(NamedTuple):
+    """One episode's reference and domain (``sample_episode_task``).
+
+    Attributes:
+        draw: the reference draw, or None (the core's scenario reference).
+        domain: the domain draw, or None (randomisation off).
+        true_params: the simulator's parameters, or None (unchanged).
+        initial_offset_m: (3,) payload offset from the reference start (m), or None.
+    """
+
+    draw: TrackingDraw | None
+    domain: DomainSample | None
+    true_params: SystemParams | None
+    initial_offset_m: np.ndarray | None
+
+
+def sample_episode_task(sampler: TrackingSampler | None,
+                        randomization: DomainRandomization | None, params: SystemParams,
+                        base_sim_params: SystemParams, rng: np.random.Generator
+                        ) -> EpisodeTask:
+    """One episode's draw from ``rng`` in the env's order: the reference, then the domain.
+
+    Args:
+        sampler: the reference distribution (None: no reference draw).
+        randomization: the domain ranges (None: no domain draw).
+        params: the nominal model (what the domain's mass and lengths scale).
+        base_sim_params: the scenario's simulator parameters the domain is applied to.
+        rng: the env's ``np_random``.
+    """
+    offset = None
+    draw = None
+    if sampler is not None:
+        draw = sampler.sample(rng)
+        offset = np.asarray(draw.initial_offset_m, dtype=float)
+    domain = true_params = None
+    if randomization is not None:
+        domain = randomization.sample(rng, params)
+        true_params = domain.sim_params(base_sim_params)
+        extra = np.asarray(domain.initial_offset_m, dtype=float)
+        offset = extra if offset is None else offset + extra
+    return EpisodeTask(draw, domain, true_params, offset)
+
+
 class TrackingTask:
     """One episode's reference and domain, drawn from the env's ``np_random``.
 
@@ -215,26 +259,22 @@ class TrackingTask:
         self.draw: TrackingDraw | None = None
         self.domain: DomainSample | None = None
 
+    def sample(self, rng: np.random.Generator) -> EpisodeTask:
+        """The next episode's draw from ``rng``, without installing it (``reset`` installs
+        it; ``slung_env.distribution`` flies it in the closed-loop runner)."""
+        return sample_episode_task(self.sampler, self.randomization, self.core.params,
+                                   self.core.scenario.sim_params(self.core.params), rng)
+
     def reset(self, rng: np.random.Generator) -> np.ndarray | None:
         """Draw and install the next episode; returns the initial payload offset (m) or None
         (the core's own offset rule)."""
-        offset = None
-        reference = None
-        if self.sampler is not None:
-            self.draw = self.sampler.sample(rng)
-            reference = self.draw.reference
-            offset = np.asarray(self.draw.initial_offset_m, dtype=float)
-        self.domain = None
-        true_params = disturbances = None
-        if self.randomization is not None:
-            self.domain = self.randomization.sample(rng, self.core.params)
-            true_params = self.domain.sim_params(self.core.scenario.sim_params(self.core.params))
-            disturbances = self.domain.disturbances
-            extra = np.asarray(self.domain.initial_offset_m, dtype=float)
-            offset = extra if offset is None else offset + extra
-        self.core.set_episode(reference=reference, true_params=true_params,
-                              disturbances=disturbances)
-        return offset
+        task = self.sample(rng)
+        self.draw, self.domain = task.draw, task.domain
+        self.core.set_episode(
+            reference=None if task.draw is None else task.draw.reference,
+            true_params=task.true_params,
+            disturbances=None if task.domain is None else task.domain.disturbances)
+        return task.initial_offset_m
 
     def info(self) -> dict[str, Any]:
         """Entries for the reset info: the family and the rotor efficiencies drawn."""
