@@ -22,7 +22,7 @@ ppo:
 train:
   total_timesteps: 3000000     # agent-steps; hover < 0.1 m from 1.2-1.4M on (notes)
   n_envs: 2
-  vec_env: dummy   # scripts/bench_marl_vec.py: dummy x2 940-1180 env steps/s, subproc 560-630
+  vec_env: dummy   # benchmarks/bench_marl_vec.py: dummy x2 940-1180 env steps/s, subproc 560-630
   seed: 0
   eval_freq: 200000
   eval_scenario: hover

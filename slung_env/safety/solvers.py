@@ -114,7 +114,7 @@ class PiqpBackend(_Rebuildable):
     active set piqp identified to daqp as its starting working set and returns daqp's exact
     active-set solution (primal and signed duals) when it solves, else piqp's answer.
     An interior point approaches a face only as sqrt(duality gap); the refinement makes
-    the answer a vertex/face solution with exact duals (``scripts/bench_qp.py
+    the answer a vertex/face solution with exact duals (``benchmarks/bench_qp.py
     --accuracy``; docs/safety.md). Iterations reported are piqp's plus daqp's.
     """
 

@@ -20,7 +20,7 @@ Outside ``[0, duration_s]`` the references stay smooth: before 0 they hold the s
 flying its closed form, so a controller running a few cycles long sees no jump.
 
 The hot path (``sample``) is one call into a numba kernel compiled at import with an
-explicit signature: about a microsecond per call (``scripts/bench_references.py``).
+explicit signature: about a microsecond per call (``benchmarks/bench_references.py``).
 """
 
 from __future__ import annotations

@@ -3,16 +3,12 @@
 from __future__ import annotations
 
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 
 from slung_env.model import SystemParams
 from slung_env.safety import ProjectionConfig, SafetyProjector
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
-from bench_qp import make_workload  # noqa: E402 - the benchmark's random states
+from slung_env.safety.qp_workloads import make_workload
 
 PARAMS = SystemParams()
 

@@ -1,8 +1,8 @@
 """Controller CPU time per cycle in the closed loop (staircase, 13,000 cycles).
 
-    python scripts/bench_controller_cpu.py [--controllers at-dea at-dea-robust] [--repeats 1]
+    python benchmarks/bench_controller_cpu.py [--controllers at-dea at-dea-robust] [--repeats 1]
 
-``scripts/bench_controller.py`` reports wall time, which on a shared machine is mostly
+``benchmarks/bench_controller.py`` reports wall time, which on a shared machine is mostly
 preemption by other processes; this wraps each controller's ``compute()`` in a
 ``time.thread_time_ns`` bracket inside the same ``evaluate`` loop, so only this thread's
 CPU time counts. Prints mean / median / p99 / max CPU us and the run's wall mean / median.

@@ -1,6 +1,6 @@
 """Benchmark the DEA nominal controller: wall time of one full ``compute()`` call.
 
-    python scripts/bench_dea.py [--scenario staircase] [--cycles 13000] [--repeats 3]
+    python benchmarks/bench_dea.py [--scenario staircase] [--cycles 13000] [--repeats 3]
         [--no-compile-check] [--json OUT]
 
 Runs the controller in closed loop on the MuJoCo simulator (``slung_env.runner``, which

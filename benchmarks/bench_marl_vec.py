@@ -5,7 +5,7 @@ Builds ``agents.marl.make_vec_env`` from a training config (default
 steps it with random actions and prints env steps/s (one env step = both agents of one
 copy; SB3 sees 2 agent-steps) after a warm-up, for each vec env kind.
 
-    python scripts/bench_marl_vec.py [--config FILE] [--n-envs 2] [--steps 2000] [--json OUT]
+    python benchmarks/bench_marl_vec.py [--config FILE] [--n-envs 2] [--steps 2000] [--json OUT]
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ pays per 5 ms cycle). Each figure is the median over ``--repeats`` batches of
 ``--calls`` calls at successive control times, so Python call overhead is included and
 no single repeated argument flatters the result. The loop itself costs ~0.05 us a call.
 
-    python scripts/bench_references.py [--calls 13000] [--repeats 15] [--json OUT]
+    python benchmarks/bench_references.py [--calls 13000] [--repeats 15] [--json OUT]
 """
 
 from __future__ import annotations

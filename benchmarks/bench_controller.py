@@ -1,6 +1,6 @@
 """Benchmark the fusion controller's full cycle over the 13,000-cycle staircase (SPEC 11).
 
-    python scripts/bench_controller.py [--repeats 3] [--json OUT]
+    python benchmarks/bench_controller.py [--repeats 3] [--json OUT]
 
 For AT-DEA with piqp (the default) and daqp, with the QP's feasible fast path on (the
 shipped setting) and with a solve forced on every cycle (what the paper times), reports

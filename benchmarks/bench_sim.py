@@ -1,6 +1,6 @@
 """Benchmark the simulator: control steps/s (200 Hz control, 1 kHz physics, inner loop).
 
-    python scripts/bench_sim.py [--steps 4000] [--repeats 7] [--json OUT]
+    python benchmarks/bench_sim.py [--steps 4000] [--repeats 7] [--json OUT]
 
 Runs the hover formation under the feed-forward + PD law (its cost is included but
 small) and reports the median over repeats. Never asserted in tests (SPEC 11).

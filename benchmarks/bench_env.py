@@ -1,6 +1,6 @@
 """Benchmark the envs through ``gymnasium.make`` with random actions (SPEC 11, 12).
 
-    python scripts/bench_env.py [--steps 4000] [--repeats 5] [--json OUT]
+    python benchmarks/bench_env.py [--steps 4000] [--repeats 5] [--json OUT]
 
 Measures env steps/s (median over repeats) of
 

@@ -1,6 +1,6 @@
 """RLlib sampling throughput: env steps/s of the env runners alone (no learning), by runner count.
 
-    python scripts/bench_rllib.py [--config configs/training/rllib_marl_hover.yaml]
+    python benchmarks/bench_rllib.py [--config configs/training/rllib_marl_hover.yaml]
         [--runners 1 2] [--steps 2048] [--rounds 3] [--address auto|HOST:PORT] [--json OUT]
 
 For each runner count, builds the config's algorithm on a local Ray (or on the Ray cluster
