@@ -101,12 +101,13 @@ for spec in ("ppo:ppo_shielded_hover", "marl:marl_hover", "rllib:rllib_marl_hove
     t0 = time.perf_counter()
 
 bindir = Path(sys.executable).parent
-for script in ("slung-evaluate", "slung-reproduce", "slung-train-ppo", "slung-train-marl"):
+for script in ("slung-evaluate", "slung-reproduce", "slung-train-ppo", "slung-train-marl",
+               "slung-train-rllib", "slung-robustness"):
     r = subprocess.run([str(bindir / script), "--help"], capture_output=True, text=True,
                        env={**os.environ, "PYTHONPATH": ""})
     assert r.returncode == 0 and "usage:" in r.stdout, (script, r.returncode, r.stderr[-2000:])
 r = subprocess.run([str(bindir / "slung-evaluate"), "--controller", "pd", "--scenario",
                     "hover", "--json", "pd_hover.json"], capture_output=True, text=True)
 assert r.returncode == 0 and Path("pd_hover.json").is_file(), r.stderr[-2000:]
-step("console scripts: --help of all four, slung-evaluate pd on hover", t0)
+step("console scripts: --help of all six, slung-evaluate pd on hover", t0)
 print(f"[smoke] installed-package smoke test passed in {time.perf_counter() - t_start:.0f} s")

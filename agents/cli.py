@@ -2,13 +2,17 @@
 
 | console script | script | function |
 |---|---|---|
-| ``slung-evaluate`` | ``python scripts/evaluate.py`` | ``evaluate_main`` |
-| ``slung-train-ppo`` | ``python scripts/train_ppo.py`` | ``train_ppo_main`` |
-| ``slung-train-marl`` | ``python scripts/train_marl.py`` | ``train_marl_main`` |
-| ``slung-reproduce`` | ``python scripts/reproduce_paper.py`` | ``slung_env.reproduce.main`` |
+| ``slung-evaluate`` | ``scripts/evaluate.py`` | ``evaluate_main`` |
+| ``slung-train-ppo`` | ``scripts/train_ppo.py`` | ``train_ppo_main`` |
+| ``slung-train-marl`` | ``scripts/train_marl.py`` | ``train_marl_main`` |
+| ``slung-train-rllib`` | ``scripts/train_rllib.py`` | ``agents.rllib.cli.train_rllib_main`` |
+| ``slung-reproduce`` | ``scripts/reproduce_paper.py`` | ``slung_env.reproduce.main`` |
+| ``slung-robustness`` | ``scripts/robustness.py`` | ``slung_env.robustness_cli.main`` |
 
-Both forms take the same arguments; the default training configs and the shipped policies
-are the package's data files (``slung_env.resources``), so they work from any directory.
+``python scripts/NAME.py`` and the console script take the same arguments (the RLlib one
+needs the ``rllib`` extra and imports Ray only when it trains); the default training configs
+and the shipped policies are the package's data files (``slung_env.resources``), so they work
+from any directory.
 """
 
 from __future__ import annotations

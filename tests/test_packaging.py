@@ -3,6 +3,7 @@ data files resolve through ``slung_env.resources`` in a checkout and in an insta
 and the console scripts point at real functions. (.ci/run installs the built wheel and runs
 .ci/smoke_installed.py from outside the repository.)"""
 
+import ast
 import importlib
 import tomllib
 from pathlib import Path, PurePosixPath
@@ -57,11 +58,31 @@ def test_every_data_file_is_package_data(package, directory):
 
 def test_console_scripts_resolve():
     scripts = PYPROJECT["project"]["scripts"]
-    assert {"slung-evaluate", "slung-reproduce", "slung-train-ppo", "slung-train-marl"} <= set(
-        scripts)
+    assert {"slung-evaluate", "slung-reproduce", "slung-train-ppo", "slung-train-marl",
+            "slung-train-rllib", "slung-robustness"} <= set(scripts)
     for name, target in scripts.items():
         module, func = target.split(":")
         assert callable(getattr(importlib.import_module(module), func)), name
+
+
+#: scripts/*.py that are the product's command lines, each a wrapper over a console script
+CLI_SCRIPTS = ("evaluate", "reproduce_paper", "train_ppo", "train_marl", "train_rllib",
+               "robustness")
+
+
+@pytest.mark.parametrize("name", CLI_SCRIPTS)
+def test_cli_scripts_wrap_a_console_script(name):
+    # The whole script: a docstring, one import of a console script's function, and the
+    # __main__ guard calling it, so the script and the installed command cannot drift.
+    tree = ast.parse((ROOT / "scripts" / f"{name}.py").read_text())
+    doc, imp, guard = tree.body
+    assert isinstance(doc, ast.Expr) and isinstance(doc.value, ast.Constant)
+    assert isinstance(imp, ast.ImportFrom) and len(imp.names) == 1
+    target = f"{imp.module}:{imp.names[0].name}"
+    assert target in PYPROJECT["project"]["scripts"].values(), target
+    assert isinstance(guard, ast.If) and len(guard.body) == 1
+    call = guard.body[0].value
+    assert isinstance(call, ast.Call) and call.func.id == imp.names[0].name
 
 
 def test_sympy_and_test_tools_are_in_the_dev_extra():
