@@ -67,10 +67,10 @@ Train shielded single-agent PPO on SlungLoad-v0 or SlungLoad-v1.
         [--no-shield] [--resume runs/ppo_hover/checkpoints/model_250000_steps.zip]
         [--no-progress] [--no-bc]
 
-A config with a ``bc`` section (e.g. configs/training/ppo_track_bc.yaml) first clones the env's
+A config with a ``bc`` section (e.g. configs/training/dagger_track.yaml) first clones the env's
 expert (AT-DEA) by BC / DAgger, then fine-tunes with PPO (agents/imitation.py); --no-bc
 trains the same config by PPO alone. A ``lagrangian`` section (e.g.
-configs/training/saferl_lagrangian.yaml) trains on r - lambda * info["cost"] with lambda
+experiments/saferl_hover/saferl_lagrangian.yaml) trains on r - lambda * info["cost"] with lambda
 updated by dual ascent after each rollout (agents/lagrangian.py; lagrangian.json in --out).
 
 (``python scripts/train_ppo.py`` takes the same arguments; the default --config is the

@@ -14,7 +14,7 @@ layout, so an input the source had keeps its weights; the rest start at zero:
   its UAVs' yaw move (body x axes, body yaw rate), so on a moving formation those inputs,
   normalised by the hover statistics, sit at the +-10 clip, and with thrust-vector actions
   yaw does not enter the payload dynamics; trained at one payload mass, it reads a high
-  tension as climbing (configs/training/ppo_track_stage3.yaml's notes). Dropped inputs are also
+  tension as climbing (experiments/rl_tracking_chain/README.md). Dropped inputs are also
   hidden in the normaliser (mean 0, variance ``HIDDEN_VAR``), so they stay ~0;
 - every other tensor (hidden layers, action and value heads, ``log_std``) is copied and
   must match in shape (same ``net_arch``, activation and action size), or a ``ValueError``

@@ -59,7 +59,7 @@ from slung_env.wrappers import SafetyProjection
 
 TARGETS = {"raw_steps_per_s": 6000.0, "shielded_steps_per_s": 4000.0,
            "residual_steps_per_s": 3000.0}
-#: Issue 12: vector / raw on this 2-core machine.
+#: The native vector env's target: vector / raw steps per second on a 2-core machine.
 VECTOR_SPEEDUP_TARGET = 2.5
 VECTOR_N = 16
 SCALING_N = (1, 2, 4, 8, 16, 32, 64)

@@ -1,5 +1,5 @@
 # Cascaded PD baseline (slung_env/control/pd.py), chosen by
-# `python scripts/tune_pd.py --out configs/controllers/pd.yaml`: best of a
+# `python experiments/pd_tuning/tune_pd.py --out configs/controllers/pd.yaml`: best of a
 # 108-point grid on a tuning set that is not an evaluation scenario (score 0.1262 m).
 payload_kp_per_s2:
 - 2.25

@@ -11,7 +11,7 @@
    ``u_i = m_i (a_ref + L_i ddq_ref,i + g e3) + T_d q_d,i + kp_u (P_i,d - P_i)
    + kd_u (v_L + L_i dq_ref,i - v_i)``.
 
-The gains come from ``configs/controllers/pd.yaml``; ``scripts/tune_pd.py`` documents
+The gains come from ``configs/controllers/pd.yaml``; ``experiments/pd_tuning`` documents
 how they were chosen (a grid search on a tuning trajectory that is not one of the
 evaluation scenarios).
 """

@@ -255,7 +255,7 @@ class CommandFilter:
     backward difference ``(c_k - c_{k-1}) / dt`` (1/s), so the command's rate feed-forward is
     that of the command actually sent: the filter makes it smooth, and an exploration step of
     size d sends ``alpha d / dt``, not ``d / dt``. Measured through SlungLoad-v1's interface
-    (feed-forward mode, 2 N per unit, shielded; scripts/expert_ceiling.py): AT-DEA's own
+    (feed-forward mode, 2 N per unit, shielded; experiments/expert_ceiling): AT-DEA's own
     command flies figure8 at 0.14 / 0.11 / 0.09 m with the reference's rate alone (an
     oscillation grows after 13 s), 0.008 / 0.011 / 0.008 m through this filter at tau 0.06 s.
     """

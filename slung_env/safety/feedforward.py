@@ -8,7 +8,7 @@ command ``u_nom`` by ``u_safe``, the rate belongs to the nominal command. This m
 decides, in one place, what the inner loop then receives; every layer that corrects a
 command calls ``corrected_thrust_rate``.
 
-The rule: **keep** the nominal rate. Chosen by measurement (``scripts/measure_feedforward.py``;
+The rule: **keep** the nominal rate. Chosen by measurement (``experiments/feedforward_rule``;
 results and reasons in ``docs/safety.md``): dropping it on corrected cycles diverged or
 doubled the tracking error where keeping it tracked.
 """

@@ -18,7 +18,7 @@ Runs at the physics rate for both UAVs. Given the commanded thrust vector
 Small-error bandwidth: each roll/pitch axis is a second-order loop with natural
 frequency sqrt(kR) (30 rad/s with the defaults) and damping kOmega / (2 sqrt(kR))
 (0.8), followed by the 20 ms motor lag; ``tests/sim/test_inner_loop.py`` measures the
-resulting 20 deg step response and ``scripts/hover_demo.py`` reports it.
+resulting 20 deg step response.
 
 All arrays are float64; the function writes into ``ctrl_out`` and allocates nothing.
 """

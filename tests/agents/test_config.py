@@ -1,5 +1,6 @@
 """Training config: typed parsing, unknown / ill-typed keys named in the error."""
 
+from pathlib import Path
 
 import pytest
 
@@ -15,6 +16,8 @@ from slung_env.resources import config_dir
 # rllib_*.yaml are RLlib configs, parsed by agents.rllib.config (tests/agents/test_rllib_config.py)
 CONFIGS = sorted(p for p in config_dir("training").glob("*.yaml")
                  if not p.name.startswith("rllib_"))
+#: The studies' training configs (experiments/<study>/*.yaml) parse as well.
+EXPERIMENT_CONFIGS = sorted((Path(__file__).resolve().parents[2] / "experiments").glob("*/*.yaml"))
 
 
 def test_defaults_parse():
@@ -23,7 +26,8 @@ def test_defaults_parse():
     assert cfg.env == EnvConfig()
 
 
-@pytest.mark.parametrize("path", CONFIGS, ids=[p.stem for p in CONFIGS])
+@pytest.mark.parametrize("path", CONFIGS + EXPERIMENT_CONFIGS,
+                         ids=[p.stem for p in CONFIGS + EXPERIMENT_CONFIGS])
 def test_shipped_configs_parse_and_round_trip(path):
     cfg = load_config(path)
     assert parse_config(config_to_dict(cfg)) == cfg

@@ -50,8 +50,8 @@ def test_monitor_tension_matches_the_model_and_flags_limits():
 @settings(max_examples=60, deadline=None)
 def test_monitor_reads_the_state_as_the_shield_does(seed, w_par):
     """A command on the shield's T_i >= 0 row is not a violation, whatever part along q_i the
-    measured cable rate carries (sensor noise): the count of shielded training (issue 11)
-    flagged such commands by 1e-6 .. 1e-4 N while it read the raw w."""
+    measured cable rate carries (sensor noise): a monitor reading the raw w flags such
+    commands by 1e-6 .. 1e-4 N (experiments/hard_limit_probe)."""
     core = _MONITOR_CORE
     rows = SafetyProjector(core.params).constraints
     rng = np.random.default_rng(seed)

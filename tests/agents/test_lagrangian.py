@@ -153,11 +153,11 @@ def test_lagrangian_needs_single_agent_ppo_without_bc():
 
 
 @pytest.mark.parametrize("prefix", ["saferl_", "saferl_wide_"])
-def test_shipped_saferl_configs_differ_only_in_shield_and_lagrangian(prefix):
+def test_saferl_configs_differ_only_in_shield_and_lagrangian(prefix):
     from pathlib import Path
 
     import yaml
-    root = Path(__file__).resolve().parents[2] / "configs" / "training"
+    root = Path(__file__).resolve().parents[2] / "experiments" / "saferl_hover"
     raw = {v: yaml.safe_load((root / f"{prefix}{v}.yaml").read_text())
            for v in ("shield", "noshield", "lagrangian")}
     cfgs = {v: parse_config(d) for v, d in raw.items()}

@@ -3,6 +3,7 @@ filtered command): what they were trained as, and that their command is the feed
 at most one action scale."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,12 +15,13 @@ from slung_env.envs.core import SlungLoadCore
 from slung_env.envs.observation import mirror_permutation
 from slung_env.envs.tracking import TRACKING_OBS, TRACKING_OBS_LAYOUT, feedforward_thrust_w
 from slung_env.model.params import SystemParams
-from slung_env.resources import config_file, pretrained_file
+from slung_env.resources import pretrained_file
 from slung_env.scenarios.scenario import load_scenario
 
+EXPERIMENTS = Path(__file__).resolve().parents[2] / "experiments"
 NAMES = {"ppo_track": "ppo", "marl_track": "marl"}
 #: Both clone AT-DEA through the filtered interface, where AT-DEA's own command keeps its
-#: accuracy (scripts/expert_ceiling.py), on the formation observation with relative rates.
+#: accuracy (agents.expert_flight), on the formation observation with relative rates.
 OBSERVATION, COMMAND_RATE = "formation_rates", "filtered"
 
 
@@ -62,11 +64,11 @@ def test_unshielded_command_is_the_feedforward_plus_at_most_one_scale(name):
 
 
 def test_marl_stage3_drops_the_same_physical_inputs_for_both_agents():
-    """The pure-RL marl_track stage 3 (configs/training/marl_track_stage3.yaml) warm-starts a
-    shared policy that reads each agent's mirrored view (``obs[perm] * sign``); its dropped
-    inputs must map onto themselves under that view, or agent 0 and agent 1 would ignore
-    different physical quantities (dropping only ``uav_x_axis_0`` would)."""
-    cfg = load_config(config_file("training/marl_track_stage3.yaml"))
+    """The pure-RL per-vehicle stage 3 (experiments/rl_tracking_chain/marl_track_stage3.yaml)
+    warm-starts a shared policy that reads each agent's mirrored view (``obs[perm] * sign``);
+    its dropped inputs must map onto themselves under that view, or agent 0 and agent 1
+    would ignore different physical quantities (dropping only ``uav_x_axis_0`` would)."""
+    cfg = load_config(EXPERIMENTS / "rl_tracking_chain" / "marl_track_stage3.yaml")
     dropped = input_indices(cfg.ppo.init_drop_inputs, TRACKING_OBS.size)
     perm, _ = mirror_permutation(TRACKING_OBS_LAYOUT)
     assert dropped.size and set(perm[dropped]) == set(dropped)

@@ -1,4 +1,4 @@
-"""AT-DEA / DEA / PD in MuJoCo on the paper's scenarios (issue 4's acceptance checks)."""
+"""AT-DEA / DEA / PD in MuJoCo on the paper's scenarios: the acceptance checks."""
 
 import numpy as np
 import pytest

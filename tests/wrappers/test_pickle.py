@@ -1,4 +1,4 @@
-"""Shielded envs pickle and deep-copy into working envs (issue 10, deliverable 6).
+"""Shielded envs pickle and deep-copy into working envs.
 
 A restored copy must continue exactly as the original from the same state: same
 observations, rewards, safety reports over many steps, with the MuJoCo state, the random

@@ -1,4 +1,4 @@
-"""The shield enforces the paper controller's constraint set (issue 10, deliverable 2).
+"""The shield enforces the paper controller's constraint set.
 
 A shielded residual env stepped with a zero residual applies AT-DEA's command through the
 env's safety projection: with one safety configuration for both, the shield must leave the
