@@ -91,7 +91,7 @@ Train one shared per-vehicle PPO policy on the PettingZoo env (SuperSuit paramet
         [--no-bc]
 
 (``python scripts/train_marl.py`` takes the same arguments.) A config with a ``bc`` section
-(e.g. configs/training/marl_track.yaml) clones the env's expert (AT-DEA) into the shared
+(e.g. configs/training/dagger_marl_track.yaml) clones the env's expert (AT-DEA) into the shared
 policy by DAgger first (agents/imitation.py); --no-bc trains it by PPO alone.
 
 Timesteps count agent-steps (2 per env step); outputs as slung-train-ppo (agents/marl.py).

@@ -36,6 +36,7 @@ import gymnasium
 import numpy as np
 from numba import njit
 
+from slung_env import resources
 from slung_env.envs.core import HookResult, SlungLoadCore
 from slung_env.model.kernels import (
     band_violation,
@@ -52,7 +53,7 @@ if TYPE_CHECKING:
     from agents.config import TrainingConfig
 
 __all__ = ["HARD_LIMIT_KINDS", "HardLimitMonitor", "install_monitor", "artefact_paths",
-           "vecnormalize_for",
+           "config_path", "vecnormalize_for",
            "TOLERANCE", "SlimInfo", "slim_info", "make_env", "make_vec_env"]
 
 HARD_LIMIT_KINDS = ("thrust", "tilt", "tension", "tension_max")
@@ -154,6 +155,25 @@ def artefact_paths(model_path: str | Path) -> dict[str, Path]:
             "obs_norm": stem.with_name(stem.name + "_obs_norm.npz"),
             "vecnormalize": stem.with_name(stem.name + "_vecnormalize.pkl"),
             "summary": stem.with_name(stem.name + "_summary.json")}
+
+
+def config_path(model_path: str | Path) -> Path:
+    """The training config of the model at ``model_path``.
+
+    ``X.yaml`` beside ``X.zip`` (what training writes), or, for a policy shipped with the
+    package (``agents/pretrained/X.zip``, which keeps no copy), its recipe
+    ``configs/training/X.yaml``. Returns the path beside the model when neither exists, so
+    the caller's error names the file a trained model needs.
+    """
+    beside = artefact_paths(model_path)["config"]
+    if beside.is_file():
+        return beside
+    model = artefact_paths(model_path)["model"]
+    try:
+        shipped = model.resolve().parent == resources.pretrained_dir().resolve()
+        return resources.config_file(f"training/{model.stem}.yaml") if shipped else beside
+    except FileNotFoundError:  # no shipped policies here, or a shipped model with no recipe
+        return beside
 
 
 def vecnormalize_for(checkpoint: Path) -> Path | None:

@@ -1,7 +1,8 @@
 """Saved SB3 policies as ``Controller``s for ``run_closed_loop`` (and scripts/evaluate.py).
 
 ``make_policy_controller("ppo:PATH")`` loads ``PATH`` (an SB3 PPO ``.zip``) with the training
-config saved beside it (``PATH`` minus ``.zip`` plus ``.yaml``) and its observation
+config saved beside it (``PATH`` minus ``.zip`` plus ``.yaml``; a shipped policy's is its
+recipe ``configs/training/NAME.yaml``, ``agents.common.config_path``) and its observation
 normalisation (``*_obs_norm.npz``), and returns a controller that, every cycle, builds the
 env's observation from the measured state (the env's own kernel, so the numbers are the
 env's), normalises it, takes the deterministic action and maps it to thrust exactly as the
@@ -36,7 +37,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from agents.common import artefact_paths
+from agents.common import artefact_paths, config_path
 from agents.config import TrainingConfig, load_config
 from slung_env.control.base import ControlOutput
 from slung_env.envs.core import (
@@ -361,6 +362,7 @@ def load_policy(path: str | Path, kind: str | None = None) -> tuple[Any, Trainin
         ImportError: stable-baselines3 is not installed (the ``train`` extra).
     """
     files = artefact_paths(resolve_policy_path(path))
+    files["config"] = config_path(files["model"])
     if not files["model"].is_file():
         raise FileNotFoundError(f"no saved policy at {files['model']} (train one with "
                                 "scripts/train_ppo.py or scripts/train_marl.py; shipped "

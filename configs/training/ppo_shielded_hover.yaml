@@ -1,5 +1,6 @@
-# Shielded single-agent PPO, hover (agents/ppo.py; python scripts/train_ppo.py).
-# Defaults found by training on this 2-core machine (2026-12-13); see `notes` for the curve.
+# Shielded single-agent PPO on SlungLoad-v0, hover (agents/ppo.py):
+# python scripts/train_ppo.py --config configs/training/ppo_shielded_hover.yaml
+# Shipped as agents/pretrained/ppo_shielded_hover.zip; curve: docs/training-notes.md.
 algo: ppo
 env:
   scenario: hover
@@ -27,31 +28,3 @@ train:
   eval_scenario: hover
   eval_seeds: [0]
   checkpoint_freq: 250000
-notes: |
-  Learning curve of this config (seed 0), closed-loop hover RMSE per axis (m) from
-  run_closed_loop + metrics.summarize on the hover scenario (20 s, 0.2 m offset per axis),
-  deterministic policy with the shield; wall = training time without evaluations, one core
-  (DummyVecEnv, torch 1 thread) while another training job used the second core:
-    steps   wall    x      y      z      ep_rew
-    100k    58 s   1.419  1.076  0.637   136
-    200k    97 s   0.537  0.252  0.276   221
-    300k   144 s   0.327  0.373  0.369   290
-    400k   199 s   0.955  0.125  0.688   379
-    500k   256 s   0.125  0.077  0.164   403
-    600k   306 s   0.104  0.063  0.052   469
-    700k   361 s   0.047  0.064  0.051   530   <- < 0.1 m on every axis after 6.0 min
-    800k   415 s   0.042  0.050  0.050   582
-    900k   470 s   0.039  0.053  0.049   620
-    1.0M   523 s   0.039  0.051  0.050   607
-  Hard-limit violations of the applied command during training (thrust, tilt, model
-  tension < 0): 0 in 1.0M steps. Rejected on the way (all worse than doing nothing, the
-  return falling while training): gamma 0.99 / lambda 0.95 with std 0.6 or 0.22; gSDE
-  (sde_sample_freq 20); no obs normalisation; lr 1e-4 with 2048-sample batches; stronger
-  velocity/swing reward terms.
-  The same config with --no-shield (one uninterrupted 1.1M-step run, 447 s) gives the same
-  curve within 0.001 m at every eval (1.1M: 0.039 0.053 0.050 m), 0 violations: the shield
-  corrected no command, and training is deterministic per seed (seed tests in
-  tests/agents/test_training_smoke.py). At 2 N per unit action and
-  std 0.22 the policy never comes near a hard limit. With wide exploration (thrust_scale_n 8,
-  log_std_init 0, 106k steps, both runs diverge) the counts differ: without the shield 39,402
-  steps violate a hard limit (tilt 34,210, tension 9,843), with it 0 (53,489 corrections).

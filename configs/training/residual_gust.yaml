@@ -1,5 +1,7 @@
-# Residual PPO on top of AT-DEA on the gust scenario (agents/ppo.py), shielded.
-# u = u_AT-DEA + residual_scale_n * a. Evaluated on the full gust scenario (staircase + wind).
+# Residual PPO on top of AT-DEA on the gust scenario (agents/ppo.py), shielded:
+# u = u_AT-DEA + residual_scale_n * a, evaluated on the full gust scenario (staircase + wind).
+# python scripts/train_ppo.py --config configs/training/residual_gust.yaml
+# Shipped as agents/pretrained/residual_gust.zip; curve: docs/training-notes.md.
 algo: ppo
 env:
   scenario: gust
@@ -27,12 +29,3 @@ train:
   eval_scenario: gust
   eval_seeds: [0]
   checkpoint_freq: 100000
-notes: |
-  Measured (seed 0, 4 envs, niced beside another training job): gust-scenario RMSE per axis
-  (m), closed loop with the shield, vs AT-DEA alone 0.0581 / 0.0715 / 0.0691:
-    100k  167 s  0.0579 0.0713 0.0686
-    200k  305 s  0.0598 0.0711 0.0679
-    303k  396 s  0.0601 0.0714 0.0672   (agents/pretrained/residual_gust.zip)
-  No meaningful improvement over AT-DEA (within +-3 % per axis, x slightly worse); the
-  training return fell slowly. 0 hard-limit violations; the shield corrected 4,492 of
-  303,104 commands.

@@ -15,7 +15,7 @@ env:
   reward_weights: {alive: 4.0}
 ppo:
   init_from: runs/marl_track_stage2/model.zip
-  # The inputs dropped in ppo_track's stage 3 (configs/training/ppo_track_stage3.yaml's notes): yaw
+  # The inputs dropped in the single-agent stage 3 (ppo_track_stage3.yaml): yaw
   # (body x axes, body yaw rate) and the tensions. The per-agent observation has the same
   # layout as the single-agent one (each agent's own UAV first after the mirror), so the
   # same names drop both vehicles' entries.

@@ -1,4 +1,4 @@
-"""The shipped tracking policies (ppo_track and marl_track: DAgger of AT-DEA through the
+"""The shipped tracking policies (dagger_track and dagger_marl_track: DAgger of AT-DEA through the
 filtered command): what they were trained as, and that their command is the feed-forward plus
 at most one action scale."""
 
@@ -19,7 +19,7 @@ from slung_env.resources import pretrained_file
 from slung_env.scenarios.scenario import load_scenario
 
 EXPERIMENTS = Path(__file__).resolve().parents[2] / "experiments"
-NAMES = {"ppo_track": "ppo", "marl_track": "marl"}
+NAMES = {"dagger_track": "ppo", "dagger_marl_track": "marl"}
 #: Both clone AT-DEA through the filtered interface, where AT-DEA's own command keeps its
 #: accuracy (agents.expert_flight), on the formation observation with relative rates.
 OBSERVATION, COMMAND_RATE = "formation_rates", "filtered"

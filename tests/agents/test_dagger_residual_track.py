@@ -1,4 +1,5 @@
-"""The shipped residual_track policy: a residual on AT-DEA cloned from a privileged teacher."""
+"""The shipped dagger_residual_track policy: a residual on AT-DEA cloned from a privileged
+teacher."""
 
 import json
 
@@ -13,14 +14,14 @@ from slung_env.scenarios.references import HoverReference
 
 
 def test_shipped_residual_track_is_residual_on_at_dea():
-    ctrl = make_policy_controller("ppo-shield:residual_track")
+    ctrl = make_policy_controller("ppo-shield:dagger_residual_track")
     env = ctrl.config.env
     assert (env.env_id, env.action_mode, env.base_controller) == ("SlungLoad-v1", "residual",
                                                                   "at-dea")
     assert env.expert_model == "true_rotors_wind" and env.error_integral and env.external_force
     assert ctrl.model.observation_space.shape == (74,)
     assert ctrl.config.env.shield  # trained shielded; "ppo-shield:" only forces it off here
-    summary = json.loads(pretrained_file("residual_track_summary.json").read_text())
+    summary = json.loads(pretrained_file("dagger_residual_track_summary.json").read_text())
     assert summary["method"] == "dagger"
     assert all(p["hard_limit_counts"]["any"] == 0 for p in summary["bc"])
     shipped = summary["choice"]["shipped"]
@@ -31,7 +32,7 @@ def test_shipped_residual_track_is_residual_on_at_dea():
 def test_residual_track_command_stays_within_its_scale_of_at_dea():
     """Unshielded, the command is AT-DEA's plus at most residual_scale_n per component."""
     params = SystemParams()
-    ctrl = make_policy_controller("ppo-shield:residual_track", params)
+    ctrl = make_policy_controller("ppo-shield:dagger_residual_track", params)
     base = make_controller("at-dea", params)
     ref = HoverReference()
     core = SlungLoadCore(params=params)
