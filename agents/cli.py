@@ -2,13 +2,17 @@
 
 | console script | script | function |
 |---|---|---|
-| ``slung-evaluate`` | ``python scripts/evaluate.py`` | ``evaluate_main`` |
-| ``slung-train-ppo`` | ``python scripts/train_ppo.py`` | ``train_ppo_main`` |
-| ``slung-train-marl`` | ``python scripts/train_marl.py`` | ``train_marl_main`` |
-| ``slung-reproduce`` | ``python scripts/reproduce_paper.py`` | ``slung_env.reproduce.main`` |
+| ``slung-evaluate`` | ``scripts/evaluate.py`` | ``evaluate_main`` |
+| ``slung-train-ppo`` | ``scripts/train_ppo.py`` | ``train_ppo_main`` |
+| ``slung-train-marl`` | ``scripts/train_marl.py`` | ``train_marl_main`` |
+| ``slung-train-rllib`` | ``scripts/train_rllib.py`` | ``agents.rllib.cli.train_rllib_main`` |
+| ``slung-reproduce`` | ``scripts/reproduce_paper.py`` | ``slung_env.reproduce.main`` |
+| ``slung-robustness`` | ``scripts/robustness.py`` | ``slung_env.robustness_cli.main`` |
 
-Both forms take the same arguments; the default training configs and the shipped policies
-are the package's data files (``slung_env.resources``), so they work from any directory.
+``python scripts/NAME.py`` and the console script take the same arguments (the RLlib one
+needs the ``rllib`` extra and imports Ray only when it trains); the default training configs
+and the shipped policies are the package's data files (``slung_env.resources``), so they work
+from any directory.
 """
 
 from __future__ import annotations
@@ -73,10 +77,10 @@ Train shielded single-agent PPO on SlungLoad-v0 or SlungLoad-v1.
         [--no-shield] [--resume runs/ppo_hover/checkpoints/model_250000_steps.zip]
         [--no-progress] [--no-bc]
 
-A config with a ``bc`` section (e.g. configs/training/ppo_track_bc.yaml) first clones the env's
+A config with a ``bc`` section (e.g. configs/training/dagger_track.yaml) first clones the env's
 expert (AT-DEA) by BC / DAgger, then fine-tunes with PPO (agents/imitation.py); --no-bc
 trains the same config by PPO alone. A ``lagrangian`` section (e.g.
-configs/training/saferl_lagrangian.yaml) trains on r - lambda * info["cost"] with lambda
+experiments/saferl_hover/saferl_lagrangian.yaml) trains on r - lambda * info["cost"] with lambda
 updated by dual ascent after each rollout (agents/lagrangian.py; lagrangian.json in --out).
 
 (``python scripts/train_ppo.py`` takes the same arguments; the default --config is the
@@ -97,7 +101,7 @@ Train one shared per-vehicle PPO policy on the PettingZoo env (SuperSuit paramet
         [--no-bc]
 
 (``python scripts/train_marl.py`` takes the same arguments.) A config with a ``bc`` section
-(e.g. configs/training/marl_track.yaml) clones the env's expert (AT-DEA) into the shared
+(e.g. configs/training/dagger_marl_track.yaml) clones the env's expert (AT-DEA) into the shared
 policy by DAgger first (agents/imitation.py); --no-bc trains it by PPO alone.
 
 Timesteps count agent-steps (2 per env step); outputs as slung-train-ppo (agents/marl.py).

@@ -1,0 +1,438 @@
+"""Benchmark the envs through ``gymnasium.make`` with random actions (SPEC 11, 12).
+
+    python benchmarks/bench_env.py [--steps 4000] [--repeats 5] [--json OUT]
+
+Measures env steps/s (median over repeats) of
+
+- ``raw``: ``gym.make("SlungLoad-v0")`` (thrust mode, hover scenario),
+- ``shielded``: the same wrapped in ``SafetyProjection`` (piqp, the default backend;
+  ``shielded_daqp`` with the daqp backend),
+- ``residual``: ``action_mode="residual"`` on each available base controller (hover-pd,
+  dea-nominal, at-dea, ...); ``residual_steps_per_s`` is the env's default base (the best
+  registered one that can be built), whose own cost is included,
+- ``multi_agent``: the PettingZoo parallel env,
+- ``vector``: the native vector env (``gymnasium.make_vec(..., vectorization_mode=
+  "vector_entry_point")``, N = 16 sub-envs, one ``mujoco.batch`` on all CPUs), raw and
+  shielded
+  (``VectorSafetyProjection``), in env steps/s summed over the sub-envs;
+  ``vector_speedup`` = vector / raw. Raw and vector are timed in alternating rounds of
+  the same run (the machine may be shared: a load change then hits both alike); the vector
+  figure includes its autoresets (it resets inside ``step``), the raw one does not;
+  ``vector_1_thread_*`` is the same N = 16 env on one thread and ``vector_partitioned_*``
+  with ``threading="partition"`` (one single-thread batch per thread; same rounds),
+  ``vector_scaling`` gives N = 1..64 on 1 thread and on all threads, and
+  ``vector_physics_thread_ratio`` the batch physics alone (``Batch.step``, N = 16) on all
+  threads over 1 thread,
+- ``vector_v1``: the same for ``SlungLoad-v1`` (the tracking task with its defaults:
+  per-episode references, domain randomisation, feed-forward actions): ``raw_v1_steps_per_s``
+  (one ``gym.make("SlungLoad-v1")``; ``raw_v1_steps_per_s_with_resets`` counts its resets),
+  ``vector_v1_steps_per_s`` (N = 16, all CPUs) and ``vector_v1_speedup``, and the
+  ``*_no_randomization`` pair with ``domain_randomization=False``, in the same rounds,
+
+plus ``reset()`` times (plain, and with payload-mass / cable-length randomisation, which
+edits the compiled model in place). Actions are drawn up front from a seeded generator,
+so the figures are env cost only; episodes that end are reset outside the timed steps
+(``*_with_resets`` includes them). Never asserted in tests (SPEC 11).
+
+``--only vector`` runs just raw, the vector figures and the scaling table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import time
+from collections.abc import Callable
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import slung_env  # noqa: F401  (registers SlungLoad-v0)
+from slung_env.control.registry import CONTROLLER_NAMES
+from slung_env.envs.core import BASE_CONTROLLER_PREFERENCE, default_base_controller
+from slung_env.envs.multi_agent import parallel_env
+from slung_env.wrappers import SafetyProjection
+
+TARGETS = {"raw_steps_per_s": 6000.0, "shielded_steps_per_s": 4000.0,
+           "residual_steps_per_s": 3000.0}
+#: The native vector env's target: vector / raw steps per second on a 2-core machine.
+VECTOR_SPEEDUP_TARGET = 2.5
+VECTOR_N = 16
+SCALING_N = (1, 2, 4, 8, 16, 32, 64)
+
+
+def _cpus() -> int:
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else \
+        (os.cpu_count() or 1)
+
+
+def _make_vector(n: int, threads: int | None = None, shield: bool = False,
+                 threading: str = "batch", env_id: str = "SlungLoad-v0",
+                 **kwargs: Any) -> Any:
+    from slung_env.vector.safety import VectorSafetyProjection
+    env = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point",
+                       num_threads=threads, threading=threading, **kwargs)
+    return VectorSafetyProjection(env) if shield else env
+
+
+def _timed_steps(env: gym.Env, actions: np.ndarray) -> tuple[float, float, int]:
+    """Steps ``env`` through ``actions``, resetting episodes that end; returns (step time s,
+    reset time s, episodes ended)."""
+    step_time = reset_time = 0.0
+    episodes = 0
+    for a in actions:
+        t0 = time.perf_counter()
+        _, _, terminated, truncated, _ = env.step(a)
+        t1 = time.perf_counter()
+        step_time += t1 - t0
+        if terminated or truncated:
+            env.reset()
+            reset_time += time.perf_counter() - t1
+            episodes += 1
+    return step_time, reset_time, episodes
+
+
+class _SingleChunks:
+    """A single env timed in chunks of ``steps`` random-action steps (resets untimed)."""
+
+    def __init__(self, env: gym.Env, seed: int = 0) -> None:
+        self.env = env
+        self.rng = np.random.default_rng(seed)
+        self.shape = env.action_space.shape
+        env.reset(seed=seed)
+        for _ in range(50):  # warm-up: numba dispatch, solver set-up
+            env.step(self.rng.uniform(-1, 1, self.shape).astype(np.float32))
+
+    def rate(self, steps: int) -> float:
+        """Env steps/s of ``steps`` steps; ``rate_with_resets`` is set to the rate counting
+        the resets of the episodes that ended."""
+        actions = self.rng.uniform(-1, 1, (steps, *self.shape)).astype(np.float32)
+        step_time, reset_time, _ = _timed_steps(self.env, actions)
+        self.rate_with_resets = steps / (step_time + reset_time)
+        return steps / step_time
+
+
+class _VectorChunks:
+    """A vector env timed in chunks; env steps/s summed over its sub-envs (autoresets
+    included, they happen inside ``step``)."""
+
+    def __init__(self, env: Any, seed: int = 0) -> None:
+        self.env = env
+        self.rng = np.random.default_rng(seed)
+        self.shape = env.action_space.shape
+        env.reset(seed=seed)
+        for _ in range(20):
+            env.step(self.rng.uniform(-1, 1, self.shape).astype(np.float32))
+
+    def rate(self, env_steps: int) -> float:
+        n = self.shape[0]
+        steps = max(1, env_steps // n)
+        actions = self.rng.uniform(-1, 1, (steps, *self.shape)).astype(np.float32)
+        t0 = time.perf_counter()
+        for k in range(steps):
+            self.env.step(actions[k])
+        return steps * n / (time.perf_counter() - t0)
+
+
+def _physics_thread_ratio(n: int, repeats: int, calls: int = 200) -> dict[str, float]:
+    """``Batch.step`` alone on N sims (hover keyframe): all threads vs 1 thread."""
+    import mujoco
+    import mujoco.batch
+
+    from slung_env.model.params import SystemParams
+    from slung_env.sim.simulator import Simulator
+    sim = Simulator(SystemParams())
+    row = np.empty(mujoco.mj_stateSize(sim.model, mujoco.mjtState.mjSTATE_INTEGRATION))
+    mujoco.mj_getState(sim.model, sim.data, row, mujoco.mjtState.mjSTATE_INTEGRATION)
+    batches = {}
+    for threads in (1, _cpus()):
+        b = mujoco.batch.Batch(sim.model, n, nthread=threads, persistent=True)
+        b.state[:] = row
+        b.step()
+        batches[threads] = b
+    rates: dict[int, list[float]] = {t: [] for t in batches}
+    for _ in range(repeats):
+        for threads, b in batches.items():
+            b.state[:] = row
+            t0 = time.perf_counter()
+            for _ in range(calls):
+                b.step()
+            rates[threads].append(n * calls / (time.perf_counter() - t0))
+    med = {t: statistics.median(r) for t, r in rates.items()}
+    return {"mj_steps_per_s_1_thread": med[1], f"mj_steps_per_s_{_cpus()}_threads": med[_cpus()],
+            "ratio": med[_cpus()] / med[1]}
+
+
+def _sub_env_reset_ms(env: Any, n: int = 30) -> dict[str, float]:
+    """Median ms of one sub-env's reset (``reset_mask``) of a v1 vector env, and of the
+    reference-window fill inside it."""
+    base = env.unwrapped
+    mask = np.zeros(base.num_envs, dtype=np.bool_)
+    mask[0] = True
+    resets, fills = [], []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        env.reset(options={"reset_mask": mask})
+        t1 = time.perf_counter()
+        base._windows.fill(0, base.cores[0].reference, 0)
+        resets.append(t1 - t0)
+        fills.append(time.perf_counter() - t1)
+    return {"reset_ms": 1e3 * statistics.median(resets),
+            "window_fill_ms": 1e3 * statistics.median(fills)}
+
+
+def bench_vector(steps: int, repeats: int, scaling: bool = True) -> dict[str, Any]:
+    """Raw single env and the native vector env (N = 16, all CPUs), alternating rounds."""
+    out: dict[str, Any] = {}
+    single = _SingleChunks(gym.make("SlungLoad-v0"))
+    vec = _VectorChunks(_make_vector(VECTOR_N))
+    vec1 = _VectorChunks(_make_vector(VECTOR_N, threads=1))
+    vecp = _VectorChunks(_make_vector(VECTOR_N, threading="partition"))
+    shielded = _VectorChunks(_make_vector(VECTOR_N, shield=True))
+    tracking = {"": {}, "_no_randomization": {"domain_randomization": False}}
+    single_v1 = {k: _SingleChunks(gym.make("SlungLoad-v1", **kw)) for k, kw in tracking.items()}
+    vec_v1 = {k: _VectorChunks(_make_vector(VECTOR_N, env_id="SlungLoad-v1", **kw))
+              for k, kw in tracking.items()}
+    raw, vr, v1, vp, vs = [], [], [], [], []
+    raw_v1: dict[str, list[float]] = {k: [] for k in tracking}
+    raw_v1_resets: dict[str, list[float]] = {k: [] for k in tracking}
+    vr_v1: dict[str, list[float]] = {k: [] for k in tracking}
+    for _ in range(repeats):
+        raw.append(single.rate(steps))
+        vr.append(vec.rate(steps))
+        v1.append(vec1.rate(steps))
+        vp.append(vecp.rate(steps))
+        vs.append(shielded.rate(steps // 2))
+        for key in tracking:  # v1: a quarter of the steps (its single env is slower)
+            raw_v1[key].append(single_v1[key].rate(steps // 4))
+            raw_v1_resets[key].append(single_v1[key].rate_with_resets)
+            vr_v1[key].append(vec_v1[key].rate(steps))
+    out["raw_steps_per_s"] = statistics.median(raw)
+    out["vector_steps_per_s"] = statistics.median(vr)
+    out["vector_shielded_steps_per_s"] = statistics.median(vs)
+    out["vector_speedup"] = out["vector_steps_per_s"] / out["raw_steps_per_s"]
+    out["vector_speedup_per_round"] = [v / r for v, r in zip(vr, raw, strict=True)]
+    out["vector_1_thread_steps_per_s"] = statistics.median(v1)
+    out["vector_1_thread_speedup"] = out["vector_1_thread_steps_per_s"] / out["raw_steps_per_s"]
+    out["vector_partitioned_steps_per_s"] = statistics.median(vp)
+    out["vector_partitioned_speedup"] = (out["vector_partitioned_steps_per_s"]
+                                         / out["raw_steps_per_s"])
+    out["vector_num_envs"] = VECTOR_N
+    out["vector_threads"] = _cpus()
+    out["vector_all_runs"] = {"raw": raw, "vector": vr, "vector_1_thread": v1,
+                              "vector_partitioned": vp, "vector_shielded": vs}
+    for key in tracking:
+        out[f"raw_v1{key}_steps_per_s"] = statistics.median(raw_v1[key])
+        out[f"raw_v1{key}_steps_per_s_with_resets"] = statistics.median(raw_v1_resets[key])
+        out[f"vector_v1{key}_steps_per_s"] = statistics.median(vr_v1[key])
+        out[f"vector_v1{key}_speedup"] = (out[f"vector_v1{key}_steps_per_s"]
+                                          / out[f"raw_v1{key}_steps_per_s"])
+        out["vector_all_runs"].update({f"raw_v1{key}": raw_v1[key],
+                                       f"vector_v1{key}": vr_v1[key]})
+    out["vector_v1_sub_env_reset"] = _sub_env_reset_ms(vec_v1[""].env)
+    out["vector_physics_thread_ratio"] = _physics_thread_ratio(VECTOR_N, repeats)
+    if scaling:
+        table: dict[str, dict[str, float]] = {}
+        for threads in sorted({1, _cpus()}):
+            row = {}
+            for n in SCALING_N:
+                env = _VectorChunks(_make_vector(n, threads))
+                row[str(n)] = statistics.median(env.rate(steps) for _ in range(max(1, repeats
+                                                                                   // 2)))
+                env.env.close()
+            table[f"{threads}_threads"] = row
+        out["vector_scaling"] = table
+    return out
+
+
+def _time_gym(make: Callable[[], gym.Env], steps: int, repeats: int, seed: int = 0
+              ) -> dict[str, Any]:
+    env = make()
+    rng = np.random.default_rng(seed)
+    shape = env.action_space.shape
+    rates, rates_resets, resets = [], [], []
+    env.reset(seed=seed)
+    for _ in range(50):  # warm-up: numba dispatch, solver set-up
+        env.step(rng.uniform(-1, 1, shape).astype(np.float32))
+    for r in range(repeats):
+        actions = rng.uniform(-1, 1, (steps, *shape)).astype(np.float32)
+        env.reset(seed=seed + r)
+        step_time, reset_time, episodes = _timed_steps(env, actions)
+        rates.append(steps / step_time)
+        rates_resets.append(steps / (step_time + reset_time))
+        if episodes:
+            resets.append(reset_time / episodes)
+    env.close()
+    return {"steps_per_s": statistics.median(rates),
+            "steps_per_s_with_resets": statistics.median(rates_resets),
+            "all_runs_steps_per_s": rates,
+            "reset_ms_median": 1e3 * statistics.median(resets) if resets else None}
+
+
+def _time_parallel(steps: int, repeats: int, seed: int = 0) -> dict[str, Any]:
+    env = parallel_env()
+    rng = np.random.default_rng(seed)
+    rates = []
+    env.reset(seed=seed)
+    for r in range(repeats):
+        actions = rng.uniform(-1, 1, (steps, 2, 3)).astype(np.float32)
+        env.reset(seed=seed + r)
+        step_time = 0.0
+        for k in range(steps):
+            act = {"uav_0": actions[k, 0], "uav_1": actions[k, 1]}
+            t0 = time.perf_counter()
+            _, _, term, trunc, _ = env.step(act)
+            step_time += time.perf_counter() - t0
+            if term["uav_0"] or trunc["uav_0"]:
+                env.reset()
+        rates.append(steps / step_time)
+    env.close()
+    return {"steps_per_s": statistics.median(rates), "all_runs_steps_per_s": rates}
+
+
+def _time_resets(make: Callable[[], gym.Env], n: int = 2000) -> float:
+    env = make()
+    env.reset(seed=0)
+    times = []
+    for k in range(n):
+        t0 = time.perf_counter()
+        env.reset(seed=k)
+        times.append(time.perf_counter() - t0)
+    env.close()
+    return 1e3 * statistics.median(times)
+
+
+def bench(steps: int, repeats: int, only: str | None = None) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    out.update(bench_vector(steps, repeats))
+    if only == "vector":
+        out.update(steps=steps, repeats=repeats, python=platform.python_version(),
+                   machine=platform.machine(), targets={"vector_speedup":
+                                                        VECTOR_SPEEDUP_TARGET})
+        return out
+    raw = _time_gym(lambda: gym.make("SlungLoad-v0"), steps, repeats)
+    out["raw_steps_per_s_separate_run"] = raw["steps_per_s"]
+    shielded = _time_gym(lambda: SafetyProjection(gym.make("SlungLoad-v0")), steps, repeats)
+    out["shielded_steps_per_s"] = shielded["steps_per_s"]
+    shielded_daqp = _time_gym(lambda: SafetyProjection(gym.make("SlungLoad-v0"),
+                                                       {"backend": "daqp"}), steps, repeats)
+    out["shielded_daqp_steps_per_s"] = shielded_daqp["steps_per_s"]
+
+    residual: dict[str, Any] = {}
+    for name in BASE_CONTROLLER_PREFERENCE[::-1]:
+        if name not in CONTROLLER_NAMES:
+            continue
+        # Its YAML config first; if that cannot be built (a controller still under
+        # construction), its class defaults, labelled as such.
+        for config, label in ((None, name), ({}, f"{name} (class defaults)")):
+            try:
+                r = _time_gym(lambda n=name, c=config: gym.make(
+                    "SlungLoad-v0", action_mode="residual", base_controller=n,
+                    base_controller_config=c), steps, repeats)
+            except Exception as exc:  # report, do not stop the run
+                residual[label] = {"steps_per_s": None, "error": f"{type(exc).__name__}: {exc}"}
+                continue
+            residual[label] = {"steps_per_s": r["steps_per_s"],
+                               "steps_per_s_with_resets": r["steps_per_s_with_resets"]}
+            break
+    default = default_base_controller()
+    out["residual_base"] = default
+    out["residual_steps_per_s"] = residual.get(default, {}).get("steps_per_s")
+    if out["residual_steps_per_s"] is None:  # the default base does not build right now
+        for name in BASE_CONTROLLER_PREFERENCE:
+            for label in (name, f"{name} (class defaults)"):
+                if residual.get(label, {}).get("steps_per_s") is not None:
+                    out["residual_base"] = label
+                    out["residual_steps_per_s"] = residual[label]["steps_per_s"]
+                    break
+            if out["residual_base"] != default:
+                break
+    out["residual_by_base"] = residual
+
+    out["multi_agent_steps_per_s"] = _time_parallel(steps, repeats)["steps_per_s"]
+    out["reset_ms"] = {
+        "plain": _time_resets(lambda: gym.make("SlungLoad-v0")),
+        "randomized_mass_length_wind": _time_resets(lambda: gym.make(
+            "SlungLoad-v0", randomization={"payload_mass_kg": (0.25, 0.45),
+                                           "cable_length_m": (0.9, 1.1),
+                                           "wind_speed_m_s": (0.0, 2.0),
+                                           "initial_offset_m": (0.2, 0.2, 0.2)})),
+        "residual_hover_pd": _time_resets(lambda: gym.make(
+            "SlungLoad-v0", action_mode="residual", base_controller="hover-pd")),
+    }
+    out["raw_steps_per_s_with_resets"] = raw["steps_per_s_with_resets"]
+    out["shielded_steps_per_s_with_resets"] = shielded["steps_per_s_with_resets"]
+    out["all_runs"] = {"raw": raw["all_runs_steps_per_s"],
+                       "shielded": shielded["all_runs_steps_per_s"]}
+    out["targets"] = {**TARGETS, "vector_speedup": VECTOR_SPEEDUP_TARGET}
+    out["steps"] = steps
+    out["repeats"] = repeats
+    out["python"] = platform.python_version()
+    out["machine"] = platform.machine()
+    return out
+
+
+def _print_vector(r: dict[str, Any]) -> None:
+    print(f"{'raw_steps_per_s':24s} {r['raw_steps_per_s']:>8,.0f}  (alternating with vector)")
+    print(f"{'vector_steps_per_s':24s} {r['vector_steps_per_s']:>8,.0f}  "
+          f"(N = {r['vector_num_envs']}, {r['vector_threads']} threads)")
+    print(f"{'vector_shielded':24s} {r['vector_shielded_steps_per_s']:>8,.0f}")
+    print(f"{'vector_speedup':24s} {r['vector_speedup']:>8.2f}  (target >= "
+          f"{VECTOR_SPEEDUP_TARGET}; per round "
+          + ", ".join(f"{x:.2f}" for x in r["vector_speedup_per_round"]) + ")")
+    print(f"{'vector, 1 thread':24s} {r['vector_1_thread_steps_per_s']:>8,.0f}  (speedup "
+          f"{r['vector_1_thread_speedup']:.2f})")
+    print(f"{'vector, partitioned':24s} {r['vector_partitioned_steps_per_s']:>8,.0f}  (speedup "
+          f"{r['vector_partitioned_speedup']:.2f}; threading='partition')")
+    for key in ("", "_no_randomization"):
+        print(f"{'vector_v1' + key:24s} {r[f'vector_v1{key}_steps_per_s']:>8,.0f}  (raw v1 "
+              f"{r[f'raw_v1{key}_steps_per_s']:,.0f}, with resets "
+              f"{r[f'raw_v1{key}_steps_per_s_with_resets']:,.0f}; speedup "
+              f"{r[f'vector_v1{key}_speedup']:.2f})")
+    rs = r["vector_v1_sub_env_reset"]
+    print(f"{'vector_v1 sub-env reset':24s} {rs['reset_ms']:>8.2f}  ms (reference window fill "
+          f"{rs['window_fill_ms']:.2f} ms of it)")
+    p = r["vector_physics_thread_ratio"]
+    print(f"{'batch physics threads':24s} {p['ratio']:>8.2f}  (all threads / 1 thread)")
+    for threads, row in r.get("vector_scaling", {}).items():
+        print(f"  {threads:10s} " + "  ".join(f"N={n}: {v:,.0f}" for n, v in row.items()))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--steps", type=int, default=4000)
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--json", type=str, default=None, help="write the figures to this file")
+    ap.add_argument("--only", choices=["vector"], default=None,
+                    help="only raw, the vector env and its scaling")
+    args = ap.parse_args()
+    r = bench(args.steps, args.repeats, args.only)
+    _print_vector(r)
+    if args.only == "vector":
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(r, f, indent=2)
+        return
+    for key, target in TARGETS.items():
+        v = r[key]
+        shown = "n/a" if v is None else f"{v:,.0f}"
+        note = f", base {r['residual_base']}" if key == "residual_steps_per_s" else ""
+        print(f"{key:24s} {shown:>8s}  (target >= {target:,.0f}{note})")
+    print(f"{'shielded (daqp)':24s} {r['shielded_daqp_steps_per_s']:>8,.0f}")
+    print(f"{'multi-agent parallel':24s} {r['multi_agent_steps_per_s']:>8,.0f}")
+    for name, v in r["residual_by_base"].items():
+        s = "error: " + v["error"] if v.get("steps_per_s") is None else f"{v['steps_per_s']:,.0f}"
+        print(f"  residual on {name:28s} {s}")
+    print("reset (ms, median): " + ", ".join(f"{k} {v:.3f}" for k, v in r["reset_ms"].items()))
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(r, f, indent=2)
+
+
+if __name__ == "__main__":
+    main()
