@@ -11,8 +11,7 @@ A training YAML has four sections (all optional except ``algo``)::
     notes: "..."         # free text (the learning curve that justifies the defaults)
 
 Unknown keys and ill-typed values raise ``ValueError`` naming the key (``env.thrust_scale_n``);
-the env's own dataclasses (``RewardWeights``, ``Randomization``) validate their mappings when
-the env is built, and ``validate_env_mappings`` does that at parse time too.
+the env section is checked against the task's config tree when it is parsed.
 """
 
 from __future__ import annotations
@@ -27,14 +26,19 @@ from typing import Any, Literal
 
 import yaml
 
-from slung_env.envs.config import COMMAND_FILTER_S, RESIDUAL_SCALE_N, THRUST_SCALE_N
+from slung_env.envs.registry import TASKS
+from slung_env.envs.task_config import HoverTaskConfig, TrackingTaskConfig
 
 __all__ = ["EnvConfig", "PPOConfig", "TrainConfig", "BCConfig", "LagrangianConfig",
            "TrainingConfig", "load_config",
            "parse_config", "config_to_dict", "save_config", "apply_overrides"]
 
 ALGOS = ("ppo", "marl")
+#: The env ids the training stack builds (its modules tell the tasks apart by these ids).
 ENV_IDS = ("SlungLoad-v0", "SlungLoad-v1")
+#: Training episodes are 5 s unless the YAML says otherwise (the envs' own default is the
+#: scenario's duration, or 20 s on the tracking task).
+TRAINING_EPISODE_LENGTH_S = 5.0
 
 
 def _positive(name: str, v: float) -> None:
@@ -42,127 +46,130 @@ def _positive(name: str, v: float) -> None:
         raise ValueError(f"{name} must be a finite number > 0; got {v!r}")
 
 
+class _Unset:
+    """The default of an env option left out of the YAML: the task's own default."""
 
-@dataclasses.dataclass(frozen=True)
-class EnvConfig:
-    """How the training env is built (keyword arguments of the env plus the shield).
+    def __repr__(self) -> str:
+        return "<the task's default>"
 
-    Attributes:
-        env_id: ``"SlungLoad-v0"`` (hover-centred task) or ``"SlungLoad-v1"`` (tracking task,
-            lookahead observation; ``slung_env.envs.tracking_env``).
-        scenario: scenario name in ``configs/scenarios`` (v1: only with ``tracking`` off).
-        action_mode: ``"thrust"``, ``"residual"`` or (v1) ``"feedforward"``.
-        thrust_scale_n: N per unit action (thrust mode); default: the env's
-            (``slung_env.envs.config.THRUST_SCALE_N``).
-        residual_scale_n: N per unit action (residual mode); default: the env's.
-        base_controller: residual base controller name (None: the env's default, AT-DEA).
-        episode_length_s: training episode length (s); None = the scenario's duration.
-        randomization: mapping of ``slung_env.envs.core.Randomization`` fields.
-        reward_weights: mapping of ``RewardWeights`` fields (None: defaults).
-        shield: wrap the env in ``SafetyProjection``.
-        shield_penalty_per_n: the projection reward term's weight (1/N).
-        tracking: v1: mapping of ``TrackingConfig`` fields (None: the shipped distribution).
-        domain_randomization: v1: the shipped randomisation config on (true) or off, or a
-            mapping of ``DomainRandomization`` fields replacing the shipped ones.
-        expert: v1: AT-DEA's action in ``info["expert_action"]``.
-        command_rate: v1: thrust-rate feed-forward of the command (``"finite_difference"``:
-            backward difference, ``slung_env.envs.tracking.CommandRate``; ``"none"``;
-            ``"action"``: six more action entries set it; ``"reference"``: the feed-forward's
-            analytic rate alone; ``"filtered"``: the action low-passed, its rate added;
-            ``TrackingAdapter``).
-        rate_scale_n_s: v1, ``command_rate: action``: N/s per unit of the rate entries.
-        command_filter_s: v1, ``command_rate: filtered``: the filter's time constant (s).
-        observation: v1: ``"absolute"``, ``"formation"`` (the v0 block relative to the
-            reference's formation) or ``"formation_rates"`` (the body rates too;
-            ``slung_env.envs.formation_observation``).
-        error_integral: v1: append the integral of the payload position error to the
-            observation (``slung_env.envs.error_integral``; 65 entries).
-        external_force: v1: append the low-passed estimate of the force the nominal model
-            does not explain on each body (``slung_env.envs.external_force``; 9 entries).
-        expert_model: v1: what the expert of ``expert`` (and of BC/DAgger) knows:
-            ``"nominal"``; ``"true"``, AT-DEA with the episode's true payload mass and cable
-            lengths (a privileged teacher); ``"true_rotors"``, also told the rotor
-            efficiencies; ``"true_wind"``, ``"true"`` cancelling the last step's wind force;
-            ``"true_rotors_wind"``, both
-            (``slung_env.envs.tracking.ExpertLabeler``). Residual mode needs a privileged
-            one.
+
+_UNSET = _Unset()
+
+
+def _option_names() -> list[str]:
+    """Every env option of the training tasks: the hover task's, then the tracking task's
+    others (the leaves of the task config trees, ``slung_env.envs.task_config``)."""
+    hover = list(HoverTaskConfig.keywords())
+    return hover + [k for k in TrackingTaskConfig.keywords() if k not in hover]
+
+
+def _option_annotation(name: str) -> Any:
+    """The YAML type of option ``name``: the tree leaf's, a mapping for a config branch."""
+    owner = TrackingTaskConfig if name in TrackingTaskConfig.keywords() else HoverTaskConfig
+    field, annotation = owner.keyword_field(name)
+    if "coerce" in field.metadata:  # an optional branch: a mapping, true / null or false
+        return bool | dict[str, Any] | None
+    if "branch" in field.metadata:
+        return dict[str, Any] | None
+    return str if annotation is Any else annotation
+
+
+def _task_default(name: str) -> Any:
+    """The default config tree of env id ``name`` (``slung_env.envs.registry``)."""
+    return TASKS[name].default_config()
+
+
+def _leaves_default(cfg: Any, name: str, value: Any) -> bool:
+    """True if setting option ``name`` to ``value`` leaves the tree ``cfg`` as it is."""
+    return cfg.with_options(**{name: value}) == cfg
+
+
+def _env_post_init(self: Any) -> None:
+    task = _task_default(self.env_id)
+    own = type(task).keywords()
+    for name in _option_names():
+        value = getattr(self, name)
+        if name not in own:  # a tracking option on the hover task: only its inert value
+            inert = _task_default("SlungLoad-v1")
+            if value is _UNSET:
+                object.__setattr__(self, name, _yaml_value(inert, name))
+            elif not _leaves_default(inert, name, value):
+                raise ValueError(f"env.{name} needs env.env_id SlungLoad-v1; got {value!r} "
+                                 f"with {self.env_id}")
+        elif value is _UNSET:
+            default = (TRAINING_EPISODE_LENGTH_S if name == "episode_length_s"
+                       else _yaml_value(task, name))
+            object.__setattr__(self, name, default)
+    if not (math.isfinite(self.shield_penalty_per_n) and self.shield_penalty_per_n >= 0):
+        raise ValueError("env.shield_penalty_per_n must be a finite number >= 0; got "
+                         f"{self.shield_penalty_per_n!r}")
+    self.task_config()  # validates every option, errors named env.<option>
+
+
+def _yaml_value(cfg: Any, name: str) -> Any:
+    """Option ``name``'s value in the YAML form of this config: a branch of the tree is
+    ``None`` (the task's default); a leaf is the tree's value."""
+    field, _ = type(cfg).keyword_field(name)
+    if "branch" in field.metadata or "coerce" in field.metadata:
+        return None
+    return cfg.option(name)
+
+
+def _env_options(self: Any) -> dict[str, Any]:
+    """The options this config sets for its task (None: the task's default)."""
+    keywords = type(_task_default(self.env_id)).keywords()
+    return {k: getattr(self, k) for k in keywords if getattr(self, k) is not None}
+
+
+def _env_task_config(self: Any) -> Any:
+    """The env's config tree (``HoverTaskConfig`` / ``TrackingTaskConfig``).
+
+    Raises:
+        ValueError: a bad option value, named ``env.<option>``.
     """
+    return _task_default(self.env_id).with_options(where="env.", **_env_options(self))
 
-    env_id: Literal["SlungLoad-v0", "SlungLoad-v1"] = "SlungLoad-v0"
-    scenario: str = "hover"
-    action_mode: Literal["thrust", "residual", "feedforward"] = "thrust"
-    thrust_scale_n: float = THRUST_SCALE_N
-    residual_scale_n: float = RESIDUAL_SCALE_N
-    base_controller: str | None = None
-    episode_length_s: float | None = 5.0
-    randomization: dict[str, Any] | None = None
-    reward_weights: dict[str, Any] | None = None
-    shield: bool = True
-    shield_penalty_per_n: float = 0.0
-    tracking: dict[str, Any] | None = None
-    domain_randomization: bool | dict[str, Any] = True
-    expert: bool = False
-    command_rate: Literal["finite_difference", "none", "action", "reference", "filtered"] = \
-        "finite_difference"
-    rate_scale_n_s: float = 40.0
-    command_filter_s: float = COMMAND_FILTER_S
-    observation: Literal["absolute", "formation", "formation_rates"] = "absolute"
-    error_integral: bool = False
-    expert_model: Literal["nominal", "true", "true_rotors", "true_wind",
-                          "true_rotors_wind"] = "nominal"
-    external_force: bool = False
 
-    def __post_init__(self) -> None:
-        if self.env_id == "SlungLoad-v0":
-            for name, default in (("tracking", None), ("domain_randomization", True),
-                                  ("expert", False), ("command_rate", "finite_difference"),
-                                  ("rate_scale_n_s", 40.0), ("observation", "absolute"),
-                                  ("command_filter_s", COMMAND_FILTER_S),
-                                  ("error_integral", False), ("expert_model", "nominal"),
-                                  ("external_force", False)):
-                if getattr(self, name) != default:
-                    raise ValueError(f"env.{name} needs env.env_id SlungLoad-v1; got "
-                                     f"{getattr(self, name)!r} with SlungLoad-v0")
-            if self.action_mode == "feedforward":
-                raise ValueError("env.action_mode 'feedforward' needs env.env_id SlungLoad-v1")
-        _positive("env.thrust_scale_n", self.thrust_scale_n)
-        _positive("env.residual_scale_n", self.residual_scale_n)
-        _positive("env.command_filter_s", self.command_filter_s)
-        if self.episode_length_s is not None:
-            _positive("env.episode_length_s", self.episode_length_s)
-        if not (math.isfinite(self.shield_penalty_per_n) and self.shield_penalty_per_n >= 0):
-            raise ValueError("env.shield_penalty_per_n must be a finite number >= 0; got "
-                             f"{self.shield_penalty_per_n!r}")
+def _env_kwargs(self: Any) -> dict[str, Any]:
+    """Keyword arguments for ``gymnasium.make(env_id, ...)`` / the PettingZoo env: the
+    options that differ from the task's defaults, and ``base_controller``."""
+    task = _task_default(self.env_id)
+    kw = {k: v for k, v in _env_options(self).items() if not _leaves_default(task, k, v)}
+    if self.base_controller is not None:
+        kw["base_controller"] = self.base_controller
+    return kw
 
-    def env_kwargs(self) -> dict[str, Any]:
-        """Keyword arguments for ``gymnasium.make("SlungLoad-v0", ...)`` / ``parallel_env``."""
-        kw: dict[str, Any] = {"scenario": self.scenario, "action_mode": self.action_mode,
-                              "thrust_scale_n": self.thrust_scale_n,
-                              "residual_scale_n": self.residual_scale_n}
-        if self.base_controller is not None:
-            kw["base_controller"] = self.base_controller
-        if self.episode_length_s is not None:
-            kw["episode_length_s"] = self.episode_length_s
-        if self.randomization is not None:
-            kw["randomization"] = self.randomization
-        if self.reward_weights is not None:
-            kw["reward_weights"] = self.reward_weights
-        if self.env_id == "SlungLoad-v1":
-            kw["tracking"] = self.tracking
-            kw["domain_randomization"] = self.domain_randomization
-            kw["expert"] = self.expert
-            kw["command_rate"] = self.command_rate
-            kw["rate_scale_n_s"] = self.rate_scale_n_s
-            kw["observation"] = self.observation
-            if self.command_rate == "filtered":
-                kw["command_filter_s"] = self.command_filter_s
-            if self.error_integral:  # only when on: configs of older runs build as before
-                kw["error_integral"] = True
-            if self.external_force:
-                kw["external_force"] = True
-            if self.expert_model != "nominal":
-                kw["expert_model"] = self.expert_model
-        return kw
+
+_ENV_DOC = """How the training env is built: the env id, the task's options (the leaves of its
+config tree) and the shield.
+
+Attributes:
+    env_id: ``"SlungLoad-v0"`` (the hover task) or ``"SlungLoad-v1"`` (the tracking task,
+        ``slung_env.envs.tracking_env``); ``slung_env.envs.registry`` gives each its
+        default config tree.
+    base_controller: residual base controller name (None: the env's default, AT-DEA).
+    shield: wrap the env in ``SafetyProjection``.
+    shield_penalty_per_n: the projection reward term's weight (1/N).
+    <option>: every option of the task's config tree by its env keyword
+        (``HoverTaskConfig.keywords()``, ``TrackingTaskConfig.keywords()``; their meaning and
+        defaults are documented there). Left out, an option takes the task's default, and
+        ``episode_length_s`` 5 s (``TRAINING_EPISODE_LENGTH_S``); a config branch
+        (``reward_weights``, ``randomization``, ``tracking``, ``domain_randomization``, ...)
+        is a mapping of the fields it changes (None: the task's). A tracking option with the
+        hover task is an error unless it leaves the tracking defaults unchanged.
+"""
+
+EnvConfig = dataclasses.make_dataclass(
+    "EnvConfig",
+    [("env_id", Literal[ENV_IDS], dataclasses.field(default="SlungLoad-v0")),
+     ("base_controller", str | None, dataclasses.field(default=None)),
+     ("shield", bool, dataclasses.field(default=True)),
+     ("shield_penalty_per_n", float, dataclasses.field(default=0.0)),
+     *((name, _option_annotation(name), dataclasses.field(default=_UNSET))
+       for name in _option_names())],
+    namespace={"__post_init__": _env_post_init, "task_config": _env_task_config,
+               "env_kwargs": _env_kwargs, "__doc__": _ENV_DOC, "__module__": __name__},
+    frozen=True)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -472,21 +479,9 @@ def _parse_dataclass(cls: type, data: Any, where: str) -> Any:
 
 
 def validate_env_mappings(env: EnvConfig) -> None:
-    """Check the env's own mappings now (their dataclasses name the bad key)."""
-    from slung_env.envs.core import Randomization, RewardWeights
-    for name, cls in (("randomization", Randomization), ("reward_weights", RewardWeights)):
-        data = getattr(env, name)
-        if data is None:
-            continue
-        allowed = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(data) - allowed)
-        if unknown:
-            raise ValueError(f"unknown key(s) {[f'env.{name}.{k}' for k in unknown]}; "
-                             f"allowed: {sorted(allowed)}")
-        try:
-            cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
-        except (TypeError, ValueError) as e:
-            raise ValueError(f"env.{name}: {e}") from e
+    """Check every env option now (``EnvConfig`` does so when it is built; kept for the
+    callers that parse configs of their own)."""
+    env.task_config()
 
 
 def parse_config(data: Mapping[str, Any] | None) -> TrainingConfig:

@@ -14,4 +14,8 @@ def __getattr__(name: str):
         from slung_env.envs.multi_agent import parallel_env
 
         return parallel_env
+    if name == "make_parallel":  # a named task's PettingZoo env
+        from slung_env.envs.registry import make_parallel
+
+        return make_parallel
     raise AttributeError(f"module 'slung_env' has no attribute {name!r}")

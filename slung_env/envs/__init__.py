@@ -1,35 +1,27 @@
 """Gymnasium and PettingZoo environments of the dual-quadrotor slung load.
 
-``register_envs()`` registers ``SlungLoad-v0`` with Gymnasium (idempotent; called by
-``import slung_env``), with the native vector env (``slung_env.vector``) as its
-``vector_entry_point``, and ``SlungLoad-v1`` (the tracking task; its native vector env is
-``slung_env.vector.tracking``).
+The named tasks (``slung_env.envs.registry``): ``SlungLoadHover-v0`` (a scripted scenario's
+reference) and ``SlungLoadTracking-v0`` (a random feasible reference and domain every
+episode), and the aliases ``SlungLoad-v0`` / ``SlungLoad-v1`` kept until 1.0.
+``register_envs()`` registers them with Gymnasium (idempotent; called by
+``import slung_env``), each with its native vector env as ``vector_entry_point``.
 Importing this package is cheap: the env modules (MuJoCo, numba kernels) load only when an
 env is made.
 """
 
 from __future__ import annotations
 
-__all__ = ["ENV_ID", "TRACKING_ENV_ID", "MAX_EPISODE_STEPS", "register_envs"]
+from slung_env.envs.registry import (
+    HOVER_TASK_ID,
+    MAX_EPISODE_STEPS,
+    TRACKING_TASK_ID,
+    register_envs,
+)
 
+__all__ = ["ENV_ID", "TRACKING_ENV_ID", "HOVER_TASK_ID", "TRACKING_TASK_ID",
+           "MAX_EPISODE_STEPS", "register_envs"]
+
+#: The alias of ``SlungLoadHover-v0`` (kept until 1.0).
 ENV_ID = "SlungLoad-v0"
-#: The tracking task (SPEC 13): lookahead observation, feed-forward action, randomisation.
+#: The alias of the tracking task with the ``SlungLoad-v1`` interface (kept until 1.0).
 TRACKING_ENV_ID = "SlungLoad-v1"
-#: TimeLimit applied by ``gymnasium.make``: 65 s at 200 Hz, the longest built-in scenario
-#: (staircase). The env truncates itself at ``episode_length_s``; this is a safety net.
-MAX_EPISODE_STEPS = 13_000
-
-
-def register_envs() -> None:
-    """Register ``SlungLoad-v0`` and ``SlungLoad-v1`` with Gymnasium (no-op if registered)."""
-    import gymnasium
-
-    if ENV_ID not in gymnasium.registry:
-        gymnasium.register(id=ENV_ID, entry_point="slung_env.envs.single_agent:SlungLoadEnv",
-                           vector_entry_point="slung_env.vector.env:SlungLoadVectorEnv",
-                           max_episode_steps=MAX_EPISODE_STEPS)
-    if TRACKING_ENV_ID not in gymnasium.registry:
-        gymnasium.register(id=TRACKING_ENV_ID,
-                           entry_point="slung_env.envs.tracking_env:SlungLoadTrackingEnv",
-                           vector_entry_point="slung_env.vector.tracking:SlungLoadTrackingVectorEnv",
-                           max_episode_steps=MAX_EPISODE_STEPS)

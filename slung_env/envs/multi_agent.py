@@ -30,6 +30,7 @@ from slung_env.envs.core import (
     mirror_permutation,
 )
 from slung_env.envs.rendering import RENDER_MODES, MujocoRendering
+from slung_env.envs.task_config import HoverTaskConfig
 from slung_env.model.params import SystemParams
 
 __all__ = ["SlungLoadParallelEnv", "parallel_env", "env", "AGENTS", "MIRROR_ACTION"]
@@ -69,8 +70,8 @@ class SlungLoadParallelEnv(ParallelEnv):
     ``state()`` returns the world-frame observation (the single-agent one), ``state_space``
     its space.
 
-    Arguments: those of ``SlungLoadEnv`` (``scenario``, ``params``, ``action_mode``, ...,
-    ``render_mode``); unknown ones raise ``TypeError``.
+    Arguments: those of ``SlungLoadEnv`` (``config``, its keyword overrides ``scenario``,
+    ``action_mode``, ..., and ``params``, ``render_mode``); unknown ones raise ``TypeError``.
 
     ## Version history
     - v0: initial version.
@@ -79,10 +80,15 @@ class SlungLoadParallelEnv(ParallelEnv):
     metadata = {"name": "slung_load_v0", "render_modes": list(RENDER_MODES), "render_fps": 200,
                 "is_parallelizable": True}
 
-    def __init__(self, *, params: SystemParams | None = None, render_mode: str | None = None,
-                 render_width: int = 640, render_height: int = 480, camera: str = "track",
-                 **core_kwargs: Any) -> None:
-        self.core = SlungLoadCore(params=params, **core_kwargs)
+    def __init__(self, config: HoverTaskConfig | Mapping[str, Any] | str | None = None, *,
+                 params: SystemParams | None = None, base_controller: Any = None,
+                 base_controller_config: Mapping[str, Any] | None = None,
+                 render_mode: str | None = None, render_width: int = 640,
+                 render_height: int = 480, camera: str = "track", **options: Any) -> None:
+        self.config = self._resolve_config(config, options)
+        self.core = SlungLoadCore(params=params, base_controller=base_controller,
+                                  base_controller_config=base_controller_config,
+                                  **self.config.core_kwargs())
         self.metadata = {**type(self).metadata,
                          "render_fps": self.core.params.rates.control_hz}
         self.render_mode = render_mode
@@ -104,6 +110,15 @@ class SlungLoadParallelEnv(ParallelEnv):
         self._action = np.zeros(ACTION_SIZE)
         self._obs = np.zeros(OBS_SIZE, dtype=np.float32)
         self.np_random, _ = seeding.np_random()
+
+    @classmethod
+    def default_config(cls) -> HoverTaskConfig:
+        """The task's defaults (``SlungLoadHover-v0``)."""
+        return HoverTaskConfig.default()
+
+    @classmethod
+    def _resolve_config(cls, config: Any, options: Mapping[str, Any]) -> Any:
+        return HoverTaskConfig.resolve(config, options, cls.default_config())
 
     def observation_space(self, agent: str) -> spaces.Box:
         return self.observation_spaces[agent]

@@ -10,20 +10,15 @@ import numpy as np
 from gymnasium import spaces
 
 from slung_env.control.base import Controller
-from slung_env.envs.config import RESIDUAL_SCALE_N, THRUST_SCALE_N
 from slung_env.envs.core import (
     ACTION_SIZE,
     OBS_SIZE,
-    CostWeights,
-    Randomization,
-    RewardWeights,
     SlungLoadCore,
-    TerminationConfig,
     _warn_unknown_options,
 )
 from slung_env.envs.rendering import RENDER_MODES, MujocoRendering
+from slung_env.envs.task_config import HoverTaskConfig
 from slung_env.model.params import SystemParams
-from slung_env.scenarios.scenario import ScenarioSpec
 
 __all__ = ["SlungLoadEnv"]
 
@@ -117,6 +112,10 @@ class SlungLoadEnv(gymnasium.Env):
     episode. For longer episodes pass ``max_episode_steps`` to ``make`` as well.
 
     ## Arguments
+    ``config``: the task's tree (``HoverTaskConfig``, a mapping of it, a YAML path, or None:
+    ``default_config()``); the options below are keyword overrides of its leaves
+    (``slung_env.envs.task_config``), the rest are construction arguments.
+
     | argument | default | meaning |
     |---|---|---|
     | ``scenario`` | ``"hover"`` | name in ``configs/scenarios`` or a ``ScenarioSpec`` |
@@ -149,32 +148,33 @@ class SlungLoadEnv(gymnasium.Env):
 
     metadata = {"render_modes": list(RENDER_MODES), "render_fps": 200}
 
-    def __init__(self, *, scenario: str | ScenarioSpec = "hover",
-                 params: SystemParams | None = None, action_mode: str = "thrust",
-                 thrust_scale_n: float = THRUST_SCALE_N,
-                 residual_scale_n: float = RESIDUAL_SCALE_N,
+    def __init__(self, config: HoverTaskConfig | Mapping[str, Any] | str | None = None, *,
+                 params: SystemParams | None = None,
                  base_controller: str | Controller | None = None,
                  base_controller_config: Mapping[str, Any] | None = None,
-                 reward_weights: RewardWeights | Mapping[str, Any] | None = None,
-                 cost_weights: CostWeights | Mapping[str, Any] | None = None,
-                 termination: TerminationConfig | Mapping[str, Any] | None = None,
-                 randomization: Randomization | Mapping[str, Any] | None = None,
-                 episode_length_s: float | None = None, render_mode: str | None = None,
-                 render_width: int = 640, render_height: int = 480,
-                 camera: str = "track") -> None:
-        self.core = SlungLoadCore(
-            params=params, scenario=scenario, action_mode=action_mode,
-            thrust_scale_n=thrust_scale_n, residual_scale_n=residual_scale_n,
-            base_controller=base_controller, base_controller_config=base_controller_config,
-            reward_weights=reward_weights, cost_weights=cost_weights, termination=termination,
-            randomization=randomization, episode_length_s=episode_length_s)
+                 render_mode: str | None = None, render_width: int = 640,
+                 render_height: int = 480, camera: str = "track", **options: Any) -> None:
+        self.config = HoverTaskConfig.resolve(config, options, type(self).default_config())
+        self._build(self.config.core_kwargs(), params, base_controller, base_controller_config,
+                    render_mode, render_width, render_height, camera)
+        self.action_space = spaces.Box(-1.0, 1.0, (ACTION_SIZE,), np.float32)
+        self.observation_space = spaces.Box(-np.inf, np.inf, (OBS_SIZE,), np.float32)
+
+    @classmethod
+    def default_config(cls) -> HoverTaskConfig:
+        """The task's defaults (``SlungLoadHover-v0``)."""
+        return HoverTaskConfig.default()
+
+    def _build(self, core_kwargs: dict[str, Any], params: SystemParams | None,
+               base_controller: Any, base_controller_config: Any, render_mode: str | None,
+               render_width: int, render_height: int, camera: str) -> None:
+        self.core = SlungLoadCore(params=params, base_controller=base_controller,
+                                  base_controller_config=base_controller_config, **core_kwargs)
         self.metadata = {**type(self).metadata,
                          "render_fps": self.core.params.rates.control_hz}
         self.render_mode = render_mode
         self._rendering = MujocoRendering(self.core.sim.model, self.core.sim.data, render_mode,
                                           render_width, render_height, camera)
-        self.action_space = spaces.Box(-1.0, 1.0, (ACTION_SIZE,), np.float32)
-        self.observation_space = spaces.Box(-np.inf, np.inf, (OBS_SIZE,), np.float32)
 
     @property
     def dt(self) -> float:

@@ -34,17 +34,21 @@ from slung_env.envs.core import OBS_SIZE, SlungLoadCore
 from slung_env.envs.formation_observation import FORMATION_KINDS, formation_relative
 from slung_env.envs.layout import FlatLayout
 from slung_env.envs.observation import OBS
+from slung_env.envs.task_config import (
+    EXPERT_MODELS,
+    RATE_ACTION_SCALE_N_S,
+    _coerce_domain,
+    _coerce_reference,
+)
 from slung_env.model.params import SystemParams
-from slung_env.resources import read_config
 from slung_env.scenarios.formation import formation_reference, formation_tension_n
 from slung_env.scenarios.randomization import (
     DomainRandomization,
     DomainSample,
-    load_randomization_config,
 )
 from slung_env.scenarios.references import PayloadReference
 from slung_env.scenarios.tracking import TrackingDraw, TrackingSampler
-from slung_env.scenarios.tracking_config import TrackingConfig, load_tracking_config
+from slung_env.scenarios.tracking_config import TrackingConfig
 
 __all__ = ["LOOKAHEAD_S", "TRACKING_OBS", "TRACKING_OBS_LAYOUT", "TRACKING_OBS_SIZE",
            "LOOKAHEAD_SIZE", "lookahead_features", "feedforward_thrust_w", "TrackingTask",
@@ -65,12 +69,8 @@ TRACKING_OBS_SIZE = TRACKING_OBS.size
 #: (start, stop, name, kind) per entry of ``TRACKING_OBS`` (the form of ``OBS_LAYOUT``).
 TRACKING_OBS_LAYOUT: tuple[tuple[int, int, str, str], ...] = tuple(
     (f.start, f.stop, f.name, f.kind) for f in TRACKING_OBS.fields)
-#: Default N/s per unit of the rate half of the action (``command_rate="action"``).
-RATE_ACTION_SCALE_N_S = 40.0
 #: The expert the env can carry (``expert=True``).
 EXPERT_CONTROLLER = "at-dea"
-#: What the expert's model knows (``ExpertLabeler``): the nominal or the episode's true one.
-EXPERT_MODELS = ("nominal", "true", "true_rotors", "true_wind", "true_rotors_wind")
 #: The models told the rotor efficiencies / the wind force.
 _ROTOR_MODELS = ("true_rotors", "true_rotors_wind")
 _WIND_MODELS = ("true_wind", "true_rotors_wind")
@@ -158,39 +158,13 @@ def feedforward_rate_w(reference: PayloadReference, t: float, params: SystemPara
 
 def _tracking_config(tracking: TrackingConfig | Mapping[str, Any] | str | Path | None
                      ) -> TrackingConfig:
-    if tracking is None:
-        return load_tracking_config()
-    if isinstance(tracking, TrackingConfig):
-        return tracking
-    if isinstance(tracking, (str, Path)):
-        return load_tracking_config(tracking)
-    if isinstance(tracking, Mapping):  # overrides of the shipped YAML, merged per section
-        base = read_config("tasks/tracking.yaml") or {}
-        for key, value in tracking.items():
-            if isinstance(value, Mapping) and isinstance(base.get(key), Mapping):
-                base[key] = {**base[key], **value}
-            else:
-                base[key] = value
-        return TrackingConfig.from_mapping(base, "tracking")
-    raise ValueError(f"tracking must be a TrackingConfig, a mapping, a YAML path or None; got "
-                     f"{tracking!r}")
+    # the task tree's rule, so an env keyword and a TrackingTask argument mean the same
+    return _coerce_reference(tracking, None, "tracking")
 
 
 def _randomization(value: DomainRandomization | Mapping[str, Any] | str | Path | bool | None
                    ) -> DomainRandomization | None:
-    if value is None or value is True:
-        return load_randomization_config()
-    if value is False:
-        return None
-    if isinstance(value, DomainRandomization):
-        return value
-    if isinstance(value, (str, Path)):
-        return load_randomization_config(value)
-    if isinstance(value, Mapping):  # overrides of the shipped YAML
-        base = read_config("tasks/randomization.yaml") or {}
-        return DomainRandomization.from_mapping({**base, **value}, "domain_randomization")
-    raise ValueError("domain_randomization must be a DomainRandomization, a mapping, a YAML "
-                     f"path, True/None (the shipped config) or False (off); got {value!r}")
+    return _coerce_domain(value, None, "domain_randomization")
 
 
 class TrackingTask:

@@ -15,10 +15,9 @@ import numpy as np
 
 from slung_env.envs.core import ACTION_SIZE, SlungLoadCore, StepResult
 from slung_env.envs.external_force import HistoryInputs
-from slung_env.envs.formation_observation import FORMATION_KINDS, OBSERVATION_KINDS
+from slung_env.envs.formation_observation import FORMATION_KINDS
+from slung_env.envs.task_config import COMMAND_RATES, TRACKING_ACTION_MODES, TrackingTaskConfig
 from slung_env.envs.tracking import (
-    COMMAND_FILTER_S,
-    RATE_ACTION_SCALE_N_S,
     CommandFilter,
     CommandRate,
     ExpertLabeler,
@@ -30,8 +29,7 @@ from slung_env.envs.tracking import (
 
 __all__ = ["TrackingAdapter", "V1_ACTION_MODES", "COMMAND_RATES", "core_action_mode"]
 
-V1_ACTION_MODES = ("feedforward", "thrust", "residual")
-COMMAND_RATES = ("finite_difference", "none", "action", "reference", "filtered")
+V1_ACTION_MODES = TRACKING_ACTION_MODES
 
 
 def core_action_mode(action_mode: str) -> str:
@@ -46,92 +44,71 @@ def core_action_mode(action_mode: str) -> str:
 
 
 class TrackingAdapter:
-    """v1 task logic on ``core`` (built with ``core_action_mode(action_mode)``).
+    """Tracking-task logic on ``core`` (built with ``config.core_kwargs()``).
 
     Args:
         core: the env core.
-        action_mode: ``"feedforward"``, ``"thrust"`` or ``"residual"``.
-        tracking, domain_randomization: see ``TrackingTask``.
-        expert: label every observation with AT-DEA's action (``info["expert_action"]``).
-        expert_model: what that expert knows (``ExpertLabeler``): ``"nominal"``, ``"true"``
-            (the episode's true payload mass and cable lengths: a privileged teacher) or
-            ``"true_rotors"`` (and the rotor efficiencies) or ``"true_wind"`` (and the
-            last step's wind force, which it cancels) or ``"true_rotors_wind"`` (both).
-            Residual mode takes only the privileged ones (the nominal expert is the base
-            itself); its labels are ``(u_teacher - u_base) / residual_scale_n`` with
-            ``u_base`` from a twin of the base controller (``SlungLoadCore.base_twin``).
-        command_rate: the thrust-rate feed-forward sent with the command (not in residual
-            mode, where the base controller's rate is kept): ``"finite_difference"``
-            (``CommandRate``), ``"none"``, or ``"action"``: the action gains six entries
-            (12 in all), ``du = du_base + rate_scale_n_s a[6:12]`` with ``du_base`` the
-            feed-forward's analytic rate (feedforward mode) or 0 (thrust mode);
-            ``"reference"``: ``du_base`` alone; ``"filtered"``: the action passes a first-order
-            low-pass (``CommandFilter``, time constant ``command_filter_s``) before the core
-            sees it, and ``du = du_base + scale dc/dt`` with ``c`` the filtered action.
-        rate_scale_n_s: N/s per unit of the rate half of the action.
-        observation: ``"absolute"`` (the v1 default), ``"formation"``: the v0 block made
-            relative to the reference's formation, or ``"formation_rates"``: the body rates
-            too (``slung_env.envs.formation_observation``).
-        command_filter_s: time constant (s) of ``command_rate="filtered"``.
-        error_integral: append the integral of the payload position error (3 entries,
-            ``slung_env.envs.error_integral``: the history AT-DEA's integral action uses).
-        external_force: append the low-passed estimate of the force the nominal model does
-            not explain on the payload and on each UAV (9 entries, N,
-            ``slung_env.envs.external_force``: what tells a gust or a weak rotor from a
-            manoeuvre).
+        config: the task's tree (``TrackingTaskConfig``); what each option does:
+
+            - ``action.action_mode``: ``"feedforward"``, ``"thrust"`` or ``"residual"``.
+            - ``reference``, ``domain``: see ``TrackingTask`` (None: off).
+            - ``expert.enabled``: label every observation with AT-DEA's action
+              (``info["expert_action"]``); ``expert.model``: what that expert knows
+              (``ExpertLabeler``): ``"nominal"``, ``"true"`` (the episode's true payload
+              mass and cable lengths: a privileged teacher), ``"true_rotors"`` (and the
+              rotor efficiencies), ``"true_wind"`` (and the last step's wind force, which it
+              cancels) or ``"true_rotors_wind"`` (both). Residual mode takes only the
+              privileged ones (the nominal expert is the base itself); its labels are
+              ``(u_teacher - u_base) / residual_scale_n`` with ``u_base`` from a twin of
+              the base controller (``SlungLoadCore.base_twin``).
+            - ``action.command_rate``: the thrust-rate feed-forward sent with the command
+              (not in residual mode, where the base controller's rate is kept):
+              ``"finite_difference"`` (``CommandRate``), ``"none"``, or ``"action"``: the
+              action gains six entries (12 in all), ``du = du_base + rate_scale_n_s
+              a[6:12]`` with ``du_base`` the feed-forward's analytic rate (feedforward mode)
+              or 0 (thrust mode); ``"reference"``: ``du_base`` alone; ``"filtered"``: the
+              action passes a first-order low-pass (``CommandFilter``, time constant
+              ``command_filter_s``) before the core sees it, and ``du = du_base + scale
+              dc/dt`` with ``c`` the filtered action.
+            - ``observation.kind``: ``"absolute"``, ``"formation"``: the v0 block made
+              relative to the reference's formation, or ``"formation_rates"``: the body
+              rates too (``slung_env.envs.formation_observation``).
+            - ``observation.error_integral``: append the integral of the payload position
+              error (3 entries, ``slung_env.envs.error_integral``: the history AT-DEA's
+              integral action uses); ``observation.external_force``: append the low-passed
+              estimate of the force the nominal model does not explain on the payload and on
+              each UAV (9 entries, N, ``slung_env.envs.external_force``).
 
     Attributes:
         layout: the observation's ``FlatLayout`` (62 entries; 65 with ``error_integral``,
             71 with ``external_force``, 74 with both).
+        config: the tree.
     """
 
-    def __init__(self, core: SlungLoadCore, action_mode: str = "feedforward",
-                 tracking: Any = None, domain_randomization: Any = None, expert: bool = False,
-                 command_rate: str = "finite_difference",
-                 rate_scale_n_s: float = RATE_ACTION_SCALE_N_S,
-                 observation: str = "absolute",
-                 command_filter_s: float = COMMAND_FILTER_S,
-                 error_integral: bool = False, expert_model: str = "nominal",
-                 external_force: bool = False) -> None:
-        core_action_mode(action_mode)
-        for name, value in (("error_integral", error_integral),
-                            ("external_force", external_force)):
-            if not isinstance(value, bool):
-                raise ValueError(f"{name} must be a bool; got {value!r}")
-        self.history = HistoryInputs(core.params, core.dt, error_integral, external_force)
+    def __init__(self, core: SlungLoadCore, config: TrackingTaskConfig) -> None:
+        if not isinstance(config, TrackingTaskConfig):
+            raise ValueError(f"config must be a TrackingTaskConfig; got {config!r}")
+        self.config = config
+        act, obs_spec = config.action, config.observation
+        action_mode, command_rate = act.action_mode, act.command_rate
+        self.history = HistoryInputs(core.params, core.dt, obs_spec.error_integral,
+                                     obs_spec.external_force)
         self.layout = self.history.layout
-        if observation not in OBSERVATION_KINDS:
-            raise ValueError(f"observation must be one of {OBSERVATION_KINDS}; got "
-                             f"{observation!r}")
-        self.observation = observation
+        self.observation = obs_spec.kind
         # per-step values of the reference: name -> (core time, value)
         self._step_cache: dict[str, tuple[float, np.ndarray]] = {}
-        if command_rate not in COMMAND_RATES:
-            raise ValueError(f"command_rate must be one of {COMMAND_RATES}; got "
-                             f"{command_rate!r}")
-        if not isinstance(expert, bool):
-            raise ValueError(f"expert must be a bool; got {expert!r}")
-        if expert and action_mode == "residual" and expert_model == "nominal":
-            raise ValueError("expert labels in action_mode 'residual' need expert_model "
-                             "'true', 'true_rotors', 'true_wind' or 'true_rotors_wind' (the "
-                             f"nominal expert is the base itself); got {expert_model!r}")
         self.core = core
         self.action_mode = action_mode
-        self.task = TrackingTask(core, tracking, domain_randomization)
+        self.task = TrackingTask(core, False if config.reference is None else config.reference,
+                                 False if config.domain is None else config.domain)
         if action_mode == "feedforward":
             core.set_base_command(self._feedforward_command)
-        if command_rate in ("action", "filtered") and action_mode == "residual":
-            raise ValueError(f"command_rate {command_rate!r} needs action_mode 'feedforward' "
-                             "or 'thrust'")
-        if not (np.isfinite(rate_scale_n_s) and rate_scale_n_s > 0):
-            raise ValueError(f"rate_scale_n_s must be a finite number > 0 (N/s); got "
-                             f"{rate_scale_n_s!r}")
         self.command_rate = command_rate
-        self.rate_scale_n_s = float(rate_scale_n_s)
+        self.rate_scale_n_s = act.rate_scale_n_s
         self.action_size = 2 * ACTION_SIZE if command_rate == "action" else ACTION_SIZE
         self._rate_a = np.zeros(ACTION_SIZE)
         self.rate = CommandRate(core.dt)
-        self.filter = (CommandFilter(core.dt, command_filter_s, ACTION_SIZE)
+        self.filter = (CommandFilter(core.dt, act.command_filter_s, ACTION_SIZE)
                        if command_rate == "filtered" else None)
         if action_mode != "residual":
             if command_rate == "finite_difference":
@@ -142,9 +119,10 @@ class TrackingAdapter:
                 core.set_command_rate(self._reference_rate)
             elif command_rate == "filtered":
                 core.set_command_rate(self._filtered_rate)
-        self.expert = ExpertLabeler(core.params, model=expert_model) if expert else None
+        expert = config.expert
+        self.expert = ExpertLabeler(core.params, model=expert.model) if expert.enabled else None
         # the base's command for a label, computed without advancing the base's own state
-        self._base_twin = (core.base_twin() if expert and action_mode == "residual"
+        self._base_twin = (core.base_twin() if expert.enabled and action_mode == "residual"
                            else None)
 
     def _once_per_step(self, name: str, compute: Any) -> np.ndarray:

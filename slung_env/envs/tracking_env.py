@@ -2,31 +2,28 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 from gymnasium import spaces
 
-from slung_env.envs.config import THRUST_SCALE_N
+from slung_env.control.base import Controller
 from slung_env.envs.core import _warn_unknown_options
 from slung_env.envs.single_agent import SlungLoadEnv
-from slung_env.envs.tracking import (
-    COMMAND_FILTER_S,
-    RATE_ACTION_SCALE_N_S,
-    TrackingTask,
-)
+from slung_env.envs.task_config import TrackingTaskConfig, tracking_v1_config
+from slung_env.envs.tracking import TrackingTask
 from slung_env.envs.tracking_adapter import (
     COMMAND_RATES,
     V1_ACTION_MODES,
     TrackingAdapter,
-    core_action_mode,
 )
-from slung_env.scenarios.scenario import ScenarioSpec
+from slung_env.model.params import SystemParams
 
 __all__ = ["SlungLoadTrackingEnv", "V1_ACTION_MODES", "COMMAND_RATES", "V1_EPISODE_LENGTH_S"]
 
 #: Default episode length (s): the tracking distribution's reference duration.
-V1_EPISODE_LENGTH_S = 20.0
+V1_EPISODE_LENGTH_S: float = TrackingTaskConfig.episode_length_s
 
 
 class SlungLoadTrackingEnv(SlungLoadEnv):
@@ -76,7 +73,10 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     into the teacher's.
 
     ## Arguments
-    Those of ``SlungLoadEnv`` (``scenario`` default ``"hover"`` only supplies the model
+    ``config``: the task's tree (``TrackingTaskConfig``, a mapping of it, a YAML path, or
+    None: ``default_config()``, the ``SlungLoad-v1`` interface); the options below are
+    keyword overrides of its leaves (``TrackingTaskConfig.keywords()``): those of
+    ``SlungLoadEnv`` (``scenario`` default ``"hover"`` only supplies the model
     mismatch-free base when ``tracking`` is on), plus ``tracking`` (TrackingConfig, mapping,
     YAML path, None = shipped, False = off), ``domain_randomization`` (same forms, False =
     off), ``expert`` (bool), ``command_rate`` (``"finite_difference"``, ``"none"``,
@@ -97,26 +97,27 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     - v0: hover-centred task (``SlungLoadEnv``).
     """
 
-    def __init__(self, *, scenario: str | ScenarioSpec = "hover", action_mode: str = "feedforward",
-                 thrust_scale_n: float = THRUST_SCALE_N,
-                 tracking: Any = None, domain_randomization: Any = None,
-                 expert: bool = False, episode_length_s: float | None = V1_EPISODE_LENGTH_S,
-                 command_rate: str = "finite_difference",
-                 rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, observation: str = "absolute",
-                 command_filter_s: float = COMMAND_FILTER_S, error_integral: bool = False,
-                 expert_model: str = "nominal", external_force: bool = False,
-                 **kwargs: Any) -> None:
-        super().__init__(scenario=scenario, thrust_scale_n=thrust_scale_n,
-                         action_mode=core_action_mode(action_mode),
-                         episode_length_s=episode_length_s, **kwargs)
-        self.v1 = TrackingAdapter(self.core, action_mode, tracking, domain_randomization,
-                                  expert, command_rate, rate_scale_n_s, observation,
-                                  command_filter_s, error_integral, expert_model,
-                                  external_force)
+    def __init__(self, config: TrackingTaskConfig | Mapping[str, Any] | str | None = None, *,
+                 params: SystemParams | None = None,
+                 base_controller: str | Controller | None = None,
+                 base_controller_config: Mapping[str, Any] | None = None,
+                 render_mode: str | None = None, render_width: int = 640,
+                 render_height: int = 480, camera: str = "track", **options: Any) -> None:
+        self.config = TrackingTaskConfig.resolve(config, options, type(self).default_config())
+        self._build(self.config.core_kwargs(), params, base_controller, base_controller_config,
+                    render_mode, render_width, render_height, camera)
+        self.v1 = TrackingAdapter(self.core, self.config)
         self.action_space = spaces.Box(-1.0, 1.0, (self.v1.action_size,), np.float32)
-        self.action_mode = action_mode
+        self.action_mode = self.config.action.action_mode
         self.observation_space = spaces.Box(-np.inf, np.inf, (self.v1.layout.size,),
                                             np.float32)
+
+    @classmethod
+    def default_config(cls) -> TrackingTaskConfig:
+        """The tree used without ``config``: the ``SlungLoad-v1`` interface
+        (``tracking_v1_config()``), which the direct callers of this class were built on.
+        ``gym.make("SlungLoadTracking-v0")`` passes ``TrackingTaskConfig.default()``."""
+        return tracking_v1_config()
 
     @property
     def task(self) -> TrackingTask:

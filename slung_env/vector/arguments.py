@@ -8,14 +8,15 @@ from typing import Any
 import numpy as np
 from gymnasium.vector import AutoresetMode
 
+from slung_env.envs.task_config import HoverTaskConfig
+
 __all__ = ["AUTORESET_MODES", "ENV_KWARGS", "check_arguments", "autoreset_mode"]
 
 #: Accepted ``autoreset_mode`` values (an ``AutoresetMode`` or its name, any case).
 AUTORESET_MODES = (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
-#: ``SlungLoadEnv`` keyword arguments the vector env passes to each sub-env's core.
-ENV_KWARGS = frozenset({"scenario", "params", "action_mode", "thrust_scale_n",
-                        "residual_scale_n", "reward_weights", "cost_weights", "termination",
-                        "randomization", "episode_length_s"})
+#: ``SlungLoadEnv`` keyword arguments the vector env takes: the hover task's options (the
+#: leaves of ``HoverTaskConfig``), ``config`` and ``params``.
+ENV_KWARGS = frozenset(HoverTaskConfig.keywords()) | {"config", "params"}
 
 
 def _is_int(x: Any) -> bool:
@@ -34,8 +35,7 @@ def autoreset_mode(value: Any) -> AutoresetMode:
 
 
 def check_arguments(num_envs: Any, num_threads: Any, mode: Any, max_episode_steps: Any,
-                    render_mode: Any, env_kwargs: dict[str, Any]
-                    ) -> tuple[int, int, AutoresetMode]:
+                    render_mode: Any, action_mode: str) -> tuple[int, int, AutoresetMode]:
     """Validate the vector env's arguments.
 
     Returns:
@@ -43,8 +43,8 @@ def check_arguments(num_envs: Any, num_threads: Any, mode: Any, max_episode_step
 
     Raises:
         ValueError: a bad value (the message names it and the allowed range), a
-            ``render_mode``, or ``action_mode="residual"``.
-        TypeError: an unknown keyword argument.
+            ``render_mode``, or ``action_mode="residual"`` (the task config's, already
+            validated; unknown keyword arguments are refused by the task config).
     """
     if not (_is_int(num_envs) and num_envs >= 1):
         raise ValueError(f"num_envs must be an integer >= 1; got {num_envs!r}")
@@ -60,12 +60,8 @@ def check_arguments(num_envs: Any, num_threads: Any, mode: Any, max_episode_step
                                               and max_episode_steps >= 1):
         raise ValueError(f"max_episode_steps must be an integer >= 1 or None; got "
                          f"{max_episode_steps!r}")
-    unknown = sorted(set(env_kwargs) - ENV_KWARGS)
-    if unknown:
-        raise TypeError(f"unknown keyword argument(s) {unknown}; allowed: "
-                        f"{sorted(ENV_KWARGS | {'num_envs', 'num_threads', 'autoreset_mode'})}")
-    if env_kwargs.get("action_mode", "thrust") != "thrust":
+    if action_mode != "thrust":
         raise ValueError("action_mode must be 'thrust' for the native vector env; got "
-                         f"{env_kwargs['action_mode']!r} (residual mode runs a Python "
+                         f"{action_mode!r} (residual mode runs a Python "
                          "controller per env: use vectorization_mode='sync')")
     return int(num_envs), int(num_threads), autoreset_mode(mode)

@@ -38,7 +38,7 @@ Supported: ``action_mode="thrust"`` (the default). ``"residual"`` needs a Python
 per sub-env and raises ``ValueError`` here (use ``vectorization_mode="sync"``).
 
 Subclasses (``slung_env.vector.tracking``, SlungLoad-v1) change a step through the
-``_prepare_step`` / ``_command_rates`` / ``_finish_step`` / ``_reset_core`` /
+``_prepare_step`` / ``_filter_actions`` / ``_command_rates`` / ``_finish_step`` / ``_reset_core`` /
 ``_reference_rows`` methods: the action origin, the thrust-rate feed-forward, the reference
 rows, an observation extension beyond the v0 block ``_obs_v0`` and per-env info entries.
 """
@@ -67,6 +67,8 @@ from slung_env.envs.core import (
     _warn_unknown_options,
 )
 from slung_env.envs.task import _N_OUT, _O_ALIVE, _O_COST, _O_POS_ERR, _O_TERMS, _O_VIOL
+from slung_env.envs.task_config import HoverTaskConfig
+from slung_env.model.params import SystemParams
 from slung_env.safety.feedforward import corrected_thrust_rate
 from slung_env.sim.simulator import _N_BUF
 from slung_env.sim.state import SystemState
@@ -96,9 +98,10 @@ class SlungLoadVectorEnv(VectorEnv):
             (``make_vec`` passes the registered 13,000); an episode is truncated at the
             earlier of it and ``episode_length_s``.
         render_mode: only None (rendering a sub-env: ``env.cores[k].sim``).
-        **env_kwargs: the keyword arguments of ``SlungLoadEnv`` (scenario, params,
-            thrust_scale_n, reward_weights, cost_weights, termination, randomization,
-            episode_length_s), validated by the same code.
+        config: the task's tree (``HoverTaskConfig``; None: its defaults).
+        params: the nominal model (``SystemParams``).
+        **options: keyword overrides of ``config`` (``HoverTaskConfig.keywords()``: the
+            options of ``SlungLoadEnv``), validated by the same code.
 
     Spaces: ``single_action_space`` ``Box(-1, 1, (6,), float32)``,
     ``single_observation_space`` ``Box(-inf, inf, (47,), float32)``; the batched spaces have
@@ -115,14 +118,18 @@ class SlungLoadVectorEnv(VectorEnv):
                  autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
                  max_episode_steps: int | None = MAX_EPISODE_STEPS,
                  threading: str = "batch",
-                 render_mode: str | None = None, **env_kwargs: Any) -> None:
+                 render_mode: str | None = None, config: Any = None,
+                 params: SystemParams | None = None, **options: Any) -> None:
+        self.config = self._resolve_config(config, options)
         n, num_threads, mode = check_arguments(num_envs, num_threads, autoreset_mode,
-                                               max_episode_steps, render_mode, env_kwargs)
+                                               max_episode_steps, render_mode,
+                                               self.config.core_kwargs()["action_mode"])
         self.num_envs = n
         self.autoreset_mode = mode
         self.metadata = {"autoreset_mode": self.autoreset_mode, "render_modes": []}
         self.render_mode = None
-        self.cores = [SlungLoadCore(**env_kwargs) for _ in range(n)]
+        self.cores = [SlungLoadCore(params=params, **self.config.core_kwargs())
+                      for _ in range(n)]
         core = self.cores[0]
         self.params = core.params
         self.dt = core.dt
@@ -184,6 +191,15 @@ class SlungLoadVectorEnv(VectorEnv):
         self._tviews = state_views(self._buf)
         self._mviews = state_views(self._mbuf)
 
+    @classmethod
+    def default_config(cls) -> HoverTaskConfig:
+        """The task's defaults (``SlungLoadHover-v0``)."""
+        return HoverTaskConfig.default()
+
+    @classmethod
+    def _resolve_config(cls, config: Any, options: dict[str, Any]) -> Any:
+        return HoverTaskConfig.resolve(config, options, cls.default_config())
+
     # ------------------------------------------------------------------ state views
     def _state_of(self, k: int) -> SystemState:
         """Sub-env k's true state as the single env's ``Simulator.state()`` returns it.
@@ -209,6 +225,10 @@ class SlungLoadVectorEnv(VectorEnv):
 
     def _prepare_step(self, resetting: np.ndarray) -> None:
         """Before the action mapping: set ``_u_base`` (N, 2, 3) (v0: the hover thrust)."""
+
+    def _filter_actions(self, a_in: np.ndarray, resetting: np.ndarray) -> np.ndarray:
+        """The (N, A) actions the task maps to commands (a subclass may low-pass them)."""
+        return a_in
 
     def _command_rates(self, a_in: np.ndarray, resetting: np.ndarray) -> None:
         """After the action mapping (``_u`` holds the nominal commands): set ``_du`` and
@@ -335,6 +355,7 @@ class SlungLoadVectorEnv(VectorEnv):
         any_resetting = bool(resetting.any())
         self._prepare_step(resetting)
         u = self._u
+        a_in = self._filter_actions(a_in, resetting)
         K.prepare_actions(a_in, self._a, self._a_prev, self._clip, self._u_base, self._scale, u)
         self._command_rates(a_in, resetting)
 

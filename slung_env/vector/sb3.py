@@ -148,14 +148,11 @@ class SB3VecEnv(VecEnv):
 
 
 def _vector_env_class(env_id: str) -> type[SlungLoadVectorEnv]:
-    from slung_env.envs import ENV_ID, TRACKING_ENV_ID
-    if env_id == ENV_ID:
-        return SlungLoadVectorEnv
-    if env_id == TRACKING_ENV_ID:
-        from slung_env.vector.tracking import SlungLoadTrackingVectorEnv
-        return SlungLoadTrackingVectorEnv
-    raise ValueError(f"env_id must be {ENV_ID!r} or {TRACKING_ENV_ID!r} (the envs with a "
-                     f"native vector env); got {env_id!r}")
+    from slung_env.envs.registry import TASKS, load_entry_point
+    if env_id not in TASKS:
+        raise ValueError(f"env_id must be one of {sorted(TASKS)} (the envs with a native "
+                         f"vector env); got {env_id!r}")
+    return load_entry_point(TASKS[env_id].vector_entry_point)
 
 
 def make_sb3_vec_env(env_kwargs: dict[str, Any], num_envs: int, seed: int | None = None, *,
@@ -170,7 +167,8 @@ def make_sb3_vec_env(env_kwargs: dict[str, Any], num_envs: int, seed: int | None
     Args:
         env_kwargs: the env's keyword arguments.
         num_envs: N; seed: sub-env k is seeded ``seed + k`` at the first reset.
-        env_id: ``"SlungLoad-v0"`` or ``"SlungLoad-v1"`` (its native vector env).
+        env_id: a registered task (``slung_env.envs.registry.TASKS``): its native vector
+            env, with the task's default config unless ``env_kwargs`` has a ``config``.
         shield, shield_penalty_per_n: ``VectorSafetyProjection`` and its penalty.
         hook_factories: each is called with sub-env k's core and returns a command hook
             installed after the shield (e.g. a hard-limit monitor).
@@ -183,7 +181,8 @@ def make_sb3_vec_env(env_kwargs: dict[str, Any], num_envs: int, seed: int | None
     from slung_env.vector.safety import VectorSafetyProjection
 
     venv: Any = _vector_env_class(env_id)(num_envs, num_threads=num_threads,
-                                          autoreset_mode=AutoresetMode.SAME_STEP, **env_kwargs)
+                                          autoreset_mode=AutoresetMode.SAME_STEP,
+                                          **{"config": env_id, **env_kwargs})
     if shield:
         venv = VectorSafetyProjection(venv, penalty_per_n=shield_penalty_per_n)
     base = venv.unwrapped

@@ -1,10 +1,11 @@
-"""``SlungLoadTrackingVectorEnv``: N ``SlungLoad-v1`` (tracking) simulations on ``mujoco.batch``.
+"""``SlungLoadTrackingVectorEnv``: N tracking-task simulations on ``mujoco.batch``.
 
-``gymnasium.make_vec("SlungLoad-v1", num_envs=N, vectorization_mode="vector_entry_point")``
-builds it. Sub-env k is ``SlungLoad-v1`` seeded ``seed + k`` (tested to 1e-9 against
-Gymnasium's ``SyncVectorEnv`` of ``gymnasium.make`` envs, ``tests/vector``): everything of
-``SlungLoadVectorEnv`` (batched physics, the task kernel, autoreset modes, info, the shield)
-plus, per sub-env, what v1 adds:
+``gymnasium.make_vec("SlungLoadTracking-v0", num_envs=N,
+vectorization_mode="vector_entry_point")`` builds it (``"SlungLoad-v1"``: the same with
+that alias's config). Sub-env k is the single env of the same config seeded ``seed + k``
+(tested to 1e-9 against Gymnasium's ``SyncVectorEnv`` of ``gymnasium.make`` envs,
+``tests/vector``): everything of ``SlungLoadVectorEnv`` (batched physics, the task kernel,
+autoreset modes, info, the shield) plus, per sub-env, what the tracking task adds:
 
 - the episode: each sub-env has a ``TrackingAdapter`` on its core (``adapters[k]``), whose
   ``reset`` draws the reference and the domain from that sub-env's generator exactly as
@@ -15,15 +16,20 @@ plus, per sub-env, what v1 adds:
 - the thrust-rate feed-forward (``command_rate``) is computed for all N at once
   (``"finite_difference"``: ``CommandRate``'s backward difference; ``"action"``: the rate
   half of the (N, 12) actions around the feed-forward's analytic rate; ``"reference"``: that
-  analytic rate alone; ``"none"``) and
+  analytic rate alone; ``"filtered"``: that rate plus the rate of each sub-env's
+  ``CommandFilter``, which low-passes its action first; ``"none"``) and
   the physics interpolates the command across the substeps as ``Simulator.step`` does;
 - the lookahead block of the (N, 62) observations is one kernel call
-  (``reference_windows.write_lookahead``);
-- expert labels (``expert=True``) and sensor noise stay per sub-env Python (AT-DEA per
-  sub-env; each sub-env's generator), as the wind does in v0.
+  (``reference_windows.write_lookahead``) with the absolute observation and no history
+  entries; the formation-relative observations and the error integral are built per
+  sub-env by its adapter from the batch's v0 block (the single env's code);
+- expert labels (``expert=True``), the command filter and sensor noise stay per sub-env
+  Python (AT-DEA per sub-env; each sub-env's generator), as the wind does in v0.
 
-Supported: ``action_mode`` ``"feedforward"`` (default) and ``"thrust"``; ``"residual"`` runs
-a Python controller per sub-env and raises ``ValueError`` (use ``vectorization_mode="sync"``).
+Supported: ``action_mode`` ``"feedforward"`` (default) and ``"thrust"``, every command rate,
+observation and the error integral; ``"residual"`` runs a Python controller per sub-env and
+``external_force=True`` reads the accelerometer (not exported by ``mujoco.batch``): both
+raise ``ValueError`` (use ``vectorization_mode="sync"``).
 """
 
 from __future__ import annotations
@@ -35,14 +41,9 @@ from gymnasium import spaces
 from gymnasium.vector.utils import batch_space
 
 from slung_env.envs.core import OBS_SIZE
-from slung_env.envs.tracking import (
-    RATE_ACTION_SCALE_N_S,
-    TRACKING_OBS_SIZE,
-    _randomization,
-    _tracking_config,
-)
-from slung_env.envs.tracking_adapter import COMMAND_RATES, TrackingAdapter, core_action_mode
-from slung_env.envs.tracking_env import V1_EPISODE_LENGTH_S
+from slung_env.envs.task_config import TrackingTaskConfig, tracking_v1_config
+from slung_env.envs.tracking import TRACKING_OBS_SIZE
+from slung_env.envs.tracking_adapter import TrackingAdapter
 from slung_env.sim.state import SystemState
 from slung_env.vector.buffers import state_views
 from slung_env.vector.env import SlungLoadVectorEnv
@@ -51,65 +52,50 @@ from slung_env.vector.reference_windows import WINDOW_STEPS, ReferenceWindows, w
 __all__ = ["SlungLoadTrackingVectorEnv"]
 
 
+def _check_native(cfg: TrackingTaskConfig) -> None:
+    """Refuse the options the batched step cannot reproduce (named)."""
+    if cfg.observation.external_force:
+        raise ValueError("external_force must be False for the native vector env; got True "
+                         "(its estimate reads the accelerometer, which mujoco.batch does not "
+                         "export: use vectorization_mode='sync' or vec_env dummy)")
+    if cfg.action.action_mode == "residual":
+        raise ValueError("action_mode must be 'feedforward' or 'thrust' for the native "
+                         "vector env; got 'residual' (residual mode runs a Python "
+                         "controller per env: use vectorization_mode='sync')")
+
+
 class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
     """N ``SlungLoad-v1`` simulations stepped together by ``mujoco.batch``.
 
     Args:
         num_envs: N >= 1.
-        action_mode: ``"feedforward"`` (default) or ``"thrust"`` (``SlungLoadTrackingEnv``).
-        tracking, domain_randomization, expert, command_rate, rate_scale_n_s: as
-            ``SlungLoadTrackingEnv`` (validated by ``TrackingAdapter``).
-        episode_length_s: default 20 s (the v1 default).
-        **kwargs: those of ``SlungLoadVectorEnv`` (``num_threads``, ``threading``,
-            ``autoreset_mode``, ``max_episode_steps``, the v0 env arguments).
+        config: the task's tree (``TrackingTaskConfig``; None: ``default_config()``, the
+            ``SlungLoad-v1`` interface).
+        **kwargs: keyword overrides of ``config`` (``TrackingTaskConfig.keywords()``, as
+            ``SlungLoadTrackingEnv``) and those of ``SlungLoadVectorEnv`` (``num_threads``,
+            ``threading``, ``autoreset_mode``, ``max_episode_steps``, ``params``).
+            Not available here: ``action_mode="residual"`` and ``external_force=True``
+            (``ValueError`` naming the option).
 
     Spaces: ``single_action_space`` ``Box(-1, 1, (6,))`` (``(12,)`` with
-    ``command_rate="action"``), ``single_observation_space`` ``Box(-inf, inf, (62,))``.
+    ``command_rate="action"``), ``single_observation_space`` ``Box(-inf, inf, (62,))``
+    (``(65,)`` with the error integral).
 
     Raises:
         ValueError: ``action_mode="residual"`` or any invalid argument (named).
         TypeError: unknown keyword arguments.
     """
 
-    def __init__(self, num_envs: int = 1, *, action_mode: str = "feedforward",
-                 tracking: Any = None, domain_randomization: Any = None, expert: bool = False,
-                 episode_length_s: float | None = V1_EPISODE_LENGTH_S,
-                 command_rate: str = "finite_difference",
-                 rate_scale_n_s: float = RATE_ACTION_SCALE_N_S, observation: str = "absolute",
-                 error_integral: bool = False, external_force: bool = False,
-                 **kwargs: Any) -> None:
-        for name, value in (("error_integral", error_integral),
-                            ("external_force", external_force)):
-            if value is not False:
-                raise ValueError(f"{name} must be False for the native vector env; got "
-                                 f"{value!r} (its state is kept per env: use "
-                                 "vectorization_mode='sync' or vec_env dummy)")
-        if observation != "absolute":
-            raise ValueError(f"observation must be 'absolute' for the native vector env; got "
-                             f"{observation!r} (the formation-relative observation is computed "
-                             "per env: use vectorization_mode='sync' or vec_env dummy)")
-        if action_mode == "residual":
-            raise ValueError("action_mode must be 'feedforward' or 'thrust' for the native "
-                             "vector env; got 'residual' (residual mode runs a Python "
-                             "controller per env: use vectorization_mode='sync')")
-        core_mode = core_action_mode(action_mode)  # validates the name
-        if command_rate not in COMMAND_RATES:
-            raise ValueError(f"command_rate must be one of {COMMAND_RATES}; got "
-                             f"{command_rate!r}")
-        if command_rate == "filtered":
-            raise ValueError("command_rate 'filtered' is not in the native vector env (the "
-                             "filter state is per env: use vectorization_mode='sync' or "
-                             "vec_env dummy)")
-        super().__init__(num_envs, action_mode=core_mode, episode_length_s=episode_length_s,
-                         **kwargs)
+    def __init__(self, num_envs: int = 1, *, config: Any = None, **kwargs: Any) -> None:
+        cfg = self._resolve_config(config, {k: kwargs.pop(k) for k in list(kwargs)
+                                            if k in TrackingTaskConfig.keywords()})
+        _check_native(cfg)
+        super().__init__(num_envs, config=cfg, **kwargs)
         n = self.num_envs
-        # resolved once: every adapter shares the configs (each draws from its own generator)
-        tracking_cfg = False if tracking is False else _tracking_config(tracking)
-        randomization = _randomization(domain_randomization)
-        self.adapters = [TrackingAdapter(core, action_mode, tracking_cfg,
-                                         False if randomization is None else randomization,
-                                         expert, command_rate, rate_scale_n_s)
-                         for core in self.cores]
+        # every adapter shares the tree (each draws from its own generator)
+        self.adapters = [TrackingAdapter(core, cfg) for core in self.cores]
+        action_mode, command_rate = cfg.action.action_mode, cfg.action.command_rate
+        randomization = cfg.domain
         first = self.adapters[0]
         self.action_mode = action_mode
         self.command_rate = command_rate
@@ -118,18 +104,22 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         self._randomized = randomization is not None
         self.single_action_space = spaces.Box(-1.0, 1.0, (first.action_size,), np.float32)
         self._action_size = first.action_size
-        self.single_observation_space = spaces.Box(-np.inf, np.inf, (TRACKING_OBS_SIZE,),
-                                                   np.float32)
+        size = first.layout.size
+        self.single_observation_space = spaces.Box(-np.inf, np.inf, (size,), np.float32)
         self.action_space = batch_space(self.single_action_space, n)
         self.observation_space = batch_space(self.single_observation_space, n)
-        self._obs = np.zeros((n, TRACKING_OBS_SIZE), np.float32)
+        self._obs = np.zeros((n, size), np.float32)
+        # formation-relative entries and the error integral: each sub-env's adapter builds
+        # its observation from the batch's v0 block (the single env's code, per sub-env)
+        self._obs_per_env = cfg.observation.kind != "absolute" or size != TRACKING_OBS_SIZE
+        self._thrust_scale = float(cfg.action.thrust_scale_n)
         self._obs_v0 = self._obs[:, :OBS_SIZE]
 
         feedforward = action_mode == "feedforward"
         self._windows = ReferenceWindows(n, self.dt, self.params,
                                          min(WINDOW_STEPS, self.max_steps), feedforward,
-                                         feedforward and command_rate in ("action",
-                                                                          "reference"))
+                                         feedforward and command_rate in (
+                                             "action", "reference", "filtered"))
         self._u_prev = np.zeros((n, 2, 3))  # CommandRate's previous nominal command
         self._has_prev = np.zeros(n, dtype=np.bool_)
         self._zero_rate = np.zeros((n, 2, 3))
@@ -137,7 +127,20 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
             self._noise = True
             self._mbuf = np.zeros_like(self._buf)
             self._mviews = state_views(self._mbuf)
-        self._keep_states = self._expert  # AT-DEA reads each sub-env's measured state
+        # AT-DEA and the per-env observation read each sub-env's measured state
+        self._keep_states = self._expert or self._obs_per_env
+
+    @classmethod
+    def default_config(cls) -> TrackingTaskConfig:
+        """The tree used without ``config``: the ``SlungLoad-v1`` interface (as
+        ``SlungLoadTrackingEnv.default_config``)."""
+        return tracking_v1_config()
+
+    @classmethod
+    def _resolve_config(cls, config: Any, options: dict[str, Any]) -> Any:
+        if isinstance(config, TrackingTaskConfig) and not options:
+            return config
+        return TrackingTaskConfig.resolve(config, options, cls.default_config())
 
     # ------------------------------------------------------------------ subclass hooks
     def _reference_table(self) -> np.ndarray:
@@ -154,6 +157,14 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         self._rows = w.rows(self._steps)
         if w.feedforward is not None:
             self._u_base[:] = w.gather(w.feedforward, self._rows)
+
+    def _filter_actions(self, a_in: np.ndarray, resetting: np.ndarray) -> np.ndarray:
+        if self.command_rate != "filtered":
+            return a_in
+        a = a_in.copy()  # the core sees (and observes) each sub-env's filtered action
+        for k in np.flatnonzero(~resetting):
+            a[k] = self.adapters[k].filter(np.clip(a_in[k], -1.0, 1.0))
+        return a
 
     def _command_rates(self, a_in: np.ndarray, resetting: np.ndarray) -> None:
         u, du = self._u, self._du
@@ -175,14 +186,26 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
                 rate_a = np.clip(a_in[:, du[0].size:], -1.0, 1.0)
                 du += self._rate_scale * rate_a.reshape(du.shape)
             self._interp[:] = True
+        elif self.command_rate == "filtered":  # base + thrust scale x the filter's rate
+            w = self._windows
+            du[:] = (w.gather(w.feedforward_rate, self._rows) if w.feedforward_rate is not None
+                     else self._zero_rate)
+            for k, adapter in enumerate(self.adapters):
+                du[k] += self._thrust_scale * adapter.filter.rate.reshape(2, 3)
+            self._interp[:] = True
         else:  # "none": hold the command (hooks may not add a rate either)
             self._interp[:] = False
 
     def _finish_step(self, stepped: np.ndarray, terminated: np.ndarray,
                      hook_infos: list[dict[str, Any] | None]) -> None:
         w = self._windows
-        write_lookahead(w.lookahead, w.derivs, w.rows(self._steps), self._mviews[0],
-                        ~stepped, self._obs)
+        if self._obs_per_env:
+            for k in np.flatnonzero(stepped):
+                self._sync_core(int(k))
+                self._obs[k] = self.adapters[k]._observation(self._obs_v0[k].copy())
+        else:
+            write_lookahead(w.lookahead, w.derivs, w.rows(self._steps), self._mviews[0],
+                            ~stepped, self._obs)
         if self._expert:
             for k in np.flatnonzero(stepped & ~terminated):
                 info_k = hook_infos[k] if hook_infos[k] is not None else {}
@@ -191,11 +214,16 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
 
     def _label(self, k: int, info: dict[str, Any]) -> None:
         """The adapter's expert label of sub-env k, with its core at the batch's state."""
+        self._sync_core(k)
+        self.adapters[k]._label(info)
+
+    def _sync_core(self, k: int) -> None:
+        """Sub-env k's core at the batch's step count and measured state (what its adapter
+        reads)."""
         core = self.cores[k]
         core._steps = int(self._steps[k])
         measured: SystemState | None = self._measured[k]
         core.measured = measured
-        self.adapters[k]._label(info)
 
     def _reset_core(self, k: int, offset: Any) -> tuple[np.ndarray, dict[str, Any]]:
         obs, info = self.adapters[k].reset(self._rngs[k], offset)

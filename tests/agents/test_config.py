@@ -91,19 +91,15 @@ def test_learning_rate_schedule_reaches_the_model(schedule, at_half):
 
 
 def test_action_scales_default_to_the_env_defaults():
-    """One default for thrust_scale_n / residual_scale_n: the env's (envs/config.py)."""
-    import inspect
-
+    """One default for thrust_scale_n / residual_scale_n: the hover task's config tree."""
     from slung_env.envs.config import RESIDUAL_SCALE_N, THRUST_SCALE_N
-    from slung_env.envs.core import SlungLoadCore
-    from slung_env.envs.single_agent import SlungLoadEnv
+    from slung_env.envs.task_config import HoverTaskConfig
 
     cfg = EnvConfig()
     assert (cfg.thrust_scale_n, cfg.residual_scale_n) == (THRUST_SCALE_N, RESIDUAL_SCALE_N)
-    for cls in (SlungLoadCore, SlungLoadEnv):
-        sig = inspect.signature(cls.__init__).parameters
-        assert sig["thrust_scale_n"].default == THRUST_SCALE_N
-        assert sig["residual_scale_n"].default == RESIDUAL_SCALE_N
+    action = HoverTaskConfig.default().action
+    assert (action.thrust_scale_n, action.residual_scale_n) == (THRUST_SCALE_N,
+                                                                RESIDUAL_SCALE_N)
     import gymnasium as gym
     env = gym.make("SlungLoad-v0")
     assert env.unwrapped.core.thrust_scale_n == cfg.thrust_scale_n

@@ -168,9 +168,29 @@ def test_bad_arguments_raise():
         SlungLoadTrackingVectorEnv(2, action_mode="hover")
     with pytest.raises(ValueError, match="command_rate"):
         SlungLoadTrackingVectorEnv(2, command_rate="spline")
-    with pytest.raises(ValueError, match="'filtered' is not in the native vector env"):
-        SlungLoadTrackingVectorEnv(2, command_rate="filtered")
+    with pytest.raises(ValueError, match="command_filter_s"):
+        SlungLoadTrackingVectorEnv(2, command_rate="filtered", command_filter_s=0.0)
     with pytest.raises(ValueError, match="rate_scale_n_s"):
         SlungLoadTrackingVectorEnv(1, rate_scale_n_s=0.0)
     with pytest.raises(TypeError, match="wrong_name"):
         SlungLoadTrackingVectorEnv(1, wrong_name=1)
+
+
+@pytest.mark.parametrize("options", [
+    {},  # SlungLoadTracking-v0's defaults: filtered rate, formation_rates, error integral
+    {"observation": "formation", "command_rate": "reference", "error_integral": False},
+    {"action_mode": "thrust", "observation": "absolute", "error_integral": True},
+    {"expert": True},
+], ids=["defaults", "formation", "thrust_integral", "expert"])
+def test_tracking_task_options_match_single_envs(options, small_windows):
+    """Every option of the named tracking task but the external-force estimate is batched:
+    sub-env k equals the single env (per-env observation pieces and the command filter)."""
+    native, sync = make_pair(2, env_id="SlungLoadTracking-v0", episode_length_s=0.6,
+                             **options)
+    assert native.single_observation_space == sync.single_observation_space
+    run_both(native, sync, _actions(150, 2, seed=5), seed=2)
+
+
+def test_external_force_is_refused_by_name():
+    with pytest.raises(ValueError, match="external_force.*accelerometer"):
+        SlungLoadTrackingVectorEnv(2, external_force=True)
