@@ -65,5 +65,19 @@ def test_bad_values_are_refused_with_the_field_named():
     with pytest.raises(ValueError, match="error_integral must be a bool"):
         gymnasium.make("SlungLoad-v1", error_integral=1)
     from slung_env.vector import SlungLoadTrackingVectorEnv
-    with pytest.raises(ValueError, match="error_integral must be False for the native"):
-        SlungLoadTrackingVectorEnv(2, error_integral=True)
+    with pytest.raises(ValueError, match="error_integral must be a bool"):
+        SlungLoadTrackingVectorEnv(2, error_integral="yes")
+
+
+def test_the_native_vector_env_restarts_each_sub_envs_integral():
+    """(Equality with the single env on every step: tests/vector/test_vector_tracking.py.)"""
+    from slung_env.vector import SlungLoadTrackingVectorEnv
+    venv = SlungLoadTrackingVectorEnv(2, **ENV)
+    obs, _ = venv.reset(seed=1)
+    assert obs.shape == (2, 65)
+    np.testing.assert_array_equal(obs[:, I], 0.0)
+    for _ in range(50):
+        obs, *_ = venv.step(np.full((2, 6), 0.3, np.float32))
+    assert np.abs(obs[:, I]).min() > 1e-4
+    obs, _ = venv.reset(seed=2)
+    np.testing.assert_array_equal(obs[:, I], 0.0)

@@ -165,10 +165,12 @@ def test_env_observation_is_the_transform_of_the_absolute_one(observation):
     assert moved > 0.05  # the figure-eight's formation did tilt
 
 
-def test_bad_option_is_named_and_the_native_vector_env_refuses_it():
+def test_bad_option_is_named_and_the_native_vector_env_builds_every_kind():
+    """(Equality of the native vector env with the single env: tests/vector.)"""
     with pytest.raises(ValueError, match="observation"):
         gymnasium.make("SlungLoad-v1", observation="relative")
     for observation in ("formation", "formation_rates"):
-        with pytest.raises(ValueError, match="observation must be 'absolute'"):
-            gymnasium.make_vec("SlungLoad-v1", num_envs=2,
-                               vectorization_mode="vector_entry_point", observation=observation)
+        venv = gymnasium.make_vec("SlungLoad-v1", num_envs=2,
+                                  vectorization_mode="vector_entry_point",
+                                  observation=observation)
+        assert venv.unwrapped.adapters[0].observation == observation
