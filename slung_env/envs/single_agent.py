@@ -112,8 +112,9 @@ class SlungLoadEnv(gymnasium.Env):
     episode. For longer episodes pass ``max_episode_steps`` to ``make`` as well.
 
     ## Arguments
-    ``config``: the task's tree (``HoverTaskConfig``, a mapping of it, a YAML path, or None:
-    ``default_config()``); the options below are keyword overrides of its leaves
+    ``config``: the task's tree (``HoverTaskConfig``; a task name; a mapping or YAML path of
+    what differs from the defaults; None: ``default_config()``); the options below are
+    keyword overrides of its leaves
     (``slung_env.envs.task_config``), the rest are construction arguments.
 
     | argument | default | meaning |

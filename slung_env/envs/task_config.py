@@ -414,26 +414,27 @@ class _TaskConfig:
 
     @classmethod
     def resolve(cls, config: Any, options: Mapping[str, Any], base: Any = None) -> Any:
-        """An env's tree: ``config`` (None: ``base``, default ``default()``; a tree; a
-        registered task's name: its default tree; a mapping or a YAML path, whose keys left
-        out keep ``base``'s values) with the keyword ``options`` applied.
+        """An env's tree: ``config`` with the keyword ``options`` applied.
+
+        ``config`` is None (``base``, default ``default()``), a tree, a registered task's
+        name (its default tree), or a mapping / YAML path of the keys that differ from this
+        task's ``default()``.
 
         Raises:
             UnknownOptionError: an option that is not this task's.
             UnknownKeyError, ValueError: from ``from_dict`` / ``with_options``.
         """
-        base = cls.default() if base is None else base
-        if isinstance(config, str) and config in TASKS:  # a registered task's defaults
+        if isinstance(config, str) and config in TASKS:
             config = TASKS[config].default_config()
         if config is None:
-            config = base
+            config = cls.default() if base is None else base
         elif isinstance(config, (str, Path)):
-            config = cls.from_yaml(config, base)
+            config = cls.from_yaml(config)
         elif isinstance(config, Mapping):
-            config = cls.from_dict(config, base)
+            config = cls.from_dict(config)
         elif not isinstance(config, cls):
-            raise ValueError(f"config must be a {cls.__name__}, a mapping, a YAML path or "
-                             f"None; got {config!r}")
+            raise ValueError(f"config must be a {cls.__name__}, a registered task's name, a "
+                             f"mapping, a YAML path or None; got {config!r}")
         return config.with_options(**options)
 
 

@@ -73,8 +73,10 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     into the teacher's.
 
     ## Arguments
-    ``config``: the task's tree (``TrackingTaskConfig``, a mapping of it, a YAML path, or
-    None: ``default_config()``, the ``SlungLoad-v1`` interface); the options below are
+    ``config``: the task's tree (``TrackingTaskConfig``; a task name such as
+    ``"SlungLoadTracking-v0"``: its defaults; a mapping or YAML path of what differs from
+    ``TrackingTaskConfig.default()``; None: ``default_config()``, the ``SlungLoad-v1``
+    interface); the options below are
     keyword overrides of its leaves (``TrackingTaskConfig.keywords()``): those of
     ``SlungLoadEnv`` (``scenario`` default ``"hover"`` only supplies the model
     mismatch-free base when ``tracking`` is on), plus ``tracking`` (TrackingConfig, mapping,

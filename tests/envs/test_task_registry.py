@@ -97,8 +97,14 @@ def test_config_and_overrides_reach_gym_make():
     assert env.observation_space.shape == (62,)
     env = gymnasium.make("SlungLoad-v1", config=TrackingTaskConfig.default())
     assert env.unwrapped.config == TrackingTaskConfig.default()
+    # a mapping states what differs from the task's defaults
+    env = gymnasium.make(TRACKING_TASK_ID, config={"observation": {"kind": "formation"}})
+    assert env.unwrapped.config == TrackingTaskConfig.default().with_options(
+        observation="formation")
     with pytest.raises(TypeError, match="wrong_name.*allowed"):
         gymnasium.make(HOVER_TASK_ID, wrong_name=1)
+    with pytest.raises(ValueError, match="registered task's name"):
+        gymnasium.make(HOVER_TASK_ID, config=3)
 
 
 @pytest.mark.parametrize("name", IDS)
