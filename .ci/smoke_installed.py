@@ -66,7 +66,7 @@ env.reset(seed=1)
 rng = np.random.default_rng(0)
 for _ in range(50):
     _, _, term, _, info = env.step(rng.uniform(-1, 1, env.action_space.shape).astype(np.float32))
-    assert "safety" in info and not term
+    assert "safety_correction_norm_n" in info and not term
 penv = SafetyProjection(parallel_env(scenario="staircase"))
 obs, _ = penv.reset(seed=2)
 for _ in range(50):

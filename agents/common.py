@@ -22,7 +22,9 @@ estimator and the model mismatch, not the command; the physical outcome of those
 the simulator reports (slack events, termination reasons).
 
 ``HardLimitMonitor`` is a command hook installed *after* the shield's, so it sees the applied
-command; it never changes it. Each step's ``info["hard_limit"]`` holds the per-kind flags.
+command; it never changes it. Each step's info holds the per-kind flags ``hard_limit_<kind>``
+(0-d bool arrays), ``hard_limit_any`` and the magnitudes ``hard_limit_<kind>_magnitude``
+(``HARD_LIMIT_INFO_KEYS``; at reset all 0).
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ import numpy as np
 from numba import njit
 
 from slung_env.envs.core import HookResult, SlungLoadCore
+from slung_env.envs.info import flag
 from slung_env.model.kernels import (
     band_violation,
     model_tensions,
@@ -51,14 +54,17 @@ from slung_env.sim.state import SystemState
 if TYPE_CHECKING:
     from agents.config import TrainingConfig
 
-__all__ = ["HARD_LIMIT_KINDS", "HardLimitMonitor", "install_monitor", "artefact_paths",
-           "vecnormalize_for",
+__all__ = ["HARD_LIMIT_KINDS", "HARD_LIMIT_INFO_KEYS", "HardLimitMonitor", "install_monitor",
+           "artefact_paths", "vecnormalize_for",
            "TOLERANCE", "SlimInfo", "slim_info", "make_env", "make_vec_env"]
 
 HARD_LIMIT_KINDS = ("thrust", "tilt", "tension", "tension_max")
 #: Numerical slack allowed before a step counts (N for thrust/tension, deg for tilt): the
 #: QP solves to ~1e-8 relative accuracy.
 TOLERANCE = {"thrust": 1e-6, "tilt": 1e-6, "tension": 1e-6, "tension_max": 1e-6}
+#: The monitor's info entries: a flag per kind, ``hard_limit_any``, a magnitude per kind.
+HARD_LIMIT_INFO_KEYS = (*(f"hard_limit_{k}" for k in HARD_LIMIT_KINDS), "hard_limit_any",
+                        *(f"hard_limit_{k}_magnitude" for k in HARD_LIMIT_KINDS))
 
 
 class HardLimitMonitor:
@@ -96,14 +102,22 @@ class HardLimitMonitor:
                     self._consts, self._q, self._w, out)
         return {k: float(out[j]) for j, k in enumerate(HARD_LIMIT_KINDS)}
 
+    def reset_info(self) -> dict[str, Any]:
+        """The monitor's entries of the reset info (no command yet: all 0)."""
+        info: dict[str, Any] = {f"hard_limit_{k}": flag(False) for k in HARD_LIMIT_KINDS}
+        info["hard_limit_any"] = flag(False)
+        info.update({f"hard_limit_{k}_magnitude": np.float64(0.0) for k in HARD_LIMIT_KINDS})
+        return info
+
     def __call__(self, state: SystemState, thrust_w: np.ndarray) -> HookResult:
         v = self.check(state, thrust_w)
         flags = {k: bool(v[k] > TOLERANCE[k]) for k in HARD_LIMIT_KINDS}
         self.steps += 1
         for k, f in flags.items():
             self.counts[k] += int(f)
-        info = {"hard_limit": {**flags, "any": any(flags.values()),
-                               **{f"{k}_magnitude": v[k] for k in HARD_LIMIT_KINDS}}}
+        info: dict[str, Any] = {f"hard_limit_{k}": flag(f) for k, f in flags.items()}
+        info["hard_limit_any"] = flag(any(flags.values()))
+        info.update({f"hard_limit_{k}_magnitude": np.float64(v[k]) for k in HARD_LIMIT_KINDS})
         return HookResult(thrust_w, info, None)
 
 
@@ -173,16 +187,13 @@ def vecnormalize_for(checkpoint: Path) -> Path | None:
 #: Info entries the trainers read; the rest (arrays of the shield, reward terms) is dropped
 #: in the training envs, because SB3 deep-copies (DummyVecEnv) or pickles (SubprocVecEnv)
 #: every info dict: ~100 us a step for the full one.
-KEPT_INFO = ("hard_limit", "termination_reason", "position_error_m", "cost", "expert_action")
+KEPT_INFO = (*HARD_LIMIT_INFO_KEYS, "termination_code", "position_error_m", "cost",
+             "expert_action", "safety_fallback", "safety_correction_norm_n")
 
 
 def slim_info(info: dict[str, Any]) -> dict[str, Any]:
     """The training-relevant part of a step's info (see ``KEPT_INFO``)."""
-    out = {k: info[k] for k in KEPT_INFO if k in info}
-    sf = info.get("safety")
-    if sf is not None:
-        out["safety"] = {"fallback": sf["fallback"], "correction_norm_n": sf["correction_norm_n"]}
-    return out
+    return {k: info[k] for k in KEPT_INFO if k in info}
 
 
 class SlimInfo(gymnasium.Wrapper):
@@ -226,7 +237,7 @@ def make_vec_env(cfg: TrainingConfig, seed: int | None = None) -> Any:
             cfg.env.env_kwargs(), cfg.train.n_envs, seed, env_id=cfg.env.env_id,
             shield=cfg.env.shield,
             shield_penalty_per_n=cfg.env.shield_penalty_per_n, hook_factories=(HardLimitMonitor,),
-            info_keys=(*KEPT_INFO, "safety"), info_filter=slim_info))
+            info_keys=KEPT_INFO, info_filter=slim_info))
     fns = [make_env(cfg, seed + k) for k in range(cfg.train.n_envs)]
     if cfg.train.vec_env == "subproc" and cfg.train.n_envs > 1:
         venv = SubprocVecEnv(fns, start_method="fork")

@@ -48,6 +48,7 @@ from agents.training import (
     save_artefacts,
 )
 from agents.warm_start import HIDDEN_VAR, CriticWarmup, input_indices
+from slung_env.envs.termination import termination_name
 
 #: Smallest variance of an observation entry in the normalisation set from BC data.
 VAR_FLOOR = 1e-4
@@ -100,7 +101,7 @@ def collect(envs: list[Any], steps: int, rng: np.random.Generator, model: Any = 
             if limits is not None:
                 count_hard_limits(limits, info)
             if term or trunc:
-                reason = info.get("termination_reason") or "time_limit"
+                reason = termination_name(info["termination_code"]) or "time_limit"
                 ends[reason] = ends.get(reason, 0) + 1
                 obs, info = env.reset()
             state[k] = (obs, info["expert_action"])
@@ -165,7 +166,7 @@ def validation_rmse(model: Any, normalizer: ObsNormalizer, cfg: TrainingConfig,
             obs, _, term, trunc, info = env.step(action)
             e.append(info["position_error_m"])
             if term or trunc:
-                reason = info.get("termination_reason")
+                reason = termination_name(info["termination_code"])
                 break
         errs.append(float(np.sqrt(np.mean(np.square(e)))))
         ends.append(reason)

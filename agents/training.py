@@ -6,9 +6,9 @@ everything after that is here and identical for both:
 - ``build_model``: SB3 ``PPO`` from ``cfg.ppo`` (or loaded from a checkpoint to resume);
 - ``wrap_normalize``: ``VecNormalize`` (fresh, or the checkpoint's statistics);
 - ``HardLimitCounter``: counts steps whose applied command broke a hard limit
-  (``info["hard_limit"]`` from ``agents.common.HardLimitMonitor``), shield activity, and the
-  episode outcomes (episodes, terminations by ``info["termination_reason"]``, the sum of
-  ``info["cost"]``);
+  (``info["hard_limit_*"]`` from ``agents.common.HardLimitMonitor``), shield activity, and the
+  episode outcomes (episodes, terminations by the name of ``info["termination_code"]``, the
+  sum of ``info["cost"]``);
 - ``ClosedLoopEval``: every ``eval_freq`` steps, the closed-loop RMSE of the current policy
   through ``slung_env.evaluation.evaluate`` (the numbers of scripts/evaluate.py); keeps
   ``best_model.zip`` and ``curve.json``;
@@ -45,6 +45,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from agents.common import HARD_LIMIT_KINDS, artefact_paths, vecnormalize_for
 from agents.config import TrainingConfig, save_config
 from agents.policies import ObsNormalizer, PolicyController
+from slung_env.envs.termination import termination_name
 
 __all__ = ["build_model", "wrap_normalize", "HardLimitCounter", "ClosedLoopEval",
            "save_artefacts", "run_training", "evaluate_policy_rmse"]
@@ -75,22 +76,21 @@ def new_hard_limit_counts() -> dict[str, int]:
 
 
 def count_hard_limits(counts: dict[str, int], info: dict[str, Any]) -> None:
-    """Add one env step's ``info["hard_limit"]`` (and shield activity) to ``counts``; a step
-    without the monitor's entry is not counted."""
-    hl = info.get("hard_limit")
-    if hl is None:
+    """Add one env step's ``hard_limit_*`` flags (and shield activity: ``safety_fallback``,
+    ``safety_correction_norm_n``) to ``counts``; a step without the monitor's entries is not
+    counted."""
+    if "hard_limit_any" not in info:
         return
     counts["steps"] += 1
     for k in (*HARD_LIMIT_KINDS, "any"):
-        counts[k] += int(hl[k])
-    sf = info.get("safety")
-    if sf is not None:
-        counts["shield_fallbacks"] += int(sf["fallback"] is not None)
-        counts["shield_corrections"] += int(sf["correction_norm_n"] > 1e-9)
+        counts[k] += int(info[f"hard_limit_{k}"])
+    if "safety_fallback" in info:
+        counts["shield_fallbacks"] += int(info["safety_fallback"] != 0)
+        counts["shield_corrections"] += int(info["safety_correction_norm_n"] > 1e-9)
 
 
 class HardLimitCounter(BaseCallback):
-    """Counts steps whose applied command broke a hard limit (``info["hard_limit"]``).
+    """Counts steps whose applied command broke a hard limit (``info["hard_limit_*"]``).
 
     Args:
         agents_per_env: infos per env step (2 for the shared-parameter MARL vec env, whose
@@ -128,7 +128,7 @@ class HardLimitCounter(BaseCallback):
             o["cost_sum"] += float(infos[i].get("cost", 0.0))
             if dones is not None and dones[i]:
                 o["episodes"] += 1
-                reason = infos[i].get("termination_reason")
+                reason = termination_name(infos[i].get("termination_code", 0))
                 if reason is not None:
                     o["terminations"][reason] = o["terminations"].get(reason, 0) + 1
             count_hard_limits(c, infos[i])

@@ -34,6 +34,7 @@ import numpy as np
 
 import slung_env  # noqa: F401  (registers the envs)
 from agents.config import load_config
+from slung_env.envs.termination import termination_name
 from slung_env.scenarios.scenario import load_scenario
 from slung_env.wrappers import SafetyProjection
 
@@ -58,7 +59,7 @@ def fly_expert(env_kwargs: dict[str, Any], shield: bool, seed: int) -> dict[str,
         sq.append(np.square(core.state.payload_pos_w - core.reference.sample(core.time_s)[0]))
         done = term or trunc
         if term:
-            reason = info.get("termination_reason")
+            reason = termination_name(info["termination_code"])
     env.close()
     rmse = np.sqrt(np.mean(sq, axis=0))
     return {"rmse_m": {a: round(float(v), 4) for a, v in zip("xyz", rmse, strict=True)},

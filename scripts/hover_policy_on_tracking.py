@@ -27,6 +27,7 @@ import slung_env  # noqa: F401  (registers the envs)
 from agents.policies import load_policy
 from slung_env.envs.formation_observation import OBSERVATION_KINDS
 from slung_env.envs.observation import OBS
+from slung_env.envs.termination import termination_name
 from slung_env.wrappers import SafetyProjection
 
 
@@ -50,7 +51,7 @@ def fly(model, norm, scale_n: float, scenario: str, observation: str, zero_acc: 
         done = term or trunc
     rmse = np.sqrt(np.mean(np.square(err), axis=0))
     return {"scenario": scenario, "rmse_m": [round(float(v), 4) for v in rmse],
-            "flown_s": round(core.time_s, 2), "ended": info.get("termination_reason")}
+            "flown_s": round(core.time_s, 2), "ended": termination_name(info["termination_code"])}
 
 
 def main() -> None:

@@ -29,6 +29,7 @@ import numpy as np
 import slung_env  # noqa: F401 - registers SlungLoad-v0
 import slung_env.control.fusion as fusion_mod
 import slung_env.envs.core as core_mod
+from slung_env.envs.termination import termination_name
 from slung_env.evaluation import evaluate
 from slung_env.safety.feedforward import corrected_thrust_rate
 from slung_env.wrappers import SafetyProjection
@@ -81,10 +82,10 @@ def run_shield(scenario: str, projection: dict | None, seed: int = 0) -> dict:
     for _ in range(core.max_steps):
         _, _, term, trunc, info = env.step(action)
         errs.append(info["position_error_m"])
-        if projection is not None and info["safety"]["correction_norm_n"] > 0.0:
+        if projection is not None and info["safety_correction_norm_n"] > 0.0:
             corrected += 1
         if term or trunc:
-            reason = info["termination_reason"] if term else None
+            reason = termination_name(info["termination_code"]) if term else None
             break
     env.close()
     e = np.asarray(errs)[start:]

@@ -21,6 +21,7 @@ import numpy as np
 import slung_env  # noqa: F401  (registers the envs)
 from agents.common import HARD_LIMIT_KINDS, install_monitor
 from slung_env.wrappers import SafetyProjection
+from slung_env.wrappers.safety import SAFETY_FALLBACK_NAMES
 
 
 def main() -> None:
@@ -39,10 +40,11 @@ def main() -> None:
     for _ in range(args.steps):
         a = np.clip(0.9 * a + 0.45 * rng.normal(size=6), -1.0, 1.0)
         _, _, term, trunc, info = env.step(a.astype(np.float32))
-        fb = info["safety"]["fallback"]
+        code = int(info["safety_fallback"])
+        fb = SAFETY_FALLBACK_NAMES[code] if code else None
         fallbacks += int(fb is not None)
         for kind in HARD_LIMIT_KINDS:
-            if info["hard_limit"][kind]:
+            if info[f"hard_limit_{kind}"]:
                 by_kind[(kind, fb)] += 1
         if term or trunc:
             episodes += 1

@@ -71,7 +71,7 @@ def make_single_agent_env(ctx: Any) -> Any:
 class _VectorSlimScaled(VectorWrapper):
     """Scales the reward and keeps the vector info's training-relevant keys (and masks)."""
 
-    _KEEP = ("termination_reason", "position_error_m")
+    _KEEP = ("termination_code", "position_error_m")
 
     def __init__(self, env: Any, scale: float) -> None:
         super().__init__(env)

@@ -17,7 +17,10 @@ on in ``step``. ``scripts/bench_env.py`` measures the envs (``docs/measurements.
 
 Command hooks. After the action -> thrust mapping each installed hook may replace the
 command (``hook(measured_state, thrust_w) -> HookResult``); the safety projection wrapper
-is one. A hook can add named reward terms (summed into the reward) and info entries.
+is one. A hook can add named reward terms (summed into the reward, ``info["reward_<name>"]``)
+and info entries; a hook with info entries gives their reset values through an optional
+``reset_info() -> dict`` (the info contract, ``slung_env.envs.info``: same keys at reset and
+at every step, numbers and numpy arrays only).
 What happens to the base controller's thrust-rate feed-forward when a hook changes the
 command is decided by ``slung_env.safety.feedforward.corrected_thrust_rate``.
 """
@@ -48,6 +51,15 @@ from slung_env.envs.config import (  # re-exported here
     is_num,
 )
 from slung_env.envs.costs import VIOLATION_NAMES
+from slung_env.envs.info import (
+    DOMAIN_INFO_KEYS,
+    REWARD_INFO_KEYS,
+    VIOLATION_INFO_KEYS,
+    as_entry,
+    flag,
+    fresh,
+    reward_key,
+)
 from slung_env.envs.observation import (
     OBS_LAYOUT,
     OBS_SIZE,
@@ -67,7 +79,7 @@ from slung_env.envs.task import (
     pack_task_constants,
 )
 from slung_env.envs.task import evaluate as _evaluate
-from slung_env.envs.termination import TERMINATION_REASONS, TerminationReason
+from slung_env.envs.termination import TERMINATION_NAMES, TerminationReason
 from slung_env.model.params import SystemParams
 from slung_env.safety.feedforward import corrected_thrust_rate
 from slung_env.scenarios.references import PayloadReference
@@ -82,7 +94,7 @@ __all__ = [
     "OBS_LAYOUT",
     "REWARD_TERMS",
     "VIOLATION_NAMES",
-    "TERMINATION_REASONS",
+    "TERMINATION_NAMES",
     "TerminationReason",
     "BASE_CONTROLLER_PREFERENCE",
     "RewardWeights",
@@ -117,8 +129,9 @@ class HookResult(NamedTuple):
 
     Attributes:
         thrust_w: (2, 3) command to apply instead (N, world frame), finite.
-        info: entries merged into the step's info (e.g. ``{"safety": {...}}``), or None.
-        reward_terms: named terms added to the reward and to ``info["reward_terms"]``.
+        info: flat entries merged into the step's info (numbers / numpy arrays, e.g.
+            ``{"safety_correction_norm_n": ...}``), or None.
+        reward_terms: named terms added to the reward and to the info as ``reward_<name>``.
     """
 
     thrust_w: np.ndarray
@@ -263,6 +276,13 @@ class SlungLoadCore:
         self.state: SystemState | None = None
         self.measured: SystemState | None = None
         self.domain: dict[str, Any] = {}
+        #: Episode-constant info entries (``domain_*``; tasks add theirs at reset), copied
+        #: into every step's info.
+        self.episode_info: dict[str, Any] = {}
+        #: The last step's MuJoCo warning message (None if it raised none).
+        self.simulator_warning: str | None = None
+        #: The residual base controller's last message ("" when it succeeded).
+        self.base_message = ""
 
     # ------------------------------------------------------------------ construction
     def _make_base(self, base: str | Controller | None,
@@ -419,9 +439,46 @@ class SlungLoadCore:
             "gust_std_m_s": float(self.sim.disturbances.wind.gust_std_m_s),
             "initial_offset_m": tuple(float(x) for x in offset),
         }
-        info = {"scenario": self.scenario.name, "domain": dict(self.domain),
-                "tension_n": s.tension_n.copy(), "time_s": 0.0}
-        return obs, info
+        self.episode_info = {key: as_entry(self.domain[key[len("domain_"):]])
+                             for key in DOMAIN_INFO_KEYS}
+        self.simulator_warning = None
+        self.base_message = ""
+        return obs, self.reset_info()
+
+    def reset_info(self) -> dict[str, Any]:
+        """The info of the episode's start (the keys of every step's info, the step entries
+        0, see ``slung_env.envs.info``); the installed hooks add their ``reset_info()``."""
+        zero = np.float64(0.0)
+        info: dict[str, Any] = {}
+        for hook in self._hooks:
+            entries = getattr(hook, "reset_info", None)
+            if entries is not None:
+                info.update(entries())
+        info.update(dict.fromkeys(REWARD_INFO_KEYS, zero))
+        for hook in self._hooks:
+            for name in getattr(hook, "reward_term_names", ()):
+                info[reward_key(name)] = zero
+        info["cost"] = zero
+        info.update(dict.fromkeys(VIOLATION_INFO_KEYS, zero))
+        info["tension_n"] = self.state.tension_n.copy()
+        info["termination_code"] = np.int64(_T_NONE)
+        info["action_clipped"] = flag(False)
+        info["action_clip_amount"] = zero
+        info["thrust_w"] = np.zeros((2, 3))
+        info["time_s"] = np.float64(self.time_s)
+        info["position_error_m"] = self._eval_out[_O_POS_ERR]
+        info["simulator_warning"] = flag(False)
+        if self.controller is not None:
+            info["base_thrust_w"] = np.zeros((2, 3))
+            info["base_ok"] = flag(True)
+        info.update(fresh(self.episode_info))
+        return info
+
+    def add_episode_info(self, entries: Mapping[str, Any]) -> None:
+        """Add episode-constant entries (numbers or arrays) to the info of this episode's
+        steps; call after ``reset``, which clears them."""
+        self.episode_info.update({k: v if isinstance(v, np.integer) else as_entry(v)
+                                  for k, v in entries.items()})
 
     # ------------------------------------------------------------------ step
     def _hover_command(self) -> tuple[np.ndarray, np.ndarray | None, dict[str, Any] | None]:
@@ -430,9 +487,8 @@ class SlungLoadCore:
     def _residual_command(self) -> tuple[np.ndarray, np.ndarray | None, dict[str, Any] | None]:
         out = self.controller.compute(self.time_s, self.measured, self.reference)
         self._thrust_gain = getattr(out, "thrust_gain", None)  # at-dea-robust's, as the runner
-        extra = {"base_thrust_w": np.array(out.thrust_w, dtype=float), "base_ok": bool(out.ok)}
-        if not out.ok:
-            extra["base_message"] = out.message
+        extra = {"base_thrust_w": np.array(out.thrust_w, dtype=float), "base_ok": flag(out.ok)}
+        self.base_message = "" if out.ok else str(out.message)
         return out.thrust_w, out.thrust_rate_w, extra
 
     def step(self, action: Any) -> StepResult:
@@ -495,27 +551,29 @@ class SlungLoadCore:
         terminated = code != _T_NONE
         if terminated:  # the alive bonus is for surviving steps only
             out[_O_ALIVE] = 0.0
-        vals = out.tolist()
-        terms = dict(zip(REWARD_TERMS, vals[_O_TERMS:_O_TERMS + len(REWARD_TERMS)],
-                         strict=True))
-        for name, value in hook_terms.items():
-            terms[name] = float(value)
-        reward = sum(terms.values())
+        vals = out.copy()  # its elements are the info's np.float64 entries
+        terms = vals[_O_TERMS:_O_TERMS + len(REWARD_TERMS)].tolist()
+        terms.extend(float(v) for v in hook_terms.values())
+        reward = sum(terms)  # the order of the reward_* keys
         truncated = (not terminated) and self._steps >= self.max_steps
 
-        info["reward_terms"] = terms
+        for j, key in enumerate(REWARD_INFO_KEYS):
+            info[key] = vals[_O_TERMS + j]
+        for name, value in hook_terms.items():
+            info[reward_key(name)] = np.float64(value)
         info["cost"] = vals[_O_COST]
-        info["constraint_violation"] = dict(zip(
-            VIOLATION_NAMES, vals[_O_VIOL:_O_VIOL + len(VIOLATION_NAMES)], strict=True))
+        for j, key in enumerate(VIOLATION_INFO_KEYS):
+            info[key] = vals[_O_VIOL + j]
         info["tension_n"] = state.tension_n.copy()
-        info["termination_reason"] = TERMINATION_REASONS[code]
-        info["action_clipped"] = clip > 0.0
-        info["action_clip_amount"] = float(clip)
+        info["termination_code"] = np.int64(code)
+        info["action_clipped"] = flag(clip > 0.0)
+        info["action_clip_amount"] = np.float64(clip)
         info["thrust_w"] = u.copy()
-        info["time_s"] = t
+        info["time_s"] = np.float64(t)
         info["position_error_m"] = vals[_O_POS_ERR]
-        if warning is not None:
-            info["simulator_warning"] = warning
+        info["simulator_warning"] = flag(warning is not None)
+        self.simulator_warning = warning
         if extra is not None:
             info.update(extra)
+        info.update(fresh(self.episode_info))
         return StepResult(obs, float(reward), terminated, truncated, info)

@@ -72,7 +72,8 @@ class SlungLoadEnv(gymnasium.Env):
     tuple form); scales ``ObservationScales``.
 
     ## Rewards
-    ``reward = sum(info["reward_terms"].values())`` (tested), terms from the *true* state:
+    ``reward`` is the sum of the ``info["reward_<term>"]`` entries (tested;
+    ``slung_env.envs.info.reward_terms_of``), terms from the *true* state:
 
     | term | value per step |
     |---|---|
@@ -87,23 +88,36 @@ class SlungLoadEnv(gymnasium.Env):
     ``RewardWeights()`` = 2.0 /m, 0.2 /(m/s), 1.0 /rad, 0.05, 0.1, 1.0.
 
     ## Cost (safe RL)
-    ``info["constraint_violation"]``: violation magnitudes, 0 when satisfied (true state,
-    applied command, limits from ``params.limits``):
+    ``info["violation_<name>_<unit>"]``: violation magnitudes, 0 when satisfied (true
+    state, applied command, limits from ``params.limits``):
 
     | key | magnitude |
     |---|---|
-    | ``tension`` | N outside [tension_min_n, tension_max_n], summed over cables |
-    | ``tilt`` | deg of angle(u_i, e3) above tilt_max_deg, summed over UAVs |
-    | ``thrust`` | N of |u_i| outside [thrust_min_n, thrust_max_n], summed |
-    | ``clearance`` | m of horizontal UAV-UAV distance below clearance_m |
-    | ``cable_angle`` | deg of angle(q_i, e3) outside [cable_angle_min_deg, cable_angle_max_deg] |
+    | ``violation_tension_n`` | N outside [tension_min_n, tension_max_n], summed over cables |
+    | ``violation_tilt_deg`` | deg of angle(u_i, e3) above tilt_max_deg, summed over UAVs |
+    | ``violation_thrust_n`` | N of |u_i| outside [thrust_min_n, thrust_max_n], summed |
+    | ``violation_clearance_m`` | m of horizontal UAV-UAV distance below clearance_m |
+    | ``violation_cable_angle_deg`` | deg of angle(q_i, e3) outside [cable_angle_min_deg, |
+    |  | cable_angle_max_deg] |
 
     ``info["cost"] = sum_k CostWeights_k * violation_k >= 0`` (defaults 1/N, 0.1/deg,
-    0.1/N, 10/m, 0.1/deg). ``info`` also holds ``tension_n`` (true, (2,)), ``thrust_w``
-    (applied (2, 3)), ``termination_reason``, ``time_s`` and ``position_error_m``.
+    0.1/N, 10/m, 0.1/deg).
+
+    ## Info
+    Numbers and numpy arrays only, the same keys at ``reset`` and at every ``step`` (the
+    info contract, ``slung_env.envs.info``; at reset the step entries are 0): the
+    ``reward_*``, ``cost`` and ``violation_*`` entries above; ``tension_n`` (true, (2,) N),
+    ``thrust_w`` (applied, (2, 3) N), ``termination_code`` (``TerminationReason`` as an
+    int, 0 while running; names ``TERMINATION_NAMES``), ``action_clipped`` (flag, a 0-d bool
+    array), ``action_clip_amount``, ``time_s``, ``position_error_m`` (m),
+    ``simulator_warning`` (flag; the message is ``env.unwrapped.core.simulator_warning``) and
+    the episode's domain: ``domain_payload_mass_kg``, ``domain_cable_length_m`` (2,),
+    ``domain_wind_mean_m_s`` (3,), ``domain_gust_std_m_s``, ``domain_initial_offset_m``
+    (3,). Residual mode adds ``base_thrust_w`` (2, 3) and ``base_ok`` (flag; the message is
+    ``core.base_message``). The scenario's name is ``env.unwrapped.core.scenario.name``.
 
     ## Episode end
-    ``terminated`` (``info["termination_reason"]``) on, in this order of precedence:
+    ``terminated`` (``info["termination_code"]``) on, in this order of precedence:
     ``"non_finite_state"``, ``"ground_contact"`` (payload or a UAV below
     ``floor_height_m`` = 0.1 m), ``"uav_collision"`` (UAV-UAV distance < 0.5 m),
     ``"excessive_tilt"`` (a body z axis > 75 deg from vertical), ``"out_of_bounds"``

@@ -2,13 +2,16 @@
 ``truncated``).
 
 The task kernel decides the first five reasons; the core adds the two it learns from the
-simulator (a MuJoCo warning, any contact when ``TerminationConfig.on_contact``).
+simulator (a MuJoCo warning, any contact when ``TerminationConfig.on_contact``). Every
+step's ``info["termination_code"]`` is the ``TerminationReason`` as an ``np.int64`` (0 while
+the episode runs); ``TERMINATION_NAMES[code]`` is its name.
 """
 
 from __future__ import annotations
 
 import enum
 import math
+from typing import Any
 
 import numpy as np
 from numba import njit
@@ -16,12 +19,12 @@ from numba import njit
 from slung_env.envs.config import TerminationConfig
 from slung_env.envs.layout import FlatLayout
 
-__all__ = ["TerminationReason", "TERMINATION_REASONS", "TERMINATION_CONSTANTS",
-           "termination_constants", "termination_code"]
+__all__ = ["TerminationReason", "TERMINATION_NAMES", "TERMINATION_CONSTANTS",
+           "termination_constants", "termination_code", "termination_name"]
 
 
 class TerminationReason(enum.IntEnum):
-    """Why an episode ended; ``NONE`` while it runs. ``label`` is the ``info`` string."""
+    """Why an episode ended; ``NONE`` (0) while it runs. ``info["termination_code"]``."""
 
     NONE = 0
     NON_FINITE_STATE = 1  #: observation, error, distance or tilt not finite
@@ -32,14 +35,22 @@ class TerminationReason(enum.IntEnum):
     COLLISION = 6  #: any MuJoCo contact (``on_contact``)
     SIMULATOR_WARNING = 7  #: MuJoCo raised a warning (instability)
 
-    @property
-    def label(self) -> str | None:
-        """``info["termination_reason"]``: None, or the lower-case name."""
-        return None if self is TerminationReason.NONE else self.name.lower()
+
+#: Lower-case name of each ``info["termination_code"]`` (index 0, ``"none"``: not terminated).
+TERMINATION_NAMES = tuple(r.name.lower() for r in TerminationReason)
 
 
-#: ``info["termination_reason"]`` by code (index 0: not terminated).
-TERMINATION_REASONS = tuple(r.label for r in TerminationReason)
+def termination_name(code: Any) -> str | None:
+    """The name of a termination code (``TERMINATION_NAMES``), None for 0 (not terminated).
+
+    Raises:
+        ValueError: not a ``TerminationReason`` value.
+    """
+    value = int(code)
+    if not 0 <= value < len(TERMINATION_NAMES):
+        raise ValueError(f"termination code must be in [0, {len(TERMINATION_NAMES) - 1}] "
+                         f"(TerminationReason); got {code!r}")
+    return None if value == 0 else TERMINATION_NAMES[value]
 
 TERMINATION_CONSTANTS = FlatLayout([("floor_height_m", 1), ("min_uav_distance_m", 1),
                                     ("max_tilt_deg", 1), ("max_position_error_m", 1)])

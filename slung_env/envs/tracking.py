@@ -44,7 +44,7 @@ from slung_env.scenarios.randomization import (
 )
 from slung_env.scenarios.references import PayloadReference
 from slung_env.scenarios.tracking import TrackingDraw, TrackingSampler
-from slung_env.scenarios.tracking_config import TrackingConfig, load_tracking_config
+from slung_env.scenarios.tracking_config import FAMILIES, TrackingConfig, load_tracking_config
 
 __all__ = ["LOOKAHEAD_S", "TRACKING_OBS", "TRACKING_OBS_LAYOUT", "TRACKING_OBS_SIZE",
            "LOOKAHEAD_SIZE", "lookahead_features", "feedforward_thrust_w", "TrackingTask",
@@ -237,14 +237,19 @@ class TrackingTask:
         return offset
 
     def info(self) -> dict[str, Any]:
-        """Entries for the reset info: the family and the rotor efficiencies drawn."""
+        """Episode-constant info entries: ``reference_family`` (the index of the drawn
+        family in ``FAMILIES``, with the reference distribution on), ``domain_rotor_efficiency``
+        (per UAV) and ``domain_noise_scale`` (sensor noise / its unit), with the domain
+        randomisation on."""
         out: dict[str, Any] = {}
-        if self.draw is not None:
-            out["reference_family"] = self.draw.family
-        if self.domain is not None:
-            out["rotor_efficiency"] = tuple(self.domain.disturbances.rotor_efficiency)
-            out["noise_scale"] = self.domain.disturbances.noise.position_m / max(
-                self.randomization.noise_unit.position_m, 1e-12)
+        if self.sampler is not None:
+            out["reference_family"] = np.int64(FAMILIES.index(self.draw.family))
+        if self.randomization is not None:
+            out["domain_rotor_efficiency"] = np.array(
+                self.domain.disturbances.rotor_efficiency, dtype=np.float64)
+            out["domain_noise_scale"] = np.float64(
+                self.domain.disturbances.noise.position_m
+                / max(self.randomization.noise_unit.position_m, 1e-12))
         return out
 
 

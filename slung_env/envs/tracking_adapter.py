@@ -16,6 +16,7 @@ import numpy as np
 from slung_env.envs.core import ACTION_SIZE, SlungLoadCore, StepResult
 from slung_env.envs.external_force import HistoryInputs
 from slung_env.envs.formation_observation import FORMATION_KINDS, OBSERVATION_KINDS
+from slung_env.envs.info import fresh
 from slung_env.envs.tracking import (
     COMMAND_FILTER_S,
     RATE_ACTION_SCALE_N_S,
@@ -215,15 +216,24 @@ class TrackingAdapter:
                                    core.measured.payload_pos_w, self.observation, ff, rate)
         return self.history.extend(obs, core.measured, first)
 
-    def _label(self, info: dict[str, Any]) -> None:
-        if self.expert is not None:
-            a = self.expert.action(self.core, self.base_command_w(), self.action_scale_n)
-            if self.command_rate == "action":
-                a = np.concatenate([a, self.expert.rate_action(self.base_rate_w(),
-                                                               self.rate_scale_n_s)])
-            info["expert_action"] = a
-            info["expert_thrust_w"] = self.expert.thrust_w.copy()
-            info["expert_thrust_rate_w"] = self.expert.thrust_rate_w.copy()
+    def _label(self, info: dict[str, Any], terminated: bool = False) -> None:
+        """Write the expert's label of the core's state into ``info``: ``expert_action``
+        (``action_size``,), ``expert_thrust_w`` and ``expert_thrust_rate_w`` (2, 3); zeros on
+        a terminating step (no state to label, the keys stay those of every step)."""
+        if self.expert is None:
+            return
+        if terminated:
+            info["expert_action"] = np.zeros(self.action_size, np.float32)
+            info["expert_thrust_w"] = np.zeros((2, 3))
+            info["expert_thrust_rate_w"] = np.zeros((2, 3))
+            return
+        a = self.expert.action(self.core, self.base_command_w(), self.action_scale_n)
+        if self.command_rate == "action":
+            a = np.concatenate([a, self.expert.rate_action(self.base_rate_w(),
+                                                           self.rate_scale_n_s)])
+        info["expert_action"] = a.astype(np.float32, copy=False)
+        info["expert_thrust_w"] = self.expert.thrust_w.copy()
+        info["expert_thrust_rate_w"] = self.expert.thrust_rate_w.copy()
 
     def reset(self, rng: np.random.Generator, initial_offset_m: Any = None
               ) -> tuple[np.ndarray, dict[str, Any]]:
@@ -237,7 +247,8 @@ class TrackingAdapter:
         self.rate.reset()
         if self.filter is not None:
             self.filter.reset()
-        info.update(self.task.info())
+        self.core.add_episode_info(self.task.info())
+        info.update(fresh(self.core.episode_info))
         if self.expert is not None:
             self.expert.reset(self.core)
             if self._base_twin is not None:
@@ -264,6 +275,5 @@ class TrackingAdapter:
                 self._rate_a[:] = np.clip(a[ACTION_SIZE:], -1.0, 1.0)
                 action = a[:ACTION_SIZE]
         r = self.core.step(action)
-        if not r.terminated:
-            self._label(r.info)
+        self._label(r.info, r.terminated)
         return r._replace(obs=self._observation(r.obs))

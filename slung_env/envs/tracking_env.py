@@ -71,9 +71,16 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     ## Expert
     ``expert=True``: ``info["expert_action"]`` (6,) is AT-DEA's command for the state of the
     returned observation, expressed as an action of this mode (clipped to [-1, 1]), and
-    ``info["expert_thrust_w"]`` the command itself (also in the reset info). In residual
-    mode (a privileged ``expert_model``) the action is the residual that turns the base's command
-    into the teacher's.
+    ``info["expert_thrust_w"]`` the command itself (also in the reset info; zeros on a
+    terminating step). In residual mode (a privileged ``expert_model``) the action is the
+    residual that turns the base's command into the teacher's.
+
+    ## Info
+    v0's entries (``SlungLoadEnv``: flat keys, numbers and arrays, the same keys at reset
+    and every step) plus, constant over an episode, ``reference_family`` (index in
+    ``slung_env.scenarios.tracking_config.FAMILIES``; with ``tracking`` on),
+    ``domain_rotor_efficiency`` (per UAV) and ``domain_noise_scale`` (with the domain
+    randomisation on), and the expert entries above.
 
     ## Arguments
     Those of ``SlungLoadEnv`` (``scenario`` default ``"hover"`` only supplies the model

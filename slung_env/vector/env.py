@@ -29,6 +29,11 @@ batch runs each simulation on its core's model, so per-env payload mass and cabl
 are the single env's in-place edits), reference and randomisation; its own ``MjData`` is used
 for resets only.
 
+Info: the single env's entries (``slung_env.envs.info``: flat keys, numbers and arrays,
+the same keys at reset and at every step), batched with Gymnasium's ``_key`` masks
+(``slung_env.vector.info``); the MuJoCo warning messages of the last step are
+``simulator_warnings`` (``info["simulator_warning"]`` flags them).
+
 Autoreset: ``metadata["autoreset_mode"]`` is ``AutoresetMode.NEXT_STEP`` (Gymnasium's
 default) unless ``autoreset_mode="same_step"`` is passed (then ``info["final_obs"]`` /
 ``info["final_info"]`` carry the end of the episode, as in ``SyncVectorEnv``; the SB3
@@ -60,12 +65,11 @@ from slung_env.envs.core import (
     ACTION_SIZE,
     OBS_SIZE,
     REWARD_TERMS,
-    TERMINATION_REASONS,
-    VIOLATION_NAMES,
     CommandHook,
     SlungLoadCore,
     _warn_unknown_options,
 )
+from slung_env.envs.info import REWARD_INFO_KEYS, VIOLATION_INFO_KEYS, reward_key
 from slung_env.envs.task import _N_OUT, _O_ALIVE, _O_COST, _O_POS_ERR, _O_TERMS, _O_VIOL
 from slung_env.safety.feedforward import corrected_thrust_rate
 from slung_env.sim.simulator import _N_BUF
@@ -78,7 +82,6 @@ from slung_env.vector.physics import BatchedPhysics
 
 __all__ = ["SlungLoadVectorEnv", "AUTORESET_MODES"]
 
-_REASONS = np.array(TERMINATION_REASONS, dtype=object)
 _N_TERMS = len(REWARD_TERMS)
 
 
@@ -183,6 +186,10 @@ class SlungLoadVectorEnv(VectorEnv):
         self._wind_envs: list[int] = []  # sub-envs whose episode has a wind process
         self._tviews = state_views(self._buf)
         self._mviews = state_views(self._mbuf)
+        # (N, ...) episode-constant info entries (domain_*, the tracking task's), per sub-env
+        self._episode_values: dict[str, np.ndarray] = {}
+        #: Per sub-env, the MuJoCo warning message of its last step (None if none).
+        self.simulator_warnings: list[str | None] = [None] * n
 
     # ------------------------------------------------------------------ state views
     def _state_of(self, k: int) -> SystemState:
@@ -286,6 +293,20 @@ class SlungLoadVectorEnv(VectorEnv):
     def _reset_one(self, k: int, offset: Any = None) -> tuple[np.ndarray, dict[str, Any]]:
         core = self.cores[k]
         obs, info = self._reset_core(k, offset)
+        for hook in self._hooks[k]:  # the vector env's hooks are not on the core
+            entries = getattr(hook, "reset_info", None)
+            if entries is not None:
+                info.update(entries())
+            for name in getattr(hook, "reward_term_names", ()):
+                info[reward_key(name)] = np.float64(0.0)
+        for key, value in core.episode_info.items():
+            buf = self._episode_values.get(key)
+            if buf is None:
+                value = np.asarray(value)
+                buf = np.zeros((self.num_envs, *value.shape), dtype=value.dtype)
+                self._episode_values[key] = buf
+            buf[k] = value
+        self.simulator_warnings[k] = None
         self.physics.load(k, core.sim.model, core.sim.data)
         self._warn_base[k] = self.physics.warning_counts(k)
         self._a[k] = 0.0
@@ -412,31 +433,30 @@ class SlungLoadVectorEnv(VectorEnv):
         self._finish_step(stepped, terminated, hook_infos)
 
         cols = out.T.copy()  # one fresh array; each info entry is a row of it
-        step_values: dict[str, Any] = {
-            "reward_terms": {**{name: cols[_O_TERMS + j]
-                                for j, name in enumerate(REWARD_TERMS)}, **hook_terms},
-            "cost": cols[_O_COST],
-            "constraint_violation": {name: cols[_O_VIOL + j]
-                                     for j, name in enumerate(VIOLATION_NAMES)},
+        step_values: dict[str, Any] = {key: cols[_O_TERMS + j]
+                                       for j, key in enumerate(REWARD_INFO_KEYS)}
+        step_values.update({reward_key(name): v for name, v in hook_terms.items()})
+        step_values["cost"] = cols[_O_COST]
+        step_values.update({key: cols[_O_VIOL + j] for j, key in enumerate(VIOLATION_INFO_KEYS)})
+        step_values.update({
             "tension_n": t[7].copy(),
-            "termination_reason": _REASONS[codes],
+            "termination_code": codes.copy(),
             "action_clipped": self._clip > 0.0,
             "action_clip_amount": self._clip.copy(),
             "thrust_w": u.copy(),
             "time_s": self._steps * self.dt,
             "position_error_m": cols[_O_POS_ERR],
-        }
-        warn_arr = None
-        if warnings_k:
-            warn_arr = np.full(self.num_envs, None, dtype=object)
-            for k, msg in warnings_k.items():
-                warn_arr[k] = msg
+            "simulator_warning": warned.copy(),
+        })
+        step_values.update({key: v.copy() for key, v in self._episode_values.items()})
+        for k in np.flatnonzero(stepped):
+            self.simulator_warnings[k] = warnings_k.get(int(k))
 
         obs = self._obs
         rewards = self._reward.copy()
         done = terminated | truncated
         if self.autoreset_mode == AutoresetMode.NEXT_STEP:
-            infos = step_infos(self, step_values, stepped, warn_arr, hook_infos)
+            infos = step_infos(self, step_values, stepped, hook_infos)
             for k in np.flatnonzero(resetting):
                 obs_k, info_k = self._reset_one(int(k))
                 obs[k] = obs_k
@@ -448,9 +468,9 @@ class SlungLoadVectorEnv(VectorEnv):
             self._autoreset = terminated | truncated
         else:  # SAME_STEP
             keep = ~done
-            infos = step_infos(self, step_values, keep, warn_arr, hook_infos)
+            infos = step_infos(self, step_values, keep, hook_infos)
             if done.any():
-                final_info = step_infos(self, step_values, done, warn_arr, hook_infos)
+                final_info = step_infos(self, step_values, done, hook_infos)
                 final_obs = np.full(self.num_envs, None, dtype=object)
                 for k in np.flatnonzero(done):
                     final_obs[k] = obs[k].copy()

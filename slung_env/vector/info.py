@@ -3,8 +3,8 @@
 A step's entries are built once as full (N, ...) arrays; ``masked_info`` then gives the
 vector info of any subset of sub-envs (the stepped ones, or under ``SAME_STEP`` the finished
 ones for ``final_info``) exactly as ``VectorEnv._add_info`` would have built it from
-per-env dicts: masked-out entries zero (None for object arrays), a key present only if some
-sub-env of the subset has it.
+per-env dicts: masked-out entries zero, a key present only if some sub-env of the subset
+has it. Every entry is a numeric or bool array (the info contract, ``slung_env.envs.info``).
 """
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ __all__ = ["masked_info", "step_infos"]
 
 
 def masked_info(values: dict[str, Any], mask: np.ndarray) -> dict[str, Any]:
-    """Vector info of the envs in ``mask`` (Gymnasium's convention: ``_key`` masks, zeros /
-    None elsewhere), from full (N, ...) arrays and nested dicts of them."""
+    """Vector info of the envs in ``mask`` (Gymnasium's convention: ``_key`` masks, zeros
+    elsewhere), from full (N, ...) arrays (and nested dicts of them)."""
     out: dict[str, Any] = {}
     if not mask.any():
         return out
@@ -35,33 +35,24 @@ def masked_info(values: dict[str, Any], mask: np.ndarray) -> dict[str, Any]:
             arr = v
         else:
             arr = v.copy()
-            arr[~mask] = None if arr.dtype == object else 0
+            arr[~mask] = 0
         out[key] = arr
         out[f"_{key}"] = mask.copy()
     return out
 
 
 def step_infos(env: VectorEnv, values: dict[str, Any], mask: np.ndarray,
-               warnings: np.ndarray | None, hook_infos: list[dict[str, Any] | None]
-               ) -> dict[str, Any]:
+               hook_infos: list[dict[str, Any] | None]) -> dict[str, Any]:
     """The vector info of the sub-envs in ``mask``.
 
     Args:
         env: the vector env (its ``_add_info`` merges the per-env hook infos).
         values: full (N, ...) step entries (``masked_info``).
         mask: (N,) bool, the sub-envs to include.
-        warnings: (N,) object array of ``simulator_warning`` messages (None where none), or
-            None if no sub-env warned.
-        hook_infos: per sub-env, the info entries of its command hooks, or None.
+        hook_infos: per sub-env, the info entries of its command hooks (and the tracking
+            task's expert labels), or None.
     """
     infos = masked_info(values, mask)
-    if warnings is not None:
-        has = mask & np.array([w is not None for w in warnings])
-        if has.any():
-            arr = warnings.copy()
-            arr[~has] = None
-            infos["simulator_warning"] = arr
-            infos["_simulator_warning"] = has
     for k in np.flatnonzero(mask):
         if hook_infos[k]:
             infos = env._add_info(infos, hook_infos[k], int(k))

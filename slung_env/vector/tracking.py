@@ -184,13 +184,17 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         write_lookahead(w.lookahead, w.derivs, w.rows(self._steps), self._mviews[0],
                         ~stepped, self._obs)
         if self._expert:
-            for k in np.flatnonzero(stepped & ~terminated):
+            for k in np.flatnonzero(stepped):
                 info_k = hook_infos[k] if hook_infos[k] is not None else {}
-                self._label(int(k), info_k)
+                self._label(int(k), info_k, bool(terminated[k]))
                 hook_infos[k] = info_k
 
-    def _label(self, k: int, info: dict[str, Any]) -> None:
-        """The adapter's expert label of sub-env k, with its core at the batch's state."""
+    def _label(self, k: int, info: dict[str, Any], terminated: bool = False) -> None:
+        """The adapter's expert label of sub-env k, with its core at the batch's state
+        (zeros on a terminating step, as the single env)."""
+        if terminated:
+            self.adapters[k]._label(info, terminated=True)
+            return
         core = self.cores[k]
         core._steps = int(self._steps[k])
         measured: SystemState | None = self._measured[k]

@@ -7,27 +7,30 @@ tension constraints couple them through the payload), with the measured state th
 is computed for. The wrapper itself adds no mapping code; it is ``certify(state, proposed)
 -> (action, info)`` in safe-control-gym's terms.
 
-Reported every step in ``info["safety"]`` (per agent in the parallel API):
+Reported every step in flat ``safety_*`` info entries (per agent in the parallel API;
+numbers and arrays only, the info contract of ``slung_env.envs.info``; at reset all 0):
 
 | key | meaning |
 |---|---|
-| ``correction_norm_n`` | ``|u* - u_nom|`` (N) |
-| ``status`` | ``"solved"``, ``"relaxed"``, ``"clipped"`` or ``"invalid_input"`` |
-| ``solved`` | the full QP's optimum was applied (incl. the already-feasible fast path) |
-| ``fallback`` | None, ``"relaxed_qp"``, ``"actuator_clip"`` or ``"hover_command"`` |
-| ``slack_n`` | largest soft-constraint slack (N, thrust-equivalent) |
-| ``hard_violation_n`` | largest hard-row violation of the applied command (N), 0 normally |
-| ``active`` | names of the active constraint rows |
-| ``iterations`` | solver iterations (0 on the already-feasible fast path) |
-| ``nominal_thrust_w``, ``safe_thrust_w`` | (2, 3) proposed and applied commands (N) |
+| ``safety_correction_norm_n`` | ``|u* - u_nom|`` (N) |
+| ``safety_status`` | index in ``SAFETY_STATUS_NAMES`` (``"solved"``, ``"relaxed"``, |
+|  | ``"clipped"``, ``"invalid_input"``) |
+| ``safety_solved`` | flag: the full QP's optimum was applied (incl. the feasible fast path) |
+| ``safety_fallback`` | index in ``SAFETY_FALLBACK_NAMES`` (0 ``"none"``, ``"relaxed_qp"``, |
+|  | ``"actuator_clip"``, ``"hover_command"``) |
+| ``safety_slack_n`` | largest soft-constraint slack (N, thrust-equivalent) |
+| ``safety_hard_violation_n`` | largest hard-row violation of the applied command (N), 0 normally |
+| ``safety_active`` | (m,) bool, the active constraint rows (names: ``projector.names``) |
+| ``safety_iterations`` | solver iterations (0 on the already-feasible fast path) |
+| ``safety_nominal_thrust_w``, ``safety_safe_thrust_w`` | (2, 3) proposed and applied (N) |
 
 Wall-clock solve times are left out of ``info`` (it must be deterministic for a given seed,
 which Gymnasium's checker tests); the full ``ProjectionInfo`` of the last step, with
 ``solve_time_s``, duals and constraint values, is ``wrapper.hook.last_info``.
 
 With ``penalty_per_n = k > 0`` the reward gets the named term ``"projection" = -k |u* -
-u_nom|`` (always present in ``info["reward_terms"]`` under this wrapper, 0 when k = 0), so
-``reward == sum(reward_terms)`` still holds.
+u_nom|`` (always present as ``info["reward_projection"]`` under this wrapper, 0 when k = 0),
+so the reward is still the sum of the ``reward_*`` entries.
 
 Note: the hook lives in the wrapped env's core, so ``wrapper.unwrapped.step`` is shielded
 too; ``close()`` on the wrapper removes it.
@@ -44,10 +47,21 @@ from pettingzoo import ParallelEnv
 from pettingzoo.utils.wrappers import BaseParallelWrapper
 
 from slung_env.envs.core import HookResult, SlungLoadCore
+from slung_env.envs.info import flag
 from slung_env.safety.projection import ProjectionConfig, ProjectionInfo, SafetyProjector
+from slung_env.safety.projection_config import ProjectionStatus
 from slung_env.sim.state import SystemState
 
-__all__ = ["SafetyProjection", "ParallelSafetyProjection", "ProjectionHook"]
+__all__ = ["SafetyProjection", "ParallelSafetyProjection", "ProjectionHook",
+           "SAFETY_STATUS_NAMES", "SAFETY_FALLBACK_NAMES"]
+
+#: ``info["safety_status"]`` -> ``ProjectionStatus`` value.
+SAFETY_STATUS_NAMES = tuple(s.value for s in ProjectionStatus)
+#: ``info["safety_fallback"]`` -> the projector's fallback (index 0: none ran).
+SAFETY_FALLBACK_NAMES = ("none", "relaxed_qp", "actuator_clip", "hover_command")
+_STATUS_CODE = {name: np.int64(j) for j, name in enumerate(SAFETY_STATUS_NAMES)}
+_FALLBACK_CODE = {None: np.int64(0), **{name: np.int64(j) for j, name
+                                        in enumerate(SAFETY_FALLBACK_NAMES) if j}}
 
 
 class ProjectionHook:
@@ -72,24 +86,38 @@ class ProjectionHook:
         self.penalty_per_n = float(penalty_per_n)
         self.last_info: ProjectionInfo | None = None
 
+    #: The reward term this hook adds (``info["reward_projection"]``).
+    reward_term_names = ("projection",)
+
+    def reset_info(self) -> dict[str, Any]:
+        """The ``safety_*`` entries of the reset info (all 0)."""
+        zero = np.float64(0.0)
+        return {"safety_correction_norm_n": zero, "safety_status": np.int64(0),
+                "safety_solved": flag(False), "safety_fallback": np.int64(0),
+                "safety_slack_n": zero, "safety_hard_violation_n": zero,
+                "safety_active": np.zeros(len(self.projector.names), dtype=np.bool_),
+                "safety_iterations": np.int64(0),
+                "safety_nominal_thrust_w": np.zeros((2, 3)),
+                "safety_safe_thrust_w": np.zeros((2, 3))}
+
     def __call__(self, state: SystemState, thrust_w: np.ndarray) -> HookResult:
         u_safe, info = self.projector.project(state, thrust_w)
         corr = info.correction_norm
         slack = info.slack_n
         safety = {
-            "correction_norm_n": corr,
-            "status": info.status.value,
-            "solved": info.solved,
-            "fallback": info.fallback,
-            "slack_n": float(slack.max()) if slack.size else 0.0,
-            "hard_violation_n": info.hard_violation_n,
-            "active": info.active_names,
-            "iterations": info.iterations,
-            "nominal_thrust_w": np.array(thrust_w, dtype=float),
-            "safe_thrust_w": u_safe,
+            "safety_correction_norm_n": np.float64(corr),
+            "safety_status": _STATUS_CODE[info.status.value],
+            "safety_solved": flag(info.solved),
+            "safety_fallback": _FALLBACK_CODE[info.fallback],
+            "safety_slack_n": np.float64(slack.max() if slack.size else 0.0),
+            "safety_hard_violation_n": np.float64(info.hard_violation_n),
+            "safety_active": np.array(info.active, dtype=np.bool_),
+            "safety_iterations": np.int64(info.iterations),
+            "safety_nominal_thrust_w": np.array(thrust_w, dtype=float),
+            "safety_safe_thrust_w": np.array(u_safe, dtype=float),
         }
         self.last_info = info
-        return HookResult(u_safe, {"safety": safety}, {"projection": -self.penalty_per_n * corr})
+        return HookResult(u_safe, safety, {"projection": -self.penalty_per_n * corr})
 
 
 def _core_of(env: Any) -> SlungLoadCore:
