@@ -87,7 +87,7 @@ def test_shield_leaves_no_hard_violation_under_random_actions():
         e.action_space.seed(0)
         for _ in range(200):
             _, _, term, trunc, info = e.step(e.action_space.sample())
-            assert "hard_limit" in info
+            assert "hard_limit_any" in info
             if term or trunc:
                 e.reset()
     assert sum(mon_raw.counts.values()) > 0  # the monitor can fail

@@ -33,8 +33,9 @@ def _assert_same_transitions(native, dummy, steps, action_shape, amplitude, seed
         assert np.array_equal(d1, d2)
         for x, y in zip(i1, i2, strict=True):
             assert x.keys() == y.keys()
-            assert x["hard_limit"] == y["hard_limit"] and x["safety"] == y["safety"]
-            assert x["termination_reason"] == y["termination_reason"]
+            for key in x:  # the monitor's flags and magnitudes, the shield's, the outcome
+                if key.startswith(("hard_limit_", "safety_")) or key == "termination_code":
+                    assert np.array_equal(x[key], y[key]), key
             assert abs(x["cost"] - y["cost"]) <= 1e-9
             if "terminal_observation" in x:
                 np.testing.assert_allclose(x["terminal_observation"],

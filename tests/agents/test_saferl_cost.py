@@ -13,6 +13,7 @@ import pytest
 
 import slung_env  # noqa: F401
 from slung_env.envs.config import CostWeights
+from slung_env.envs.info import violations_of
 from slung_env.model.params import SystemParams
 
 
@@ -54,7 +55,7 @@ def test_cost_is_the_weighted_sum_of_the_violations(w):
             action = env.action_space.sample()
         _, _, term, trunc, info = env.step(action)
         v = _violations_by_definition(core, info["thrust_w"], lim)
-        assert info["constraint_violation"] == pytest.approx(v, rel=1e-6, abs=1e-6)
+        assert violations_of(info) == pytest.approx(v, rel=1e-6, abs=1e-6)
         expected = sum(wk * v[k] for wk, k in zip(
             w, ("tension", "tilt", "thrust", "clearance", "cable_angle"), strict=True))
         assert info["cost"] == pytest.approx(expected, rel=1e-6, abs=1e-9)

@@ -16,6 +16,7 @@ from slung_env.envs.core import (
     default_base_controller,
     mirror_permutation,
 )
+from slung_env.envs.info import reward_terms_of
 from slung_env.envs.randomization import PhysicalRandomizer as _PhysicalRandomizer
 from slung_env.envs.task import TASK_OUT
 from slung_env.envs.task import evaluate as _evaluate
@@ -178,8 +179,8 @@ def test_command_hook_replaces_the_command_and_adds_terms(core):
         r = core.step(np.full(6, 0.5))
         np.testing.assert_array_equal(r.info["thrust_w"], u_fixed)
         np.testing.assert_allclose(r.info["seen"], SystemParams().hover_thrusts_w() + 5.0)
-        assert r.info["reward_terms"]["bonus"] == 0.25
-        assert r.reward == sum(r.info["reward_terms"].values())
+        assert r.info["reward_bonus"] == 0.25
+        assert r.reward == sum(reward_terms_of(r.info).values())
     finally:
         core.remove_command_hook(hook)
     assert core.command_hooks == ()

@@ -17,7 +17,9 @@ from gymnasium.utils.env_checker import check_env
 import slung_env  # noqa: F401  (registers SlungLoad-v0)
 from slung_env.envs import MAX_EPISODE_STEPS
 from slung_env.envs.core import OBS_LAYOUT, OBS_SIZE, REWARD_TERMS, VIOLATION_NAMES
+from slung_env.envs.info import reward_terms_of, violations_of
 from slung_env.envs.single_agent import SlungLoadEnv
+from slung_env.envs.termination import termination_name
 from slung_env.model.params import SystemParams
 
 ZERO = np.zeros(6, dtype=np.float32)
@@ -51,7 +53,7 @@ def test_registered_with_time_limit_and_spaces():
     assert env.unwrapped.metadata["render_fps"] == 200
     obs, info = env.reset(seed=0)
     assert obs.dtype == np.float32 and obs.shape == (OBS_SIZE,)
-    assert info["scenario"] == "hover"
+    assert env.unwrapped.core.scenario.name == "hover"
 
 
 @pytest.mark.parametrize("kwargs", [
@@ -123,7 +125,7 @@ def test_randomization_is_seeded_and_within_ranges():
     domains = []
     for seed in (1, 2, 1):
         _, info = env.reset(seed=seed)
-        d = info["domain"]
+        d = {k[len("domain_"):]: v for k, v in info.items() if k.startswith("domain_")}
         domains.append(d)
         assert 0.25 <= d["payload_mass_kg"] <= 0.45
         assert all(0.9 <= x <= 1.1 for x in d["cable_length_m"])
@@ -135,8 +137,8 @@ def test_randomization_is_seeded_and_within_ranges():
         start = env.core.state.payload_pos_w
         np.testing.assert_allclose(start, np.array([0.0, 0.0, 1.5]) + d["initial_offset_m"],
                                    atol=1e-9)
-    assert domains[0] == domains[2]
-    assert domains[0] != domains[1]
+    assert all(np.array_equal(domains[0][k], domains[2][k]) for k in domains[0])
+    assert not all(np.array_equal(domains[0][k], domains[1][k]) for k in domains[0])
 
 
 def _rollout(env, seed, actions):
@@ -172,12 +174,12 @@ def test_reward_is_the_sum_of_its_terms():
     rng = np.random.default_rng(0)
     for _ in range(300):
         _, reward, term, trunc, info = env.step(rng.uniform(-1, 1, 6).astype(np.float32))
-        assert set(info["reward_terms"]) == set(REWARD_TERMS)
-        assert reward == sum(info["reward_terms"].values())
+        assert set(reward_terms_of(info)) == set(REWARD_TERMS)
+        assert reward == sum(reward_terms_of(info).values())
         if term or trunc:
             env.reset()
     # And every term is exercised (non-zero) by this rollout's last step or so.
-    assert info["reward_terms"]["tracking"] < 0 and info["reward_terms"]["effort"] < 0
+    assert info["reward_tracking"] < 0 and info["reward_effort"] < 0
 
 
 def test_observation_at_hover():
@@ -266,8 +268,8 @@ def test_cost_is_zero_at_hover():
     for _ in range(200):
         *_, info = env.step(ZERO)
         assert info["cost"] == 0.0
-        assert set(info["constraint_violation"]) == set(VIOLATION_NAMES)
-        assert all(v == 0.0 for v in info["constraint_violation"].values())
+        assert set(violations_of(info)) == set(VIOLATION_NAMES)
+        assert all(v == 0.0 for v in violations_of(info).values())
     np.testing.assert_allclose(info["tension_n"], SystemParams().hover_tension_n, rtol=0.02)
 
 
@@ -278,7 +280,7 @@ def test_cost_when_commanded_tilt_exceeds_the_limit():
     *_, info = env.step(np.array([1.0, 0.0, -1.0, 0.0, 0.0, 0.0], np.float32))
     u = info["thrust_w"][0]
     tilt = math.degrees(math.atan2(math.hypot(u[0], u[1]), u[2]))
-    assert info["constraint_violation"]["tilt"] == pytest.approx(tilt - 40.0)
+    assert violations_of(info)["tilt"] == pytest.approx(tilt - 40.0)
     assert info["cost"] > 0
 
 
@@ -289,7 +291,7 @@ def test_cost_when_tension_exceeds_the_limit():
     _set_taut(env, omega=(8.0, -8.0))
     *_, info = env.step(ZERO)
     assert max(info["tension_n"]) > SystemParams().limits.tension_max_n
-    assert info["constraint_violation"]["tension"] == pytest.approx(
+    assert violations_of(info)["tension"] == pytest.approx(
         sum(max(t - 12.0, 0.0) + max(0.5 - t, 0.0) for t in info["tension_n"]))
     assert info["cost"] > 0
 
@@ -304,7 +306,7 @@ def test_cost_when_a_cable_goes_slack():
             break
     t0 = info["tension_n"][0]
     assert t0 < 0.5
-    assert info["constraint_violation"]["tension"] >= 0.5 - t0 - 1e-12
+    assert violations_of(info)["tension"] >= 0.5 - t0 - 1e-12
     assert info["cost"] > 0
 
 
@@ -313,11 +315,11 @@ def test_cost_when_clearance_and_cable_angle_limits_are_crossed():
     env.reset(seed=0, options={"initial_offset_m": [0.0, 0.0, 0.0]})
     _set_taut(env, angles_deg=(18.0, 18.0))  # UAVs 0.62 m apart (< 0.75 m), 18 < 20 deg
     *_, info = env.step(ZERO)
-    v = info["constraint_violation"]
+    v = violations_of(info)
     assert v["clearance"] == pytest.approx(0.75 - 2 * math.sin(math.radians(18)), abs=0.01)
     assert v["cable_angle"] == pytest.approx(2 * (20 - 18), abs=0.5)
     assert info["cost"] > 0
-    assert info["termination_reason"] is None
+    assert info["termination_code"] == 0
 
 
 # --------------------------------------------------------------------------- episode end
@@ -330,8 +332,8 @@ def test_falling_is_terminated_not_truncated():
         if term:
             break
     assert term and not trunc
-    assert info["termination_reason"] in ("ground_contact", "collision")
-    assert info["reward_terms"]["alive"] == 0.0
+    assert termination_name(info["termination_code"]) in ("ground_contact", "collision")
+    assert info["reward_alive"] == 0.0
 
 
 def test_time_limit_truncates():
@@ -341,7 +343,7 @@ def test_time_limit_truncates():
         _, _, term, trunc, info = env.step(ZERO)
         assert not term
         assert trunc == (k == 9)
-    assert info["termination_reason"] is None
+    assert info["termination_code"] == 0
 
 
 def test_uav_collision_terminates():
@@ -350,7 +352,7 @@ def test_uav_collision_terminates():
     _set_taut(env, angles_deg=(5.0, 5.0))  # UAVs 0.17 m apart
     _, _, term, trunc, info = env.step(ZERO)
     assert term and not trunc
-    assert info["termination_reason"] in ("uav_collision", "collision")
+    assert termination_name(info["termination_code"]) in ("uav_collision", "collision")
 
 
 def test_excessive_tilt_terminates():
@@ -361,14 +363,14 @@ def test_excessive_tilt_terminates():
     _set_taut(env, rot=rot)
     _, _, term, trunc, info = env.step(ZERO)
     assert term and not trunc
-    assert info["termination_reason"] == "excessive_tilt"
+    assert termination_name(info["termination_code"]) == "excessive_tilt"
 
 
 def test_out_of_bounds_terminates():
     env = _make(termination={"max_position_error_m": 0.5})
     env.reset(seed=0, options={"initial_offset_m": [0.6, 0.0, 0.0]})
     _, _, term, _, info = env.step(ZERO)
-    assert term and info["termination_reason"] == "out_of_bounds"
+    assert term and termination_name(info["termination_code"]) == "out_of_bounds"
 
 
 def test_simulator_instability_terminates_with_finite_observation():
@@ -377,7 +379,7 @@ def test_simulator_instability_terminates_with_finite_observation():
     env.core.sim.data.qvel[:] = 1e12  # MuJoCo flags a bad qvel and resets its state
     obs, _, term, trunc, info = env.step(ZERO)
     assert term and not trunc
-    assert info["termination_reason"] in ("simulator_warning", "non_finite_state")
+    assert termination_name(info["termination_code"]) in ("simulator_warning", "non_finite_state")
     assert np.all(np.isfinite(obs)) and env.observation_space.contains(obs)
 
 

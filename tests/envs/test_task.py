@@ -10,7 +10,7 @@ from slung_env.envs.core import SlungLoadCore
 from slung_env.envs.observation import OBS_SIZE
 from slung_env.envs.task import TASK_OUT, evaluate
 from slung_env.envs.termination import (
-    TERMINATION_REASONS,
+    TERMINATION_NAMES,
     TerminationReason,
     termination_code,
     termination_constants,
@@ -48,10 +48,10 @@ def test_swing_is_measured_from_the_hover_formation_where_the_formation_is_undef
 def test_termination_codes_follow_the_thresholds_in_order():
     c = termination_constants(TerminationConfig())
     ok = termination_code(0.1, 1.4, 20.0, 1.0, c)
-    assert ok == TerminationReason.NONE and TERMINATION_REASONS[ok] is None
+    assert ok == TerminationReason.NONE and TERMINATION_NAMES[ok] == "none"
     assert termination_code(np.nan, 1.4, 20.0, 1.0, c) == TerminationReason.NON_FINITE_STATE
     assert termination_code(0.1, 0.1, 20.0, -1.0, c) == TerminationReason.GROUND_CONTACT
     assert termination_code(0.1, 0.1, 80.0, 1.0, c) == TerminationReason.UAV_COLLISION
     assert termination_code(5.0, 1.4, 80.0, 1.0, c) == TerminationReason.EXCESSIVE_TILT
     code = termination_code(5.0, 1.4, 20.0, 1.0, c)
-    assert TERMINATION_REASONS[code] == "out_of_bounds"
+    assert TERMINATION_NAMES[code] == "out_of_bounds"

@@ -22,6 +22,7 @@ from slung_env.model.params import SystemParams
 from slung_env.scenarios.formation import formation_reference
 from slung_env.scenarios.path_references import LissajousReference
 from slung_env.scenarios.references import HoverReference
+from slung_env.scenarios.tracking_config import FAMILIES
 
 
 def _lissajous() -> LissajousReference:
@@ -140,7 +141,7 @@ def test_v1_spaces_and_v0_unchanged() -> None:
     assert v1.observation_space.shape == (TRACKING_OBS_SIZE,)
     assert v0.observation_space.shape == (OBS_SIZE,)
     obs, info = v1.reset(seed=3)
-    assert obs.shape == (TRACKING_OBS_SIZE,) and info["reference_family"] in (
+    assert obs.shape == (TRACKING_OBS_SIZE,) and FAMILIES[info["reference_family"]] in (
         "waypoints", "lissajous", "hover")
 
 
@@ -150,7 +151,9 @@ def test_same_seed_same_task_and_observations() -> None:
     oa, ia = a.reset(seed=11)
     ob, ib = b.reset(seed=11)
     np.testing.assert_array_equal(oa, ob)
-    assert ia["domain"] == ib["domain"] and ia["reference_family"] == ib["reference_family"]
+    assert ia.keys() == ib.keys()
+    assert all(np.array_equal(ia[k], ib[k]) for k in ia if k.startswith("domain_"))
+    assert ia["reference_family"] == ib["reference_family"]
     for _ in range(5):
         ra = a.step(np.full(6, 0.1))
         rb = b.step(np.full(6, 0.1))
@@ -186,9 +189,9 @@ def test_domain_randomisation_reaches_the_simulator() -> None:
     for seed in range(4):
         _, info = env.reset(seed=seed)
         sim = env.unwrapped.core.sim
-        assert sim.params.payload.mass_kg == pytest.approx(info["domain"]["payload_mass_kg"])
-        assert 0.25 <= info["domain"]["payload_mass_kg"] <= 0.50
-        masses.add(round(info["domain"]["payload_mass_kg"], 6))
+        assert sim.params.payload.mass_kg == pytest.approx(info["domain_payload_mass_kg"])
+        assert 0.25 <= info["domain_payload_mass_kg"] <= 0.50
+        masses.add(round(float(info["domain_payload_mass_kg"]), 6))
         effs.add(tuple(np.round(sim.rotor_efficiency, 6)))
     assert len(masses) == 4 and len(effs) == 4
 

@@ -41,7 +41,7 @@ def test_env_applies_the_rule_on_a_corrected_cycle():
     corrected = 0
     for _ in range(20):
         _, _, term, _, info = env.step(np.full(6, 1.0))
-        s = info["safety"]
+        s = {k[len("safety_"):]: v for k, v in info.items() if k.startswith("safety_")}
         if s["correction_norm_n"] > 0:
             corrected += 1
             expected = corrected_thrust_rate(rates[-1], s["nominal_thrust_w"],

@@ -78,7 +78,7 @@ def test_info_follows_the_vector_convention():
                 assert len(value) == 3, key
     walk(info)
     assert info["thrust_w"].shape == (3, 2, 3)
-    assert list(info["termination_reason"]) == [None] * 3
+    assert info["termination_code"].tolist() == [0] * 3
 
 
 def test_reset_seeds_sub_env_k_with_seed_plus_k_and_reset_mask():
@@ -107,7 +107,7 @@ def test_next_step_autoreset_returns_the_reset_observation_with_zero_reward():
     assert trunc.all() and not term.any()
     obs, rew, term, trunc, info = env.step(a)
     assert (rew == 0).all() and not term.any() and not trunc.any()
-    assert info["time_s"].tolist() == [0.0, 0.0] and "domain" in info
+    assert info["time_s"].tolist() == [0.0, 0.0] and "domain_payload_mass_kg" in info
 
 
 def test_bad_actions_raise_naming_env_and_element():
@@ -177,7 +177,7 @@ def test_sb3_ppo_learns_through_the_adapter_with_monitor_and_normalize():
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
     venv = VecNormalize(VecMonitor(make_sb3_vec_env(
         {"episode_length_s": 0.2}, 2, seed=0, shield=True, num_threads=1,
-        info_keys=("cost", "termination_reason"))))
+        info_keys=("cost", "termination_code"))))
     model = PPO("MlpPolicy", venv, n_steps=64, batch_size=64, n_epochs=1, seed=0)
     model.learn(256)
     assert model.num_timesteps >= 256

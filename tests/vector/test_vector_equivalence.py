@@ -61,7 +61,7 @@ def test_shielded_matches_shielded_single_envs():
     actions = np.random.default_rng(4).uniform(-1, 1, (120, 3, 6)).astype(np.float32)
     run_both(native, sync, actions, seed=9)
     _, _, _, _, info = native.step(actions[0])
-    assert info["_safety"].all() and "projection" in info["reward_terms"]
+    assert info["_safety_status"].all() and "reward_projection" in info
 
 
 def test_sub_env_k_is_the_single_env_seeded_seed_plus_k():
@@ -73,7 +73,7 @@ def test_sub_env_k_is_the_single_env_seeded_seed_plus_k():
     obs, info = native.reset(seed=5)
     o, i = single.reset(seed=7)
     assert_same(obs[2], o, "reset obs")
-    assert info["domain"]["payload_mass_kg"][2] == i["domain"]["payload_mass_kg"]
+    assert info["domain_payload_mass_kg"][2] == i["domain_payload_mass_kg"]
     rng = np.random.default_rng(0)
     for t in range(60):
         a = rng.uniform(-1, 1, (3, 6)).astype(np.float32)

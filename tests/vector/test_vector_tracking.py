@@ -89,7 +89,7 @@ def test_shielded_matches_shielded_single_envs(mode, small_windows):
     seen = run_both(native, sync, _actions(90, 2, seed=5), seed=2)
     assert seen["terminated"] + seen["truncated"] >= 2
     _, _, _, _, info = native.step(np.zeros((2, 6), np.float32))
-    assert info["_safety"].all() and "projection" in info["reward_terms"]
+    assert info["_safety_status"].all() and "reward_projection" in info
 
 
 def test_expert_labels_match_single_envs(small_windows):

@@ -57,7 +57,7 @@ def test_shielded_single_env_continues_identically(how, backend):
         r1, r2 = env.step(a), copy_.step(a)
         for x, y in zip(r1, r2, strict=True):
             _assert_same(x, y)
-        corrected += r1[4]["safety"]["correction_norm_n"] > 0
+        corrected += r1[4]["safety_correction_norm_n"] > 0
         if r1[2] or r1[3]:
             o1, i1 = env.reset(seed=11)
             o2, i2 = copy_.reset(seed=11)

@@ -12,10 +12,12 @@ from gymnasium.utils.env_checker import check_env
 from pettingzoo.test import parallel_api_test, parallel_seed_test
 
 import slung_env  # noqa: F401
+from slung_env.envs.info import reward_terms_of, violations_of
 from slung_env.envs.multi_agent import parallel_env
 from slung_env.model.params import SystemParams
 from slung_env.model.payload_dynamics import PayloadLayerModel
 from slung_env.wrappers import ParallelSafetyProjection, SafetyProjection
+from slung_env.wrappers.safety import SAFETY_STATUS_NAMES
 
 SAFETY_KEYS = {"correction_norm_n", "status", "solved", "fallback", "slack_n",
                "hard_violation_n", "active", "iterations", "nominal_thrust_w", "safe_thrust_w"}
@@ -58,13 +60,13 @@ def test_reports_and_penalty_add_up():
     corrected = 0
     for _ in range(300):
         _, reward, term, trunc, info = env.step(rng.uniform(-1, 1, 6).astype(np.float32))
-        s = info["safety"]
+        s = {k[len("safety_"):]: v for k, v in info.items() if k.startswith("safety_")}
         assert SAFETY_KEYS <= set(s)
         np.testing.assert_array_equal(s["safe_thrust_w"], info["thrust_w"])
         assert s["correction_norm_n"] == pytest.approx(
             np.linalg.norm(s["safe_thrust_w"] - s["nominal_thrust_w"]), abs=1e-9)
-        assert info["reward_terms"]["projection"] == pytest.approx(-0.5 * s["correction_norm_n"])
-        assert reward == sum(info["reward_terms"].values())
+        assert info["reward_projection"] == pytest.approx(-0.5 * s["correction_norm_n"])
+        assert reward == sum(reward_terms_of(info).values())
         corrected += s["correction_norm_n"] > 1e-6
         if term or trunc:
             env.reset()
@@ -77,8 +79,9 @@ def test_a_feasible_command_passes_unchanged():
     env.reset(seed=0, options={"initial_offset_m": [0.0, 0.0, 0.0]})
     *_, info = env.step(np.zeros(6, np.float32))
     np.testing.assert_array_equal(info["thrust_w"], SystemParams().hover_thrusts_w())
-    assert info["safety"]["correction_norm_n"] == 0.0 and info["safety"]["status"] == "solved"
-    assert info["reward_terms"]["projection"] == 0.0
+    assert info["safety_correction_norm_n"] == 0.0
+    assert SAFETY_STATUS_NAMES[info["safety_status"]] == "solved"
+    assert info["reward_projection"] == 0.0
 
 
 def test_residual_mode_is_projected_after_the_mapping():
@@ -86,10 +89,10 @@ def test_residual_mode_is_projected_after_the_mapping():
                                     base_controller="hover-pd", residual_scale_n=15.0))
     env.reset(seed=0)
     *_, info = env.step(np.array([1, 0, -1, -1, 0, -1], np.float32))
-    np.testing.assert_allclose(info["safety"]["nominal_thrust_w"],
+    np.testing.assert_allclose(info["safety_nominal_thrust_w"],
                                info["base_thrust_w"] + 15.0 * np.array([[1, 0, -1], [-1, 0, -1]]))
-    assert info["safety"]["correction_norm_n"] > 1.0
-    assert info["constraint_violation"]["tilt"] == 0.0
+    assert info["safety_correction_norm_n"] > 1.0
+    assert violations_of(info)["tilt"] == 0.0
 
 
 def test_parallel_wrapper_reports_per_agent():
@@ -98,8 +101,8 @@ def test_parallel_wrapper_reports_per_agent():
     big = np.array([1.0, 0.0, -1.0], np.float32)
     _, rewards, _, _, infos = env.step({"uav_0": big, "uav_1": big})
     for agent in ("uav_0", "uav_1"):
-        assert infos[agent]["safety"]["correction_norm_n"] > 0
-        assert rewards[agent] == sum(infos[agent]["reward_terms"].values())
+        assert infos[agent]["safety_correction_norm_n"] > 0
+        assert rewards[agent] == sum(reward_terms_of(infos[agent]).values())
     assert env.state().shape == env.state_space.shape
 
 

@@ -15,6 +15,7 @@ import pytest
 
 import slung_env  # noqa: F401 - registers SlungLoad-v0
 from slung_env.control.registry import make_controller
+from slung_env.envs.termination import termination_name
 from slung_env.model.params import SystemParams
 from slung_env.safety import ProjectionConfig
 from slung_env.safety.projection_config import load_safety_config
@@ -32,9 +33,9 @@ def _zero_residual_run(scenario: str, shield: bool) -> dict:
     for _ in range(core.max_steps):
         _, _, terminated, truncated, info = env.step(np.zeros(6))
         errors.append(info["position_error_m"])
-        corrected += shield and info["safety"]["correction_norm_n"] > 0.0
+        corrected += shield and info["safety_correction_norm_n"] > 0.0
         if terminated:
-            reason = info["termination_reason"]
+            reason = termination_name(info["termination_code"])
         if terminated or truncated:
             break
     env.close()
