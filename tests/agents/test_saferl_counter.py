@@ -10,12 +10,16 @@ import pytest
 
 from agents.common import HARD_LIMIT_KINDS
 from agents.training import HardLimitCounter
+from slung_env.envs.info import flag
+from slung_env.envs.termination import TERMINATION_NAMES
 
 
-def _hl(**flags):
-    out = dict.fromkeys(HARD_LIMIT_KINDS, False)
-    out.update(flags)
-    out["any"] = any(out.values())
+def _info(cost, reason=None, **flags):
+    """A step's info as the env and the monitor write it (flat entries, integer codes)."""
+    out = {f"hard_limit_{k}": flag(flags.get(k, False)) for k in HARD_LIMIT_KINDS}
+    out["hard_limit_any"] = flag(any(flags.values()))
+    out["cost"] = np.float64(cost)
+    out["termination_code"] = np.int64(0 if reason is None else TERMINATION_NAMES.index(reason))
     return out
 
 
@@ -28,14 +32,10 @@ def _step(counter, infos, dones):
 
 def test_counter_counts_episodes_terminations_and_cost():
     c = HardLimitCounter()
-    _step(c, [{"cost": 0.5, "hard_limit": _hl(tilt=True), "termination_reason": None},
-              {"cost": 0.0, "hard_limit": _hl(), "termination_reason": None}], [False, False])
-    _step(c, [{"cost": 1.25, "hard_limit": _hl(tension=True, thrust=True),
-               "termination_reason": "out_of_bounds"},
-              {"cost": 0.0, "hard_limit": _hl(), "termination_reason": None}], [True, True])
-    _step(c, [{"cost": 0.0, "hard_limit": _hl(), "termination_reason": "ground_contact"},
-              {"cost": 2.0, "hard_limit": _hl(), "termination_reason": "out_of_bounds"}],
+    _step(c, [_info(0.5, tilt=True), _info(0.0)], [False, False])
+    _step(c, [_info(1.25, "out_of_bounds", tension=True, thrust=True), _info(0.0)],
           [True, True])
+    _step(c, [_info(0.0, "ground_contact"), _info(2.0, "out_of_bounds")], [True, True])
     assert c.outcomes["episodes"] == 4  # one truncation (reason None) and three crashes
     assert c.outcomes["terminations"] == {"out_of_bounds": 2, "ground_contact": 1}
     assert c.outcomes["cost_sum"] == pytest.approx(3.75)
@@ -48,6 +48,6 @@ def test_counter_continues_a_resumed_run():
     c = HardLimitCounter(initial={"any": 3, "steps": 10},
                          initial_outcomes={"episodes": 2, "terminations": {"collision": 1},
                                            "cost_sum": 0.5})
-    _step(c, [{"cost": 0.25, "hard_limit": _hl(), "termination_reason": "collision"}], [True])
+    _step(c, [_info(0.25, "collision")], [True])
     assert c.outcomes == {"episodes": 3, "terminations": {"collision": 2}, "cost_sum": 0.75}
     assert c.counts["steps"] == 11 and c.counts["any"] == 3
