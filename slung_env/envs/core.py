@@ -119,6 +119,8 @@ _N_K = TASK_CONSTANTS.size
 _T_NONE = int(TerminationReason.NONE)
 _T_WARNING = int(TerminationReason.SIMULATOR_WARNING)
 _T_COLLISION = int(TerminationReason.COLLISION)
+#: ``info["termination_code"]`` values (immutable numpy scalars, shared by all infos).
+_CODES = tuple(np.int64(r) for r in TerminationReason)
 #: Historical name of the in-place model editor (``randomization.PhysicalRandomizer``).
 _PhysicalRandomizer = PhysicalRandomizer
 
@@ -461,7 +463,7 @@ class SlungLoadCore:
         info["cost"] = zero
         info.update(dict.fromkeys(VIOLATION_INFO_KEYS, zero))
         info["tension_n"] = self.state.tension_n.copy()
-        info["termination_code"] = np.int64(_T_NONE)
+        info["termination_code"] = _CODES[_T_NONE]
         info["action_clipped"] = flag(False)
         info["action_clip_amount"] = zero
         info["thrust_w"] = np.zeros((2, 3))
@@ -557,15 +559,15 @@ class SlungLoadCore:
         reward = sum(terms)  # the order of the reward_* keys
         truncated = (not terminated) and self._steps >= self.max_steps
 
-        for j, key in enumerate(REWARD_INFO_KEYS):
-            info[key] = vals[_O_TERMS + j]
+        info.update(zip(REWARD_INFO_KEYS, vals[_O_TERMS:_O_TERMS + len(REWARD_TERMS)],
+                        strict=True))
         for name, value in hook_terms.items():
             info[reward_key(name)] = np.float64(value)
         info["cost"] = vals[_O_COST]
-        for j, key in enumerate(VIOLATION_INFO_KEYS):
-            info[key] = vals[_O_VIOL + j]
+        info.update(zip(VIOLATION_INFO_KEYS, vals[_O_VIOL:_O_VIOL + len(VIOLATION_NAMES)],
+                        strict=True))
         info["tension_n"] = state.tension_n.copy()
-        info["termination_code"] = np.int64(code)
+        info["termination_code"] = _CODES[code]
         info["action_clipped"] = flag(clip > 0.0)
         info["action_clip_amount"] = np.float64(clip)
         info["thrust_w"] = u.copy()

@@ -84,7 +84,7 @@ def as_entry(value: Any) -> Any:
 def fresh(entries: Mapping[str, Any]) -> dict[str, Any]:
     """``entries`` with every array copied: each info owns its arrays (Gymnasium's checker
     refuses infos that share objects; users keep infos in buffers)."""
-    return {k: v.copy() if isinstance(v, np.ndarray) else v for k, v in entries.items()}
+    return {k: v.copy() if type(v) is np.ndarray else v for k, v in entries.items()}
 
 
 def is_contract_value(value: Any) -> bool:
