@@ -2,9 +2,9 @@
 
 ``VectorSafetyProjection(vec_env)`` installs on sub-env k the same hook that
 ``SafetyProjection`` installs on a single env, so sub-env k's shielded step, reward term
-``"projection"`` and ``info["safety"]`` are the single shielded env's (tested). The QPs are
-solved one after the other in the step's calling thread: the physics is batched, the
-projection is not.
+``"projection"`` and ``safety_*`` info entries are the single shielded env's (tested). The
+QPs are solved one after the other in the step's calling thread: the physics is batched,
+the projection is not.
 """
 
 from __future__ import annotations
