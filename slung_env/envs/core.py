@@ -142,7 +142,12 @@ class HookResult(NamedTuple):
 
 
 class CommandHook(Protocol):
-    """Transforms the command after the action -> thrust mapping (e.g. a safety filter)."""
+    """Transforms the command after the action -> thrust mapping (e.g. a safety filter).
+
+    Optional members the env reads for the reset info (the same keys at reset and at every
+    step): ``reset_info() -> dict`` (the hook's info entries with their reset values) and
+    ``reward_term_names`` (the names of the reward terms it adds, 0 at reset).
+    """
 
     def __call__(self, state: SystemState, thrust_w: np.ndarray) -> HookResult:
         """``state`` is the measured state the command is computed for; ``thrust_w`` (2, 3)."""

@@ -8,7 +8,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import slung_env  # noqa: F401
-from agents.common import HARD_LIMIT_KINDS, TOLERANCE, HardLimitMonitor, install_monitor
+from agents.common import (
+    HARD_LIMIT_INFO_KEYS,
+    HARD_LIMIT_KINDS,
+    TOLERANCE,
+    HardLimitMonitor,
+    install_monitor,
+)
 from slung_env.envs.core import SlungLoadCore
 from slung_env.model.payload_dynamics import PayloadLayerModel
 from slung_env.safety.projection import SafetyProjector
@@ -92,3 +98,35 @@ def test_shield_leaves_no_hard_violation_under_random_actions():
                 e.reset()
     assert sum(mon_raw.counts.values()) > 0  # the monitor can fail
     assert mon.counts == dict.fromkeys(HARD_LIMIT_KINDS, 0)
+
+
+def test_monitor_entries_keep_the_info_contract():
+    """The monitor's flat entries are in the reset info and in every step's info (single
+    shielded env and native vector env), numeric, and ``hard_limit_any`` is the flags' or."""
+    from slung_env.envs.info import is_contract_value
+    from slung_env.vector import VectorSafetyProjection
+    env = SafetyProjection(gymnasium.make("SlungLoad-v0", thrust_scale_n=10.0))
+    install_monitor(env)
+    _, info = env.reset(seed=0)
+    keys = set(info)
+    assert set(HARD_LIMIT_INFO_KEYS) <= keys and not info["hard_limit_any"]
+    env.action_space.seed(0)
+    for _ in range(50):
+        _, _, term, trunc, info = env.step(env.action_space.sample())
+        assert set(info) == keys and all(is_contract_value(v) for v in info.values())
+        assert bool(info["hard_limit_any"]) == any(bool(info[f"hard_limit_{k}"])
+                                                   for k in HARD_LIMIT_KINDS)
+        if term or trunc:
+            env.reset()
+    venv = VectorSafetyProjection(gymnasium.make_vec(
+        "SlungLoad-v0", num_envs=2, vectorization_mode="vector_entry_point", num_threads=1))
+    base = venv.unwrapped
+    for k, core in enumerate(base.cores):
+        base.add_command_hook(k, HardLimitMonitor(core))
+    _, vinfo = venv.reset(seed=0)
+    vkeys = set(vinfo)
+    assert {f"_{k}" for k in HARD_LIMIT_INFO_KEYS} <= vkeys
+    for _ in range(5):
+        _, _, _, _, vinfo = venv.step(np.zeros((2, 6)))
+        assert set(vinfo) == vkeys and vinfo["hard_limit_any"].dtype == np.bool_
+    venv.close()
