@@ -42,7 +42,7 @@ from slung_env.envs.config import CostWeights, RewardWeights, TerminationConfig
 from slung_env.envs.core import OBS_SIZE
 from slung_env.envs.task import TASK_OUT, pack_task_constants
 from slung_env.envs.task import evaluate as task_evaluate
-from slung_env.envs.termination import TERMINATION_REASONS, TerminationReason
+from slung_env.envs.termination import TerminationReason, termination_name
 from slung_env.envs.tracking import _randomization, _tracking_config, sample_episode_task
 from slung_env.envs.tracking_env import V1_EPISODE_LENGTH_S
 from slung_env.metrics import summarize
@@ -223,7 +223,7 @@ class EnvTermination:
         if code == TerminationReason.NONE and self.termination.on_contact \
                 and sim.data.ncon > 0:
             code = TerminationReason.COLLISION
-        return TERMINATION_REASONS[code]
+        return termination_name(code)
 
 
 def fly_draw(controller: Controller, draw: TaskDraw, params: SystemParams | None = None, *,

@@ -20,7 +20,8 @@ from slung_env.distribution import (
     fly_draw,
 )
 from slung_env.envs import TRACKING_ENV_ID
-from slung_env.envs.termination import TERMINATION_REASONS
+from slung_env.envs.termination import TERMINATION_NAMES, termination_name
+from slung_env.scenarios.tracking_config import FAMILIES
 
 
 @pytest.fixture(scope="module")
@@ -34,13 +35,13 @@ def test_draw_is_the_envs_reset(distribution, seed):
     env = gym.make(TRACKING_ENV_ID).unwrapped
     _, info = env.reset(seed=seed)
     core = env.core
-    assert draw.family == info["reference_family"]
+    assert FAMILIES[int(info["reference_family"])] == draw.family
     times = np.linspace(0.0, 20.0, 81)
     np.testing.assert_array_equal(draw.reference.sample_many(times),
                                   core.reference.sample_many(times))
     assert draw.sim_params == core.sim_params  # drawn payload mass and cable lengths
     assert draw.disturbances == core.sim.disturbances  # wind, gusts, noise, rotors
-    np.testing.assert_array_equal(draw.initial_offset_m, info["domain"]["initial_offset_m"])
+    np.testing.assert_array_equal(draw.initial_offset_m, info["domain_initial_offset_m"])
     assert draw.episode_length_s == core.episode_length_s
     # the runner's simulator starts where the env's did (same generator state after the
     # draws); the env edits its compiled model in place, the runner compiles the drawn
@@ -99,7 +100,7 @@ def test_slack_event_is_a_failure(nominal):
 def test_termination_is_a_failure(nominal):
     # vehicle 0 without thrust for 0.4 s: the env's termination test ends the flight
     s, log = fly_draw(_CutOneVehicle(nominal.params, 0.5, 0.9), nominal.draw(6), duration_s=3.0)
-    assert s["termination_reason"] in TERMINATION_REASONS[1:]
+    assert s["termination_reason"] in TERMINATION_NAMES[1:]
     assert log.cycles < 600 and log.terminated == s["termination_reason"]
     assert not s["success"]
 
@@ -120,7 +121,7 @@ def test_termination_matches_the_env(nominal):
     terminated = truncated = False
     while not (terminated or truncated):
         _, _, terminated, truncated, info = env.step(np.zeros(6))
-    assert terminated and info["termination_reason"] == s["termination_reason"]
+    assert terminated and termination_name(info["termination_code"]) == s["termination_reason"]
     assert env.core.steps == log.cycles
 
 
