@@ -17,7 +17,15 @@ import sys
 import time
 from pathlib import Path
 
-from slung_env.robustness import AXES, RunResult, sweep, write_results
+from agents.policies import evaluate_any, is_policy_spec
+from slung_env.robustness import AXES, RunResult, run_registered, sweep, write_results
+
+
+def run_any(controller: str, spec) -> dict:
+    """One seed-0 run of a registered controller or a saved policy (``ppo:PATH``, ...)."""
+    if is_policy_spec(controller):
+        return evaluate_any(controller, spec, seed=0)[0]
+    return run_registered(controller, spec)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -41,7 +49,7 @@ def main(argv: list[str] | None = None) -> None:
               f"{x:.3f} {y:.3f} {z:.3f}  slack {r.slack_events}{'  FAILED' if r.failed else ''}"
               f"  ({r.wall_s:.1f} s)", flush=True)
 
-    results = sweep(args.controllers, args.references, axes, progress)
+    results = sweep(args.controllers, args.references, axes, progress, run=run_any)
     for p in write_results(results, args.out, axes, with_plot=not args.no_plot):
         print(f"wrote {p}")
     print(f"{len(results)} points in {time.perf_counter() - t0:.0f} s", file=sys.stderr)

@@ -1,11 +1,12 @@
 """Robustness sweep: one disturbance at a time, RMSE against its size (scripts/robustness.py).
 
 Each *axis* varies one mismatch from the nominal (level 0: no disturbance) while everything
-else stays nominal; every (controller, reference, axis, level) is one closed-loop run of
-``slung_env.evaluation.evaluate`` with seed 0 (saved policies through
-``agents.policies.evaluate_any``). A run *fails* when it is terminated, slackens a cable,
-or its RMSE exceeds ``FAIL_RMSE_M`` on some axis; the table reports, per controller, the
-failing level closest to the nominal.
+else stays nominal; every (controller, reference, axis, level) is one closed-loop run with
+seed 0: ``slung_env.evaluation.evaluate`` for a registered controller, or the caller's
+``run`` (a saved policy: ``agents.policies.evaluate_any``, which the library does not
+import). A run *fails* when it is terminated, slackens a cable, or its RMSE exceeds
+``FAIL_RMSE_M`` on some axis; the table reports, per controller, the failing level closest
+to the nominal.
 """
 
 from __future__ import annotations
@@ -18,10 +19,11 @@ from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
+from slung_env.evaluation import evaluate
 from slung_env.scenarios.scenario import ScenarioSpec, scenario_from_dict
 
-__all__ = ["Axis", "AXES", "BARS", "Bar", "FAIL_RMSE_M", "RunResult", "check_bars", "sweep",
-           "write_results", "scenario_for"]
+__all__ = ["Axis", "AXES", "FAIL_RMSE_M", "RunResult", "sweep", "run_registered",
+           "write_results", "scenario_for", "breaking_points", "markdown_table", "plot"]
 
 #: RMSE (m, any axis) above which a run counts as diverged.
 FAIL_RMSE_M = 0.15
@@ -114,19 +116,25 @@ def scenario_for(reference: str, axis: Axis, level: float) -> ScenarioSpec:
     return scenario_from_dict(f"{reference}-{axis.name}-{level:g}", data)
 
 
-def _run(controller: str, spec: ScenarioSpec) -> dict[str, Any]:
-    if ":" in controller:  # a saved policy (agents.policies spec)
-        from agents.policies import evaluate_any
-        return evaluate_any(controller, spec, seed=0)[0]  # type: ignore[arg-type]
-    from slung_env.evaluation import evaluate
+def run_registered(controller: str, spec: ScenarioSpec) -> dict[str, Any]:
+    """The summary of ``evaluate(controller, spec, seed=0)`` (a registered controller name;
+    an unknown name raises ``ValueError`` listing the registered ones)."""
     return evaluate(controller, spec, seed=0)[0]
 
 
 def sweep(controllers: Sequence[str], references: Sequence[str] = ("staircase", "figure8"),
           axes: Iterable[Axis] = AXES,
-          progress: Callable[[RunResult], None] | None = None) -> list[RunResult]:
+          progress: Callable[[RunResult], None] | None = None,
+          run: Callable[[str, ScenarioSpec], dict[str, Any]] = run_registered,
+          ) -> list[RunResult]:
     """Run every (controller, reference, axis, level); the nominal level runs once per
-    (controller, reference) and is shared by all axes."""
+    (controller, reference) and is shared by all axes.
+
+    Args:
+        run: (controller spec, scenario) -> the ``slung_env.evaluation.evaluate`` summary of
+            one seed-0 run; the default knows the registered controllers, a caller with
+            saved policies passes e.g. ``agents.policies.evaluate_any`` (seed 0) instead.
+    """
     axes = tuple(axes)
     out: list[RunResult] = []
     for ref in references:
@@ -138,7 +146,7 @@ def sweep(controllers: Sequence[str], references: Sequence[str] = ("staircase", 
                     if j == 0 and nominal is not None:
                         s = nominal
                     else:
-                        s = _run(ctrl, scenario_for(ref, axis, level))
+                        s = run(ctrl, scenario_for(ref, axis, level))
                         if j == 0:
                             nominal = s
                     res = RunResult(ctrl, ref, axis.name, float(level),
@@ -265,64 +273,3 @@ def write_results(results: Sequence[RunResult], out_dir: Path,
     if with_plot:
         paths.append(plot(results, out_dir / "robustness.png", axes))
     return paths
-
-
-@dataclasses.dataclass(frozen=True)
-class Bar:
-    """One of issue 13's acceptance bars for ``at-dea-robust``.
-
-    Attributes:
-        reference: ``staircase`` or ``figure8``.
-        efficiency: (UAV 1, UAV 2) rotor efficiency in the simulator.
-        rmse_max_m: RMSE bound on every axis (m); None: relative to ``relative_to``.
-        relative_to: reference whose nominal AT-DEA RMSE, times 1.1, is the bound per axis.
-        no_slack: the run must not slacken a cable.
-    """
-
-    reference: str
-    efficiency: tuple[float, float]
-    rmse_max_m: float | None = None
-    relative_to: str | None = None
-    no_slack: bool = False
-
-
-#: The bars of issue 13: figure-eight under rotor loss, and nominal / rotor-loss staircase
-#: and nominal figure-eight within 10 % of nominal AT-DEA (the rotor-loss scenario is the
-#: staircase with UAV 1 at 85 %).
-BARS: tuple[Bar, ...] = (
-    Bar("figure8", (1.0, 0.8), 0.05, no_slack=True),
-    Bar("figure8", (1.0, 0.7), 0.15),
-    Bar("figure8", (0.85, 0.85), 0.03),
-    Bar("figure8", (1.0, 1.0), relative_to="figure8"),
-    Bar("staircase", (1.0, 1.0), relative_to="staircase"),
-    Bar("staircase", (0.85, 1.0), relative_to="staircase"),
-    Bar("staircase", (1.0, 0.8), relative_to="staircase"),
-    Bar("staircase", (0.85, 0.85), relative_to="staircase"),
-    Bar("staircase", (1.0, 0.7), relative_to="staircase"),
-)
-
-
-def check_bars(controller: str = "at-dea-robust", bars: Sequence[Bar] = BARS,
-               ) -> list[dict[str, Any]]:
-    """Run every bar (seed 0) and compare; AT-DEA's nominal runs give the relative bounds.
-
-    Returns one dict per bar: reference, efficiency, rmse_m, bound_m (per axis), slack
-    events, met.
-    """
-    from slung_env.evaluation import evaluate
-    nominal = {ref: evaluate("at-dea", scenario_for(ref, AXES[0], 1.0), seed=0)[0]["rmse_m"]
-               for ref in sorted({b.relative_to for b in bars if b.relative_to})}
-    out = []
-    for bar in bars:
-        data = {"description": f"{bar.reference}, rotor efficiency {bar.efficiency}",
-                "reference": {"name": bar.reference},
-                "disturbances": {"rotor_efficiency": list(bar.efficiency)}}
-        s = evaluate(controller, scenario_from_dict(f"{bar.reference}-bar", data), seed=0)[0]
-        bound = ({a: 1.1 * nominal[bar.relative_to][a] for a in "xyz"} if bar.relative_to
-                 else {a: bar.rmse_max_m for a in "xyz"})
-        met = all(s["rmse_m"][a] <= bound[a] for a in "xyz") and not (
-            bar.no_slack and s["slack_events"]) and not s["terminated"]
-        out.append({"reference": bar.reference, "efficiency": bar.efficiency,
-                    "rmse_m": dict(s["rmse_m"]), "bound_m": bound,
-                    "slack_events": int(s["slack_events"]), "met": bool(met)})
-    return out

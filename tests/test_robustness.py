@@ -1,4 +1,4 @@
-"""The robustness sweep (slung_env/robustness.py): scenarios, failure logic, outputs."""
+"""The robustness sweep (slung_env/robustness.py): scenarios, failure logic, outputs, runs."""
 
 from __future__ import annotations
 
@@ -81,24 +81,28 @@ def test_sweep_writes_table_json_and_plot(tmp_path):
     assert "| dea-nominal |" in markdown_table(results, [axis])
 
 
-def test_bars_are_the_issue_cases_and_are_judged_per_axis(monkeypatch):
-    """check_bars: absolute bounds, and nominal AT-DEA + 10 % per axis (evaluate faked)."""
-    from slung_env import evaluation
-    from slung_env.robustness import BARS, Bar, check_bars
+def test_sweep_runs_the_callers_run_and_shares_the_nominal():
+    """A saved policy reaches the sweep through ``run`` (the library imports no policies)."""
+    axis = Axis("rotor_efficiency_uav2", "UAV 2 rotor efficiency", (1.0, 0.9, 0.8),
+                _axis("rotor_efficiency_uav2").scenario)
+    calls = []
 
-    cases = {(b.reference, b.efficiency) for b in BARS}
-    assert {("figure8", (1.0, 0.8)), ("figure8", (1.0, 0.7)), ("figure8", (0.85, 0.85)),
-            ("staircase", (0.85, 1.0)), ("staircase", (1.0, 1.0))} <= cases
+    def run(controller, spec):
+        calls.append((controller, spec.disturbances.rotor_efficiency))
+        e = spec.disturbances.rotor_efficiency[1]
+        return {"rmse_m": {"x": 1.0 - e, "y": 0.0, "z": 0.0},
+                "max_abs_error_m": {"x": 0.0, "y": 0.0, "z": 0.0},
+                "slack_events": 0, "terminated": None}
 
-    def fake(controller, spec, seed=0):
-        eff = tuple(spec.disturbances.rotor_efficiency)
-        rmse = {"x": 0.004, "y": 0.001, "z": 0.004} if eff == (1.0, 1.0) else \
-            {"x": 0.0043, "y": 0.001, "z": 0.0045}
-        return {"rmse_m": rmse, "slack_events": 0, "terminated": None}, None
+    results = sweep(["ppo:some_policy"], ["hover"], [axis, axis], run=run)
+    # the nominal level runs once for both axes
+    assert calls == [("ppo:some_policy", (1.0, 1.0)), ("ppo:some_policy", (1.0, 0.9)),
+                     ("ppo:some_policy", (1.0, 0.8)), ("ppo:some_policy", (1.0, 0.9)),
+                     ("ppo:some_policy", (1.0, 0.8))]
+    assert [r.rmse_m["x"] for r in results] == pytest.approx([0.0, 0.1, 0.2] * 2)
+    assert [r.failed for r in results] == [False, False, True] * 2  # 0.2 m > FAIL_RMSE_M
 
-    monkeypatch.setattr(evaluation, "evaluate", fake)
-    res = check_bars("at-dea-robust", (Bar("staircase", (0.85, 1.0), relative_to="staircase"),
-                                       Bar("figure8", (1.0, 0.8), 0.005, no_slack=True)))
-    assert res[0]["bound_m"]["z"] == pytest.approx(0.0044)
-    assert not res[0]["met"]  # z 0.0045 > 1.1 * 0.004
-    assert res[1]["met"]
+
+def test_the_default_run_knows_registered_controllers_only():
+    with pytest.raises(ValueError, match="unknown controller"):
+        sweep(["ppo:some_policy"], ["hover"], [_axis("rotor_efficiency_uav2")])
