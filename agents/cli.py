@@ -14,6 +14,7 @@ are the package's data files (``slung_env.resources``), so they work from any di
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import shlex
 import sys
@@ -21,6 +22,14 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
+
+from agents.comparison import parse_entry, run_comparison
+from agents.config import apply_overrides, load_config
+from agents.policies import evaluate_any
+from slung_env import resources
+from slung_env.control.registry import CONTROLLER_NAMES
+from slung_env.scenarios.scenario import scenario_names
+from slung_env.viz.video import write_video
 
 __all__ = ["evaluate_main", "train_ppo_main", "train_marl_main", "format_summary",
            "EVALUATE_DOC", "TRAIN_PPO_DOC", "TRAIN_MARL_DOC"]
@@ -124,7 +133,6 @@ def format_summary(s: dict[str, Any]) -> str:
 
 
 def _evaluate_one(args: argparse.Namespace) -> None:
-    from agents.policies import evaluate_any
     summary, log = evaluate_any(args.controller, args.scenario, seed=args.seed)
     print(format_summary(summary))
     if args.json:
@@ -135,13 +143,10 @@ def _evaluate_one(args: argparse.Namespace) -> None:
         for p in plot_all([log], args.plots, prefix=f"{args.scenario}_{args.controller}"):
             print(f"wrote {p}")
     if args.video:
-        from slung_env.viz.video import write_video
         print(f"wrote {write_video(log, args.video)}")
 
 
 def _compare(args: argparse.Namespace, ap: argparse.ArgumentParser, command: str) -> None:
-    from agents.comparison import parse_entry, run_comparison
-    from slung_env.scenarios.scenario import scenario_names
     scenarios = args.scenarios or list(scenario_names())
     unknown = sorted(set(scenarios) - set(scenario_names()))
     if unknown:
@@ -167,8 +172,6 @@ def evaluate_main(argv: Sequence[str] | None = None, command_name: str = "slung-
         command_name: how the command was called, recorded in the comparison's
             "Regenerate with" line.
     """
-    from slung_env.control.registry import CONTROLLER_NAMES
-    from slung_env.scenarios.scenario import scenario_names
     argv = list(sys.argv[1:] if argv is None else argv)
     ap = argparse.ArgumentParser(description=EVALUATE_DOC,
                                  formatter_class=argparse.RawTextHelpFormatter)
@@ -216,8 +219,6 @@ _TRAIN_EXTRA = ("stable_baselines3", "torch", "supersuit", "tensorboard", "tqdm"
 def _train_main(algo: str, doc: str, default_config: str, default_out: Path,
                 argv: Sequence[str] | None) -> None:
     """The shared command line of the two trainers."""
-    from agents.config import apply_overrides, load_config
-    from slung_env import resources
     ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--config", type=Path, default=None,
                     help=f"training YAML (default: the shipped configs/{default_config})")
@@ -239,7 +240,6 @@ def _train_main(algo: str, doc: str, default_config: str, default_out: Path,
     if cfg.algo != algo:
         ap.error(f"{config} is an algo {cfg.algo!r} config; this script trains {algo!r}")
     if cfg.bc is not None and args.no_bc:
-        import dataclasses
         cfg = dataclasses.replace(cfg, bc=None)
     use_bc = cfg.bc is not None and args.resume is None
     try:

@@ -36,6 +36,7 @@ import gymnasium
 import numpy as np
 from numba import njit
 
+import slung_env  # noqa: F401  (registers SlungLoad-v0 and -v1)
 from slung_env.envs.core import HookResult, SlungLoadCore
 from slung_env.model.kernels import (
     band_violation,
@@ -47,6 +48,7 @@ from slung_env.model.kernels import (
 from slung_env.model.payload_dynamics import PayloadLayerModel
 from slung_env.safety.qp_kernels import sanitize_state
 from slung_env.sim.state import SystemState
+from slung_env.wrappers import SafetyProjection
 
 if TYPE_CHECKING:
     from agents.config import TrainingConfig
@@ -197,8 +199,6 @@ class SlimInfo(gymnasium.Wrapper):
 def make_env(cfg: TrainingConfig, seed: int) -> Callable[[], Any]:
     """A thunk building one (shielded, monitored) ``cfg.env.env_id`` env for ``cfg``."""
     def thunk() -> Any:
-        import slung_env  # noqa: F401  (registers SlungLoad-v0 and -v1)
-        from slung_env.wrappers import SafetyProjection
         env = gymnasium.make(cfg.env.env_id, **cfg.env.env_kwargs())
         if cfg.env.shield:
             env = SafetyProjection(env, penalty_per_n=cfg.env.shield_penalty_per_n)

@@ -16,15 +16,21 @@ from __future__ import annotations
 import csv
 import dataclasses
 import json
+import multiprocessing
 import re
 import time
 from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from agents.policies import make_controller_from_spec
+from slung_env.evaluation import evaluate
 from slung_env.model.params import SystemParams
+from slung_env.scenarios.scenario import load_scenario
+from slung_env.viz.video import write_video
 
 __all__ = ["Entry", "parse_entry", "run_comparison", "COLUMNS", "aggregate", "write_table",
            "merge_tables"]
@@ -95,9 +101,6 @@ def aggregate(summaries: Sequence[dict[str, Any]]) -> dict[str, Any]:
 def _run_one(job: tuple[str, Entry, int, bool, SystemParams]) -> tuple[dict[str, Any], Any, float]:
     """One (scenario, entry, seed) run: (summary, log or None, wall time in s). Module-level,
     so a process pool can run it."""
-    from agents.policies import make_controller_from_spec
-    from slung_env.evaluation import evaluate
-    from slung_env.scenarios.scenario import load_scenario
     scenario, entry, seed, keep_log, params = job
     t0 = time.perf_counter()
     ctrl = make_controller_from_spec(entry.spec, params)
@@ -113,8 +116,6 @@ def _results(jobs: list[tuple[str, Entry, int, bool, SystemParams]], workers: in
     if workers <= 1:
         yield from map(_run_one, jobs)
         return
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
     with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
         yield from pool.map(_run_one, jobs)
 
@@ -141,7 +142,6 @@ def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
         ``videos``, ``out_dir/videos/<scenario>_<label>.mp4`` shows each entry's first seed
         (offscreen rendering, ~0.1 s per frame on a CPU: opt in).
     """
-    from slung_env.scenarios.scenario import load_scenario
     if not (isinstance(workers, int) and workers >= 1):
         raise ValueError(f"workers must be an integer >= 1; got {workers!r}")
     params = params or SystemParams()
@@ -181,7 +181,6 @@ def run_comparison(entries: Sequence[Entry | str], scenarios: Sequence[str],
             from slung_env.viz.plots import plot_all
             plot_all(logs, out / "plots", prefix=spec.name)
         if out is not None and videos:
-            from slung_env.viz.video import write_video
             for log in logs:  # an unlabelled policy's label is its spec, a path
                 name = re.sub(r"[^A-Za-z0-9_.+-]", "_", f"{spec.name}_{log.controller}")
                 write_video(log, out / "videos" / f"{name}.mp4")

@@ -28,6 +28,7 @@ from typing import Any, Literal
 import yaml
 
 from slung_env.envs.config import COMMAND_FILTER_S, RESIDUAL_SCALE_N, THRUST_SCALE_N
+from slung_env.envs.core import Randomization, RewardWeights
 
 __all__ = ["EnvConfig", "PPOConfig", "TrainConfig", "BCConfig", "LagrangianConfig",
            "TrainingConfig", "load_config",
@@ -422,7 +423,7 @@ def _convert(value: Any, tp: Any, where: str) -> Any:
             raise ValueError(f"{where} must be one of {list(args)}; got {value!r}")
         return value
     if dataclasses.is_dataclass(tp):
-        return _parse_dataclass(tp, value, where)
+        return parse_dataclass(tp, value, where)
     if origin is tuple:
         if not isinstance(value, (list, tuple)):
             raise ValueError(f"{where} must be a list; got {value!r}")
@@ -453,7 +454,10 @@ def _convert(value: Any, tp: Any, where: str) -> Any:
     raise TypeError(f"unsupported annotation {tp!r} at {where}")  # pragma: no cover
 
 
-def _parse_dataclass(cls: type, data: Any, where: str) -> Any:
+def parse_dataclass(cls: type, data: Any, where: str) -> Any:
+    """``cls(**data)`` with each value converted to its field's type; ``data`` may be an
+    instance already or None (all defaults). Raises ``ValueError`` naming ``where.key`` for
+    an unknown key or an ill-typed value."""
     if isinstance(data, cls):
         return data
     if data is None:
@@ -473,7 +477,6 @@ def _parse_dataclass(cls: type, data: Any, where: str) -> Any:
 
 def validate_env_mappings(env: EnvConfig) -> None:
     """Check the env's own mappings now (their dataclasses name the bad key)."""
-    from slung_env.envs.core import Randomization, RewardWeights
     for name, cls in (("randomization", Randomization), ("reward_weights", RewardWeights)):
         data = getattr(env, name)
         if data is None:
@@ -491,7 +494,7 @@ def validate_env_mappings(env: EnvConfig) -> None:
 
 def parse_config(data: Mapping[str, Any] | None) -> TrainingConfig:
     """A ``TrainingConfig`` from a mapping (a loaded YAML); ValueError names a bad key."""
-    cfg = _parse_dataclass(TrainingConfig, data or {}, "")
+    cfg = parse_dataclass(TrainingConfig, data or {}, "")
     validate_env_mappings(cfg.env)
     if cfg.train.eval_seeds == ():
         raise ValueError("train.eval_seeds must hold at least one seed")

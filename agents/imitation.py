@@ -36,8 +36,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import torch
 
+from agents.common import make_env
+from agents.common import make_vec_env as make_single_agent_vec_env
 from agents.config import BCConfig, TrainingConfig
+from agents.mirror_policy import symmetric_statistics
 from agents.policies import ObsNormalizer, PolicyController, agent_views, joint_action
 from agents.training import (
     build_model,
@@ -46,6 +50,7 @@ from agents.training import (
     new_hard_limit_counts,
     run_training,
     save_artefacts,
+    wrap_normalize,
 )
 from agents.warm_start import HIDDEN_VAR, CriticWarmup, input_indices
 
@@ -119,7 +124,6 @@ def fit_policy(model: Any, obs_n: np.ndarray, actions: np.ndarray, epochs: int,
     Returns:
         Mean squared error of the last epoch (action units^2).
     """
-    import torch
     policy = model.policy
     params = [*policy.mlp_extractor.policy_net.parameters(), *policy.action_net.parameters()]
     opt = torch.optim.Adam(params, lr=learning_rate)
@@ -153,7 +157,6 @@ def validation_rmse(model: Any, normalizer: ObsNormalizer, cfg: TrainingConfig,
                     seeds: tuple[int, ...] = (1000, 1001, 1002, 1003)) -> dict[str, Any]:
     """RMS payload position error (m) of the deterministic policy on training-distribution
     episodes (env seeds ``seeds``, shielded as in training): the tuning signal."""
-    from agents.common import make_env
     vcfg = dataclasses.replace(cfg, env=dataclasses.replace(cfg.env, expert=False))
     errs, ends = [], []
     for seed in seeds:
@@ -191,7 +194,6 @@ def _set_obs_rms(venv: Any, obs: np.ndarray, hide: np.ndarray | None = None,
     """Set ``venv``'s normalisation from ``obs``; ``mirror_symmetric``: from ``obs`` pooled
     with its mirror image (``agents.mirror_policy.symmetric_statistics``)."""
     if mirror_symmetric:
-        from agents.mirror_policy import symmetric_statistics
         mean, var = symmetric_statistics(obs)
     else:
         mean, var = obs.mean(axis=0), obs.var(axis=0)
@@ -223,14 +225,12 @@ def train_with_bc(cfg: TrainingConfig, out_dir: str | Path, progress_bar: bool =
         ValueError: no ``bc`` section, env not ``SlungLoad-v1``, or ``algo: marl`` without
             ``make_vec_env``.
     """
-    from agents.common import make_env
-    from agents.training import wrap_normalize
     kind = cfg.algo
     if make_vec_env is None:
         if kind == "marl":
             raise ValueError("train_with_bc with algo 'marl' needs make_vec_env="
                              "agents.marl.make_vec_env (the per-agent training env)")
-        from agents.common import make_vec_env
+        make_vec_env = make_single_agent_vec_env
     if cfg.bc is None:
         raise ValueError("train_with_bc needs a `bc` section in the training config")
     if cfg.env.env_id != "SlungLoad-v1":

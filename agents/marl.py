@@ -22,11 +22,19 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import supersuit as ss
 from pettingzoo.utils.wrappers import BaseParallelWrapper
+from stable_baselines3.common.vec_env import VecMonitor
+from supersuit.vector import ConcatVecEnv, ProcConcatVec
+from supersuit.vector.constructors import call_wrap
+from supersuit.vector.sb3_vector_wrapper import SB3VecEnvWrapper
 
 from agents.common import install_monitor, slim_info
 from agents.config import TrainingConfig
 from agents.training import run_training
+from slung_env.envs.multi_agent import parallel_env
+from slung_env.envs.tracking_multi_agent import tracking_parallel_env
+from slung_env.wrappers import SafetyProjection
 
 __all__ = ["make_parallel_env", "make_vec_env", "train", "SlimParallelInfo"]
 
@@ -44,11 +52,8 @@ class SlimParallelInfo(BaseParallelWrapper):
 
 def make_parallel_env(cfg: TrainingConfig) -> Any:
     """One shielded, monitored PettingZoo env for ``cfg``."""
-    from slung_env import parallel_env
-    from slung_env.wrappers import SafetyProjection
-    if cfg.env.env_id == "SlungLoad-v1":
-        from slung_env.envs.tracking_multi_agent import tracking_parallel_env as parallel_env
-    env = parallel_env(**cfg.env.env_kwargs())
+    make = tracking_parallel_env if cfg.env.env_id == "SlungLoad-v1" else parallel_env
+    env = make(**cfg.env.env_kwargs())
     if cfg.env.shield:
         env = SafetyProjection(env, penalty_per_n=cfg.env.shield_penalty_per_n)
     install_monitor(env)
@@ -57,7 +62,6 @@ def make_parallel_env(cfg: TrainingConfig) -> Any:
 
 def _markov_env(cfg: TrainingConfig) -> Any:
     """One env as a SuperSuit vector env of its two agents (built where it is called)."""
-    import supersuit as ss
     return ss.pettingzoo_env_to_vec_env_v1(make_parallel_env(cfg))
 
 
@@ -69,10 +73,6 @@ def make_vec_env(cfg: TrainingConfig, seed: int | None = None) -> Any:
     process (``ConcatVecEnv``). Copy k is seeded with seed + k either way, so both give the
     same transitions.
     """
-    from stable_baselines3.common.vec_env import VecMonitor
-    from supersuit.vector import ConcatVecEnv, ProcConcatVec
-    from supersuit.vector.constructors import call_wrap
-    from supersuit.vector.sb3_vector_wrapper import SB3VecEnvWrapper
     seed = cfg.train.seed if seed is None else seed
     fns = [functools.partial(_markov_env, cfg) for _ in range(cfg.train.n_envs)]
     if cfg.train.vec_env == "subproc" and cfg.train.n_envs > 1:

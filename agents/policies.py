@@ -34,14 +34,15 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from gymnasium import spaces
 
 from agents.common import artefact_paths
 from agents.config import TrainingConfig, load_config
+from agents.rllib.export import load_exported
+from agents.spaces import POLICY_KINDS, check_spaces
 from slung_env.control.base import ControlOutput
+from slung_env.control.registry import make_controller
 from slung_env.envs.core import (
     ACTION_SIZE,
-    OBS_SIZE,
     SlungLoadCore,
     mirror_permutation,
 )
@@ -55,15 +56,18 @@ from slung_env.envs.tracking import (
     feedforward_thrust_w,
     tracking_observation,
 )
+from slung_env.envs.tracking_env import SlungLoadTrackingEnv
+from slung_env.evaluation import evaluate
 from slung_env.model.params import SystemParams
+from slung_env.resources import pretrained_dir, pretrained_file
 from slung_env.safety.feedforward import corrected_thrust_rate
+from slung_env.safety.projection import SafetyProjector
 from slung_env.sim.state import SystemState
 
 __all__ = ["PolicyController", "ObsNormalizer", "agent_views", "joint_action", "load_policy",
            "make_policy_controller", "make_controller_from_spec", "evaluate_any", "POLICY_KINDS",
            "is_policy_spec", "resolve_policy_path", "shipped_policies", "mirror_of"]
 
-POLICY_KINDS = ("ppo", "marl")
 #: Accepted spec prefixes: a kind, optionally forcing the shield on (+) or off (-).
 POLICY_HEADS = tuple(k + s for k in POLICY_KINDS for s in ("", "+shield", "-shield"))
 #: Exported RLlib policies (``agents.rllib.export``): ``rllib:DIR`` (+shield / -shield too).
@@ -152,40 +156,6 @@ def joint_action(model: Any, normalizer: ObsNormalizer | None, obs: np.ndarray,
     return a
 
 
-def expected_spaces(kind: str, env_id: str = "SlungLoad-v0", rate_action: bool = False,
-                    error_integral: bool = False, external_force: bool = False
-                    ) -> tuple[spaces.Box, spaces.Box]:
-    """(observation, action) spaces of the env a ``kind`` policy acts in."""
-    if kind not in POLICY_KINDS:
-        raise ValueError(f"policy kind must be one of {POLICY_KINDS}; got {kind!r}")
-    act = (2 * ACTION_SIZE if rate_action else ACTION_SIZE) if kind == "ppo" else 3
-    size = OBS_SIZE if env_id != "SlungLoad-v1" else tracking_layout(error_integral,
-                                                                      external_force).size
-    return (spaces.Box(-np.inf, np.inf, (size,), np.float32),
-            spaces.Box(-1.0, 1.0, (act,), np.float32))
-
-
-def check_spaces(model: Any, kind: str, where: str = "model",
-                 env_id: str = "SlungLoad-v0", rate_action: bool = False,
-                 error_integral: bool = False, external_force: bool = False) -> None:
-    """Raise ``ValueError`` if ``model``'s spaces differ from the env's for ``kind``."""
-    obs_space, act_space = expected_spaces(kind, env_id, rate_action, error_integral,
-                                           external_force)
-    env_name = env_id if kind == "ppo" else f"the PettingZoo env (per agent, {env_id})"
-    mo, ma = model.observation_space, model.action_space
-    if not isinstance(mo, spaces.Box) or mo.shape != obs_space.shape:
-        raise ValueError(f"{where}: observation space {mo} does not match {env_name}'s "
-                         f"{obs_space} (a policy trained for another env or env version?)")
-    if not isinstance(ma, spaces.Box) or ma.shape != act_space.shape or not (
-            np.allclose(ma.low, act_space.low) and np.allclose(ma.high, act_space.high)):
-        hint = ""
-        if isinstance(ma, spaces.Box) and ma.shape in ((3,), (6,)):
-            hint = (" -- a per-vehicle (marl) model has 3 actions, a single-agent (ppo) one 6; "
-                    f"use the {'marl' if ma.shape == (3,) else 'ppo'}: prefix")
-        raise ValueError(f"{where}: action space {ma} does not match {env_name}'s "
-                         f"{act_space}{hint}")
-
-
 class PolicyController:
     """A trained SB3 policy acting as a payload-layer ``Controller``.
 
@@ -229,7 +199,6 @@ class PolicyController:
         self._tracking = env.env_id == "SlungLoad-v1"
         self._feedforward = env.action_mode == "feedforward"
         if self._tracking:
-            from slung_env.envs.tracking_env import SlungLoadTrackingEnv
             for key in ("tracking", "domain_randomization", "expert"):
                 kw.pop(key, None)
             self._core = SlungLoadTrackingEnv(params=self.params, tracking=False,
@@ -239,7 +208,6 @@ class PolicyController:
         self.shield = env.shield if shield is None else bool(shield)
         self._projector = None
         if self.shield:
-            from slung_env.safety.projection import SafetyProjector
             self._projector = SafetyProjector(self.params)
         self._observe = ObservationBuilder(self.params)
         self._a = np.zeros(ACTION_SIZE)
@@ -333,7 +301,6 @@ class PolicyController:
 
 def shipped_policies() -> tuple[str, ...]:
     """Names of the policies shipped with the package (``ppo:NAME`` / ``marl:NAME``)."""
-    from slung_env.resources import pretrained_dir
     return tuple(sorted(p.stem for p in pretrained_dir().glob("*.zip")))
 
 
@@ -344,7 +311,6 @@ def resolve_policy_path(path: str | Path) -> Path:
     if local.is_file() or len(p.parts) != 1 or p.suffix == ".zip":
         return p
     if p.name in shipped_policies():
-        from slung_env.resources import pretrained_file
         return pretrained_file(f"{p.name}.zip")
     return p
 
@@ -411,7 +377,6 @@ def make_policy_controller(spec: str, params: SystemParams | None = None) -> Pol
         if head.endswith(suffix):
             kind, shield = head[: -len(suffix)], value
     if kind == "rllib":
-        from agents.rllib.export import load_exported
         policy, rllib_cfg = load_exported(path)
         return PolicyController(policy, rllib_cfg.policy_config(),
                                 "marl" if rllib_cfg.multi_agent else "ppo", None, params,
@@ -428,7 +393,6 @@ def make_controller_from_spec(spec: str, params: SystemParams | None = None) -> 
     params = params or SystemParams()
     if is_policy_spec(spec):
         return make_policy_controller(spec, params)
-    from slung_env.control.registry import make_controller
     return make_controller(spec, params, None)
 
 
@@ -440,7 +404,6 @@ def evaluate_any(controller: str, scenario: str, seed: int = 0,
     (same simulator, initial offset, seed and ``summarize``) with ``make_policy_controller``,
     and the summary names the spec.
     """
-    from slung_env.evaluation import evaluate
     if not is_policy_spec(controller):
         return evaluate(controller, scenario, seed=seed, params=params)
     summary, log = evaluate(make_policy_controller(controller, params or SystemParams()),

@@ -40,11 +40,18 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from stable_baselines3.common.callbacks import BaseCallback
+import torch
+from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback
+from stable_baselines3.common.utils import get_linear_fn
+from stable_baselines3.common.vec_env import VecNormalize
 
 from agents.common import HARD_LIMIT_KINDS, artefact_paths, vecnormalize_for
 from agents.config import TrainingConfig, save_config
+from agents.mirror_policy import MirrorEquivariantPolicy
 from agents.policies import ObsNormalizer, PolicyController
+from agents.warm_start import CriticWarmup, warm_start
+from slung_env.evaluation import evaluate
 
 __all__ = ["build_model", "wrap_normalize", "HardLimitCounter", "ClosedLoopEval",
            "save_artefacts", "run_training", "evaluate_policy_rmse"]
@@ -57,7 +64,6 @@ def evaluate_policy_rmse(controller: PolicyController, scenario: str, seeds: tup
     Each run is ``slung_env.evaluation.evaluate``, so a point of the learning curve is what
     scripts/evaluate.py reports for the same policy, scenario and seed.
     """
-    from slung_env.evaluation import evaluate
     rows = [evaluate(controller, scenario, seed=seed, params=controller.params)[0]
             for seed in seeds]
     rmse = {a: float(np.mean([r["rmse_m"][a] for r in rows])) for a in "xyz"}
@@ -174,7 +180,6 @@ class ClosedLoopEval(BaseCallback):
         return True
 
     def _normalizer(self) -> ObsNormalizer | None:
-        from stable_baselines3.common.vec_env import VecNormalize
         venv = self.model.get_env()
         return ObsNormalizer.from_vecnormalize(venv) if isinstance(venv, VecNormalize) else None
 
@@ -215,7 +220,6 @@ class ClosedLoopEval(BaseCallback):
 def save_artefacts(model: Any, cfg: TrainingConfig, path: Path,
                    summary: dict[str, Any] | None = None) -> dict[str, Path]:
     """Save ``model`` and its companions (config, obs normalisation, VecNormalize, summary)."""
-    from stable_baselines3.common.vec_env import VecNormalize
     files = artefact_paths(path)
     files["model"].parent.mkdir(parents=True, exist_ok=True)
     model.save(files["model"])
@@ -234,9 +238,6 @@ def save_artefacts(model: Any, cfg: TrainingConfig, path: Path,
 def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,
                 resume: Path | None = None) -> Any:
     """A new PPO for ``cfg`` (or the one saved at ``resume``) on ``venv``."""
-    import torch
-    from stable_baselines3 import PPO
-    from stable_baselines3.common.utils import get_linear_fn
     torch.set_num_threads(1)  # 2 cores: the envs need the other one; 64x64 nets gain nothing
     if resume is not None:
         return PPO.load(resume, env=venv, device=cfg.train.device,
@@ -250,7 +251,6 @@ def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,
                                                                             0.0, 1.0)
     policy: Any = "MlpPolicy"
     if p.mirror_equivariant:
-        from agents.mirror_policy import MirrorEquivariantPolicy
         policy = MirrorEquivariantPolicy
     model = PPO(policy, venv, learning_rate=lr, n_steps=p.n_steps,
                batch_size=p.batch_size, n_epochs=p.n_epochs, gamma=p.gamma,
@@ -260,7 +260,6 @@ def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,
                policy_kwargs=policy_kwargs, tensorboard_log=str(tb_dir) if tb_dir else None,
                seed=cfg.train.seed, device=cfg.train.device, verbose=0)
     if p.init_from is not None:
-        from agents.warm_start import warm_start
         warm_start(model, venv, p.init_from, drop_inputs=p.init_drop_inputs)
     if p.zero_init_action:
         with torch.no_grad():
@@ -270,7 +269,6 @@ def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,
 
 
 def wrap_normalize(cfg: TrainingConfig, venv: Any, resume: Path | None) -> Any:
-    from stable_baselines3.common.vec_env import VecNormalize
     t = cfg.train
     if not (t.normalize_obs or t.normalize_reward):
         return venv
@@ -296,7 +294,6 @@ def run_training(cfg: TrainingConfig, out_dir: str | Path, venv: Any, kind: str,
     ``extra_callbacks`` run after the counters; ``wall_offset_s`` is training time spent
     before this run (e.g. a behaviour-cloning warm start), added to the curve's wall times.
     """
-    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     resume = Path(resume) if resume is not None else None
@@ -323,7 +320,6 @@ def run_training(cfg: TrainingConfig, out_dir: str | Path, venv: Any, kind: str,
     evaluator = ClosedLoopEval(cfg, out_dir, kind, start, curve, wall0, counter)
     cbs = [counter, evaluator, *(extra_callbacks or [])]
     if cfg.ppo.critic_warmup_steps and resume is None:
-        from agents.warm_start import CriticWarmup
         cbs.append(CriticWarmup(cfg.ppo.critic_warmup_steps))
     if cfg.train.checkpoint_freq:
         per_call = max(cfg.train.checkpoint_freq // venv.num_envs, 1)

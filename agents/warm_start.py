@@ -31,13 +31,18 @@ copied policy is the same function of the shared inputs as the source.
 
 from __future__ import annotations
 
+import pickle
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import torch
+from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback
 
 from agents.common import artefact_paths, vecnormalize_for
+from agents.policies import ObsNormalizer, resolve_policy_path
+from slung_env.envs.tracking import TRACKING_OBS
 
 __all__ = ["HIDDEN_VAR", "STATIC_VAR", "CriticWarmup", "input_indices", "warm_start"]
 
@@ -59,7 +64,6 @@ def input_indices(names: tuple[str, ...] | list[str], size: int,
         ValueError: an unknown block (the known ones are listed), an entry index outside
             its block, or an index beyond ``size``.
     """
-    from slung_env.envs.tracking import TRACKING_OBS
     out = []
     for name in names:
         block, _, rest = str(name).partition("[")
@@ -93,9 +97,6 @@ def _source_normalizer(files: dict[str, Path]) -> Any:
     """The source's observation normaliser: ``X_obs_norm.npz`` of a saved policy, else the
     ``VecNormalize`` pickle of a training checkpoint (``model_vecnormalize_<n>_steps.pkl``
     beside ``model_<n>_steps.zip``), else None."""
-    import pickle
-
-    from agents.policies import ObsNormalizer
     if files["obs_norm"].is_file():
         return ObsNormalizer.load(files["obs_norm"])
     pkl = vecnormalize_for(files["model"])
@@ -128,10 +129,6 @@ def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1
         ValueError: a tensor whose shape cannot be carried over (named), or a source with
             more observation entries than the model.
     """
-    import torch
-    from stable_baselines3 import PPO
-
-    from agents.policies import resolve_policy_path
     files = artefact_paths(resolve_policy_path(source))
     if not files["model"].is_file():
         raise FileNotFoundError(f"ppo.init_from: no saved policy at {files['model']}")

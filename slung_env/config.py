@@ -9,7 +9,10 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Iterable, Mapping
+from pathlib import Path
 from typing import Any
+
+import yaml
 
 __all__ = ["check_keys", "dataclass_from_mapping"]
 
@@ -39,10 +42,6 @@ def read_yaml_file(path: Any, what: str) -> dict:
     Raises:
         ValueError: the file does not exist (the message names ``what`` and the path).
     """
-    from pathlib import Path
-
-    import yaml
-
     path = Path(path)
     if not path.is_file():
         raise ValueError(f"{what} {str(path)!r} does not exist")

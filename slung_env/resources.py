@@ -23,6 +23,8 @@ import importlib.resources
 from pathlib import Path
 from typing import Any
 
+import yaml
+
 __all__ = ["config_root", "config_dir", "config_file", "read_config", "pretrained_dir",
            "pretrained_file", "INSTALLED_CONFIG_DIR"]
 
@@ -75,7 +77,6 @@ def config_file(relative: str) -> Path:
 
 def read_config(relative: str) -> Any:
     """The parsed YAML of ``config_file(relative)`` (None for an empty file)."""
-    import yaml
     with open(config_file(relative)) as f:
         return yaml.safe_load(f)
 

@@ -7,6 +7,10 @@ import json
 from collections.abc import Sequence
 from pathlib import Path
 
+from agents.rllib.config import load_rllib_config, parse_rllib_config, rllib_config_to_dict
+from agents.rllib.train import train
+from slung_env import resources
+
 __all__ = ["TRAIN_RLLIB_DOC", "train_rllib_main", "with_overrides"]
 
 TRAIN_RLLIB_DOC = """\
@@ -31,7 +35,6 @@ iteration, with env steps/s) and OUT/tb (`tensorboard --logdir OUT/tb`).
 def with_overrides(cfg, *, env_steps=None, seed=None, num_env_runners=None,
                    num_envs_per_env_runner=None, shield=None):
     """``cfg`` with command-line overrides (None keeps the config's value), re-validated."""
-    from agents.rllib.config import parse_rllib_config, rllib_config_to_dict
     data = rllib_config_to_dict(cfg)
     for key, value in (("total_env_steps", env_steps), ("seed", seed),
                        ("num_env_runners", num_env_runners),
@@ -45,8 +48,6 @@ def with_overrides(cfg, *, env_steps=None, seed=None, num_env_runners=None,
 
 def train_rllib_main(argv: Sequence[str] | None = None) -> None:
     """The command line (``argv`` default ``sys.argv[1:]``)."""
-    from agents.rllib.config import load_rllib_config
-    from slung_env import resources
     ap = argparse.ArgumentParser(description=TRAIN_RLLIB_DOC,
                                  formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--config", type=Path, default=None,
@@ -78,7 +79,6 @@ def train_rllib_main(argv: Sequence[str] | None = None) -> None:
         import ray  # noqa: F401
     except ImportError:
         ap.error("RLlib training needs the rllib extra: pip install 'slung-env[rllib]'")
-    from agents.rllib.train import train
     out = args.out or Path("runs") / Path(path).stem
     summary = train(cfg, out, resume=args.resume, address=args.address, tb=not args.no_tb,
                     progress=None if args.quiet else print, max_iterations=args.iterations)

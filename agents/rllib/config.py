@@ -22,19 +22,24 @@ import math
 from pathlib import Path
 from typing import Any, Literal
 
+import yaml
+
 from agents.config import (
     EnvConfig,
     TrainingConfig,
-    _parse_dataclass,
     config_to_dict,
+    parse_dataclass,
     validate_env_mappings,
 )
 from slung_env.config import read_yaml_file
 
 __all__ = ["RLlibPPOConfig", "RLlibTrainConfig", "RLlibConfig", "parse_rllib_config",
-           "load_rllib_config", "save_rllib_config", "rllib_config_to_dict", "ALGOS"]
+           "load_rllib_config", "save_rllib_config", "rllib_config_to_dict", "ALGOS",
+           "SHARED_POLICY"]
 
 ALGOS = ("rllib-ppo", "rllib-marl")
+#: The RLModule id of the one policy both UAVs share (``rllib-marl``).
+SHARED_POLICY = "shared"
 
 
 def _finite_positive(name: str, v: float) -> None:
@@ -192,7 +197,7 @@ class RLlibConfig:
 
 def parse_rllib_config(data: Any) -> RLlibConfig:
     """An ``RLlibConfig`` from a mapping (a loaded YAML); ValueError names a bad key."""
-    cfg = _parse_dataclass(RLlibConfig, data or {}, "")
+    cfg = parse_dataclass(RLlibConfig, data or {}, "")
     validate_env_mappings(cfg.env)
     return cfg
 
@@ -214,7 +219,6 @@ def rllib_config_to_dict(cfg: RLlibConfig) -> dict[str, Any]:
 
 
 def save_rllib_config(cfg: RLlibConfig, path: str | Path) -> Path:
-    import yaml
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(yaml.safe_dump(rllib_config_to_dict(cfg), sort_keys=False))

@@ -18,10 +18,20 @@ from __future__ import annotations
 
 from typing import Any
 
+import gymnasium
 import numpy as np
 from gymnasium.vector import VectorWrapper
 
-from agents.rllib.config import RLlibConfig, parse_rllib_config, rllib_config_to_dict
+import slung_env  # noqa: F401  (registers SlungLoad-v0)
+from agents.common import HardLimitMonitor, make_env
+from agents.config import TrainingConfig
+from agents.rllib.config import (
+    SHARED_POLICY,  # re-exported: the env creators and the algorithm config share it
+    RLlibConfig,
+    parse_rllib_config,
+    rllib_config_to_dict,
+)
+from slung_env.vector import VectorSafetyProjection
 
 __all__ = ["SINGLE_AGENT_ENV", "MULTI_AGENT_ENV", "SHARED_POLICY", "register_envs",
            "make_single_agent_env", "make_multi_agent_env", "env_context"]
@@ -29,8 +39,6 @@ __all__ = ["SINGLE_AGENT_ENV", "MULTI_AGENT_ENV", "SHARED_POLICY", "register_env
 #: Names under which the creators are registered with Ray Tune's registry.
 SINGLE_AGENT_ENV = "slung-env-rllib-single"
 MULTI_AGENT_ENV = "slung-env-rllib-marl"
-#: The module id of the one policy both UAVs share.
-SHARED_POLICY = "shared"
 
 
 def env_context(cfg: RLlibConfig) -> dict[str, Any]:
@@ -45,18 +53,11 @@ def _config_of(ctx: Any) -> RLlibConfig:
 def make_single_agent_env(ctx: Any) -> Any:
     """The native vector env (``ctx["num_envs"]`` sub-envs) or, without ``num_envs``, one
     ``SlungLoad-v0`` env; shielded and hard-limit monitored as in ``agents.common``."""
-    import gymnasium
-
-    import slung_env  # noqa: F401  (registers SlungLoad-v0)
-    from agents.common import HardLimitMonitor
-    from agents.config import TrainingConfig
     cfg = _config_of(ctx)
     scale = cfg.ppo.reward_scale
     if "num_envs" not in ctx:
-        from agents.common import make_env
         env = make_env(TrainingConfig(algo="ppo", env=cfg.env), cfg.train.seed)()
         return gymnasium.wrappers.TransformReward(env, lambda r: scale * r)
-    from slung_env.vector import VectorSafetyProjection
     venv: Any = gymnasium.make_vec(cfg.env.env_id, num_envs=int(ctx["num_envs"]),
                                    vectorization_mode="vector_entry_point", num_threads=1,
                                    **cfg.env.env_kwargs())
@@ -92,7 +93,6 @@ def make_multi_agent_env(ctx: Any) -> Any:
     """``ParallelPettingZooEnv`` of the shielded, monitored PettingZoo env (both UAVs)."""
     from ray.rllib.env.wrappers.pettingzoo_env import ParallelPettingZooEnv
 
-    from agents.config import TrainingConfig
     from agents.marl import make_parallel_env
     cfg = _config_of(ctx)
     scale = cfg.ppo.reward_scale

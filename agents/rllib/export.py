@@ -29,7 +29,9 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from agents.rllib.config import RLlibConfig, load_rllib_config, save_rllib_config
+from agents.rllib.config import SHARED_POLICY, RLlibConfig, load_rllib_config, save_rllib_config
+from agents.spaces import check_spaces
+from slung_env.resources import pretrained_dir
 
 __all__ = ["ExportedPolicy", "export_policy", "load_exported", "resolve_export_dir",
            "POLICY_FILE", "CONFIG_FILE", "SUMMARY_FILE", "FORMAT_VERSION"]
@@ -210,9 +212,8 @@ def export_from_algorithm(algo: Any, cfg: RLlibConfig) -> ExportedPolicy:
     """The actor of ``algo``'s (local env runner's) module and its observation filter."""
     from ray.rllib.utils.filter import SMALL_NUMBER
 
-    from agents.rllib.algo import module_ids
     runner = algo.env_runner
-    module = runner.module[module_ids(cfg)[0]] if cfg.multi_agent else runner.module
+    module = runner.module[SHARED_POLICY] if cfg.multi_agent else runner.module
     agent_ids: tuple[Any, ...] = ("uav_0", "uav_1") if cfg.multi_agent else (None,)
     mean, std, clip = (_filter_stats(runner, agent_ids) if cfg.train.normalize_obs
                        else (None, None, None))
@@ -238,7 +239,6 @@ def resolve_export_dir(path: str | Path) -> Path:
     p = Path(path)
     if p.is_dir() or len(p.parts) != 1:
         return p
-    from slung_env.resources import pretrained_dir
     shipped = pretrained_dir() / p.name
     return shipped if shipped.is_dir() else p
 
@@ -259,6 +259,5 @@ def load_exported(path: str | Path) -> tuple[ExportedPolicy, RLlibConfig]:
                                 "to map actions to thrust")
     policy = ExportedPolicy.load(d / POLICY_FILE)
     cfg = load_rllib_config(d / CONFIG_FILE)
-    from agents.policies import check_spaces
     check_spaces(policy, "marl" if cfg.multi_agent else "ppo", str(d))
     return policy, cfg

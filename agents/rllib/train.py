@@ -26,6 +26,7 @@ step counters) and continues to the same total; the earlier curve is kept.
 from __future__ import annotations
 
 import json
+import os
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -33,7 +34,13 @@ from typing import Any
 
 import numpy as np
 
+from agents.policies import PolicyController
+from agents.rllib.algo import build_ppo_config, module_ids
 from agents.rllib.config import RLlibConfig, save_rllib_config
+from agents.rllib.envs import register_envs
+from agents.rllib.export import export_policy, load_exported
+from slung_env.evaluation import evaluate
+from slung_env.model.params import SystemParams
 
 __all__ = ["train", "evaluate_exported", "init_ray", "iteration_row", "set_log_std",
            "env_runner_nodes"]
@@ -46,8 +53,6 @@ def init_ray(address: str | None = None, num_cpus: int | None = None) -> None:
     (``RAY_worker_niceness``, unless set): the runners do the sampling, and niced they got
     ~30 % of a core each here next to other jobs. A cluster keeps its own setting.
     """
-    import os
-
     import ray
     if ray.is_initialized():
         return
@@ -75,7 +80,6 @@ def set_log_std(algo: Any, cfg: RLlibConfig) -> None:
     learner, then synchronised to the env runners)."""
     import torch
 
-    from agents.rllib.algo import module_ids
     value = cfg.ppo.log_std_init
     ids = module_ids(cfg)
 
@@ -98,7 +102,6 @@ def _get(d: Any, *keys: str) -> Any:
 
 def iteration_row(result: dict[str, Any], cfg: RLlibConfig) -> dict[str, Any]:
     """The scalars of one ``Algorithm.train()`` result worth printing and logging."""
-    from agents.rllib.algo import module_ids
     mid = module_ids(cfg)[0]
     er = result.get("env_runners", {})
     learner = _get(result, "learners", mid) or {}
@@ -125,10 +128,6 @@ def iteration_row(result: dict[str, Any], cfg: RLlibConfig) -> dict[str, Any]:
 def evaluate_exported(policy_dir: Path, scenario: str, seeds: tuple[int, ...]
                       ) -> dict[str, Any]:
     """Closed-loop RMSE (m, mean over ``seeds``) of the exported policy in ``policy_dir``."""
-    from agents.policies import PolicyController
-    from agents.rllib.export import load_exported
-    from slung_env.evaluation import evaluate
-    from slung_env.model.params import SystemParams
     policy, cfg = load_exported(policy_dir)
     rows = []
     for seed in seeds:
@@ -192,9 +191,6 @@ def train(cfg: RLlibConfig, out_dir: str | Path, *, resume: str | Path | None = 
     import ray
     import torch
 
-    from agents.rllib.algo import build_ppo_config
-    from agents.rllib.envs import register_envs
-    from agents.rllib.export import export_policy
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
 
 from slung_env.config import dataclass_from_mapping
 
@@ -262,8 +263,6 @@ class DEAConfig:
 
 def load_dea_config(path: str | Path) -> DEAConfig:
     """Parse a DEA YAML file (e.g. ``configs/controllers/dea.yaml``) into a ``DEAConfig``."""
-    import yaml
-
     with open(path, encoding="utf-8") as fh:
         data = yaml.safe_load(fh) or {}
     return DEAConfig.from_dict(data)

@@ -46,24 +46,8 @@ from slung_env.control.dea_decoupling import (
 )
 from slung_env.control.dea_layout import *  # noqa: F403 - the layout API, re-exported
 from slung_env.control.dea_layout import (
-    _DDQR,
-    _DQR,
-    _DU,
-    _EXT,
-    _EXTN,
-    _IE,
-    _KP,
-    _KQ,
-    _LI,
-    _MG,
-    _NU,
-    _PH,
-    _QH,
-    _QR,
-    _T,
-    _U,
-    _UP,
-    _Z,
+    CONST,
+    OUT,
     OUT_SIZE,
     STATUS_CABLE1_HORIZONTAL,
     STATUS_CABLE2_HORIZONTAL,
@@ -96,6 +80,27 @@ __all__ = [
     "lie_derivatives",
     "static_extension",
 ]
+
+# Offsets of the layouts' slices as module-level ints, which numba freezes as constants.
+_PH = CONST.phys
+_LI = CONST.lim
+_QH = CONST.q_hover
+_KP = CONST.kp
+_KQ = CONST.kq
+
+_U = OUT.u
+_EXTN = OUT.ext_next
+_EXT = OUT.ext
+_NU = OUT.nu
+_UP = OUT.u_perp
+_DU = OUT.thrust_rate
+_Z = OUT.z
+_IE = OUT.ie
+_T = OUT.tension
+_MG = OUT.margins
+_QR = OUT.q_ref
+_DQR = OUT.dq_ref
+_DDQR = OUT.ddq_ref
 
 
 # ---------------------------------------------------------------------------- the control law

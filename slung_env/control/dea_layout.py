@@ -123,25 +123,6 @@ OUT_SIZE = OUT.size
 #   kq   = (3,2) [c_0, c_1] for q_2x, q_2y, q_1x
 CONST = _Layout([("phys", 6), ("lim", 5), ("q_hover", 6), ("kp", 15), ("kq", 6)])
 CONST_SIZE = CONST.size
-_PH = CONST.phys
-_LI = CONST.lim
-_QH = CONST.q_hover
-_KP = CONST.kp
-_KQ = CONST.kq
-
-_U = OUT.u
-_EXTN = OUT.ext_next
-_EXT = OUT.ext
-_NU = OUT.nu
-_UP = OUT.u_perp
-_DU = OUT.thrust_rate
-_Z = OUT.z
-_IE = OUT.ie
-_T = OUT.tension
-_MG = OUT.margins
-_QR = OUT.q_ref
-_DQR = OUT.dq_ref
-_DDQR = OUT.ddq_ref
 
 
 def pack_constants(phys, lim, q_hover, kp, kq) -> np.ndarray:

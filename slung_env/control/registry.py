@@ -11,8 +11,16 @@ import yaml
 
 from slung_env import resources
 from slung_env.config import check_keys
+from slung_env.control.adaptation import AdaptationConfig
 from slung_env.control.base import Controller
+from slung_env.control.dea import DEAConfig, DEAController
+from slung_env.control.fusion import FusionController
+from slung_env.control.hover_pd import HoverPD
+from slung_env.control.pd import CascadedPD, PDGains
+from slung_env.control.robust import RobustFusionController
+from slung_env.control.thrust_estimation import ThrustEstimationConfig
 from slung_env.model.params import SystemParams
+from slung_env.safety import ProjectionConfig
 
 __all__ = ["CONTROLLER_NAMES", "make_controller", "load_controller_config", "CONFIG_DIR"]
 
@@ -20,29 +28,19 @@ CONFIG_DIR = resources.config_dir("controllers")
 
 
 def _hover_pd(params: SystemParams, config: Mapping[str, Any]) -> Controller:
-    from slung_env.control.hover_pd import HoverPD
     return HoverPD(params, **config)
 
 
 def _dea_nominal(params: SystemParams, config: Mapping[str, Any]) -> Controller:
-    from slung_env.control.dea import DEAConfig, DEAController
     return DEAController(params, DEAConfig.from_dict(config) if config else None)
 
 
 def _pd(params: SystemParams, config: Mapping[str, Any]) -> Controller:
-    from slung_env.control.pd import CascadedPD, PDGains
     return CascadedPD(params, PDGains.from_dict(config))
 
 
 def _fusion(params: SystemParams, config: Mapping[str, Any], adaptive: bool,
             force_thrust_estimation: bool = False) -> Controller:
-    from slung_env.control.adaptation import AdaptationConfig
-    from slung_env.control.dea import DEAConfig
-    from slung_env.control.fusion import FusionController
-    from slung_env.control.robust import RobustFusionController
-    from slung_env.control.thrust_estimation import ThrustEstimationConfig
-    from slung_env.safety import ProjectionConfig
-
     check_keys(config, ("dea", "projection", "adaptation", "thrust_estimation"),
                "fusion config")
     adaptation = None

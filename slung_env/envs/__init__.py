@@ -10,6 +10,8 @@ env is made.
 
 from __future__ import annotations
 
+import gymnasium
+
 __all__ = ["ENV_ID", "TRACKING_ENV_ID", "MAX_EPISODE_STEPS", "register_envs"]
 
 ENV_ID = "SlungLoad-v0"
@@ -22,8 +24,6 @@ MAX_EPISODE_STEPS = 13_000
 
 def register_envs() -> None:
     """Register ``SlungLoad-v0`` and ``SlungLoad-v1`` with Gymnasium (no-op if registered)."""
-    import gymnasium
-
     if ENV_ID not in gymnasium.registry:
         gymnasium.register(id=ENV_ID, entry_point="slung_env.envs.single_agent:SlungLoadEnv",
                            vector_entry_point="slung_env.vector.env:SlungLoadVectorEnv",

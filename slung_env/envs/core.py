@@ -31,6 +31,7 @@ from typing import Any, NamedTuple, Protocol
 import numpy as np
 
 from slung_env.control.base import Controller
+from slung_env.control.registry import CONTROLLER_NAMES, make_controller
 from slung_env.envs.actions import ACTION_MODES, ACTION_SIZE
 from slung_env.envs.actions import clip_action as _clip_action
 from slung_env.envs.actions import map_thrust as _map_thrust
@@ -57,12 +58,12 @@ from slung_env.envs.observation import (
 from slung_env.envs.randomization import PhysicalRandomizer, draw_episode
 from slung_env.envs.rewards import REWARD_TERMS
 from slung_env.envs.task import (
-    _N_OUT,
-    _O_ALIVE,
-    _O_COST,
-    _O_POS_ERR,
-    _O_TERMS,
-    _O_VIOL,
+    N_OUT,
+    O_ALIVE,
+    O_COST,
+    O_POS_ERR,
+    O_TERMS,
+    O_VIOL,
     TASK_CONSTANTS,
     pack_task_constants,
 )
@@ -147,7 +148,6 @@ class StepResult(NamedTuple):
 # --------------------------------------------------------------------------- helpers
 def default_base_controller() -> str:
     """The best registered controller for the residual mode (``BASE_CONTROLLER_PREFERENCE``)."""
-    from slung_env.control.registry import CONTROLLER_NAMES
     for name in BASE_CONTROLLER_PREFERENCE:
         if name in CONTROLLER_NAMES:
             return name
@@ -158,7 +158,7 @@ def default_base_controller() -> str:
 RESET_OPTIONS = ("initial_offset_m",)
 
 
-def _warn_unknown_options(options: Mapping[str, Any]) -> None:
+def warn_unknown_options(options: Mapping[str, Any]) -> None:
     """Warn about unknown reset options (PettingZoo's API test requires accepting them)."""
     unknown = sorted(set(options) - set(RESET_OPTIONS))
     if unknown:
@@ -258,7 +258,7 @@ class SlungLoadCore:
 
         self._a = np.zeros(ACTION_SIZE)
         self._a_prev = np.zeros(ACTION_SIZE)
-        self._eval_out = np.zeros(_N_OUT)
+        self._eval_out = np.zeros(N_OUT)
         self._steps = 0
         self.state: SystemState | None = None
         self.measured: SystemState | None = None
@@ -270,7 +270,6 @@ class SlungLoadCore:
         if base is None:
             base = default_base_controller()
         if isinstance(base, str):
-            from slung_env.control.registry import make_controller
             return make_controller(base, self.params, config)
         check(callable(getattr(base, "compute", None)) and callable(getattr(base, "reset",
                                                                              None)),
@@ -494,9 +493,9 @@ class SlungLoadCore:
                 code = _T_COLLISION
         terminated = code != _T_NONE
         if terminated:  # the alive bonus is for surviving steps only
-            out[_O_ALIVE] = 0.0
+            out[O_ALIVE] = 0.0
         vals = out.tolist()
-        terms = dict(zip(REWARD_TERMS, vals[_O_TERMS:_O_TERMS + len(REWARD_TERMS)],
+        terms = dict(zip(REWARD_TERMS, vals[O_TERMS:O_TERMS + len(REWARD_TERMS)],
                          strict=True))
         for name, value in hook_terms.items():
             terms[name] = float(value)
@@ -504,16 +503,16 @@ class SlungLoadCore:
         truncated = (not terminated) and self._steps >= self.max_steps
 
         info["reward_terms"] = terms
-        info["cost"] = vals[_O_COST]
+        info["cost"] = vals[O_COST]
         info["constraint_violation"] = dict(zip(
-            VIOLATION_NAMES, vals[_O_VIOL:_O_VIOL + len(VIOLATION_NAMES)], strict=True))
+            VIOLATION_NAMES, vals[O_VIOL:O_VIOL + len(VIOLATION_NAMES)], strict=True))
         info["tension_n"] = state.tension_n.copy()
         info["termination_reason"] = TERMINATION_REASONS[code]
         info["action_clipped"] = clip > 0.0
         info["action_clip_amount"] = float(clip)
         info["thrust_w"] = u.copy()
         info["time_s"] = t
-        info["position_error_m"] = vals[_O_POS_ERR]
+        info["position_error_m"] = vals[O_POS_ERR]
         if warning is not None:
             info["simulator_warning"] = warning
         if extra is not None:

@@ -21,13 +21,14 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.utils import seeding
 from pettingzoo import ParallelEnv
+from pettingzoo.utils.conversions import parallel_to_aec
 
 from slung_env.envs.core import (
     ACTION_SIZE,
     OBS_SIZE,
     SlungLoadCore,
-    _warn_unknown_options,
     mirror_permutation,
+    warn_unknown_options,
 )
 from slung_env.envs.rendering import RENDER_MODES, MujocoRendering
 from slung_env.model.params import SystemParams
@@ -125,7 +126,7 @@ class SlungLoadParallelEnv(ParallelEnv):
         if seed is not None:
             self.np_random, _ = seeding.np_random(seed)
         options = options or {}
-        _warn_unknown_options(options)
+        warn_unknown_options(options)
         obs, info = self._core_reset(options.get("initial_offset_m"))
         self.agents = list(AGENTS)
         if self.render_mode == "human":
@@ -188,5 +189,4 @@ def parallel_env(**kwargs: Any) -> SlungLoadParallelEnv:
 
 def env(**kwargs: Any):
     """The AEC version (``pettingzoo.utils.conversions.parallel_to_aec``)."""
-    from pettingzoo.utils.conversions import parallel_to_aec
     return parallel_to_aec(parallel_env(**kwargs))

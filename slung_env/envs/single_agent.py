@@ -19,7 +19,7 @@ from slung_env.envs.core import (
     RewardWeights,
     SlungLoadCore,
     TerminationConfig,
-    _warn_unknown_options,
+    warn_unknown_options,
 )
 from slung_env.envs.rendering import RENDER_MODES, MujocoRendering
 from slung_env.model.params import SystemParams
@@ -190,7 +190,7 @@ class SlungLoadEnv(gymnasium.Env):
               ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         options = options or {}
-        _warn_unknown_options(options)
+        warn_unknown_options(options)
         obs, info = self.core.reset(self.np_random, options.get("initial_offset_m"))
         if self.render_mode == "human":
             self._rendering.render()

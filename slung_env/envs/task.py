@@ -76,15 +76,17 @@ _K_COST, _K_COST_END = _K.cost, _K.cost + COST_CONSTANTS.size
 _K_TERM, _K_TERM_END = _K.termination, _K.termination + TERMINATION_CONSTANTS.size
 _K_G = _K.formation + FORMATION_CONSTANTS.gravity_m_s2
 _K_QH = _K.formation + FORMATION_CONSTANTS.hover_cable_dirs
-_O_TERMS = TASK_OUT.reward_terms
-_O_ALIVE = _O_TERMS + REWARD_TERMS.index("alive")
-_O_VIOL = TASK_OUT.violations
-_O_COST = TASK_OUT.cost
-_O_POS_ERR = TASK_OUT.position_error_m
-_O_SWING = TASK_OUT.swing_max_deg
-_O_UAV_DIST = TASK_OUT.uav_distance_m
-_O_TILT = TASK_OUT.body_tilt_max_deg
-_N_OUT = TASK_OUT.size
+# Offsets into the kernel's output vector (``TASK_OUT``) as plain ints, which numba freezes as
+# constants; the env fronts read their results at the same offsets.
+O_TERMS = TASK_OUT.reward_terms
+O_ALIVE = O_TERMS + REWARD_TERMS.index("alive")
+O_VIOL = TASK_OUT.violations
+O_COST = TASK_OUT.cost
+O_POS_ERR = TASK_OUT.position_error_m
+O_SWING = TASK_OUT.swing_max_deg
+O_UAV_DIST = TASK_OUT.uav_distance_m
+O_TILT = TASK_OUT.body_tilt_max_deg
+N_OUT = TASK_OUT.size
 _W_ALIVE = _K.reward + REWARD_CONSTANTS.alive
 _T_NONE = int(TerminationReason.NONE)
 _T_NON_FINITE = int(TerminationReason.NON_FINITE_STATE)
@@ -136,12 +138,12 @@ def evaluate(m_pos, m_vel, m_q, m_w, m_rot, m_omb, m_ten,
 
     tracking, swing, effort, smooth, ep, swing_max = reward_terms(
         t_pos, t_vel, t_q, q_ref, ref, a, a_prev, k[_K_REW:_K_REW_END])
-    out[_O_TERMS + 0] = tracking
-    out[_O_TERMS + 1] = swing
-    out[_O_TERMS + 2] = effort
-    out[_O_TERMS + 3] = smooth
-    out[_O_POS_ERR] = ep
-    out[_O_SWING] = swing_max
+    out[O_TERMS + 0] = tracking
+    out[O_TERMS + 1] = swing
+    out[O_TERMS + 2] = effort
+    out[O_TERMS + 3] = smooth
+    out[O_POS_ERR] = ep
+    out[O_SWING] = swing_max
 
     # vehicle geometry (true state)
     tilt_body = 0.0
@@ -160,19 +162,19 @@ def evaluate(m_pos, m_vel, m_q, m_w, m_rot, m_omb, m_ten,
 
     v_ten, v_tilt, v_thr, v_clr, v_ang = constraint_violations(t_q, t_ten, u, horiz,
                                                                k[_K_LIM:_K_LIM_END])
-    out[_O_VIOL + 0] = v_ten
-    out[_O_VIOL + 1] = v_tilt
-    out[_O_VIOL + 2] = v_thr
-    out[_O_VIOL + 3] = v_clr
-    out[_O_VIOL + 4] = v_ang
-    out[_O_COST] = constraint_cost(v_ten, v_tilt, v_thr, v_clr, v_ang, k[_K_COST:_K_COST_END])
-    out[_O_UAV_DIST] = dist
-    out[_O_TILT] = tilt_body
+    out[O_VIOL + 0] = v_ten
+    out[O_VIOL + 1] = v_tilt
+    out[O_VIOL + 2] = v_thr
+    out[O_VIOL + 3] = v_clr
+    out[O_VIOL + 4] = v_ang
+    out[O_COST] = constraint_cost(v_ten, v_tilt, v_thr, v_clr, v_ang, k[_K_COST:_K_COST_END])
+    out[O_UAV_DIST] = dist
+    out[O_TILT] = tilt_body
 
     if code == _T_NONE:
         code = termination_code(ep, dist, tilt_body, low_z, k[_K_TERM:_K_TERM_END])
-    out[_O_ALIVE] = k[_W_ALIVE] if code == _T_NONE else 0.0
-    for j in range(_N_OUT):
+    out[O_ALIVE] = k[_W_ALIVE] if code == _T_NONE else 0.0
+    for j in range(N_OUT):
         if not math.isfinite(out[j]):
             out[j] = 0.0
     return code

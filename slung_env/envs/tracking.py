@@ -156,8 +156,11 @@ def feedforward_rate_w(reference: PayloadReference, t: float, params: SystemPara
             - feedforward_thrust_w(reference.sample(lo), params)) / (hi - lo)
 
 
-def _tracking_config(tracking: TrackingConfig | Mapping[str, Any] | str | Path | None
-                     ) -> TrackingConfig:
+def resolve_tracking_config(tracking: TrackingConfig | Mapping[str, Any] | str | Path | None
+                            ) -> TrackingConfig:
+    """The task's ``tracking`` argument as a ``TrackingConfig``: None the shipped
+    ``configs/tasks/tracking.yaml``, a path another YAML, a mapping overrides of the shipped
+    file (merged per section). Raises ``ValueError`` for anything else."""
     if tracking is None:
         return load_tracking_config()
     if isinstance(tracking, TrackingConfig):
@@ -176,8 +179,11 @@ def _tracking_config(tracking: TrackingConfig | Mapping[str, Any] | str | Path |
                      f"{tracking!r}")
 
 
-def _randomization(value: DomainRandomization | Mapping[str, Any] | str | Path | bool | None
-                   ) -> DomainRandomization | None:
+def resolve_randomization(value: DomainRandomization | Mapping[str, Any] | str | Path | bool
+                          | None) -> DomainRandomization | None:
+    """The task's ``domain_randomization`` argument: None / True the shipped
+    ``configs/tasks/randomization.yaml``, False None (off), a path another YAML, a mapping
+    overrides of the shipped file. Raises ``ValueError`` for anything else."""
     if value is None or value is True:
         return load_randomization_config()
     if value is False:
@@ -210,8 +216,8 @@ class TrackingTask:
                  | bool | None = None) -> None:
         self.core = core
         self.sampler = (None if tracking is False
-                        else TrackingSampler(_tracking_config(tracking), core.params))
-        self.randomization = _randomization(domain_randomization)
+                        else TrackingSampler(resolve_tracking_config(tracking), core.params))
+        self.randomization = resolve_randomization(domain_randomization)
         self.draw: TrackingDraw | None = None
         self.domain: DomainSample | None = None
 

@@ -8,7 +8,7 @@ import numpy as np
 from gymnasium import spaces
 
 from slung_env.envs.config import THRUST_SCALE_N
-from slung_env.envs.core import _warn_unknown_options
+from slung_env.envs.core import warn_unknown_options
 from slung_env.envs.single_agent import SlungLoadEnv
 from slung_env.envs.tracking import (
     COMMAND_FILTER_S,
@@ -127,7 +127,7 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
               ) -> tuple[np.ndarray, dict[str, Any]]:
         super(SlungLoadEnv, self).reset(seed=seed)
         options = options or {}
-        _warn_unknown_options(options)
+        warn_unknown_options(options)
         obs, info = self.v1.reset(self.np_random, options.get("initial_offset_m"))
         if self.render_mode == "human":
             self._rendering.render()

@@ -356,7 +356,7 @@ class PayloadConstraints:
         The hot-path variant of ``build`` for callers that keep the constant actuator rows
         in place; ``q``, ``w`` must be C-contiguous float64 (2, 3), ``a`` (m, 6), ``b`` (m,).
         """
-        _state_rows(q, w, self._m_uav, self._length, self._consts, a, b, self.n_actuator_rows)
+        state_rows(q, w, self._m_uav, self._length, self._consts, a, b, self.n_actuator_rows)
 
     def evaluate(self, q: np.ndarray, w: np.ndarray, u: np.ndarray) -> np.ndarray:
         """``g(x, u) = A u - b`` (m,) in N (thrust-equivalent); <= 0 means satisfied."""
@@ -365,7 +365,7 @@ class PayloadConstraints:
 
 
 @numba.njit(cache=True)
-def _state_rows(q, w, m_uav, length, consts, a, b, r0):  # pragma: no cover - numba
+def state_rows(q, w, m_uav, length, consts, a, b, r0):  # pragma: no cover - numba
     """Fill the state-dependent rows of ``a`` (m, 6) and ``b`` (m,) from row ``r0`` on.
 
     Order: tension_nonneg (2), tension_max (2), tension_min (2), then if the CBF is on

@@ -19,13 +19,14 @@ import numpy as np
 import yaml
 
 from slung_env.config import check_keys, dataclass_from_mapping
+from slung_env.resources import config_dir
 
 __all__ = ["ProjectionConfig", "ProjectionInfo", "ProjectionStatus", "SAFETY_CONFIG_FILE",
            "load_safety_config"]
 
 BACKENDS = ("piqp", "daqp")
 REFINEMENTS = ("daqp", "none")
-SAFETY_CONFIG_FILE = "safety.yaml"  # under slung_env.control.registry.CONFIG_DIR
+SAFETY_CONFIG_FILE = "safety.yaml"  # under configs/controllers
 
 
 def load_safety_config(path: Any = None) -> dict[str, Any]:
@@ -33,14 +34,13 @@ def load_safety_config(path: Any = None) -> dict[str, Any]:
 
     Args:
         path: a YAML file; None reads ``safety.yaml`` beside the controller configs
-            (``slung_env.control.registry.CONFIG_DIR``). Its ``notes`` entry is dropped.
+            (``slung_env.resources.config_dir("controllers")``). Its ``notes`` entry is dropped.
 
     Raises:
         ValueError: the file is not a mapping, has unknown keys or misses a field.
     """
     if path is None:
-        from slung_env.control.registry import CONFIG_DIR  # where the controller YAMLs live
-        path = CONFIG_DIR / SAFETY_CONFIG_FILE
+        path = config_dir("controllers") / SAFETY_CONFIG_FILE
     data = yaml.safe_load(path.read_text() if hasattr(path, "read_text")
                           else open(path).read()) or {}
     where = f"safety config {path}"

@@ -9,7 +9,7 @@ import math
 import numba
 import numpy as np
 
-from slung_env.safety.constraints import _state_rows
+from slung_env.safety.constraints import state_rows
 
 __all__ = ["active_set_guess", "evaluate_rows", "fill_qp", "prepare_cycle", "sanitize_state"]
 
@@ -21,7 +21,7 @@ def prepare_cycle(u, q_raw, w_raw, q, w, m_uav, length, consts, a, b, k_act, inv
     code = sanitize_state(u, q_raw, w_raw, q, w)
     if code != 0:
         return code, np.inf
-    _state_rows(q, w, m_uav, length, consts, a, b, k_act)
+    state_rows(q, w, m_uav, length, consts, a, b, k_act)
     return 0, fill_qp(a, b, u, inv_scale, p, s_up, s_lo, inf, skip, g, hl, hu, c)
 
 

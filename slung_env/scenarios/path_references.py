@@ -29,13 +29,13 @@ from slung_env.scenarios.references import (
     MIN_TIME_SCALE_S,
     PayloadReference,
     WarpedPath,
-    _check,
-    _check_time,
-    _check_times,
-    _finite_number,
-    _piecewise_sample,
-    _piecewise_sample_many,
-    _points,
+    checked_points,
+    checked_time,
+    checked_times,
+    finite_number,
+    piecewise_sample,
+    piecewise_sample_many,
+    require,
 )
 
 __all__ = ["WaypointsReference", "LissajousReference", "SIGMA_PEAK_ACCELERATION"]
@@ -63,7 +63,7 @@ def _durations(owner: str, name: str, value: object, count: int, lower: float) -
         arr = None
     ok = (arr is not None and arr.shape == (count,) and bool(np.all(np.isfinite(arr)))
           and bool(np.all(arr >= lower)))
-    _check(ok, f"{owner}.{name}", f"{count} finite durations >= {lower:g} s", value)
+    require(ok, f"{owner}.{name}", f"{count} finite durations >= {lower:g} s", value)
     return tuple(float(v) for v in arr)
 
 
@@ -91,7 +91,7 @@ class WaypointsReference(PayloadReference):
 
     def __post_init__(self) -> None:
         o = type(self).__name__
-        wps = _points(o, "waypoints_m", self.waypoints_m, single=False)
+        wps = checked_points(o, "waypoints_m", self.waypoints_m, single=False)
         moves = _durations(o, "move_s", self.move_s, len(wps) - 1, MIN_TIME_SCALE_S)
         holds = _durations(o, "hold_s", self.hold_s, len(wps), 0.0)
         for f, v in (("waypoints_m", wps), ("move_s", moves), ("hold_s", holds)):
@@ -107,7 +107,7 @@ class WaypointsReference(PayloadReference):
             if holds[i] > 0.0:  # zero-length segments would divide by zero in the kernel
                 rows.append([t, holds[i], *point, 0.0, 0.0, 0.0])
                 t += holds[i]
-        _check(t > 0.0, f"{o}.hold_s", "> 0 in total when there is a single waypoint", holds)
+        require(t > 0.0, f"{o}.hold_s", "> 0 in total when there is a single waypoint", holds)
         object.__setattr__(self, "_table", np.ascontiguousarray(rows, dtype=float))
         object.__setattr__(self, "_duration", t)
 
@@ -120,10 +120,10 @@ class WaypointsReference(PayloadReference):
         return 0.0
 
     def sample(self, t: float) -> np.ndarray:
-        return _piecewise_sample(_check_time(t), self._table)
+        return piecewise_sample(checked_time(t), self._table)
 
     def sample_many(self, times_s: Sequence[float] | np.ndarray) -> np.ndarray:
-        return _piecewise_sample_many(_check_times(times_s), self._table)
+        return piecewise_sample_many(checked_times(times_s), self._table)
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -152,19 +152,20 @@ class LissajousReference(WarpedPath, PayloadReference):
 
     def __post_init__(self) -> None:
         o = type(self).__name__
-        amp = _points(o, "amplitude_m", self.amplitude_m, single=True)
-        _check(all(0.0 <= a <= MAX_AMPLITUDE_M for a in amp), f"{o}.amplitude_m",
-               f"three amplitudes in [0, {MAX_AMPLITUDE_M:g}] m", self.amplitude_m)
+        amp = checked_points(o, "amplitude_m", self.amplitude_m, single=True)
+        require(all(0.0 <= a <= MAX_AMPLITUDE_M for a in amp), f"{o}.amplitude_m",
+                f"three amplitudes in [0, {MAX_AMPLITUDE_M:g}] m", self.amplitude_m)
         object.__setattr__(self, "amplitude_m", amp)
-        object.__setattr__(self, "phase_rad", _points(o, "phase_rad", self.phase_rad,
-                                                      single=True))
-        object.__setattr__(self, "center_m", _points(o, "center_m", self.center_m, single=True))
+        object.__setattr__(self, "phase_rad", checked_points(o, "phase_rad", self.phase_rad,
+                                                             single=True))
+        object.__setattr__(self, "center_m", checked_points(o, "center_m", self.center_m,
+                                                            single=True))
         checked = {
-            "period_s": _finite_number(o, "period_s", self.period_s, MIN_TIME_SCALE_S),
-            "frequency_ratio": _finite_number(o, "frequency_ratio", self.frequency_ratio, 0.0,
-                                              strict=True, upper=1e3),
-            "num_periods": _finite_number(o, "num_periods", self.num_periods, 0.0, strict=True),
-            "ramp_s": _finite_number(o, "ramp_s", self.ramp_s, MIN_TIME_SCALE_S, zero_ok=True),
+            "period_s": finite_number(o, "period_s", self.period_s, MIN_TIME_SCALE_S),
+            "frequency_ratio": finite_number(o, "frequency_ratio", self.frequency_ratio, 0.0,
+                                             strict=True, upper=1e3),
+            "num_periods": finite_number(o, "num_periods", self.num_periods, 0.0, strict=True),
+            "ramp_s": finite_number(o, "ramp_s", self.ramp_s, MIN_TIME_SCALE_S, zero_ok=True),
         }
         for f, v in checked.items():
             object.__setattr__(self, f, v)

@@ -60,7 +60,8 @@ _STAIRCASE_WAYPOINTS_M = (
 
 
 # --------------------------------------------------------------------------- validation
-def _check(cond: bool, field: str, allowed: str, value: Any) -> None:
+def require(cond: bool, field: str, allowed: str, value: Any) -> None:
+    """Raise ``ValueError("<field> must be <allowed>; got <value>")`` unless ``cond``."""
     if not cond:
         raise ValueError(f"{field} must be {allowed}; got {value!r}")
 
@@ -69,8 +70,8 @@ def _is_real(x: Any) -> bool:
     return isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool)
 
 
-def _finite_number(owner: str, name: str, value: Any, lower: float, *, strict: bool = False,
-                   upper: float = math.inf, zero_ok: bool = False) -> float:
+def finite_number(owner: str, name: str, value: Any, lower: float, *, strict: bool = False,
+                  upper: float = math.inf, zero_ok: bool = False) -> float:
     """Validate a real number in [lower, upper] (or (lower, upper] if strict; or exactly 0)."""
     ok = _is_real(value) and math.isfinite(float(value))
     if ok:
@@ -82,11 +83,11 @@ def _finite_number(owner: str, name: str, value: Any, lower: float, *, strict: b
         allowed += f" and <= {upper:g}"
     if zero_ok:
         allowed = f"0 or {allowed}"
-    _check(ok, f"{owner}.{name}", allowed, value)
+    require(ok, f"{owner}.{name}", allowed, value)
     return float(value)
 
 
-def _points(owner: str, name: str, value: Any, *, single: bool) -> tuple:
+def checked_points(owner: str, name: str, value: Any, *, single: bool) -> tuple:
     """Validate a point (3,) or a list of points (N >= 1, 3); return nested float tuples."""
     try:
         arr = np.asarray(value, dtype=float)
@@ -94,15 +95,16 @@ def _points(owner: str, name: str, value: Any, *, single: bool) -> tuple:
         arr = None
     if single:
         ok = arr is not None and arr.shape == (3,) and bool(np.all(np.isfinite(arr)))
-        _check(ok, f"{owner}.{name}", "3 finite numbers (x, y, z) in m", value)
+        require(ok, f"{owner}.{name}", "3 finite numbers (x, y, z) in m", value)
         return tuple(float(v) for v in arr)
     ok = (arr is not None and arr.ndim == 2 and arr.shape[0] >= 1 and arr.shape[1] == 3
           and bool(np.all(np.isfinite(arr))))
-    _check(ok, f"{owner}.{name}", "a list of N >= 1 finite (x, y, z) points in m", value)
+    require(ok, f"{owner}.{name}", "a list of N >= 1 finite (x, y, z) points in m", value)
     return tuple(tuple(float(v) for v in row) for row in arr)
 
 
-def _check_time(t: Any) -> float:
+def checked_time(t: Any) -> float:
+    """``t`` (s) as a float; ``ValueError`` if it is not finite."""
     t = float(t)
     if not math.isfinite(t):
         raise ValueError(f"t must be a finite time in s; got {t!r}")
@@ -111,7 +113,7 @@ def _check_time(t: Any) -> float:
 
 # --------------------------------------------------------------------------- kernels
 @njit("float64[:, ::1](float64, float64[:, ::1])", cache=True)
-def _piecewise_sample(t: float, table: np.ndarray) -> np.ndarray:
+def piecewise_sample(t: float, table: np.ndarray) -> np.ndarray:
     """Sample a chain of rest-to-rest segments.
 
     Args:
@@ -218,15 +220,16 @@ def _lissajous_sample_many(times: np.ndarray, c: np.ndarray) -> np.ndarray:
 
 
 @njit("float64[:, :, ::1](float64[::1], float64[:, ::1])", cache=True)
-def _piecewise_sample_many(times: np.ndarray, table: np.ndarray) -> np.ndarray:
-    """(N, 5, 3) ``_piecewise_sample`` at each of the N times (s); one call for a whole path."""
+def piecewise_sample_many(times: np.ndarray, table: np.ndarray) -> np.ndarray:
+    """(N, 5, 3) ``piecewise_sample`` at each of the N times (s); one call for a whole path."""
     out = np.empty((times.size, 5, 3))
     for k in range(times.size):
-        out[k] = _piecewise_sample(times[k], table)
+        out[k] = piecewise_sample(times[k], table)
     return out
 
 
-def _check_times(times_s: Sequence[float] | np.ndarray) -> np.ndarray:
+def checked_times(times_s: Sequence[float] | np.ndarray) -> np.ndarray:
+    """``times_s`` (s) as a contiguous (N,) float64 array; ``ValueError`` unless 1-D, finite."""
     times = np.ascontiguousarray(times_s, dtype=np.float64)
     if times.ndim != 1 or not bool(np.all(np.isfinite(times))):
         raise ValueError(f"times_s must be a 1-D sequence of finite times in s; got {times_s!r}")
@@ -255,7 +258,7 @@ class PayloadReference(abc.ABC):
     def sample_many(self, times_s: Sequence[float] | np.ndarray) -> np.ndarray:
         """(N, 5, 3) ``sample`` at each of N times (s), for plots, metrics and whole-path
         checks. The built-in references override it with one compiled call."""
-        return np.stack([self.sample(float(t)) for t in _check_times(times_s)])
+        return np.stack([self.sample(float(t)) for t in checked_times(times_s)])
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -273,10 +276,10 @@ class HoverReference(PayloadReference):
 
     def __post_init__(self) -> None:
         o = type(self).__name__
-        object.__setattr__(self, "position_m", _points(o, "position_m", self.position_m,
-                                                       single=True))
+        object.__setattr__(self, "position_m", checked_points(o, "position_m", self.position_m,
+                                                              single=True))
         object.__setattr__(self, "duration_s",
-                           _finite_number(o, "duration_s", self.duration_s, 0.0, strict=True))
+                           finite_number(o, "duration_s", self.duration_s, 0.0, strict=True))
         table = np.zeros((NUM_DERIVATIVES, 3))
         table[0] = self.position_m
         object.__setattr__(self, "_table", table)
@@ -286,11 +289,11 @@ class HoverReference(PayloadReference):
         return 0.0
 
     def sample(self, t: float) -> np.ndarray:
-        _check_time(t)
+        checked_time(t)
         return self._table.copy()
 
     def sample_many(self, times_s: Sequence[float] | np.ndarray) -> np.ndarray:
-        return np.repeat(self._table[None], _check_times(times_s).size, axis=0)
+        return np.repeat(self._table[None], checked_times(times_s).size, axis=0)
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -320,13 +323,13 @@ class StaircaseReference(PayloadReference):
 
     def __post_init__(self) -> None:
         o = type(self).__name__
-        wps = _points(o, "waypoints_m", self.waypoints_m, single=False)
+        wps = checked_points(o, "waypoints_m", self.waypoints_m, single=False)
         object.__setattr__(self, "waypoints_m", wps)
         for f in ("initial_hold_s", "hold_s", "final_hold_s"):
-            object.__setattr__(self, f, _finite_number(o, f, getattr(self, f), 0.0))
+            object.__setattr__(self, f, finite_number(o, f, getattr(self, f), 0.0))
         # Snap scales as 1 / move_s^4: below a millisecond it only produces overflow.
         object.__setattr__(self, "move_s",
-                           _finite_number(o, "move_s", self.move_s, MIN_TIME_SCALE_S))
+                           finite_number(o, "move_s", self.move_s, MIN_TIME_SCALE_S))
         rows: list[list[float]] = []
         t = 0.0
 
@@ -346,8 +349,8 @@ class StaircaseReference(PayloadReference):
             add(self.move_s, prev, nxt)
             add(self.hold_s, nxt, nxt)
         add(self.final_hold_s, wps[-1], wps[-1])
-        _check(bool(rows), f"{o}.final_hold_s",
-               "> 0 when there is a single waypoint and no initial hold (duration would be 0)",
+        require(bool(rows), f"{o}.final_hold_s",
+                "> 0 when there is a single waypoint and no initial hold (duration would be 0)",
                self.final_hold_s)
         table = np.ascontiguousarray(rows, dtype=float)
         object.__setattr__(self, "_table", table)
@@ -367,10 +370,10 @@ class StaircaseReference(PayloadReference):
         return self._bounds
 
     def sample(self, t: float) -> np.ndarray:
-        return _piecewise_sample(_check_time(t), self._table)
+        return piecewise_sample(checked_time(t), self._table)
 
     def sample_many(self, times_s: Sequence[float] | np.ndarray) -> np.ndarray:
-        return _piecewise_sample_many(_check_times(times_s), self._table)
+        return piecewise_sample_many(checked_times(times_s), self._table)
 
 
 class WarpedPath:
@@ -387,10 +390,10 @@ class WarpedPath:
         return self.ramp_s
 
     def sample(self, t: float) -> np.ndarray:
-        return _lissajous_sample(_check_time(t), self._coefs)
+        return _lissajous_sample(checked_time(t), self._coefs)
 
     def sample_many(self, times_s: Sequence[float] | np.ndarray) -> np.ndarray:
-        return _lissajous_sample_many(_check_times(times_s), self._coefs)
+        return _lissajous_sample_many(checked_times(times_s), self._coefs)
 
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
@@ -426,20 +429,20 @@ class Figure8Reference(WarpedPath, PayloadReference):
     def __post_init__(self) -> None:
         o = type(self).__name__
         checked = {
-            "amplitude_x_m": _finite_number(o, "amplitude_x_m", self.amplitude_x_m, 0.0,
-                                            upper=MAX_AMPLITUDE_M),
-            "amplitude_y_m": _finite_number(o, "amplitude_y_m", self.amplitude_y_m, 0.0,
-                                            upper=MAX_AMPLITUDE_M),
+            "amplitude_x_m": finite_number(o, "amplitude_x_m", self.amplitude_x_m, 0.0,
+                                           upper=MAX_AMPLITUDE_M),
+            "amplitude_y_m": finite_number(o, "amplitude_y_m", self.amplitude_y_m, 0.0,
+                                           upper=MAX_AMPLITUDE_M),
             # Derivatives scale as 1 / period^4 and 1 / ramp^4 (see MIN_TIME_SCALE_S).
-            "period_s": _finite_number(o, "period_s", self.period_s, MIN_TIME_SCALE_S),
-            "num_periods": _finite_number(o, "num_periods", self.num_periods, 0.0,
-                                          strict=True),
-            "ramp_s": _finite_number(o, "ramp_s", self.ramp_s, MIN_TIME_SCALE_S, zero_ok=True),
+            "period_s": finite_number(o, "period_s", self.period_s, MIN_TIME_SCALE_S),
+            "num_periods": finite_number(o, "num_periods", self.num_periods, 0.0,
+                                         strict=True),
+            "ramp_s": finite_number(o, "ramp_s", self.ramp_s, MIN_TIME_SCALE_S, zero_ok=True),
         }
         for f, v in checked.items():
             object.__setattr__(self, f, v)
-        object.__setattr__(self, "center_m", _points(o, "center_m", self.center_m,
-                                                     single=True))
+        object.__setattr__(self, "center_m", checked_points(o, "center_m", self.center_m,
+                                                            single=True))
         # The Lissajous kernel with y at twice the x frequency and z still.
         w = 2.0 * math.pi / self.period_s
         coefs = np.array([self.amplitude_x_m, self.amplitude_y_m, 0.0, w, 2.0 * w, w,

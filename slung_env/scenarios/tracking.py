@@ -25,8 +25,10 @@ span is rejected.
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import math
+import time
 from collections.abc import Iterable
 
 import numpy as np
@@ -39,7 +41,13 @@ from slung_env.scenarios.path_references import (
     WaypointsReference,
 )
 from slung_env.scenarios.references import HoverReference, PayloadReference
-from slung_env.scenarios.tracking_config import FAMILIES, TrackingConfig
+from slung_env.scenarios.scenario import SCENARIO_DIR, load_scenario, scenario_names
+from slung_env.scenarios.tracking_config import (
+    FAMILIES,
+    TRACKING_CONFIG_FILE,
+    TrackingConfig,
+    load_tracking_config,
+)
 
 __all__ = ["TrackingDraw", "FamilyStats", "TrackingSampler", "scripted_references",
            "rejection_statistics"]
@@ -97,8 +105,6 @@ class FamilyStats:
 
 def scripted_references(directory: str | None = None) -> tuple[PayloadReference, ...]:
     """The distinct references of the scripted scenarios (the held-out set)."""
-    from slung_env.scenarios.scenario import SCENARIO_DIR, load_scenario, scenario_names
-
     root = SCENARIO_DIR if directory is None else directory
     refs: list[PayloadReference] = []
     for name in scenario_names(root):
@@ -243,11 +249,6 @@ def rejection_statistics(config: TrackingConfig | None = None, draws: int = 1000
 def main(argv: list[str] | None = None) -> None:
     """Print the rejection statistics of a tracking config (``python -m
     slung_env.scenarios.tracking [--config YAML] [--draws N] [--seed S]``)."""
-    import argparse
-    import time
-
-    from slung_env.scenarios.tracking_config import TRACKING_CONFIG_FILE, load_tracking_config
-
     parser = argparse.ArgumentParser(description=main.__doc__.splitlines()[0])
     parser.add_argument("--config", default=str(TRACKING_CONFIG_FILE))
     parser.add_argument("--draws", type=int, default=1000)

@@ -32,11 +32,13 @@ from slung_env.sim.disturbances import DisturbanceConfig, WindProcess
 from slung_env.sim.inner_loop import attitude_control, mixer_matrix
 from slung_env.sim.state import SystemState
 
-__all__ = ["Simulator", "SimulatorError"]
+__all__ = ["Simulator", "SimulatorError", "STATE_BUFFER_SIZE", "read_state",
+           "tendon_limit_forces"]
 
 _LIMIT_TENDON = int(mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON)
-# State buffer layout (float64): see _read_state.
-_N_BUF = 3 + 3 + 6 + 6 + 6 + 6 + 18 + 6 + 2 + 8
+#: Length of the flat float64 state buffer ``read_state`` fills (layout: ``read_state``); the
+#: native vector env keeps one such row per simulation.
+STATE_BUFFER_SIZE = 3 + 3 + 6 + 6 + 6 + 6 + 18 + 6 + 2 + 8
 
 
 class SimulatorError(ValueError):
@@ -44,11 +46,24 @@ class SimulatorError(ValueError):
 
 
 @njit(cache=True)
-def _read_state(qpos, qvel, act, payload_qadr, payload_vadr, uav_qadr, uav_vadr,
-                ten_force, out):
-    """Fill ``out`` with payload, cable, UAV kinematics (see layout in Simulator._unpack).
+def read_state(qpos, qvel, act, payload_qadr, payload_vadr, uav_qadr, uav_vadr,
+               ten_force, out):
+    """Fill ``out`` (``STATE_BUFFER_SIZE``,) with payload, cable and UAV kinematics.
 
-    Returns False if any quantity is non-finite.
+    Layout (world frame, SI units): payload position [0:3] (m) and velocity [3:6] (m/s),
+    cable directions q_i [6:12] (UAV i relative to the payload, unit), cable angular
+    velocities [12:18] (rad/s), UAV positions [18:24], UAV velocities [24:30], UAV rotation
+    matrices [30:48] (row-major, body to world), body rates [48:54] (rad/s, body frame),
+    cable tensions [54:56] (N, ``ten_force``), rotor thrusts [56:64] (N, the actuators'
+    activation states); ``Simulator.unpack_state`` turns it into a ``SystemState``.
+
+    Args:
+        qpos, qvel, act: MuJoCo's ``data.qpos``, ``data.qvel``, ``data.act``.
+        payload_qadr, payload_vadr: the payload free joint's qpos / qvel address.
+        uav_qadr, uav_vadr: (2,) int, the UAV free joints' addresses.
+        ten_force: (2,) the cables' tension (N), e.g. from ``tendon_limit_forces``.
+
+    Returns False if any quantity is non-finite (the buffer is filled all the same).
     """
     pq = payload_qadr
     pv = payload_vadr
@@ -102,7 +117,7 @@ def _read_state(qpos, qvel, act, payload_qadr, payload_vadr, uav_qadr, uav_vadr,
     for k in range(8):
         out[56 + k] = act[k]
     ok = True
-    for k in range(_N_BUF):
+    for k in range(STATE_BUFFER_SIZE):
         if not np.isfinite(out[k]):
             ok = False
     return ok
@@ -127,8 +142,14 @@ def _any_changed(a, b):
 
 
 @njit(cache=True)
-def _tendon_limit_forces(efc_type, efc_id, efc_force, tendon_ids, out):
-    """Constraint force of each cable's tendon-limit row (0 when the row is absent)."""
+def tendon_limit_forces(efc_type, efc_id, efc_force, tendon_ids, out):
+    """Write to ``out`` (2,) each cable's tendon-limit constraint force (N; 0 when the row is
+    absent: the cable is slack).
+
+    Args:
+        efc_type, efc_id, efc_force: MuJoCo's ``data.efc_type``, ``efc_id``, ``efc_force``.
+        tendon_ids: (2,) int, the two cables' tendon ids.
+    """
     out[0] = 0.0
     out[1] = 0.0
     for r in range(efc_type.shape[0]):
@@ -191,7 +212,7 @@ class Simulator:
         self._du = np.zeros((2, 3))
         self._u_sub = np.zeros((2, 3))
         self._ten = np.zeros(2)
-        self._buf = np.zeros(_N_BUF)
+        self._buf = np.zeros(STATE_BUFFER_SIZE)
         self._zeros23 = np.zeros((2, 3))
         self._rng = np.random.default_rng()
         self._wind: WindProcess | None = None
@@ -316,8 +337,8 @@ class Simulator:
     def state(self) -> SystemState:
         """The true state (no measurement noise)."""
         d = self.data
-        ok = _read_state(d.qpos, d.qvel, d.act, self._payload_qadr, self._payload_vadr,
-                         self._uav_qadr, self._uav_vadr, self._ten, self._buf)
+        ok = read_state(d.qpos, d.qvel, d.act, self._payload_qadr, self._payload_vadr,
+                        self._uav_qadr, self._uav_vadr, self._ten, self._buf)
         if not ok:
             self.state_valid = False
             if self.warning is None:
@@ -325,7 +346,7 @@ class Simulator:
         sd = d.sensordata
         a0, a1 = self._accel_adr
         accel = np.array([sd[a0:a0 + 3], sd[a1:a1 + 3]])
-        return self._unpack(self._buf.copy(), accel)
+        return self.unpack_state(self._buf.copy(), accel)
 
     def measured_state(self, state: SystemState | None = None) -> SystemState:
         """The state as sensors report it: ``state`` (default: true state) plus noise."""
@@ -351,7 +372,14 @@ class Simulator:
                                   else s.uav_specific_force_b),
         )
 
-    def _unpack(self, b: np.ndarray, accel_b: np.ndarray) -> SystemState:
+    def unpack_state(self, b: np.ndarray, accel_b: np.ndarray) -> SystemState:
+        """The ``SystemState`` of a ``read_state`` buffer ``b`` at this simulator's time.
+
+        Args:
+            b: (``STATE_BUFFER_SIZE``,) filled by ``read_state``; the state's arrays are
+                views of it (copy it first if it is reused).
+            accel_b: (2, 3) UAV accelerometer readings (m/s^2, body), or None.
+        """
         ten = b[54:56]
         return SystemState(
             time_s=float(self.data.time),
@@ -372,7 +400,7 @@ class Simulator:
     def _measure_tensions(self) -> np.ndarray:
         d = self.data
         out = np.zeros(2)
-        _tendon_limit_forces(d.efc_type, d.efc_id, d.efc_force, self._tendon_ids, out)
+        tendon_limit_forces(d.efc_type, d.efc_id, d.efc_force, self._tendon_ids, out)
         return out
 
     def _check_warnings(self) -> None:

@@ -1,6 +1,6 @@
-"""The (N, 64) state buffer of the native vector env, in ``Simulator._unpack``'s layout.
+"""The (N, 64) state buffer of the native vector env, in ``Simulator.unpack_state``'s layout.
 
-``kernels.read_states`` fills it with ``simulator._read_state`` per simulation; these are
+``kernels.read_states`` fills it with ``simulator.read_state`` per simulation; these are
 the named views the task kernel reads and the writer of a noisy measured state.
 """
 

@@ -64,11 +64,11 @@ from slung_env.envs.core import (
     VIOLATION_NAMES,
     CommandHook,
     SlungLoadCore,
-    _warn_unknown_options,
+    warn_unknown_options,
 )
-from slung_env.envs.task import _N_OUT, _O_ALIVE, _O_COST, _O_POS_ERR, _O_TERMS, _O_VIOL
+from slung_env.envs.task import N_OUT, O_ALIVE, O_COST, O_POS_ERR, O_TERMS, O_VIOL
 from slung_env.safety.feedforward import corrected_thrust_rate
-from slung_env.sim.simulator import _N_BUF
+from slung_env.sim.simulator import STATE_BUFFER_SIZE
 from slung_env.sim.state import SystemState
 from slung_env.vector import kernels as K
 from slung_env.vector.arguments import AUTORESET_MODES, check_arguments
@@ -150,11 +150,11 @@ class SlungLoadVectorEnv(VectorEnv):
         self._u_base = np.ascontiguousarray(np.repeat(self._u_hover[None], n, axis=0))
 
         # ---------------------------------------------------------------- work arrays
-        self._buf = np.zeros((n, _N_BUF))
+        self._buf = np.zeros((n, STATE_BUFFER_SIZE))
         self._mbuf = self._buf  # measured state: the true one unless noise is on
         self._noise = any(c._noise for c in self.cores)
         if self._noise:
-            self._mbuf = np.zeros((n, _N_BUF))
+            self._mbuf = np.zeros((n, STATE_BUFFER_SIZE))
         self._state_ok = np.ones(n, dtype=np.bool_)
         self._ten = np.zeros((n, 2))
         self._a = np.zeros((n, ACTION_SIZE))
@@ -166,7 +166,7 @@ class SlungLoadVectorEnv(VectorEnv):
         self._yaw = np.zeros((n, 2))
         self._obs = np.zeros((n, OBS_SIZE), np.float32)
         self._obs_v0 = self._obs  # the v0 block ``evaluate_all`` writes (a view of _obs)
-        self._out = np.zeros((n, _N_OUT))
+        self._out = np.zeros((n, N_OUT))
         self._codes = np.zeros(n, np.int64)
         self._steps = np.zeros(n, np.int64)
         self._reward = np.zeros(n)
@@ -191,7 +191,7 @@ class SlungLoadVectorEnv(VectorEnv):
         Without the accelerometer reading (``uav_specific_force_b`` is None): ``mujoco.batch``
         does not export ``sensordata``, and nothing the vector env computes reads it.
         """
-        s = self.cores[k].sim._unpack(self._buf[k].copy(), None)
+        s = self.cores[k].sim.unpack_state(self._buf[k].copy(), None)
         return s._replace(time_s=self.physics.time(k))
 
     # ------------------------------------------------------------------ subclass hooks
@@ -269,7 +269,7 @@ class SlungLoadVectorEnv(VectorEnv):
             if len(seeds) != self.num_envs:
                 raise ValueError(f"seed must be an int, None or {self.num_envs} seeds; got "
                                  f"{len(seeds)}")
-        _warn_unknown_options(options)
+        warn_unknown_options(options)
         infos: dict[str, Any] = {}
         ids = np.flatnonzero(mask)
         for k in ids:
@@ -407,16 +407,16 @@ class SlungLoadVectorEnv(VectorEnv):
                        t[0], t[1], t[2], t[4], t[5], t[7],
                        self._reference_rows(), self._steps, u, self._a, self._a_prev, self._k,
                        self._obs_v0, out, codes, resetting, warned, ncon, self._on_contact,
-                       _O_ALIVE, _O_TERMS, _N_TERMS, extra, self.max_steps, self._reward,
+                       O_ALIVE, O_TERMS, _N_TERMS, extra, self.max_steps, self._reward,
                        terminated, truncated)
         self._finish_step(stepped, terminated, hook_infos)
 
         cols = out.T.copy()  # one fresh array; each info entry is a row of it
         step_values: dict[str, Any] = {
-            "reward_terms": {**{name: cols[_O_TERMS + j]
+            "reward_terms": {**{name: cols[O_TERMS + j]
                                 for j, name in enumerate(REWARD_TERMS)}, **hook_terms},
-            "cost": cols[_O_COST],
-            "constraint_violation": {name: cols[_O_VIOL + j]
+            "cost": cols[O_COST],
+            "constraint_violation": {name: cols[O_VIOL + j]
                                      for j, name in enumerate(VIOLATION_NAMES)},
             "tension_n": t[7].copy(),
             "termination_reason": _REASONS[codes],
@@ -424,7 +424,7 @@ class SlungLoadVectorEnv(VectorEnv):
             "action_clip_amount": self._clip.copy(),
             "thrust_w": u.copy(),
             "time_s": self._steps * self.dt,
-            "position_error_m": cols[_O_POS_ERR],
+            "position_error_m": cols[O_POS_ERR],
         }
         warn_arr = None
         if warnings_k:

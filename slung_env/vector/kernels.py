@@ -1,7 +1,7 @@
 """Numba kernels of the native vector env: each runs the single env's own kernel over all N.
 
 No physics or task formula is written here: the loops call ``inner_loop.attitude_control``
-(the inner attitude loop), ``simulator._read_state`` (state read-out), ``actions.clip_action``
+(the inner attitude loop), ``simulator.read_state`` (state read-out), ``actions.clip_action``
 / ``actions.map_thrust`` (action mapping) and ``task.evaluate`` (observation, reward terms,
 violations, cost, termination) once per simulation, and repeat ``SlungLoadCore.step``'s few
 lines after ``evaluate`` (warning / contact codes, alive bonus, reward sum) in its order, so
@@ -23,7 +23,7 @@ from slung_env.envs.actions import clip_action, map_thrust
 from slung_env.envs.task import evaluate
 from slung_env.envs.termination import TerminationReason
 from slung_env.sim.inner_loop import attitude_control
-from slung_env.sim.simulator import _read_state
+from slung_env.sim.simulator import read_state
 
 __all__ = ["prepare_actions", "inner_loop_all", "interpolate_commands",
            "cable_tensions", "read_states", "read_all", "evaluate_all", "any_warning"]
@@ -104,8 +104,8 @@ def read_states(qpos, qvel, act, payload_qadr, payload_vadr, uav_qadr, uav_vadr,
     """``Simulator``'s state read-out of every simulation into ``buf`` (N, 64); ``ok`` (N,)
     bool is False where a quantity is non-finite."""
     for k in range(qpos.shape[0]):
-        ok[k] = _read_state(qpos[k], qvel[k], act[k], payload_qadr, payload_vadr, uav_qadr,
-                            uav_vadr, tensions[k], buf[k])
+        ok[k] = read_state(qpos[k], qvel[k], act[k], payload_qadr, payload_vadr, uav_qadr,
+                           uav_vadr, tensions[k], buf[k])
 
 
 @njit(cache=True)

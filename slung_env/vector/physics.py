@@ -27,7 +27,7 @@ import mujoco
 import mujoco.batch
 import numpy as np
 
-from slung_env.sim.simulator import Simulator, _tendon_limit_forces
+from slung_env.sim.simulator import Simulator, tendon_limit_forces
 from slung_env.vector import kernels as K
 
 __all__ = ["THREADING_MODES", "BatchedPhysics"]
@@ -161,8 +161,8 @@ class BatchedPhysics:
                 # contacts add constraint rows on the UAVs: read tensions from efc_force
                 for j in np.flatnonzero(part.ncon):
                     d = part.batch.get_data(int(j), self._scratch[p])
-                    _tendon_limit_forces(d.efc_type, d.efc_id, d.efc_force, self._tendon_ids,
-                                         tensions[part.lo + j])
+                    tendon_limit_forces(d.efc_type, d.efc_id, d.efc_force, self._tendon_ids,
+                                        tensions[part.lo + j])
                 lo, hi = part.lo, part.hi
                 K.read_states(part.qpos, part.qvel, part.act, *self._adr, tensions[lo:hi],
                               buf[lo:hi], state_ok[lo:hi])

@@ -22,7 +22,10 @@ from stable_baselines3.common.vec_env.base_vec_env import (
     VecEnvStepReturn,
 )
 
+from slung_env.envs import ENV_ID, TRACKING_ENV_ID
 from slung_env.vector.env import SlungLoadVectorEnv
+from slung_env.vector.safety import VectorSafetyProjection
+from slung_env.vector.tracking import SlungLoadTrackingVectorEnv
 
 __all__ = ["SB3VecEnv", "unbatch_info", "make_sb3_vec_env"]
 
@@ -148,11 +151,9 @@ class SB3VecEnv(VecEnv):
 
 
 def _vector_env_class(env_id: str) -> type[SlungLoadVectorEnv]:
-    from slung_env.envs import ENV_ID, TRACKING_ENV_ID
     if env_id == ENV_ID:
         return SlungLoadVectorEnv
     if env_id == TRACKING_ENV_ID:
-        from slung_env.vector.tracking import SlungLoadTrackingVectorEnv
         return SlungLoadTrackingVectorEnv
     raise ValueError(f"env_id must be {ENV_ID!r} or {TRACKING_ENV_ID!r} (the envs with a "
                      f"native vector env); got {env_id!r}")
@@ -180,8 +181,6 @@ def make_sb3_vec_env(env_kwargs: dict[str, Any], num_envs: int, seed: int | None
     Raises:
         ValueError: an ``env_id`` without a native vector env.
     """
-    from slung_env.vector.safety import VectorSafetyProjection
-
     venv: Any = _vector_env_class(env_id)(num_envs, num_threads=num_threads,
                                           autoreset_mode=AutoresetMode.SAME_STEP, **env_kwargs)
     if shield:

@@ -38,8 +38,8 @@ from slung_env.envs.core import OBS_SIZE
 from slung_env.envs.tracking import (
     RATE_ACTION_SCALE_N_S,
     TRACKING_OBS_SIZE,
-    _randomization,
-    _tracking_config,
+    resolve_randomization,
+    resolve_tracking_config,
 )
 from slung_env.envs.tracking_adapter import COMMAND_RATES, TrackingAdapter, core_action_mode
 from slung_env.envs.tracking_env import V1_EPISODE_LENGTH_S
@@ -104,8 +104,8 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
                          **kwargs)
         n = self.num_envs
         # resolved once: every adapter shares the configs (each draws from its own generator)
-        tracking_cfg = False if tracking is False else _tracking_config(tracking)
-        randomization = _randomization(domain_randomization)
+        tracking_cfg = False if tracking is False else resolve_tracking_config(tracking)
+        randomization = resolve_randomization(domain_randomization)
         self.adapters = [TrackingAdapter(core, action_mode, tracking_cfg,
                                          False if randomization is None else randomization,
                                          expert, command_rate, rate_scale_n_s)

@@ -26,8 +26,8 @@ from slung_env.sim.disturbances import mismatched
 from slung_env.sim.simulator import Simulator
 
 M = np.diag([-1.0, 1.0, 1.0])
-_N_OUT = TASK_OUT.size
-_O_SWING = TASK_OUT.swing_max_deg
+N_OUT = TASK_OUT.size
+O_SWING = TASK_OUT.swing_max_deg
 
 
 def _random_rotation(rng):
@@ -67,7 +67,7 @@ def _mirror(s):
 
 def _run_kernel(core, s):
     obs = np.zeros(OBS_SIZE, np.float32)
-    out = np.zeros(_N_OUT)
+    out = np.zeros(N_OUT)
     code = _evaluate(s["pos"], s["vel"], s["q"], s["w"], s["rot"], s["omb"], s["ten"],
                      s["pos"], s["vel"], s["q"], s["uav"], s["rot"], s["ten"],
                      np.ascontiguousarray(s["ref"]), s["u"], s["a"], s["a_prev"], core._k, obs,
@@ -120,7 +120,7 @@ def test_swing_term_uses_the_quasi_static_formation(core, t):
     th = math.radians(3)
     s["q"][0] = math.cos(th) * q_ref[0] + math.sin(th) * np.cross(axis, q_ref[0])
     _, out, _ = _run_kernel(core, s)
-    assert out[_O_SWING] == pytest.approx(3.0, abs=1e-6)
+    assert out[O_SWING] == pytest.approx(3.0, abs=1e-6)
     assert out[1] == pytest.approx(-core.reward_weights.swing_per_rad * math.radians(3), rel=1e-6)
 
 

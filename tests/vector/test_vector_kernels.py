@@ -7,14 +7,14 @@ import mujoco
 import numpy as np
 
 from slung_env.model.params import SystemParams
-from slung_env.sim.simulator import Simulator, _tendon_limit_forces
+from slung_env.sim.simulator import Simulator, tendon_limit_forces
 from slung_env.vector.kernels import cable_tensions
 
 
 def _tensions_both_ways(sim: Simulator) -> tuple[np.ndarray, np.ndarray]:
     m, d = sim.model, sim.data
     exact = np.zeros(2)
-    _tendon_limit_forces(d.efc_type, d.efc_id, d.efc_force, sim._tendon_ids, exact)
+    tendon_limit_forces(d.efc_type, d.efc_id, d.efc_force, sim._tendon_ids, exact)
     got = np.zeros((1, 2))
     cable_tensions(d.qfrc_constraint[None, :], d.ten_J[None, :],
                    np.array(m.ten_J_rowadr[:2], np.int64), np.array(m.ten_J_rownnz[:2], np.int64),
