@@ -6,6 +6,7 @@
 - ``agents.ppo``: single-agent PPO envs on ``SlungLoad-v0`` (shielded by default).
 - ``agents.marl``: one shared per-vehicle PPO policy on the PettingZoo env (SuperSuit).
 - ``agents.policies``: saved policies as ``Controller``s (``make_policy_controller``).
+- ``agents.spaces``: the observation / action spaces a saved policy must have.
 - ``agents.comparison``: policies x scenarios table with the SPEC 10 metrics.
 - ``agents.cli``: the command lines (``slung-evaluate``, ``slung-train-ppo``,
   ``slung-train-marl``).

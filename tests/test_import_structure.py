@@ -1,4 +1,10 @@
-"""Imports point one way across every module of every package (STYLE 20).
+"""Imports point one way across every module of every package.
+
+Fails on: an import cycle (module level, and also counting imports inside functions);
+``slung_env`` importing ``agents`` (the library never imports the training code); the safety
+layer importing a controller module; a module using another module's private name; an
+import inside a function that is not of an optional dependency (``OPTIONAL_DEPENDENCIES``,
+or an own module whose import needs one that the importing module does not).
 
 The graph is built from the source with ``ast`` (nothing is imported): one node per module
 of ``slung_env`` and ``agents`` and all their subpackages (a package is its ``__init__``),
