@@ -7,7 +7,7 @@
 | ``slung-train-marl`` | ``scripts/train_marl.py`` | ``train_marl_main`` |
 | ``slung-train-rllib`` | ``scripts/train_rllib.py`` | ``agents.rllib.cli.train_rllib_main`` |
 | ``slung-reproduce`` | ``scripts/reproduce_paper.py`` | ``slung_env.reproduce.main`` |
-| ``slung-robustness`` | ``scripts/robustness.py`` | ``slung_env.robustness_cli.main`` |
+| ``slung-robustness`` | ``scripts/robustness.py`` | ``agents.robustness_cli.main`` |
 
 ``python scripts/NAME.py`` and the console script take the same arguments (the RLlib one
 needs the ``rllib`` extra and imports Ray only when it trains); the default training configs
@@ -18,6 +18,8 @@ from any directory.
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import functools
 import json
 import shlex
 import sys
@@ -25,6 +27,21 @@ import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
+
+from agents.comparison import parse_entry, run_comparison
+from agents.config import apply_overrides, load_config
+from agents.policies import evaluate_any, make_controller_from_spec
+from slung_env import resources
+from slung_env.control.registry import CONTROLLER_NAMES
+from slung_env.distribution import (
+    EVALUATION_SEED_START,
+    TaskDistribution,
+    evaluate_distribution,
+    format_distribution,
+    write_report,
+)
+from slung_env.scenarios.scenario import scenario_names
+from slung_env.viz.video import write_video
 
 __all__ = ["evaluate_main", "train_ppo_main", "train_marl_main", "format_summary",
            "EVALUATE_DOC", "TRAIN_PPO_DOC", "TRAIN_MARL_DOC"]
@@ -138,7 +155,6 @@ def format_summary(s: dict[str, Any]) -> str:
 
 
 def _evaluate_one(args: argparse.Namespace) -> None:
-    from agents.policies import evaluate_any
     summary, log = evaluate_any(args.controller, args.scenario, seed=args.seed)
     print(format_summary(summary))
     if args.json:
@@ -149,20 +165,10 @@ def _evaluate_one(args: argparse.Namespace) -> None:
         for p in plot_all([log], args.plots, prefix=f"{args.scenario}_{args.controller}"):
             print(f"wrote {p}")
     if args.video:
-        from slung_env.viz.video import write_video
         print(f"wrote {write_video(log, args.video)}")
 
 
 def _evaluate_distribution(args: argparse.Namespace) -> None:
-    import functools
-
-    from agents.policies import make_controller_from_spec
-    from slung_env.distribution import (
-        TaskDistribution,
-        evaluate_distribution,
-        format_distribution,
-        write_report,
-    )
     dist = TaskDistribution()
     factory = functools.partial(make_controller_from_spec, args.controller, dist.params)
     report = evaluate_distribution(factory, args.distribution, args.seed, distribution=dist,
@@ -174,8 +180,6 @@ def _evaluate_distribution(args: argparse.Namespace) -> None:
 
 
 def _compare(args: argparse.Namespace, ap: argparse.ArgumentParser, command: str) -> None:
-    from agents.comparison import parse_entry, run_comparison
-    from slung_env.scenarios.scenario import scenario_names
     scenarios = args.scenarios or list(scenario_names())
     unknown = sorted(set(scenarios) - set(scenario_names()))
     if unknown:
@@ -200,9 +204,6 @@ def evaluate_main(argv: Sequence[str] | None = None, command_name: str = "slung-
         command_name: how the command was called, recorded in the comparison's
             "Regenerate with" line.
     """
-    from slung_env.control.registry import CONTROLLER_NAMES
-    from slung_env.distribution import EVALUATION_SEED_START
-    from slung_env.scenarios.scenario import scenario_names
     argv = list(sys.argv[1:] if argv is None else argv)
     ap = argparse.ArgumentParser(description=EVALUATE_DOC,
                                  formatter_class=argparse.RawTextHelpFormatter)
@@ -279,8 +280,6 @@ _TRAIN_EXTRA = ("stable_baselines3", "torch", "supersuit", "tensorboard", "tqdm"
 def _train_main(algo: str, doc: str, default_config: str, default_out: Path,
                 argv: Sequence[str] | None) -> None:
     """The shared command line of the two trainers."""
-    from agents.config import apply_overrides, load_config
-    from slung_env import resources
     ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--config", type=Path, default=None,
                     help=f"training YAML (default: the shipped configs/{default_config})")
@@ -302,7 +301,6 @@ def _train_main(algo: str, doc: str, default_config: str, default_out: Path,
     if cfg.algo != algo:
         ap.error(f"{config} is an algo {cfg.algo!r} config; this script trains {algo!r}")
     if cfg.bc is not None and args.no_bc:
-        import dataclasses
         cfg = dataclasses.replace(cfg, bc=None)
     use_bc = cfg.bc is not None and args.resume is None
     try:

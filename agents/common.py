@@ -38,6 +38,7 @@ import gymnasium
 import numpy as np
 from numba import njit
 
+import slung_env  # noqa: F401  (registers the envs)
 from slung_env import resources
 from slung_env.distribution import check_training_seeds
 from slung_env.envs.core import HookResult, SlungLoadCore
@@ -52,6 +53,7 @@ from slung_env.model.kernels import (
 from slung_env.model.payload_dynamics import PayloadLayerModel
 from slung_env.safety.qp_kernels import sanitize_state
 from slung_env.sim.state import SystemState
+from slung_env.wrappers import SafetyProjection
 
 if TYPE_CHECKING:
     from agents.config import TrainingConfig
@@ -235,8 +237,6 @@ def make_env(cfg: TrainingConfig, seed: int) -> Callable[[], Any]:
     check_training_seeds(seed, 1, "env seed")
 
     def thunk() -> Any:
-        import slung_env  # noqa: F401  (registers SlungLoad-v0 and -v1)
-        from slung_env.wrappers import SafetyProjection
         env = gymnasium.make(cfg.env.env_id, **cfg.env.env_kwargs())
         if cfg.env.shield:
             env = SafetyProjection(env, penalty_per_n=cfg.env.shield_penalty_per_n)

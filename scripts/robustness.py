@@ -5,10 +5,10 @@
         [--no-plot]
 
 The same command as the installed ``slung-robustness``; ``--help`` lists everything
-(``slung_env.robustness_cli.main``).
+(``agents.robustness_cli.main``).
 """
 
-from slung_env.robustness_cli import main
+from agents.robustness_cli import main
 
 if __name__ == "__main__":
     main()

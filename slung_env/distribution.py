@@ -28,9 +28,12 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import json
 import math
+import multiprocessing
 import time
 from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -43,7 +46,11 @@ from slung_env.envs.core import OBS_SIZE
 from slung_env.envs.task import TASK_OUT, pack_task_constants
 from slung_env.envs.task import evaluate as task_evaluate
 from slung_env.envs.termination import TerminationReason, termination_name
-from slung_env.envs.tracking import _randomization, _tracking_config, sample_episode_task
+from slung_env.envs.tracking import (
+    resolve_randomization,
+    resolve_tracking_config,
+    sample_episode_task,
+)
 from slung_env.envs.tracking_env import V1_EPISODE_LENGTH_S
 from slung_env.metrics import summarize
 from slung_env.model.params import SystemParams
@@ -163,8 +170,8 @@ class TaskDistribution:
             raise ValueError("tracking must describe a reference distribution (a "
                              "TrackingConfig, a mapping, a YAML path or None); got False")
         self.params = params or SystemParams()
-        self.sampler = TrackingSampler(_tracking_config(tracking), self.params)
-        self.randomization = _randomization(domain_randomization)
+        self.sampler = TrackingSampler(resolve_tracking_config(tracking), self.params)
+        self.randomization = resolve_randomization(domain_randomization)
         spec = load_scenario(scenario)
         self._base_params = spec.sim_params(self.params)
         self._base_disturbances = spec.disturbances
@@ -336,8 +343,6 @@ def evaluate_distribution(controller: str | Callable[[], Controller], draws: int
     if workers == 1:
         runs = [_fly_job(j) for j in jobs]
     else:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
         ctx = multiprocessing.get_context("spawn")  # torch / numba threads and fork do not mix
         with ProcessPoolExecutor(workers, mp_context=ctx) as pool:
             runs = list(pool.map(_fly_job, jobs))
@@ -389,7 +394,6 @@ def format_distribution(report: dict[str, Any]) -> str:
 
 def write_report(report: dict[str, Any], path: str | Path) -> Path:
     """Write ``report`` as JSON to ``path`` (parents created)."""
-    import json
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
     p.write_text(json.dumps(report, indent=1))

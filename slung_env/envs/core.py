@@ -34,6 +34,7 @@ from typing import Any, NamedTuple, Protocol
 import numpy as np
 
 from slung_env.control.base import Controller
+from slung_env.control.registry import CONTROLLER_NAMES, make_controller
 from slung_env.envs.actions import ACTION_MODES, ACTION_SIZE
 from slung_env.envs.actions import clip_action as _clip_action
 from slung_env.envs.actions import map_thrust as _map_thrust
@@ -69,12 +70,12 @@ from slung_env.envs.observation import (
 from slung_env.envs.randomization import PhysicalRandomizer, draw_episode
 from slung_env.envs.rewards import REWARD_TERMS
 from slung_env.envs.task import (
-    _N_OUT,
-    _O_ALIVE,
-    _O_COST,
-    _O_POS_ERR,
-    _O_TERMS,
-    _O_VIOL,
+    N_OUT,
+    O_ALIVE,
+    O_COST,
+    O_POS_ERR,
+    O_TERMS,
+    O_VIOL,
     TASK_CONSTANTS,
     pack_task_constants,
 )
@@ -167,7 +168,6 @@ class StepResult(NamedTuple):
 # --------------------------------------------------------------------------- helpers
 def default_base_controller() -> str:
     """The best registered controller for the residual mode (``BASE_CONTROLLER_PREFERENCE``)."""
-    from slung_env.control.registry import CONTROLLER_NAMES
     for name in BASE_CONTROLLER_PREFERENCE:
         if name in CONTROLLER_NAMES:
             return name
@@ -178,7 +178,7 @@ def default_base_controller() -> str:
 RESET_OPTIONS = ("initial_offset_m",)
 
 
-def _warn_unknown_options(options: Mapping[str, Any]) -> None:
+def warn_unknown_options(options: Mapping[str, Any]) -> None:
     """Warn about unknown reset options (PettingZoo's API test requires accepting them)."""
     unknown = sorted(set(options) - set(RESET_OPTIONS))
     if unknown:
@@ -278,7 +278,7 @@ class SlungLoadCore:
 
         self._a = np.zeros(ACTION_SIZE)
         self._a_prev = np.zeros(ACTION_SIZE)
-        self._eval_out = np.zeros(_N_OUT)
+        self._eval_out = np.zeros(N_OUT)
         self._steps = 0
         self.state: SystemState | None = None
         self.measured: SystemState | None = None
@@ -297,7 +297,6 @@ class SlungLoadCore:
         if base is None:
             base = default_base_controller()
         if isinstance(base, str):
-            from slung_env.control.registry import make_controller
             return make_controller(base, self.params, config)
         check(callable(getattr(base, "compute", None)) and callable(getattr(base, "reset",
                                                                              None)),
@@ -473,7 +472,7 @@ class SlungLoadCore:
         info["action_clip_amount"] = zero
         info["thrust_w"] = np.zeros((2, 3))
         info["time_s"] = np.float64(self.time_s)
-        info["position_error_m"] = self._eval_out[_O_POS_ERR]
+        info["position_error_m"] = self._eval_out[O_POS_ERR]
         info["simulator_warning"] = flag(False)
         if self.controller is not None:
             info["base_thrust_w"] = np.zeros((2, 3))
@@ -557,19 +556,19 @@ class SlungLoadCore:
                 code = _T_COLLISION
         terminated = code != _T_NONE
         if terminated:  # the alive bonus is for surviving steps only
-            out[_O_ALIVE] = 0.0
+            out[O_ALIVE] = 0.0
         vals = out.copy()  # its elements are the info's np.float64 entries
-        terms = vals[_O_TERMS:_O_TERMS + len(REWARD_TERMS)].tolist()
+        terms = vals[O_TERMS:O_TERMS + len(REWARD_TERMS)].tolist()
         terms.extend(float(v) for v in hook_terms.values())
         reward = sum(terms)  # the order of the reward_* keys
         truncated = (not terminated) and self._steps >= self.max_steps
 
-        info.update(zip(REWARD_INFO_KEYS, vals[_O_TERMS:_O_TERMS + len(REWARD_TERMS)],
+        info.update(zip(REWARD_INFO_KEYS, vals[O_TERMS:O_TERMS + len(REWARD_TERMS)],
                         strict=True))
         for name, value in hook_terms.items():
             info[reward_key(name)] = np.float64(value)
-        info["cost"] = vals[_O_COST]
-        info.update(zip(VIOLATION_INFO_KEYS, vals[_O_VIOL:_O_VIOL + len(VIOLATION_NAMES)],
+        info["cost"] = vals[O_COST]
+        info.update(zip(VIOLATION_INFO_KEYS, vals[O_VIOL:O_VIOL + len(VIOLATION_NAMES)],
                         strict=True))
         info["tension_n"] = state.tension_n.copy()
         info["termination_code"] = _CODES[code]
@@ -577,7 +576,7 @@ class SlungLoadCore:
         info["action_clip_amount"] = np.float64(clip)
         info["thrust_w"] = u.copy()
         info["time_s"] = np.float64(t)
-        info["position_error_m"] = vals[_O_POS_ERR]
+        info["position_error_m"] = vals[O_POS_ERR]
         info["simulator_warning"] = flag(warning is not None)
         self.simulator_warning = warning
         if extra is not None:

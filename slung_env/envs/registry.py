@@ -20,8 +20,9 @@ id warns (tested).
 from __future__ import annotations
 
 import importlib
-from collections.abc import Callable
 from typing import Any, NamedTuple
+
+import gymnasium
 
 __all__ = ["Task", "TASKS", "HOVER_TASK_ID", "TRACKING_TASK_ID", "ALIASES", "register_envs",
            "make_parallel", "task", "load_entry_point", "MAX_EPISODE_STEPS"]
@@ -33,21 +34,6 @@ TRACKING_TASK_ID = "SlungLoadTracking-v0"
 MAX_EPISODE_STEPS = 13_000
 
 
-def _hover_default() -> Any:
-    from slung_env.envs.task_config import HoverTaskConfig
-    return HoverTaskConfig.default()
-
-
-def _tracking_default() -> Any:
-    from slung_env.envs.task_config import TrackingTaskConfig
-    return TrackingTaskConfig.default()
-
-
-def _tracking_v1() -> Any:
-    from slung_env.envs.task_config import tracking_v1_config
-    return tracking_v1_config()
-
-
 class Task(NamedTuple):
     """One named task.
 
@@ -55,14 +41,20 @@ class Task(NamedTuple):
         entry_point: ``"module:Class"`` of the Gymnasium env.
         vector_entry_point: ``"module:Class"`` of the native vector env.
         parallel_entry_point: ``"module:factory"`` of the PettingZoo parallel env.
-        default_config: a function returning the task's default config tree (the
-            ``config`` the registration passes to the envs).
+        config_entry_point: ``"module:function"`` returning the task's default config
+            tree (the ``config`` the registration passes to the envs). Named, not imported,
+            like the env classes: the config modules load the numba kernels of the
+            references, which ``import slung_env`` must not pay for.
     """
 
     entry_point: str
     vector_entry_point: str
     parallel_entry_point: str
-    default_config: Callable[[], Any]
+    config_entry_point: str
+
+    def default_config(self) -> Any:
+        """The task's default config tree (a new object each call)."""
+        return load_entry_point(self.config_entry_point)()
 
 
 _HOVER = ("slung_env.envs.single_agent:SlungLoadEnv",
@@ -73,11 +65,11 @@ _TRACKING = ("slung_env.envs.tracking_env:SlungLoadTrackingEnv",
              "slung_env.envs.tracking_multi_agent:tracking_parallel_env")
 
 TASKS: dict[str, Task] = {
-    HOVER_TASK_ID: Task(*_HOVER, _hover_default),
-    TRACKING_TASK_ID: Task(*_TRACKING, _tracking_default),
+    HOVER_TASK_ID: Task(*_HOVER, "slung_env.envs.task_config:HoverTaskConfig.default"),
+    TRACKING_TASK_ID: Task(*_TRACKING, "slung_env.envs.task_config:TrackingTaskConfig.default"),
     # aliases kept until 1.0
-    "SlungLoad-v0": Task(*_HOVER, _hover_default),
-    "SlungLoad-v1": Task(*_TRACKING, _tracking_v1),
+    "SlungLoad-v0": Task(*_HOVER, "slung_env.envs.task_config:HoverTaskConfig.default"),
+    "SlungLoad-v1": Task(*_TRACKING, "slung_env.envs.task_config:tracking_v1_config"),
 }
 #: Alias -> the task it names.
 ALIASES = {"SlungLoad-v0": HOVER_TASK_ID, "SlungLoad-v1": TRACKING_TASK_ID}
@@ -95,9 +87,12 @@ def task(name: str) -> Task:
 
 
 def load_entry_point(entry_point: str) -> Any:
-    """The object ``"module:attr"`` names."""
+    """The object ``"module:attr"`` names (``attr`` may be dotted: ``Class.method``)."""
     module, _, attr = entry_point.partition(":")
-    return getattr(importlib.import_module(module), attr)
+    obj = importlib.import_module(module)
+    for part in attr.split("."):
+        obj = getattr(obj, part)
+    return obj
 
 
 def make_parallel(name: str = HOVER_TASK_ID, **kwargs: Any) -> Any:
@@ -110,8 +105,6 @@ def make_parallel(name: str = HOVER_TASK_ID, **kwargs: Any) -> Any:
 
 def register_envs() -> None:
     """Register every task and alias with Gymnasium (no-op for ids already registered)."""
-    import gymnasium
-
     for name, t in TASKS.items():
         if name in gymnasium.registry:
             continue

@@ -30,6 +30,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, Literal
 
+import yaml
+
 from slung_env.config import read_yaml_file
 from slung_env.envs.config import (
     COMMAND_FILTER_S,
@@ -49,7 +51,8 @@ __all__ = ["UnknownKeyError", "UnknownOptionError", "HoverActionInterface",
            "TrackingActionInterface", "ObservationSpec", "ExpertConfig", "HoverTaskConfig",
            "TrackingTaskConfig", "tracking_v1_config", "merge", "to_plain",
            "HOVER_ACTION_MODES", "TRACKING_ACTION_MODES", "COMMAND_RATES",
-           "OBSERVATION_KINDS", "EXPERT_MODELS", "RATE_ACTION_SCALE_N_S"]
+           "OBSERVATION_KINDS", "EXPERT_MODELS", "RATE_ACTION_SCALE_N_S", "coerce_reference",
+           "coerce_domain"]
 
 HOVER_ACTION_MODES = ("thrust", "residual")
 TRACKING_ACTION_MODES = ("feedforward", "thrust", "residual")
@@ -271,7 +274,10 @@ def _shipped_domain() -> DomainRandomization:
     return load_randomization_config()
 
 
-def _coerce_reference(value: Any, current: Any, where: str) -> TrackingConfig | None:
+def coerce_reference(value: Any, current: Any, where: str) -> TrackingConfig | None:
+    """A reference-distribution value as a ``TrackingConfig``: None the shipped file,
+    False off (None), a path another YAML, a mapping overrides of ``current`` (or the
+    shipped file). ``where`` names the field in errors."""
     if value is None:
         return _shipped_reference()
     if value is False:
@@ -286,7 +292,10 @@ def _coerce_reference(value: Any, current: Any, where: str) -> TrackingConfig | 
                      f"shipped distribution) or False (off); got {value!r}")
 
 
-def _coerce_domain(value: Any, current: Any, where: str) -> DomainRandomization | None:
+def coerce_domain(value: Any, current: Any, where: str) -> DomainRandomization | None:
+    """A randomisation value as a ``DomainRandomization``: None / True the shipped file,
+    False off (None), a path another YAML, a mapping overrides of ``current`` (or the
+    shipped file). ``where`` names the field in errors."""
     if value is None or value is True:
         return _shipped_domain()
     if value is False:
@@ -401,7 +410,6 @@ class _TaskConfig:
 
     def to_yaml(self, path: str | Path) -> Path:
         """Write the tree to a YAML file."""
-        import yaml
 
         path = Path(path)
         path.write_text(yaml.safe_dump(self.to_dict(), sort_keys=False))
@@ -541,11 +549,11 @@ class TrackingTaskConfig(_TaskConfig):
     randomization: Randomization = _branch(Randomization, "randomization")
     reference: TrackingConfig | None = dataclasses.field(
         default_factory=_shipped_reference,
-        metadata={"keyword": "tracking", "coerce": _coerce_reference,
+        metadata={"keyword": "tracking", "coerce": coerce_reference,
                   "factory": _shipped_reference})
     domain: DomainRandomization | None = dataclasses.field(
         default_factory=_shipped_domain,
-        metadata={"keyword": "domain_randomization", "coerce": _coerce_domain,
+        metadata={"keyword": "domain_randomization", "coerce": coerce_domain,
                   "factory": _shipped_domain})
     expert: ExpertConfig = _group(ExpertConfig)
 

@@ -38,8 +38,8 @@ from slung_env.envs.observation import OBS
 from slung_env.envs.task_config import (
     EXPERT_MODELS,
     RATE_ACTION_SCALE_N_S,
-    _coerce_domain,
-    _coerce_reference,
+    coerce_domain,
+    coerce_reference,
 )
 from slung_env.model.params import SystemParams
 from slung_env.scenarios.formation import formation_reference, formation_tension_n
@@ -157,15 +157,21 @@ def feedforward_rate_w(reference: PayloadReference, t: float, params: SystemPara
             - feedforward_thrust_w(reference.sample(lo), params)) / (hi - lo)
 
 
-def _tracking_config(tracking: TrackingConfig | Mapping[str, Any] | str | Path | None
-                     ) -> TrackingConfig:
-    # the task tree's rule, so an env keyword and a TrackingTask argument mean the same
-    return _coerce_reference(tracking, None, "tracking")
+def resolve_tracking_config(tracking: TrackingConfig | Mapping[str, Any] | str | Path | None
+                            ) -> TrackingConfig:
+    """The task's ``tracking`` argument as a ``TrackingConfig``: None the shipped
+    ``configs/tasks/tracking.yaml``, a path another YAML, a mapping overrides of the shipped
+    file. The task tree's rule, so an env keyword and a ``TrackingTask`` argument mean the
+    same. Raises ``ValueError`` for anything else."""
+    return coerce_reference(tracking, None, "tracking")
 
 
-def _randomization(value: DomainRandomization | Mapping[str, Any] | str | Path | bool | None
-                   ) -> DomainRandomization | None:
-    return _coerce_domain(value, None, "domain_randomization")
+def resolve_randomization(value: DomainRandomization | Mapping[str, Any] | str | Path | bool
+                          | None) -> DomainRandomization | None:
+    """The task's ``domain_randomization`` argument: None / True the shipped
+    ``configs/tasks/randomization.yaml``, False None (off), a path another YAML, a mapping
+    overrides of the shipped file. Raises ``ValueError`` for anything else."""
+    return coerce_domain(value, None, "domain_randomization")
 
 
 class EpisodeTask(NamedTuple):
@@ -228,8 +234,8 @@ class TrackingTask:
                  | bool | None = None) -> None:
         self.core = core
         self.sampler = (None if tracking is False
-                        else TrackingSampler(_tracking_config(tracking), core.params))
-        self.randomization = _randomization(domain_randomization)
+                        else TrackingSampler(resolve_tracking_config(tracking), core.params))
+        self.randomization = resolve_randomization(domain_randomization)
         self.draw: TrackingDraw | None = None
         self.domain: DomainSample | None = None
 

@@ -9,7 +9,7 @@ import numpy as np
 from gymnasium import spaces
 
 from slung_env.control.base import Controller
-from slung_env.envs.core import _warn_unknown_options
+from slung_env.envs.core import warn_unknown_options
 from slung_env.envs.single_agent import SlungLoadEnv
 from slung_env.envs.task_config import TrackingTaskConfig, tracking_v1_config
 from slung_env.envs.tracking import TrackingTask
@@ -137,7 +137,7 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
               ) -> tuple[np.ndarray, dict[str, Any]]:
         super(SlungLoadEnv, self).reset(seed=seed)
         options = options or {}
-        _warn_unknown_options(options)
+        warn_unknown_options(options)
         obs, info = self.v1.reset(self.np_random, options.get("initial_offset_m"))
         if self.render_mode == "human":
             self._rendering.render()

@@ -22,7 +22,9 @@ from stable_baselines3.common.vec_env.base_vec_env import (
     VecEnvStepReturn,
 )
 
+from slung_env.envs.registry import TASKS, load_entry_point
 from slung_env.vector.env import SlungLoadVectorEnv
+from slung_env.vector.safety import VectorSafetyProjection
 
 __all__ = ["SB3VecEnv", "unbatch_info", "make_sb3_vec_env"]
 
@@ -148,7 +150,6 @@ class SB3VecEnv(VecEnv):
 
 
 def _vector_env_class(env_id: str) -> type[SlungLoadVectorEnv]:
-    from slung_env.envs.registry import TASKS, load_entry_point
     if env_id not in TASKS:
         raise ValueError(f"env_id must be one of {sorted(TASKS)} (the envs with a native "
                          f"vector env); got {env_id!r}")
@@ -178,8 +179,6 @@ def make_sb3_vec_env(env_kwargs: dict[str, Any], num_envs: int, seed: int | None
     Raises:
         ValueError: an ``env_id`` without a native vector env.
     """
-    from slung_env.vector.safety import VectorSafetyProjection
-
     venv: Any = _vector_env_class(env_id)(num_envs, num_threads=num_threads,
                                           autoreset_mode=AutoresetMode.SAME_STEP,
                                           **{"config": env_id, **env_kwargs})
