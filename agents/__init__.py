@@ -7,10 +7,10 @@
 - ``agents.marl``: one shared per-vehicle PPO policy on the PettingZoo env (SuperSuit).
 - ``agents.policies``: saved policies as ``Controller``s (``make_policy_controller``).
 - ``agents.spaces``: the observation / action spaces a saved policy must have.
-- ``agents.comparison``: policies x scenarios table with the SPEC 10 metrics.
+- ``agents.comparison``: policies x scenarios table with the design §10 metrics.
 - ``agents.cli``: the command lines (``slung-evaluate``, ``slung-train-ppo``,
   ``slung-train-marl``).
 
-Module dependencies: docs/agents.md. Training needs the ``train`` extra (stable-baselines3,
+Guide: docs/training.md. Training needs the ``train`` extra (stable-baselines3,
 supersuit, tensorboard, tqdm, rich); evaluating registered controllers does not.
 """

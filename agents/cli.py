@@ -47,7 +47,7 @@ __all__ = ["evaluate_main", "train_ppo_main", "train_marl_main", "format_summary
            "EVALUATE_DOC", "TRAIN_PPO_DOC", "TRAIN_MARL_DOC"]
 
 EVALUATE_DOC = """\
-Evaluate a controller on a scenario, or compare several over scenarios (SPEC 10 metrics).
+Evaluate a controller on a scenario, or compare several over scenarios (design §10 metrics).
 
 One run:
 

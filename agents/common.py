@@ -1,6 +1,6 @@
 """Pieces shared by the trainers: env factories, the hard-limit monitor, artefact paths.
 
-Hard limits (counted during training, SPEC 6): for the command the simulator actually
+Hard limits (counted during training, design §6): for the command the simulator actually
 receives (after the shield, if any), per step
 
 - thrust magnitude |u_i| outside [thrust_min_n, thrust_max_n] (``params.limits``),
@@ -10,11 +10,11 @@ receives (after the shield, if any), per step
 
 "The measured state" is the state the shield projects for (the hook's ``state``), read the
 way the shield reads it (``slung_env.safety.qp_kernels.sanitize_state``): q_i normalised and
-the part of w_i along q_i dropped. The model's tension map (SPEC 2) is defined for
-w_i . q_i = 0 (SPEC 1); sensor noise on w has a component along q_i that no cable state has,
+the part of w_i along q_i dropped. The model's tension map (design §2) is defined for
+w_i . q_i = 0 (design §1); sensor noise on w has a component along q_i that no cable state has,
 and evaluating the map there adds m_j L_j (w_j . q_j)^2 to the other cable's tension scalar.
 Counting on the raw noisy w flagged commands the shield had put exactly on its T_i >= 0 row
-as "T_i < 0" by 1e-6 .. 1e-4 N (docs/agents.md, "Hard-limit count").
+as "T_i < 0" by 1e-6 .. 1e-4 N (docs/safety.md, the hard-limit monitor).
 
 These are the limits the applied command can be held to: the true state and the true
 (randomised) parameters are unknown to the shield, so a violation there measures the

@@ -1,4 +1,4 @@
-"""Compare controllers and learned policies over scenarios: one table, SPEC 10 metrics.
+"""Compare controllers and learned policies over scenarios: one table, design §10 metrics.
 
 Each entry is a controller spec, optionally labelled ``LABEL=SPEC``:
 

@@ -6,7 +6,7 @@ SuperSuit turns the ``ParallelEnv`` into a vector env with one slot per agent
 (``pettingzoo_env_to_vec_env_v1``) and stacks ``n_envs`` copies
 (``concat_vec_envs_v1``), which SB3 PPO trains as a single-agent vec env of
 ``2 * n_envs`` slots, with time-limit ends flagged as truncations (SuperSuit's SB3 wrapper
-omits the flag, which PPO needs to bootstrap them; see docs/agents.md). Each copy is
+omits the flag, which PPO needs to bootstrap them; see docs/training-notes.md). Each copy is
 shielded (``SafetyProjection`` on the parallel env: the projection is joint over both
 vehicles) and monitored (``HardLimitMonitor``).
 
@@ -101,7 +101,7 @@ def _with_sb3_contract(base: type) -> type:
       truncation into ``done`` without it, so PPO would treat every 5 s time limit as a
       terminal state (value 0) instead of bootstrapping from ``terminal_observation``,
       which biases the critic toward an end of episode it cannot observe (known upstream:
-      Farama-Foundation/PettingZoo issue 1126).
+      Farama-Foundation/PettingZoo#1126).
     """
     class SB3ContractVecEnv(base):
         _next_seed: int | None = None

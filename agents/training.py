@@ -107,7 +107,7 @@ class HardLimitCounter(BaseCallback):
     Attributes:
         counts: steps per hard-limit kind, ``any``, ``steps``, shield fallbacks/corrections.
         outcomes: ``episodes`` (ended: terminated or truncated), ``terminations`` (reason ->
-            count; a crash is a termination, SPEC 13) and ``cost_sum`` (sum of
+            count; a crash is a termination, design §13) and ``cost_sum`` (sum of
             ``info["cost"]`` over all steps).
     """
 

@@ -1,4 +1,4 @@
-"""Benchmark the fusion controller's full cycle over the 13,000-cycle staircase (SPEC 11).
+"""Benchmark the fusion controller's full cycle over the 13,000-cycle staircase (design §11).
 
     python benchmarks/bench_controller.py [--repeats 3] [--json OUT]
 

@@ -9,7 +9,7 @@ decoupling solve, thrust-rate feed-forward, diagnostics) and prints median / mea
 max over all cycles of all repeats, plus the compiled kernel alone on the same states.
 Numba compilation is excluded from the loop; it is reported separately: the cold compile
 (a subprocess with an empty ``NUMBA_CACHE_DIR``) and the cached load (constructor warm-up
-in this process). Never asserted in tests (SPEC 11, STYLE 12).
+in this process). Never asserted in tests (design §11, STYLE 12).
 """
 
 from __future__ import annotations

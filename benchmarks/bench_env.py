@@ -1,4 +1,4 @@
-"""Benchmark the envs through ``gymnasium.make`` with random actions (SPEC 11, 12).
+"""Benchmark the envs through ``gymnasium.make`` with random actions (design §11, 12).
 
     python benchmarks/bench_env.py [--steps 4000] [--repeats 5] [--json OUT]
 
@@ -32,7 +32,7 @@ Measures env steps/s (median over repeats) of
 plus ``reset()`` times (plain, and with payload-mass / cable-length randomisation, which
 edits the compiled model in place). Actions are drawn up front from a seeded generator,
 so the figures are env cost only; episodes that end are reset outside the timed steps
-(``*_with_resets`` includes them). Never asserted in tests (SPEC 11).
+(``*_with_resets`` includes them). Never asserted in tests (design §11).
 
 ``--only vector`` runs just raw, the vector figures and the scaling table.
 """

@@ -1,4 +1,4 @@
-"""Benchmark the QP safety projection (SPEC 6 / 11: QP mean <= 50 us, <= 15 iterations).
+"""Benchmark the QP safety projection (design §6 / 11: QP mean <= 50 us, <= 15 iterations).
 
 Three workloads, each a few thousand (state, proposed command) pairs, identical for every
 solver variant (``VARIANTS``: piqp alone at three tolerances, piqp + daqp refinement, daqp

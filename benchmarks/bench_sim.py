@@ -3,7 +3,7 @@
     python benchmarks/bench_sim.py [--steps 4000] [--repeats 7] [--json OUT]
 
 Runs the hover formation under the feed-forward + PD law (its cost is included but
-small) and reports the median over repeats. Never asserted in tests (SPEC 11).
+small) and reports the median over repeats. Never asserted in tests (design §11).
 """
 
 from __future__ import annotations

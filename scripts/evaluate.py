@@ -1,4 +1,4 @@
-"""Evaluate a controller on a scenario, or compare several over scenarios (SPEC 10 metrics).
+"""Evaluate a controller on a scenario, or compare several over scenarios (design §10 metrics).
 
     python scripts/evaluate.py --controller NAME --scenario NAME [--seed N] [--json OUT]
         [--plots DIR] [--video OUT.mp4]

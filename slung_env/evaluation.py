@@ -20,7 +20,7 @@ def evaluate(controller: str | Controller, scenario: str | ScenarioSpec, seed: i
              controller_config: dict[str, Any] | None = None, *,
              duration_s: float | None = None,
              label: str | None = None) -> tuple[dict[str, Any], RunLog]:
-    """Run ``controller`` on ``scenario`` and summarise it (SPEC 10 metrics).
+    """Run ``controller`` on ``scenario`` and summarise it (design §10 metrics).
 
     The one closed-loop evaluation: scripts/evaluate.py, the comparison table
     (``agents.comparison``) and the trainers' evaluation callback all call it, so their
@@ -41,7 +41,7 @@ def evaluate(controller: str | Controller, scenario: str | ScenarioSpec, seed: i
             controller's ``name`` attribute, ``log.controller`` the controller's ``name``.
 
     Returns:
-        (summary dict in the SPEC 12 layout, the run's log).
+        (summary dict in the design §12 layout, the run's log).
 
     Raises:
         ValueError: unknown controller or scenario name, or ``controller_config`` given

@@ -1,4 +1,4 @@
-"""The one implementation of every reported metric (SPEC.md section 10).
+"""The one implementation of every reported metric (design §10).
 
 Scripts, envs and tests call these functions on a ``RunLog`` (or on plain arrays),
 so every number in a table comes from the same code.
@@ -52,7 +52,7 @@ def _slack_events(slack: np.ndarray) -> int:
 
 
 def summarize(log: Any, params: SystemParams | None = None) -> dict[str, Any]:
-    """All SPEC 10 metrics of a run, in the JSON layout of SPEC 12.
+    """All design §10 metrics of a run, in the JSON layout of design §12.
 
     Args:
         log: a ``RunLog`` (``slung_env.runner``).

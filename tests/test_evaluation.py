@@ -1,4 +1,4 @@
-"""scripts/evaluate.py's JSON carries every key SPEC 12 promises."""
+"""scripts/evaluate.py's JSON carries every key design §12 promises."""
 
 import json
 import subprocess
@@ -32,7 +32,7 @@ def test_evaluate_json_layout(tmp_path):
         if sub:
             assert sub <= set(s[key]), (key, s[key])
     assert s["controller"] == "hover-pd" and s["scenario"] == "hover" and s["cycles"] == 4000
-    assert s["qp"]["mean_us"] is None  # no QP in this controller: nulls, as SPEC 12 says
+    assert s["qp"]["mean_us"] is None  # no QP in this controller: nulls, as design §12 says
     q = _run("dea", "hover", tmp_path)["qp"]
     assert q["fallbacks"] == 0 and q["max_iterations"] >= 0
 

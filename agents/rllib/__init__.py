@@ -12,5 +12,6 @@
 - ``agents.rllib.cli``: ``scripts/train_rllib.py``.
 
 Only ``config`` and ``export`` are imported by evaluation; they need neither Ray nor torch.
-Training needs ``pip install 'slung-env[rllib]'``. See docs/rllib.md.
+Training needs ``pip install 'slung-env[rllib]'``. See docs/training.md (Ray RLlib) and
+docs/scaling-out.md.
 """

@@ -1,4 +1,4 @@
-# DEA nominal controller (SPEC.md section 5): slung_env.control.dea.DEAConfig.
+# DEA nominal controller (design §5): slung_env.control.dea.DEAConfig.
 # Unknown keys are errors. Poles in 1/s; complex poles as strings ("-3+1j"), in conjugate pairs.
 #
 # Payload axes x, y, z. Four poles give the paper's law, e'''' + k3 e''' + k2 e'' + k1 e' +

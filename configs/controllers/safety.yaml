@@ -1,4 +1,4 @@
-# The one safety configuration (SPEC 6): slung_env.safety.ProjectionConfig.
+# The one safety configuration (design §6): slung_env.safety.ProjectionConfig.
 # Every default of ProjectionConfig is read from this file, so the fusion controllers
 # (`dea`, `at-dea`), the env's SafetyProjection wrapper, shielded saved policies and a bare
 # SafetyProjector(params) all enforce the same constraint set. The physical limits (thrust,
@@ -14,7 +14,7 @@ cbf: true                # cable-angle band ECBF rows
 # Cable-angle band ECBF ddh + k1 dh + k0 h >= 0: a double pole at -15/s.
 cbf_k0_per_s2: 225.0
 cbf_k1_per_s: 30.0
-tension_max_hard: true   # T_i <= T_max hard (SPEC 6) or soft
+tension_max_hard: true   # T_i <= T_max hard (design §6) or soft
 skip_if_feasible: true   # return an already-feasible command without calling the solver
 eps_abs: 1.0e-9          # solver tolerance on the scaled problem
 eps_gap: 1.0e-8          # piqp duality-gap tolerance (scaled)

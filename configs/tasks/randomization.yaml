@@ -1,4 +1,4 @@
-# Domain randomisation (SPEC 13; slung_env.scenarios.randomization). Ranges are [low, high],
+# Domain randomisation (design §13; slung_env.scenarios.randomization). Ranges are [low, high],
 # drawn uniformly and independently per episode; null keeps the nominal value. The disturbed
 # scripted scenarios (configs/scenarios) lie inside these ranges (tests/scenarios).
 payload_mass_kg: [0.25, 0.50]      # model 0.32; heavy / gust-heavy fly 0.45

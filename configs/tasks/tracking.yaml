@@ -1,4 +1,4 @@
-# Tracking reference distribution (SPEC 13; slung_env.scenarios.tracking). Ranges are
+# Tracking reference distribution (design §13; slung_env.scenarios.tracking). Ranges are
 # [low, high], drawn uniformly; every draw is checked against `envelope` along its whole path.
 weights: {waypoints: 0.4, lissajous: 0.4, hover: 0.2}
 duration_s: 20.0               # every reference lasts at least this (the episode length)
@@ -22,7 +22,7 @@ hover:
   xy_m: [-1.5, 1.5]
   z_m: [1.0, 2.5]
   initial_offset_m: 0.3
-envelope:                      # SPEC 13
+envelope:                      # design §13
   thrust_fraction: 0.85
   tilt_max_deg: 35.0
   cable_angle_margin_deg: 3.0

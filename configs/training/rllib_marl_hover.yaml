@@ -28,7 +28,7 @@ ppo:
 train:
   total_env_steps: 1600000     # the shipped policy is this run's final one
   num_env_runners: 2
-  num_envs_per_env_runner: 4   # batched inference: see docs/rllib.md (throughput)
+  num_envs_per_env_runner: 4   # batched inference: see docs/benchmarks.md (training and RLlib)
   seed: 0
   eval_freq: 100000
   eval_scenario: hover

@@ -1,4 +1,4 @@
-"""Slow adaptive tuning of the QP weight H and the DEA gains (paper 3.3, SPEC 7).
+"""Slow adaptive tuning of the QP weight H and the DEA gains (paper 3.3, design §7).
 
 Every ``period_cycles`` control cycles:
 
@@ -11,7 +11,7 @@ Every ``period_cycles`` control cycles:
 of the DEA's designed closed-loop error dynamics ``dz/dt = A_cl z`` (``A_c - B_c K_e``), so
 E grows with the error chain in the metric the DEA itself decreases.
 
-The gain update of SPEC 7 (``K_e <- Proj[K_e + rho_K E G - sigma_K K_e]``) is realised
+The gain update of design §7 (``K_e <- Proj[K_e + rho_K E G - sigma_K K_e]``) is realised
 through one scalar, the pole-bandwidth scale ``lambda``: the DEA places every channel's
 poles at ``lambda`` times its nominal poles, so ``K_e(lambda)`` is Hurwitz for every
 ``lambda > 0`` and the projection onto ``[lambda_min, lambda_max]`` keeps a stability
@@ -51,7 +51,7 @@ __all__ = ["AdaptationConfig", "AdaptiveTuner", "lyapunov_matrix"]
 
 @dataclasses.dataclass(frozen=True)
 class AdaptationConfig:
-    """Adaptive tuning settings (SPEC 7).
+    """Adaptive tuning settings (design §7).
 
     Attributes:
         period_cycles: update every this many control cycles (slow timescale).

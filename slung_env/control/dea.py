@@ -1,4 +1,4 @@
-"""DEA nominal controller of the payload layer (SPEC.md section 5, paper 3.2.1).
+"""DEA nominal controller of the payload layer (design §5, paper 3.2.1).
 
 Design
 ------
@@ -10,7 +10,7 @@ components ``u_i,perp`` (two tangent components per cable). The thrust sent out 
 
 *Outputs* ``y = [P_L (r=4,4,4); q_2x, q_2y (r=2,2); q_1x (r=2)]``. The paper's five
 outputs leave one input direction (the load split between the cables) to a 5x6
-pseudo-inverse, and that internal mode is unstable (SPEC 5.2; ``sixth_output="none"``
+pseudo-inverse, and that internal mode is unstable (design §5.2; ``sixth_output="none"``
 reproduces it and the tests show it failing). The **sixth output q_1x** makes the
 decoupling matrix square; the relative degrees then add up to 18 = the dimension of the
 extended state (P_L, dP_L: 6; q_i, w_i on TS^2: 8; mu_i, dmu_i: 4), i.e. the extended
@@ -21,7 +21,7 @@ q_1 is not along e_x, ``det[q_1, q_2, n_1] != 0`` with ``n_1 = unit(e_x x q_1)``
 cable 1 is non-zero. Those margins are checked every cycle.
 
 *References*: payload reference (5,3) from ``reference.sample(t)`` (analytic
-derivatives); cable references from the quasi-static formation of SPEC 5.4 (the hover
+derivatives); cable references from the quasi-static formation of design §5.4 (the hover
 formation rotated by the minimal rotation taking e3 to ``F_ref / |F_ref|``,
 ``F_ref = m_L (a_ref + g e3)``), with derivatives from the reference jerk and snap.
 
@@ -45,7 +45,7 @@ the commanded thrust along the model flow, i.e. the law re-evaluated at the
 model-predicted state ``eps`` ahead. The flow is driven by the *measured* thrust
 (``R_i e3 sum(rotor thrusts)``) by default, so the rate anticipates how the command will
 really move while the attitude loop lags (the measurements that chose it:
-``docs/measurements.md``).
+``docs/controllers.md``).
 """
 
 from __future__ import annotations
@@ -220,7 +220,7 @@ class DEAController:
             defaults to ``params.rates.control_dt_s``.
         formation_fn: optional ``f(derivs (5,3), params) -> (3, 2, 3)`` returning
             [q_ref, dq_ref, ddq_ref], e.g. ``slung_env.scenarios.formation_reference``. By
-            default the compiled SPEC 5.4 formation is used (same definition, faster).
+            default the compiled design §5.4 formation is used (same definition, faster).
         warmup: compile / load the numba kernels in the constructor so the first control
             cycle does not pay for it (``warmup_s`` records how long it took).
 

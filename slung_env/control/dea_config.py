@@ -202,7 +202,7 @@ class DEAConfig:
             rotor data) or "commanded" (the ideal closed loop). The measured flow predicts
             how the command will actually move when the inner loop lags (near rotor
             saturation at low collective thrust on the figure-eight); why it is the
-            default: ``docs/measurements.md``.
+            default: ``docs/controllers.md``.
     """
 
     payload_poles_per_s: Any = (-0.5, -2.0, -2.4, -2.8, -3.2)

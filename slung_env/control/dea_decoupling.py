@@ -1,4 +1,4 @@
-"""Model terms and the decoupling of the DEA (SPEC 5): Lie derivatives along the extended
+"""Model terms and the decoupling of the DEA (design §5): Lie derivatives along the extended
 state, the static extension, and the square / pseudo-inverse solves for the virtual inputs.
 
 Derivation and notation: ``dea_kernels`` (module docstring). ``phys`` is

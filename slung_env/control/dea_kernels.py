@@ -1,4 +1,4 @@
-"""Compiled (numba) kernels of the DEA nominal controller (SPEC.md section 5).
+"""Compiled (numba) kernels of the DEA nominal controller (design §5).
 
 Everything here is closed-form: the Lie derivatives of the outputs along the
 extended state (P_L, dP_L, q_i, w_i, mu_i, dmu_i) are obtained by differentiating
@@ -19,7 +19,7 @@ it against sympy and against numerical derivatives of the model). With the outpu
 elimination: u_perp_2 from the two q_2 rows, the x part of u_perp_1 from the q_1x row,
 then (nu_1, nu_2, the remaining u_perp_1 component) from a 3x3 system with columns
 (q_1, q_2, n_1) solved by cross products (``dea_decoupling``). The formation
-reference (SPEC 5.4) and the model terms S(q), tensions and cable accelerations come from
+reference (design §5.4) and the model terms S(q), tensions and cable accelerations come from
 ``slung_env.model.kernels``, the one compiled model.
 
 The kernels take flat float arrays (layouts ``CONST`` / ``OUT`` in ``dea_layout``) and
@@ -348,7 +348,7 @@ def dea_law(pos, vel, q_in, w_in, ext, ref, ref_eps, form, form_eps, use_form, c
             the payload position error [ie_x, ie_y, ie_z] (m s).
         ref, ref_eps: (5,3) payload reference (position .. snap) at t and at t + eps.
         form, form_eps: (3,2,3) [q_ref, dq_ref, ddq_ref] at t and t + eps, used instead of the
-            SPEC 5.4 formation when ``use_form`` (else ignored).
+            design §5.4 formation when ``use_form`` (else ignored).
         consts: constant vector (layout ``CONST``, see ``pack_constants``).
         eps: step (s) of the thrust-rate evaluation; <= 0 skips it (rate 0).
         dt: integration step (s) of the controller state; 0 gives ext_next = ext.
@@ -381,7 +381,7 @@ def dea_law(pos, vel, q_in, w_in, ext, ref, ref_eps, form, form_eps, use_form, c
 
 # The body repeats dea_law's with _evaluate_pinv on purpose: passing the evaluation as a
 # jitted function argument stops numba caching dea_law ("uses dynamic globals"), and a flag
-# would compile the LAPACK pseudo-inverse into every user's kernel (docs/measurements.md).
+# would compile the LAPACK pseudo-inverse into every user's kernel (docs/compiled-model.md).
 @njit(cache=True, error_model="numpy")
 def dea_law_pinv(pos, vel, q_in, w_in, ext, ref, ref_eps, form, form_eps, use_form, consts,
                  eps, dt, rot, rotor_thrust, use_measured):

@@ -1,9 +1,9 @@
-"""Cascaded PD baseline (SPEC 8): payload PD -> cable forces -> UAV position PD.
+"""Cascaded PD baseline (design §8): payload PD -> cable forces -> UAV position PD.
 
 1. Payload layer: desired net cable force with gravity and reference feed-forward,
    ``F_d = m_L (a_ref + g e3 + kp_L e_p + kd_L e_v)``, ``e = ref - measured``.
 2. Force distribution along the formation: the hover formation rotated so that its
-   symmetry axis lies along ``F_d`` (the quasi-static formation of SPEC 5.4, evaluated
+   symmetry axis lies along ``F_d`` (the quasi-static formation of design §5.4, evaluated
    at the *commanded* force), giving desired directions ``q_d,i`` and equal tensions
    ``T_d = |F_d| / (2 cos(alpha))``.
 3. UAV layer: each UAV holds its cable end at ``P_i,d = P_L + L_i q_d,i`` with a PD on

@@ -76,7 +76,7 @@ class ThrustEstimationConfig:
             makes a C4 move onset C5, so the thrust-rate feed-forward ramps over 2h instead
             of stepping, and the inner loop's torque burst no longer saturates a weakened
             vehicle's rotors (``slung_env.scenarios.reference_smoothing``;
-            docs/robustness.md section 6).
+            docs/robustness.md).
     """
 
     enabled: bool = False

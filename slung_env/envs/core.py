@@ -13,7 +13,7 @@ three numba kernels (``actions.clip_action``: finiteness check and clip;
 ``actions.map_thrust``: u = u_base + scale a; ``task.evaluate``: observation, reward
 terms, violations, cost and termination in one pass), one reference sample and the info
 dict. Mode differences (thrust vs residual) are bound once at construction, not branched
-on in ``step``. ``benchmarks/bench_env.py`` measures the envs (``docs/measurements.md``).
+on in ``step``. ``benchmarks/bench_env.py`` measures the envs (``docs/benchmarks.md``).
 
 Command hooks. After the action -> thrust mapping each installed hook may replace the
 command (``hook(measured_state, thrust_w) -> HookResult``); the safety projection wrapper

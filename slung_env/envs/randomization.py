@@ -1,4 +1,4 @@
-"""Domain randomisation of the slung-load envs (SPEC 13): what ``reset`` draws, and the
+"""Domain randomisation of the slung-load envs (design §13): what ``reset`` draws, and the
 in-place edit of the compiled MuJoCo model that applies a drawn payload mass / cable length.
 
 All draws come from the env's ``np_random`` in a fixed order (payload mass, cable lengths,

@@ -4,7 +4,7 @@
 term           value (weights from ``RewardWeights``)
 =============  ==========================================================================
 tracking       -(tracking_per_m |P_L - P_ref| + tracking_per_m_s |dP_L - dP_ref|)
-swing          -swing_per_rad * sum_i angle(q_i, q_ref,i) (quasi-static formation, SPEC 5.4)
+swing          -swing_per_rad * sum_i angle(q_i, q_ref,i) (quasi-static formation, design §5.4)
 effort         -effort * |a|^2 / 6
 smoothness     -smoothness * |(a - a_prev) / 2|^2 / 6
 alive          +alive per surviving step (0 on the terminating step)

@@ -29,7 +29,7 @@ class SlungLoadEnv(gymnasium.Env):
 
     The agent sets the world-frame thrust vectors ``u_i`` (N) of both UAVs at the control
     rate (200 Hz by default); an inner attitude loop at the physics rate (1 kHz) tracks
-    them (SPEC 4). The task is to make the payload follow the scenario's reference.
+    them (design §4). The task is to make the payload follow the scenario's reference.
 
     ## Action space
     ``Box(-1, 1, (6,), float32)``: ``a = [a_1 (3); a_2 (3)]``, world frame (x, y, z; z up).
@@ -44,7 +44,7 @@ class SlungLoadEnv(gymnasium.Env):
 
     Out-of-range actions are clipped to [-1, 1] and reported (``info["action_clipped"]``,
     ``info["action_clip_amount"]`` = max |a - clip(a)|); a NaN/inf element raises
-    ``ValueError`` naming it. ``u_hover`` is the model's static hover thrust (SPEC 3).
+    ``ValueError`` naming it. ``u_hover`` is the model's static hover thrust (design §3).
 
     ## Observation space
     ``Box(-inf, inf, (47,), float32)``, from the *measured* state (sensor noise of the
@@ -79,7 +79,7 @@ class SlungLoadEnv(gymnasium.Env):
     | ``alive`` | ``+alive`` on every step that does not terminate |
     | ``projection`` | only under ``SafetyProjection``: ``-penalty_per_n |u* - u_nom|`` |
 
-    ``q_ref`` is the quasi-static formation of the reference (SPEC 5.4). Defaults:
+    ``q_ref`` is the quasi-static formation of the reference (design §5.4). Defaults:
     ``RewardWeights()`` = 2.0 /m, 0.2 /(m/s), 1.0 /rad, 0.05, 0.1, 1.0.
 
     ## Cost (safe RL)
@@ -155,7 +155,7 @@ class SlungLoadEnv(gymnasium.Env):
     initial payload offset for one episode (unknown option keys are ignored with a warning).
 
     ``reset`` is a keyframe reset, no model rebuild; randomised masses/lengths are written
-    into the compiled model in place (timings: ``docs/measurements.md``).
+    into the compiled model in place (timings: ``docs/benchmarks.md``).
 
     ## Version history
     - v0: initial version (this one).

@@ -130,7 +130,7 @@ def evaluate(m_pos, m_vel, m_q, m_w, m_rot, m_omb, m_ten,
                              k[_K_OBS:_K_OBS_END], obs):
         code = _T_NON_FINITE
 
-    # reference formation (SPEC 5.4, zeroth order); the hover formation where undefined
+    # reference formation (design §5.4, zeroth order); the hover formation where undefined
     q_hover = k[_K_QH:_K_QH + 6].reshape(2, 3)
     f_status, q_ref = formation_directions(ref[2], q_hover, k[_K_G], FREE_FALL_TOL * k[_K_G])
     if f_status != 0:

@@ -1,4 +1,4 @@
-"""The tracking task of ``SlungLoad-v1`` (SPEC 13): per-episode references, domain
+"""The tracking task of ``SlungLoad-v1`` (design §13): per-episode references, domain
 randomisation, the lookahead observation, the feed-forward action origin and the expert.
 
 Pieces (each used by the single-agent env, the PettingZoo env and the policy adapters):
@@ -9,7 +9,7 @@ Pieces (each used by the single-agent env, the PettingZoo env and the policy ada
   v0 observation (entries 6-8).
 - ``feedforward_thrust_w(derivs, params)``: the formation thrusts of the reference,
   ``u_i = m_i (a_ref + L_i ddq_i* + g e3) + T q_i*`` with ``q_i*`` the quasi-static formation
-  of SPEC 5.4 and ``T = m_L |a_ref + g e3| / (2 cos alpha)`` (so ``sum_i T q_i* = m_L (a_ref +
+  of design §5.4 and ``T = m_L |a_ref + g e3| / (2 cos alpha)`` (so ``sum_i T q_i* = m_L (a_ref +
   g e3)``): the command whose zero residual carries a point-mass payload along the reference
   with each UAV riding its formation direction (``L_i ddq_i*`` is the UAV's acceleration
   relative to the payload).

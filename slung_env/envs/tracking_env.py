@@ -1,4 +1,4 @@
-"""``SlungLoad-v1``: the tracking task (SPEC 13) on the ``SlungLoad-v0`` machinery."""
+"""``SlungLoad-v1``: the tracking task (design §13) on the ``SlungLoad-v0`` machinery."""
 
 from __future__ import annotations
 

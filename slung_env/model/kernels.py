@@ -1,11 +1,11 @@
-"""Compiled payload-layer model: the one implementation every layer calls (SPEC 2, 5.4, 6).
+"""Compiled payload-layer model: the one implementation every layer calls (design §2, 5.4, 6).
 
 Module-level ``numba.njit(cache=True)`` functions, called from other compiled code (the DEA
 law, the QP rows, the env task, the hard-limit monitor) and from Python. The numpy
 ``PayloadLayerModel`` is the readable reference; ``tests/model/test_kernels.py`` compares
 each function here with it on random states.
 
-Conventions (SPEC 1-2): z up, ``q`` (2, 3) unit cable directions payload -> UAV i, ``w``
+Conventions (design §1-2): z up, ``q`` (2, 3) unit cable directions payload -> UAV i, ``w``
 (2, 3) cable angular velocities (rad/s), ``u`` (2, 3) thrust vectors (N, world frame),
 ``m_uav`` (2,) kg, ``length`` (2,) m, ``m_payload`` kg, ``g`` m/s^2.
 
@@ -154,7 +154,7 @@ def inverse_sym3(s):
 # ---------------------------------------------------------------------------- forward dynamics
 @njit(cache=True)
 def tension_scalars(q, w, u, m_uav, length):
-    """mu_i = q_i.u_i + m_i L_i |w_i|^2 (2,) N: the tension-scalar channel of SPEC 5.1."""
+    """mu_i = q_i.u_i + m_i L_i |w_i|^2 (2,) N: the tension-scalar channel of design §5.1."""
     mu = np.empty(2)
     for i in range(2):
         mu[i] = dot3(q[i], u[i]) + m_uav[i] * length[i] * dot3(w[i], w[i])
@@ -163,7 +163,7 @@ def tension_scalars(q, w, u, m_uav, length):
 
 @njit(cache=True, error_model="numpy")
 def specific_cable_force(q, mu, m_uav, m_payload):
-    """h = S(q)^-1 sum_i mu_i q_i (3,) m/s^2, which equals ddP_L + g e3 (SPEC 2, eq. 6)."""
+    """h = S(q)^-1 sum_i mu_i q_i (3,) m/s^2, which equals ddP_L + g e3 (design §2, eq. 6)."""
     s_inv = inverse_sym3(inertia_matrix(q, m_uav, m_payload))
     b = np.empty(3)
     for r in range(3):
@@ -249,7 +249,7 @@ def tension_affine(q, w, acc_m, acc_c, m_uav, length, g):
     return at, bt
 
 
-# ---------------------------------------------------------------------------- formation (SPEC 5.4)
+# ------------------------------------------------------------------ formation (design §5.4)
 @njit(cache=True, inline="always")
 def _formation_axis(acc, g, min_force):
     """(status, b = h/|h|, |h|) with h = acc + g e3 (the direction of F_ref = m_L h)."""
@@ -268,7 +268,7 @@ def _formation_axis(acc, g, min_force):
 
 @njit(cache=True, error_model="numpy")
 def formation(acc, jerk, snap, q_hover, g, min_force):
-    """Quasi-static formation (SPEC 5.4) and its first two time derivatives.
+    """Quasi-static formation (design §5.4) and its first two time derivatives.
 
     The hover formation ``q_hover`` (2, 3) is rotated by the minimal rotation taking e3 to
     ``b = h / |h|``, ``h = acc + g e3`` (F_ref / m_L), by Rodrigues' formula about

@@ -14,7 +14,7 @@ Layout (all names are stable; code accesses elements by these names):
 - actuators ``uav{i}/thrust{k}``: rotor thrust (N) along the body z axis at the
   rotor site plus drag torque ``+-yaw_torque_coef_m * thrust`` about it, with
   first-order motor lag (``dyntype="filter"``), control range per-rotor thrust;
-- keyframe ``hover``: the SPEC formation at rest with the payload at (0, 0, 1.5) m and
+- keyframe ``hover``: the formation of design §5.4 at rest with the payload at (0, 0, 1.5) m and
   rotor states at the hover thrusts;
 - cameras ``track`` (follows the payload) and ``side`` (fixed).
 

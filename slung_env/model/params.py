@@ -6,7 +6,7 @@ dataclasses. Units are in the field names (``_kg``, ``_m``, ``_n``, ``_s``,
 ``_hz``, ``_deg``). Construction validates every field and raises
 ``ValueError`` naming the field and its allowed range.
 
-Defaults follow SPEC.md section 3 (paper Table 1 plus our choices).
+Defaults follow design §3 (paper Table 1 plus our choices).
 """
 
 from __future__ import annotations
@@ -224,7 +224,7 @@ class LimitParams:
 
     @classmethod
     def paper_band(cls, **kwargs: Any) -> LimitParams:
-        """The paper's [30, 60] deg cable-angle band (SPEC 3, config option)."""
+        """The paper's [30, 60] deg cable-angle band (design §3, config option)."""
         return cls(cable_angle_min_deg=30.0, cable_angle_max_deg=60.0, **kwargs)
 
 
@@ -265,7 +265,7 @@ class SystemParams:
         inner_loop: attitude-controller gains.
         gravity_m_s2: gravitational acceleration g (m/s^2), acting along -z.
         formation_half_angle_deg: hover angle of each cable from vertical (deg); cable 1
-            leans to -x, cable 2 to +x (SPEC 3).
+            leans to -x, cable 2 to +x (design §3).
     """
 
     uavs: tuple[QuadrotorParams, QuadrotorParams] = (QuadrotorParams(), QuadrotorParams())

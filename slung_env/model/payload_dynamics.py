@@ -1,4 +1,4 @@
-"""Analytic payload-layer model (SPEC.md section 2, z-up).
+"""Analytic payload-layer model (design §2, z-up).
 
 Massless inextensible taut cables, point-mass payload, thrust vectors
 ``u_i = f_i R_i e3`` as inputs:

@@ -1,4 +1,4 @@
-"""Constraint rows of the payload-layer safety QP (SPEC.md section 6).
+"""Constraint rows of the payload-layer safety QP (design §6).
 
 Every constraint is a row of ``A u <= b`` over the stacked thrust vector
 ``u = [u_1; u_2]`` (6,) in N, world frame, z up; equivalently ``g(x, u) = A u - b <= 0``
@@ -11,7 +11,7 @@ for the current state ``x = (q, w)``. Every row is scaled to **force units**, so
   on the cable-normal direction. Their norm is about sin(angle(q_i, e3)) <= 1.
 
 The slack of a soft row is in the same units: ``T_i >= T_min - s`` with ``s`` in N of tension
-(as SPEC 6 writes it), and the ECBF slack in N of ``m_i L_i ddh``. A row is deliberately *not*
+(as design §6 writes it), and the ECBF slack in N of ``m_i L_i ddh``. A row is deliberately *not*
 normalised to unit norm: near q_i = e3 the ECBF on ``q_i.e3`` loses its control authority
 (row norm -> 0), and a unit-normalised slack would then demand an unbounded thrust change.
 
@@ -51,7 +51,7 @@ Polyhedral inner approximation of the actuator set (per UAV, constant):
   it (|u| >= u_z), and excludes only thrusts with |u| < f_min / cos(tilt) (<= 0.65 N for
   the defaults) -- no real command lives there.
 
-Tension rows use ``T = A_T u + b_T`` (SPEC 2, eq. 5 with eq. 6 substituted), the same map
+Tension rows use ``T = A_T u + b_T`` (design §2, eq. 5 with eq. 6 substituted), the same map
 as ``PayloadLayerModel.tension_affine``; the cable-angle rows are second-order
 (exponential) CBFs on ``h = q_i.e3 - cos(theta_max)`` and ``h = cos(theta_min) - q_i.e3``:
 ``ddh + k1 dh + k0 h >= 0`` with ``ddh`` affine in ``u`` through
@@ -374,7 +374,7 @@ def state_rows(q, w, m_uav, length, consts, a, b, r0):  # pragma: no cover - num
     m_l, g, t_min, t_max, cos_amax, cos_amin, k0, k1, cbf_on = (
         consts[0], consts[1], consts[2], consts[3], consts[4], consts[5], consts[6],
         consts[7], consts[8])
-    # ddP_L = M u + c and T_i = at[i] . u + bt[i] (SPEC 2), from the one compiled model.
+    # ddP_L = M u + c and T_i = at[i] . u + bt[i] (design §2), from the one compiled model.
     mm, c = payload_acceleration_affine(q, w, m_uav, length, m_l, g)
     at, bt = tension_affine(q, w, mm, c, m_uav, length, g)
 

@@ -1,4 +1,4 @@
-"""The QP safety projection of the payload layer (SPEC.md section 6).
+"""The QP safety projection of the payload layer (design §6).
 
 Each control cycle, for the measured state ``x = (q, w)`` and a proposed command
 ``u_nom`` (the DEA's output or an RL action, (2, 3) world-frame thrusts in N):
@@ -102,7 +102,7 @@ class _Eval(NamedTuple):
 
 
 class SafetyProjector:
-    """Projects proposed thrust commands onto the payload layer's safe set (SPEC 6).
+    """Projects proposed thrust commands onto the payload layer's safe set (design §6).
 
     Args:
         params: system parameters (model and limits).
@@ -251,7 +251,7 @@ class SafetyProjector:
 
     @staticmethod
     def upsilon(info: ProjectionInfo) -> np.ndarray:
-        """(6, 6) constraint-activity matrix ``A^T diag(mu) A`` of one projection (SPEC 7)."""
+        """(6, 6) constraint-activity matrix ``A^T diag(mu) A`` of one projection (design §7)."""
         return info.a_ineq.T @ (info.duals[:, None] * info.a_ineq)
 
     @property

@@ -104,7 +104,7 @@ class ProjectionConfig:
         cbf: include the cable-angle ECBF rows.
         cbf_k0_per_s2, cbf_k1_per_s: ECBF gains in ``ddh + k1 dh + k0 h >= 0``; real negative
             poles required (``k1^2 >= 4 k0``), the exponential-CBF condition.
-        tension_max_hard: ``T_i <= T_max`` hard (SPEC 6) or soft.
+        tension_max_hard: ``T_i <= T_max`` hard (design §6) or soft.
         skip_if_feasible: return an already-feasible ``u_nom`` without calling the solver.
         eps_abs: solver tolerance on the scaled problem (piqp ``eps_abs`` and ``eps_rel``,
             daqp ``primal_tol``); 1e-9 scaled is 3.4e-8 N at the default f_max.

@@ -1,10 +1,10 @@
-"""Can the system fly a payload reference? The quasi-static feasibility envelope (SPEC 13).
+"""Can the system fly a payload reference? The quasi-static feasibility envelope (design §13).
 
 Along the whole path, sampled at ``check_rate_hz``, the reference is flown by the
-quasi-static formation of SPEC 5.4 (``slung_env.scenarios.formation``): cables along the
+quasi-static formation of design §5.4 (``slung_env.scenarios.formation``): cables along the
 hover formation rotated onto ``F = m_L (a_ref + g e3)``, equal tensions
 ``T = |F| / |q_1 + q_2|`` (the payload's force balance ``T (q_1 + q_2) = F``), and each UAV at
-``P_i = P_L + L_i q_i``, hence with thrust (UAV i's own balance, SPEC 2)
+``P_i = P_L + L_i q_i``, hence with thrust (UAV i's own balance, design §2)
 
     u_i = m_i (a_ref + L_i ddq_i + g e3) + T q_i.
 
@@ -49,7 +49,7 @@ __all__ = [
     "require_feasible",
 ]
 
-#: Lowest sampling rate of the check (Hz); SPEC 13 asks for >= 50 Hz along the whole path.
+#: Lowest sampling rate of the check (Hz); design §13 asks for >= 50 Hz along the whole path.
 MIN_CHECK_RATE_HZ = 50.0
 
 
@@ -97,7 +97,7 @@ class FeasibilityEnvelope:
 
     @classmethod
     def tracking(cls) -> FeasibilityEnvelope:
-        """SPEC 13's envelope for the random tracking references."""
+        """design §13's envelope for the random tracking references."""
         return cls(thrust_fraction=0.85, tilt_max_deg=35.0, cable_angle_margin_deg=3.0,
                    check_rate_hz=MIN_CHECK_RATE_HZ)
 

@@ -1,4 +1,4 @@
-"""Quasi-static cable formation reference (SPEC 5.4).
+"""Quasi-static cable formation reference (design §5.4).
 
 Holding the cables at their hover directions while the payload accelerates drives a
 cable towards the horizontal. Instead the reference formation is the hover formation

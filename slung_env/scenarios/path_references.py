@@ -1,4 +1,4 @@
-"""Payload references of the tracking task (SPEC 13): waypoint sequences and Lissajous paths.
+"""Payload references of the tracking task (design §13): waypoint sequences and Lissajous paths.
 
 Same contract as ``slung_env.scenarios.references``: ``sample(t)`` returns a ``(5, 3)`` array
 of position (m), velocity, acceleration, jerk and snap, world frame, z up, all analytic;

@@ -1,4 +1,4 @@
-"""Domain randomisation (SPEC 13): per-episode disturbances and model mismatch from a config.
+"""Domain randomisation (design §13): per-episode disturbances and model mismatch from a config.
 
 ``DomainRandomization`` holds the ranges (``configs/tasks/randomization.yaml``); its
 ``sample(rng, model_params)`` returns a ``DomainSample`` made of what the simulator already

@@ -1,9 +1,9 @@
-"""Payload position references with analytic derivatives to 4th order (SPEC 9).
+"""Payload position references with analytic derivatives to 4th order (design §9).
 
 Every reference returns, from ``sample(t)``, a ``(5, 3)`` float64 array whose rows are
 the payload position (m), velocity (m/s), acceleration (m/s^2), jerk (m/s^3) and snap
 (m/s^4), world frame, z up. The DEA controller needs all five (relative degree 4,
-SPEC 5.3), and they are exact: no finite differences anywhere.
+design §5.3), and they are exact: no finite differences anywhere.
 
 ========== ============================================ ============ ===============
 name       path                                         duration (s) metrics from (s)
@@ -302,7 +302,7 @@ class StaircaseReference(PayloadReference):
 
     Timeline: ``initial_hold_s`` at waypoint 0; then for each transition a move of
     ``move_s`` and a hold of ``hold_s`` at the new waypoint; then ``final_hold_s`` more at
-    the last one. Defaults (SPEC 9): 4 + 7 (2 + 6) + 5 = 65 s, 13,000 cycles at 200 Hz.
+    the last one. Defaults (design §9): 4 + 7 (2 + 6) + 5 = 65 s, 13,000 cycles at 200 Hz.
     Position and its first four derivatives are continuous everywhere, and the payload
     is exactly at rest (all derivatives 0) during holds.
 
@@ -398,7 +398,7 @@ class WarpedPath:
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class Figure8Reference(WarpedPath, PayloadReference):
-    """Figure-eight entered from rest through a smooth time warp (paper 5.2.2, SPEC 9).
+    """Figure-eight entered from rest through a smooth time warp (paper 5.2.2, design §9).
 
     ``x = cx + A_x sin(w s)``, ``y = cy + A_y sin(2 w s)``, ``z = cz``, with
     ``w = 2 pi / period_s`` and phase ``s = phi(t)``. The phase rate ``phi'`` rises from 0
@@ -455,7 +455,7 @@ _REGISTRY: dict[str, type[PayloadReference]] = {
     cls.name: cls for cls in (HoverReference, StaircaseReference, Figure8Reference)
 }
 
-#: Names accepted by ``make_reference`` (SPEC 9).
+#: Names accepted by ``make_reference`` (design §9).
 REFERENCE_NAMES: tuple[str, ...] = tuple(_REGISTRY)
 
 

@@ -1,8 +1,8 @@
-"""The tracking reference distribution (SPEC 13): one feasible random reference per episode.
+"""The tracking reference distribution (design §13): one feasible random reference per episode.
 
 ``TrackingSampler(config).sample(rng)`` draws a family by ``config.weights``, then draws that
 family's parameters from the env's ``np_random`` until the reference passes
-``check_reference`` with ``config.envelope`` (SPEC 13's margins: 85 % thrust, 35 deg tilt,
+``check_reference`` with ``config.envelope`` (design §13's margins: 85 % thrust, 35 deg tilt,
 3 deg inside the cable-angle band, tensions in [T_min, T_max], checked at >= 50 Hz along the
 whole path) and stays away from every held-out scenario. Rejected draws are counted per
 family and per cause (``stats``).

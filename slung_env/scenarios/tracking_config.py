@@ -1,4 +1,4 @@
-"""Configuration of the tracking reference distribution (SPEC 13), from ``configs/tasks``.
+"""Configuration of the tracking reference distribution (design §13), from ``configs/tasks``.
 
 ``configs/tasks/tracking.yaml`` holds one mapping with the keys of ``TrackingConfig`` (and an
 optional ``notes`` string); nested sections are the family dataclasses below and
@@ -193,7 +193,7 @@ class TrackingConfig:
         weights: relative frequency of the families.
         duration_s: every draw lasts at least this long (s): the episode length it serves.
         waypoints, lissajous, hover: the families' ranges.
-        envelope: the feasibility envelope every draw must satisfy (SPEC 13's by default).
+        envelope: the feasibility envelope every draw must satisfy (design §13's by default).
         max_attempts: draws of one family before giving up with an error (a distribution
             that rejects that much is badly shaped).
         held_out_distance_m: a draw whose path stays within this distance (m) of a held-out

@@ -1,4 +1,4 @@
-"""Disturbances applied by the simulator (SPEC.md section 4), all seeded.
+"""Disturbances applied by the simulator (design §4), all seeded.
 
 - Wind: a uniform wind velocity ``v_w(t) = mean + gust(t)``, where each gust axis is an
   Ornstein-Uhlenbeck process (first-order filtered white noise, i.e. the low-order

@@ -429,7 +429,7 @@ class Simulator:
         """Place the system in a taut configuration (UAVs at P_L + L_i q_i).
 
         Used by tests and scenario initialisation. Note that MuJoCo's soft constraints
-        need ~20 steps to settle the centripetal term after such a jump (SPEC 4).
+        need ~20 steps to settle the centripetal term after such a jump (design §4).
         """
         d = self.data
         q = np.asarray(cable_dir, dtype=float)

@@ -21,7 +21,7 @@ __all__ = ["VectorSafetyProjection"]
 
 
 class VectorSafetyProjection(VectorWrapper):
-    """Project every sub-env's command onto the safe set (SPEC 6).
+    """Project every sub-env's command onto the safe set (design §6).
 
     Args:
         env: a ``SlungLoadVectorEnv`` (possibly wrapped).

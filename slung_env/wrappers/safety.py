@@ -151,7 +151,7 @@ class _ProjectionHookOwner:
 
 class SafetyProjection(_ProjectionHookOwner, gymnasium.Wrapper,
                        gymnasium.utils.RecordConstructorArgs):
-    """Project the commands of a slung-load env onto the safe set (SPEC 6).
+    """Project the commands of a slung-load env onto the safe set (design §6).
 
     Wraps a Gymnasium ``SlungLoad-v0`` env (this class) or a PettingZoo parallel env
     (then ``SafetyProjection(env)`` returns a ``ParallelSafetyProjection``).

@@ -32,7 +32,7 @@ def hover_reference(position=(0.0, 0.0, 1.5)) -> ConstantReference:
 
 
 def figure8_reference():
-    """The scenario figure-eight (SPEC 9), continuing its closed form after its duration."""
+    """The scenario figure-eight (design §9), continuing its closed form after its duration."""
     from slung_env.scenarios import make_reference
 
     return make_reference("figure8")

@@ -1,4 +1,4 @@
-"""DEA nominal controller (SPEC 5): exact linearisation, internal stability, singularities."""
+"""DEA nominal controller (design §5): exact linearisation, internal stability, singularities."""
 
 from __future__ import annotations
 
@@ -155,10 +155,10 @@ def test_square_decoupling_keeps_cables_on_formation_figure8_60s(params, model):
         tensions.append(model.tensions(q, w, law.thrust_w, acc))
     tensions = np.array(tensions)
     assert worst_dev < 15.0
-    assert worst_dev < 0.1  # SPEC 5.2: within 0.1 deg of the moving formation
+    assert worst_dev < 0.1  # design §5.2: within 0.1 deg of the moving formation
     assert worst_err < 1e-4
     assert tensions.min() > 0.0
-    assert 2.0 < tensions.min() and tensions.max() < 3.0  # SPEC 5.4: 2.2-2.8 N
+    assert 2.0 < tensions.min() and tensions.max() < 3.0  # design §5.4: 2.2-2.8 N
 
 
 def test_plain_pseudo_inverse_loses_the_internal_mode_figure8(params, model):

@@ -1,6 +1,6 @@
-"""Independent checks of the DEA's closed-form Lie derivatives (SPEC 5.3).
+"""Independent checks of the DEA's closed-form Lie derivatives (design §5.3).
 
-1. sympy: the model of SPEC 2 written from scratch (thrust u_i as input, tension from
+1. sympy: the model of design §2 written from scratch (thrust u_i as input, tension from
    S^-1), differentiated symbolically along the extended vector field.
 2. numerics: the analytic reduced model (``PayloadLayerModel``) integrated open loop with
    smooth inputs; finite differences of its ddP_L and dq along the trajectory.
@@ -49,7 +49,7 @@ def _random_state(params, rng):
 
 @pytest.fixture(scope="module")
 def sympy_derivatives(params):
-    """Lambdified (ddP, d3P, d4P, ddq_1, ddq_2) from sympy differentiation of SPEC 2."""
+    """Lambdified (ddP, d3P, d4P, ddq_1, ddq_2) from sympy differentiation of design §2."""
     m = [sp.Float(v) for v in params.uav_mass_kg]
     length = [sp.Float(v) for v in params.cable_length_m]
     m_l = sp.Float(params.payload.mass_kg)
@@ -69,7 +69,7 @@ def sympy_derivatives(params):
     s_inv = s_mat.adjugate() / s_mat.det()
     rhs = sum((q[i] * q[i].dot(u[i]) + m[i] * length[i] * w[i].dot(w[i]) * q[i]
                for i in range(2)), sp.zeros(3, 1))
-    acc = -g * e3 + s_inv * rhs                               # SPEC 2, eq. 6
+    acc = -g * e3 + s_inv * rhs                               # design §2, eq. 6
     dw = [q[i].cross(u[i] - m[i] * g * e3 - m[i] * acc) / (m[i] * length[i]) for i in range(2)]
     ddq = [dw[i].cross(q[i]) - w[i].dot(w[i]) * q[i] for i in range(2)]
     x = list(vel) + list(q[0]) + list(q[1]) + list(w[0]) + list(w[1]) + list(mu) + list(dmu)

@@ -242,7 +242,7 @@ def test_robust_staircase_under_rotor_loss_stays_within_nominal_at_dea(
         efficiency, at_dea_staircase_rmse):
     """The issue's staircase bar: under rotor loss within nominal AT-DEA + 10 % per axis.
     Without the reference smoothing (reference_smoothing_s 0) x and z miss by 30-160 %:
-    the move-onset torque bursts saturate the weak rotors (docs/robustness.md section 6)."""
+    the move-onset torque bursts saturate the weak rotors (docs/robustness.md)."""
     from slung_env.evaluation import evaluate
     from slung_env.scenarios.scenario import scenario_from_dict
 

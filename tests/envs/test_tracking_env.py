@@ -231,7 +231,7 @@ def test_reference_rate_sends_the_feedforward_rate_whatever_the_action(action_mo
 
 def test_rate_action_sends_the_expert_rate_and_reproduces_at_dea():
     """command_rate='action': the expert's 12-entry label sends AT-DEA's command and thrust
-    rate; flown on figure8 it tracks like AT-DEA (SPEC's 0.007 / 0.013 / 0.007 m)."""
+    rate; flown on figure8 it tracks like AT-DEA (docs/design.md's 0.007 / 0.013 / 0.007 m)."""
     env = gymnasium.make("SlungLoad-v1", expert=True, thrust_scale_n=8.0, tracking=False,
                          domain_randomization=False, scenario="figure8", command_rate="action",
                          episode_length_s=12.0)

@@ -1,4 +1,4 @@
-"""Property tests of the QP safety projection (SPEC 6), for both backends.
+"""Property tests of the QP safety projection (design §6), for both backends.
 
 Constraints are evaluated independently of the solver: tensions through the model's forward
 functions, CBF rows from the model's dynamics (safety_reference), true |u| and tilt limits,

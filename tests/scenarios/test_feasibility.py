@@ -1,4 +1,4 @@
-"""The quasi-static feasibility envelope: physics, verdicts and messages (SPEC 13)."""
+"""The quasi-static feasibility envelope: physics, verdicts and messages (design §13)."""
 
 from __future__ import annotations
 
@@ -45,7 +45,7 @@ def quasi_static(derivs: np.ndarray, params: SystemParams) -> dict[str, np.ndarr
 @pytest.mark.parametrize("lengths", [(1.0, 1.0), (1.05, 0.95)])
 def test_quasi_static_thrusts_fly_the_reference_in_the_payload_model(name, t, lengths) -> None:
     """With u from the envelope's formula and the cables on the formation, the reduced model
-    (SPEC 2) gives the reference acceleration, the formation's ddq and equal tensions T."""
+    (design §2) gives the reference acceleration, the formation's ddq and equal tensions T."""
     params = PARAMS.replace(cables=dataclasses.replace(PARAMS.cables, length_m=lengths))
     d = make_reference(name).sample(t)
     qs = quasi_static(d, params)
@@ -94,7 +94,7 @@ def test_hover_report_is_the_static_hover() -> None:
 
 
 def test_shipped_figure8_spans_the_band_spec_5_4_reports() -> None:
-    """SPEC 5.4: on the figure-eight the cable angle spans 24-67 deg, tensions 2.2-2.8 N."""
+    """design §5.4: on the figure-eight the cable angle spans 24-67 deg, tensions 2.2-2.8 N."""
     report = check_reference(make_reference("figure8"), PARAMS)
     lo, hi = report.cable_angle_range_deg
     assert 23.5 < lo < 24.5 and 66.5 < hi < 67.5

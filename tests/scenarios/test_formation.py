@@ -1,4 +1,4 @@
-"""Quasi-static cable formation reference (SPEC 5.4)."""
+"""Quasi-static cable formation reference (design §5.4)."""
 
 from __future__ import annotations
 
@@ -156,7 +156,7 @@ def test_figure8_formation_moves_and_stays_in_band() -> None:
     for t in np.linspace(4.0, 20.0, 801):
         q = q_of_t(ref, float(t))[0]
         angles.extend(np.degrees(np.arccos(q[:, 2])))
-    # SPEC 5.4: following the figure-eight the cable angles span ~24..67 deg.
+    # design §5.4: following the figure-eight the cable angles span ~24..67 deg.
     assert 20.0 < min(angles) < 30.0 and 60.0 < max(angles) < 70.0
 
 

@@ -1,4 +1,4 @@
-"""Payload references: analytic derivatives, continuity, timing and validation (SPEC 9)."""
+"""Payload references: analytic derivatives, continuity, timing and validation (design §9)."""
 
 from __future__ import annotations
 
@@ -28,7 +28,7 @@ from slung_env.scenarios.polynomials import (
 
 P = np.polynomial.polynomial
 
-# The staircase as SPEC 9 writes it, independent of the implementation's table.
+# The staircase as design §9 writes it, independent of the implementation's table.
 WAYPOINTS = np.array([
     (0, 0, 1.5), (1, 0, 1.5), (1, 1, 1.5), (0, 1, 1.5),
     (0, 0, 2.0), (1, 0, 2.0), (1, 1, 2.0), (0, 1, 2.0),
@@ -277,7 +277,7 @@ def test_figure8_matches_closed_form_after_the_ramp(t: float) -> None:
 
 def test_figure8_peak_lateral_acceleration() -> None:
     acc = make_reference("figure8").sample_many(np.linspace(4.0, 20.0, 3201))[:, 2]
-    assert np.abs(acc[:, 1]).max() == pytest.approx(0.7 * math.pi**2, rel=1e-4)  # SPEC 5.4: 6.9
+    assert np.abs(acc[:, 1]).max() == pytest.approx(0.7 * math.pi**2, rel=1e-4)  # design §5.4: 6.9
     assert np.abs(acc[:, 0]).max() == pytest.approx(1.5 * (math.pi / 2) ** 2, rel=1e-4)
 
 

@@ -1,4 +1,4 @@
-"""The tracking reference distribution: config, ranges, feasibility, held-out set (SPEC 13)."""
+"""The tracking reference distribution: config, ranges, feasibility, held-out set (design §13)."""
 
 from __future__ import annotations
 

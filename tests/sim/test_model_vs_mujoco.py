@@ -1,4 +1,4 @@
-"""The analytic payload-layer model (SPEC 2) against MuJoCo on states reached by simulation."""
+"""The analytic payload-layer model (design §2) against MuJoCo on states reached by simulation."""
 
 import mujoco
 import numpy as np

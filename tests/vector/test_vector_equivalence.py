@@ -1,4 +1,4 @@
-"""Sub-env k of the native vector env reproduces SlungLoad-v0 seeded seed + k (SPEC 14).
+"""Sub-env k of the native vector env reproduces SlungLoad-v0 seeded seed + k (design §14).
 
 The reference is Gymnasium's own ``SyncVectorEnv`` of ``gymnasium.make`` single envs (the
 same seeding, autoreset and info conventions), compared on every returned value to 1e-9
