@@ -46,6 +46,12 @@ class VectorSafetyProjection(VectorWrapper):
             base.add_command_hook(k, hook)
 
     @property
+    def autoreset_mode(self) -> Any:
+        """The wrapped env's ``AutoresetMode`` (clients such as TorchRL's ``GymWrapper`` read
+        it from the outermost env)."""
+        return self._base.autoreset_mode
+
+    @property
     def projectors(self) -> list[SafetyProjector]:
         """The per-sub-env projectors."""
         return [h.projector for h in self.hooks]

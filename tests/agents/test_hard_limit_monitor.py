@@ -16,8 +16,10 @@ from agents.common import (
     install_monitor,
 )
 from slung_env.envs.core import SlungLoadCore
+from slung_env.envs.info import is_contract_value
 from slung_env.model.payload_dynamics import PayloadLayerModel
 from slung_env.safety.projection import SafetyProjector
+from slung_env.vector import VectorSafetyProjection
 from slung_env.wrappers import SafetyProjection
 
 
@@ -103,8 +105,6 @@ def test_shield_leaves_no_hard_violation_under_random_actions():
 def test_monitor_entries_keep_the_info_contract():
     """The monitor's flat entries are in the reset info and in every step's info (single
     shielded env and native vector env), numeric, and ``hard_limit_any`` is the flags' or."""
-    from slung_env.envs.info import is_contract_value
-    from slung_env.vector import VectorSafetyProjection
     env = SafetyProjection(gymnasium.make("SlungLoad-v0", thrust_scale_n=10.0))
     install_monitor(env)
     _, info = env.reset(seed=0)

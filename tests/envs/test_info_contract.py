@@ -21,8 +21,12 @@ from slung_env.envs.info import (
     violations_of,
 )
 from slung_env.envs.multi_agent import parallel_env
+from slung_env.envs.single_agent import SlungLoadEnv
 from slung_env.envs.termination import TERMINATION_NAMES, TerminationReason, termination_name
+from slung_env.envs.tracking_env import SlungLoadTrackingEnv
 from slung_env.envs.tracking_multi_agent import tracking_parallel_env
+from slung_env.scenarios.tracking_config import FAMILIES
+from slung_env.vector import VectorSafetyProjection
 from slung_env.wrappers import SafetyProjection
 
 #: Every registered slung-load id (ids added elsewhere are covered too).
@@ -101,8 +105,6 @@ def test_registered_env(env_id: str, shield: bool) -> None:
 def test_env_options(kwargs: dict[str, Any]) -> None:
     """The entries of the residual base and the expert keep the contract (zeros on the
     terminating step)."""
-    from slung_env.envs.single_agent import SlungLoadEnv
-    from slung_env.envs.tracking_env import SlungLoadTrackingEnv
     cls = SlungLoadTrackingEnv if "expert" in kwargs else SlungLoadEnv
     env = cls(**kwargs)
     run_single(env, steps=3)
@@ -114,8 +116,6 @@ def test_env_options(kwargs: dict[str, Any]) -> None:
 def test_tracking_episode_entries() -> None:
     """The tracking task's domain and reference family are numeric, the family a valid
     index of ``FAMILIES``."""
-    from slung_env.envs.tracking_env import SlungLoadTrackingEnv
-    from slung_env.scenarios.tracking_config import FAMILIES
     env = SlungLoadTrackingEnv()
     _, info = env.reset(seed=4)
     assert 0 <= int(info["reference_family"]) < len(FAMILIES)
@@ -178,7 +178,6 @@ def vector_signature(info: dict[str, Any], n: int) -> dict[str, tuple[str, tuple
 @pytest.mark.parametrize("shield", [False, True], ids=["plain", "shielded"])
 @pytest.mark.parametrize("env_id", VECTOR_IDS)
 def test_native_vector_env(env_id: str, shield: bool, autoreset: str) -> None:
-    from slung_env.vector import VectorSafetyProjection
     n = 2
     env = gymnasium.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point",
                              num_threads=1, autoreset_mode=autoreset)
