@@ -81,11 +81,11 @@ def test_each_id_builds_its_default_config():
 
 
 def test_the_tracking_defaults_are_the_shipped_policys_interface():
-    """``SlungLoadTracking-v0`` without arguments observes and acts as ``ppo_track`` trains."""
+    """``SlungLoadTracking-v0`` without arguments observes and acts as ``dagger_track`` trains."""
     from agents.config import load_config
     from slung_env.resources import config_dir
 
-    env = load_config(config_dir("training") / "ppo_track.yaml").env
+    env = load_config(config_dir("training") / "dagger_track.yaml").env
     cfg = TrackingTaskConfig.default()
     for name in ("action_mode", "thrust_scale_n", "command_rate", "command_filter_s",
                  "observation", "error_integral", "external_force"):
