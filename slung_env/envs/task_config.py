@@ -521,7 +521,7 @@ def _core_kwargs(cfg: Any, core_mode: str) -> dict[str, Any]:
 class TrackingTaskConfig(_TaskConfig):
     """``SlungLoadTracking-v0``: a random feasible reference and domain every episode.
 
-    The defaults are the interface the shipped tracking policy (``ppo_track``) flies:
+    The defaults are the interface the shipped tracking policy (``dagger_track``) flies:
     feed-forward actions at 2 N per unit through the 60 ms command filter, the
     formation-relative observation with body rates and the error integral.
     ``tracking_v1_config()`` is the ``SlungLoad-v1`` interface.

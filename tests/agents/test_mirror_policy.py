@@ -107,7 +107,7 @@ def test_configs_that_cannot_use_the_mirror_policy_are_refused(change, match):
         parse_config(raw)
 
 
-def test_the_shipped_ppo_track_is_mirror_equivariant_on_raw_states():
+def test_the_shipped_dagger_track_is_mirror_equivariant_on_raw_states():
     from agents.policies import load_policy
     model, cfg, normalizer = load_policy("dagger_track", "ppo")
     assert cfg.ppo.mirror_equivariant and cfg.env.error_integral
