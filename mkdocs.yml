@@ -46,6 +46,7 @@ nav:
   - Controllers: controllers.md
   - Safety layer: safety.md
   - Training: training.md
+  - Training notes: training-notes.md
   - Evaluation: evaluation.md
   - Scaling out: scaling-out.md
   - Vector env: vector.md
