@@ -366,8 +366,11 @@ class _TaskConfig:
         keywords = type(self).keywords()
         unknown = sorted(set(options) - set(keywords))
         if unknown:
-            raise UnknownOptionError(f"unknown keyword argument(s) {unknown} for "
-                                     f"{type(self).__name__}; allowed: {sorted(keywords)}")
+            # Python's own wording ("unexpected keyword argument 'x'"), which wrappers such
+            # as TorchRL's GymEnv match to drop an optional argument (its frameskip)
+            named = ", ".join(f"unexpected keyword argument {k!r}" for k in unknown)
+            raise UnknownOptionError(f"{type(self).__name__} got an {named}; allowed: "
+                                     f"{sorted(keywords)}")
         if not options:
             return self
         leaves: dict[tuple[str, ...], Any] = {}

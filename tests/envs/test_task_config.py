@@ -80,7 +80,8 @@ def test_bad_values_name_the_field_and_the_range(options, match):
 
 
 def test_unknown_options_are_a_type_error_listing_the_allowed():
-    with pytest.raises(UnknownOptionError, match=r"\['obsrvation'\].*allowed.*'observation'"):
+    with pytest.raises(UnknownOptionError,
+                       match=r"unexpected keyword argument 'obsrvation'.*allowed.*'observation'"):
         TrackingTaskConfig.default().with_options(obsrvation="absolute")
     with pytest.raises(TypeError, match="command_rate"):  # a tracking option on hover
         HoverTaskConfig.default().with_options(command_rate="none")
