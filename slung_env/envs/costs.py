@@ -6,7 +6,7 @@ the two UAVs / cables; the limits are ``params.limits``:
 ===========  ======  ====================================================================
 name         unit    violation
 ===========  ======  ====================================================================
-tension      N       measured T_i outside [tension_min_n, tension_max_n]
+tension      N       T_i (true state) outside [tension_min_n, tension_max_n]
 tilt         deg     angle(u_i, e3) above tilt_max_deg
 thrust       N       |u_i| outside [thrust_min_n, thrust_max_n]
 clearance    m       horizontal UAV-UAV distance below clearance_m
