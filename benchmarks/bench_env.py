@@ -35,6 +35,14 @@ so the figures are env cost only; episodes that end are reset outside the timed 
 (``*_with_resets`` includes them). Never asserted in tests (SPEC 11).
 
 ``--only vector`` runs just raw, the vector figures and the scaling table.
+
+``--only tracking`` (``bench_tracking``): the tracking task exactly as the shipped
+``configs/training/dagger_track.yaml`` builds it (its ``env`` section read through
+``agents.config``, so the options are the shipped ones; unshielded): the single env
+(``gym.make``; ``tracking_single_steps_per_s``, resets untimed, and ``..._with_resets``) and
+the native vector env at N = 16 and 64 on ``TRACKING_THREADS`` = 2 threads
+(``tracking_vector_<N>_steps_per_s``, autoresets included), in alternating rounds, with
+the targets of ``TRACKING_TARGETS``.
 """
 
 from __future__ import annotations
@@ -52,6 +60,7 @@ import gymnasium as gym
 import numpy as np
 
 import slung_env  # noqa: F401  (registers SlungLoad-v0)
+from agents.config import load_config
 from slung_env.control.registry import CONTROLLER_NAMES
 from slung_env.envs.core import BASE_CONTROLLER_PREFERENCE, default_base_controller
 from slung_env.envs.multi_agent import parallel_env
@@ -62,6 +71,12 @@ TARGETS = {"raw_steps_per_s": 6000.0, "shielded_steps_per_s": 4000.0,
 #: The native vector env's target: vector / raw steps per second on a 2-core machine.
 VECTOR_SPEEDUP_TARGET = 2.5
 VECTOR_N = 16
+#: The shipped config the tracking figures build their env from, and its targets.
+TRACKING_CONFIG = "configs/training/dagger_track.yaml"
+TRACKING_TARGETS = {"tracking_single_steps_per_s": 5000.0,
+                    "tracking_vector_64_steps_per_s": 25000.0}
+TRACKING_THREADS = 2
+TRACKING_N = (16, 64)
 SCALING_N = (1, 2, 4, 8, 16, 32, 64)
 
 
@@ -249,6 +264,60 @@ def bench_vector(steps: int, repeats: int, scaling: bool = True) -> dict[str, An
     return out
 
 
+def tracking_env_spec(path: str = TRACKING_CONFIG) -> tuple[str, dict[str, Any]]:
+    """(env id, ``gymnasium.make`` keyword arguments) of the training config at ``path``,
+    as ``agents.common.make_env`` builds its env (without the shield)."""
+    cfg = load_config(path)
+    return cfg.env.env_id, cfg.env.env_kwargs()
+
+
+def bench_tracking(steps: int, repeats: int, path: str = TRACKING_CONFIG) -> dict[str, Any]:
+    """The tracking task of ``path`` (unshielded, random actions): the single env and the
+    native vector env at N in ``TRACKING_N`` on ``TRACKING_THREADS`` threads, timed in
+    alternating rounds (medians over ``repeats``)."""
+    env_id, kwargs = tracking_env_spec(path)
+    single = _SingleChunks(gym.make(env_id, **kwargs))
+    vectors = {n: _VectorChunks(_make_vector(n, TRACKING_THREADS, env_id=env_id, **kwargs))
+               for n in TRACKING_N}
+    raw: list[float] = []
+    raw_resets: list[float] = []
+    vec: dict[int, list[float]] = {n: [] for n in TRACKING_N}
+    for _ in range(repeats):
+        raw.append(single.rate(steps))
+        raw_resets.append(single.rate_with_resets)
+        for n in TRACKING_N:
+            vec[n].append(vectors[n].rate(4 * steps))
+    out: dict[str, Any] = {"tracking_config": path, "tracking_env_id": env_id,
+                           "tracking_env_kwargs": {k: repr(v) for k, v in kwargs.items()},
+                           "tracking_single_steps_per_s": statistics.median(raw),
+                           "tracking_single_steps_per_s_with_resets":
+                               statistics.median(raw_resets),
+                           "tracking_threads": TRACKING_THREADS,
+                           "tracking_all_runs": {"single": raw,
+                                                 **{f"vector_{n}": vec[n] for n in TRACKING_N}}}
+    for n in TRACKING_N:
+        out[f"tracking_vector_{n}_steps_per_s"] = statistics.median(vec[n])
+    out["tracking_targets"] = TRACKING_TARGETS
+    out.update(steps=steps, repeats=repeats, python=platform.python_version(),
+               machine=platform.machine())
+    single.env.close()
+    for v in vectors.values():
+        v.env.close()
+    return out
+
+
+def _print_tracking(r: dict[str, Any]) -> None:
+    print(f"tracking task of {r['tracking_config']} ({r['tracking_env_id']}, unshielded)")
+    rows = [("tracking_single_steps_per_s", "single env"),
+            *((f"tracking_vector_{n}_steps_per_s",
+               f"vector N={n}, {r['tracking_threads']} threads") for n in TRACKING_N)]
+    for key, label in rows:
+        target = TRACKING_TARGETS.get(key)
+        note = f"  (target >= {target:,.0f})" if target else ""
+        print(f"  {label:28s} {r[key]:>8,.0f}{note}")
+    print(f"  {'single env with resets':28s} {r['tracking_single_steps_per_s_with_resets']:>8,.0f}")
+
+
 def _time_gym(make: Callable[[], gym.Env], steps: int, repeats: int, seed: int = 0
               ) -> dict[str, Any]:
     env = make()
@@ -408,9 +477,17 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=4000)
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--json", type=str, default=None, help="write the figures to this file")
-    ap.add_argument("--only", choices=["vector"], default=None,
-                    help="only raw, the vector env and its scaling")
+    ap.add_argument("--only", choices=["vector", "tracking"], default=None,
+                    help="vector: only raw, the vector env and its scaling; tracking: only "
+                         "the tracking task of " + TRACKING_CONFIG)
     args = ap.parse_args()
+    if args.only == "tracking":
+        r = bench_tracking(args.steps, args.repeats)
+        _print_tracking(r)
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(r, f, indent=2)
+        return
     r = bench(args.steps, args.repeats, args.only)
     _print_vector(r)
     if args.only == "vector":

@@ -21,13 +21,15 @@ episode (tested). It is a world-frame vector: ``uav_1`` sees it mirrored.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from slung_env.envs.config import OBSERVATION_SCALES
 from slung_env.envs.layout import FlatLayout
 from slung_env.envs.observation import OBS
 from slung_env.envs.tracking import TRACKING_OBS
 
-__all__ = ["TRACKING_OBS_INTEGRAL", "ErrorIntegral", "with_integral"]
+__all__ = ["TRACKING_OBS_INTEGRAL", "ErrorIntegral", "with_integral", "integrate_errors",
+           "INTEGRAL_START", "INTEGRAL_SCALE_M_S"]
 
 #: v1 layout with ``error_integral=True``: ``TRACKING_OBS``, then the integral (m s).
 TRACKING_OBS_INTEGRAL = FlatLayout([
@@ -37,6 +39,38 @@ TRACKING_OBS_INTEGRAL = FlatLayout([
 #: Scale of the integral entries (m s per unit).
 INTEGRAL_SCALE_M_S = 1.0
 _POS = OBS.slice("payload_pos_error")
+_POS_START = _POS.start
+#: The integral's first column in the observation.
+INTEGRAL_START = TRACKING_OBS.size
+_C_POS = float(OBSERVATION_SCALES.position_m)
+
+
+@njit(cache=True)
+def integrate_errors(obs, skip, first, dt, value, error, column, scale
+                     ):  # pragma: no cover - numba
+    """One observation of the error integral for every env not in ``skip``, written into
+    ``obs[e, column:column + 3]`` (/ ``scale`` m s).
+
+    ``first[e]``: an episode's first observation (``I = 0``); else ``I += dt e_prev``. Then
+    ``e`` becomes the observation's payload position error (m; a non-finite entry, a
+    terminal state, is not integrated: 0).
+
+    Args:
+        obs: (N, size) float32, the v0 layout first; skip, first: (N,) bool.
+        dt: control period (s); value, error: (N, 3) the integrals (m s) and the errors of
+            the last observations (m), updated in place.
+    """
+    for e in range(obs.shape[0]):
+        if skip[e]:
+            continue
+        for j in range(3):
+            if first[e]:
+                value[e, j] = 0.0
+            else:
+                value[e, j] += dt * error[e, j]
+            x = np.float64(obs[e, _POS_START + j]) * _C_POS
+            error[e, j] = x if np.isfinite(x) else 0.0
+            obs[e, column + j] = value[e, j] / scale
 
 
 class ErrorIntegral:
@@ -48,30 +82,22 @@ class ErrorIntegral:
 
     def __init__(self, dt: float) -> None:
         self.dt = float(dt)
-        self.value = np.zeros(3)       # I_k (m s)
-        self._error = np.zeros(3)      # e_k, added at the next step
-
-    def reset(self, obs: np.ndarray) -> np.ndarray:
-        """Start an episode at the observation ``obs`` (v0 layout first); returns I_0 = 0."""
-        self.value[:] = 0.0
-        self._error[:] = self._position_error(obs)
-        return self.value
-
-    def advance(self, obs: np.ndarray) -> np.ndarray:
-        """One control step to the observation ``obs``: ``I += dt e_prev``; returns I (3,)."""
-        self.value += self.dt * self._error
-        self._error[:] = self._position_error(obs)
-        return self.value
+        #: (2, 1, 3): I_k (m s), then e_k (m, added at the next step)
+        self.state = np.zeros((2, 1, 3))
+        self.value = self.state[0, 0]
+        self._skip = np.zeros(1, dtype=np.bool_)
+        self._first = np.zeros(1, dtype=np.bool_)
 
     def extend(self, obs: np.ndarray, first: bool) -> np.ndarray:
-        """(65,) ``obs`` (62,) followed by the integral: ``reset`` on an episode's ``first``
-        observation, else ``advance``; call it once per observation."""
-        return with_integral(obs, self.reset(obs) if first else self.advance(obs))
-
-    @staticmethod
-    def _position_error(obs: np.ndarray) -> np.ndarray:
-        e = np.asarray(obs[_POS], dtype=np.float64) * OBSERVATION_SCALES.position_m
-        return np.where(np.isfinite(e), e, 0.0)  # a terminal observation is not integrated
+        """(65,) ``obs`` (62,) followed by the integral: restarted on an episode's ``first``
+        observation, else advanced one step (``integrate_errors`` with N = 1); call it once
+        per observation."""
+        out = np.empty((1, TRACKING_OBS_INTEGRAL.size), dtype=np.float32)
+        out[0, :TRACKING_OBS.size] = obs
+        self._first[0] = first
+        integrate_errors(out, self._skip, self._first, self.dt, self.state[0],
+                         self.state[1], INTEGRAL_START, INTEGRAL_SCALE_M_S)
+        return out[0]
 
 
 def with_integral(obs: np.ndarray, integral: np.ndarray) -> np.ndarray:

@@ -39,6 +39,7 @@ views stay consistent).
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -49,7 +50,8 @@ from slung_env.model.kernels import cross3, dot3
 from slung_env.model.params import SystemParams
 from slung_env.scenarios.formation import formation_reference, formation_tension_n
 
-__all__ = ["FORMATION_KINDS", "OBSERVATION_KINDS", "formation_relative"]
+__all__ = ["FORMATION_KINDS", "OBSERVATION_KINDS", "formation_relative",
+           "formation_relative_rows", "FormationConstants", "formation_constants"]
 
 #: Values of the v1 ``observation`` option.
 OBSERVATION_KINDS = ("absolute", "formation", "formation_rates")
@@ -81,6 +83,55 @@ def formation_relative(obs_v0: np.ndarray, derivs: np.ndarray, feedforward_w: np
     _shift(obs_v0, q, dq, params.hover_cable_dirs, params.hover_thrusts_w(), u,
            tension_ratio, OBSERVATION_SCALES.cable_rate_rad_s)
     return obs_v0
+
+
+class FormationConstants(NamedTuple):
+    """The model's hover values and the scales ``formation_relative_rows`` reads.
+
+    Attributes:
+        q_hover: (2, 3) hover cable directions; u_hover: (2, 3) hover thrusts (N);
+        cable_rate_scale, body_rate_scale: the observation's rad/s per unit.
+    """
+
+    q_hover: np.ndarray
+    u_hover: np.ndarray
+    cable_rate_scale: float
+    body_rate_scale: float
+
+
+def formation_constants(params: SystemParams) -> FormationConstants:
+    """``FormationConstants`` of the nominal model ``params``."""
+    return FormationConstants(np.ascontiguousarray(params.hover_cable_dirs, dtype=np.float64),
+                              np.ascontiguousarray(params.hover_thrusts_w(), dtype=np.float64),
+                              float(OBSERVATION_SCALES.cable_rate_rad_s),
+                              float(OBSERVATION_SCALES.body_rate_rad_s))
+
+
+@njit(cache=True)
+def formation_relative_rows(obs, rows, skip, q, dq, tension_ratio, u, du, with_rates,
+                            q_hover, u_hover, cable_rate_scale, body_rate_scale
+                            ):  # pragma: no cover - numba
+    """``formation_relative`` of every env not in ``skip``, in place on ``obs[e, :47]``, from
+    the reference tables (``reference_windows.ReferenceWindows``) at row ``rows[e]``.
+
+    Args:
+        obs: (N, size) float32 observations, the absolute v0 block first.
+        rows: (N,) table row of each env's current step; skip: (N,) bool.
+        q, dq: (N, R, 2, 3) formation directions and their rates (1/s).
+        tension_ratio: (N, R, 2) hover tension / formation tension.
+        u, du: (N, R, 2, 3) feed-forward thrusts (N) and their rate (N/s; read only with
+            ``with_rates``, the ``"formation_rates"`` kind).
+        q_hover, u_hover, cable_rate_scale, body_rate_scale: ``FormationConstants``.
+    """
+    for e in range(obs.shape[0]):
+        if skip[e]:
+            continue
+        r = rows[e]
+        row = obs[e]
+        if with_rates:  # before _shift, which rewrites the thrust axes
+            _shift_body_rates(row, u[e, r], du[e, r], body_rate_scale)
+        _shift(row, q[e, r], dq[e, r], q_hover, u_hover, u[e, r], tension_ratio[e, r],
+               cable_rate_scale)
 
 
 _CABLE_DIR = (OBS.cable_dir_0, OBS.cable_dir_1)  # block starts

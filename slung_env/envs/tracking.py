@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
+from numba import njit
 
 from slung_env.control.registry import make_controller
 from slung_env.envs.config import COMMAND_FILTER_S, OBSERVATION_SCALES, check, is_num
@@ -55,7 +56,7 @@ __all__ = ["LOOKAHEAD_S", "TRACKING_OBS", "TRACKING_OBS_LAYOUT", "TRACKING_OBS_S
            "LOOKAHEAD_SIZE", "lookahead_features", "feedforward_thrust_w", "TrackingTask",
            "ExpertLabeler", "tracking_observation", "EXPERT_CONTROLLER", "CommandRate",
            "feedforward_rate_w", "RATE_ACTION_SCALE_N_S", "CommandFilter", "COMMAND_FILTER_S",
-           "EXPERT_MODELS", "EpisodeTask", "sample_episode_task"]
+           "EXPERT_MODELS", "EpisodeTask", "sample_episode_task", "low_pass_rows"]
 
 #: Lookahead horizons (s) of the reference positions in the observation.
 LOOKAHEAD_S = (0.1, 0.25, 0.5, 1.0)
@@ -283,27 +284,56 @@ class CommandFilter:
     (feed-forward mode, 2 N per unit, shielded; experiments/expert_ceiling): AT-DEA's own
     command flies figure8 at 0.14 / 0.11 / 0.09 m with the reference's rate alone (an
     oscillation grows after 13 s), 0.008 / 0.011 / 0.008 m through this filter at tau 0.06 s.
+
+    Args:
+        dt: control period (s); tau_s: the time constant (s), > 0; size: action entries.
+        num_envs: None (one action of ``size``, ``__call__``) or N (``advance`` of (N,
+            size) actions: the vector env's filters, one row per env).
+
+    Attributes:
+        value, rate: the filtered action and its rate, (size,) or (N, size).
     """
 
-    def __init__(self, dt: float, tau_s: float, size: int = 6) -> None:
+    def __init__(self, dt: float, tau_s: float, size: int = 6,
+                 num_envs: int | None = None) -> None:
         check(is_num(tau_s) and tau_s > 0, "command_filter_s", "a finite number > 0 (s)",
               tau_s)
         self.dt = float(dt)
         self.tau_s = float(tau_s)
         self.alpha = 1.0 - math.exp(-self.dt / self.tau_s)
-        self.value = np.zeros(size)
-        self.rate = np.zeros(size)
+        self._value = np.zeros((1 if num_envs is None else num_envs, size))
+        self._rate = np.zeros_like(self._value)
+        self.value = self._value[0] if num_envs is None else self._value
+        self.rate = self._rate[0] if num_envs is None else self._rate
 
-    def reset(self) -> None:
-        self.value[:] = 0.0
-        self.rate[:] = 0.0
+    def reset(self, k: int | None = None) -> None:
+        """Zero the filter (``k``: only env k's row)."""
+        rows = slice(None) if k is None else k
+        self._value[rows] = 0.0
+        self._rate[rows] = 0.0
 
     def __call__(self, action: np.ndarray) -> np.ndarray:
         """Advance by one step towards ``action`` (size,); returns the filtered action."""
-        step = self.alpha * (np.asarray(action, dtype=float) - self.value)
-        self.value += step
-        self.rate[:] = step / self.dt
-        return self.value.copy()
+        a = np.asarray(action, dtype=np.float64).reshape(1, -1)
+        low_pass_rows(a, self._value, self._rate, self.alpha, self.dt)
+        return self._value[0].copy()
+
+    def advance(self, actions: np.ndarray) -> np.ndarray:
+        """Advance every row by one step towards ``actions`` (N, size) float64; returns the
+        (N, size) filtered actions (the filter's own array: copy to keep it)."""
+        low_pass_rows(actions, self._value, self._rate, self.alpha, self.dt)
+        return self._value
+
+
+@njit(cache=True)
+def low_pass_rows(actions, value, rate, alpha, dt):  # pragma: no cover - numba
+    """``CommandFilter``'s step for every row: ``step = alpha (a - c)``, ``c += step``,
+    ``rate = step / dt`` (all (N, size) float64; ``value`` and ``rate`` in place)."""
+    for e in range(value.shape[0]):
+        for j in range(value.shape[1]):
+            step = alpha * (actions[e, j] - value[e, j])
+            value[e, j] += step
+            rate[e, j] = step / dt
 
 
 class CommandRate:

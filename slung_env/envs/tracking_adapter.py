@@ -13,10 +13,16 @@ from typing import Any
 
 import numpy as np
 
-from slung_env.envs.core import ACTION_SIZE, SlungLoadCore, StepResult
-from slung_env.envs.external_force import HistoryInputs
-from slung_env.envs.formation_observation import FORMATION_KINDS
+from slung_env.envs.core import ACTION_SIZE, OBS_SIZE, SlungLoadCore, StepResult
+from slung_env.envs.error_integral import INTEGRAL_SCALE_M_S, INTEGRAL_START, integrate_errors
+from slung_env.envs.external_force import EXTERNAL_FORCE_SCALE_N, HistoryInputs
+from slung_env.envs.formation_observation import (
+    FORMATION_KINDS,
+    formation_constants,
+    formation_relative_rows,
+)
 from slung_env.envs.info import fresh
+from slung_env.envs.reference_windows import WINDOW_STEPS, ReferenceWindows, write_lookahead
 from slung_env.envs.task_config import COMMAND_RATES, TRACKING_ACTION_MODES, TrackingTaskConfig
 from slung_env.envs.tracking import (
     CommandFilter,
@@ -25,7 +31,6 @@ from slung_env.envs.tracking import (
     TrackingTask,
     feedforward_rate_w,
     feedforward_thrust_w,
-    tracking_observation,
 )
 
 __all__ = ["TrackingAdapter", "V1_ACTION_MODES", "COMMAND_RATES", "core_action_mode"]
@@ -80,13 +85,18 @@ class TrackingAdapter:
               estimate of the force the nominal model does not explain on the payload and on
               each UAV (9 entries, N, ``slung_env.envs.external_force``).
 
+        windows, index: the reference tables to read (row ``index`` of an N-env
+            ``ReferenceWindows``: the vector env shares its tables with its sub-envs'
+            adapters); None: the adapter's own, N = 1.
+
     Attributes:
         layout: the observation's ``FlatLayout`` (62 entries; 65 with ``error_integral``,
             71 with ``external_force``, 74 with both).
         config: the tree.
     """
 
-    def __init__(self, core: SlungLoadCore, config: TrackingTaskConfig) -> None:
+    def __init__(self, core: SlungLoadCore, config: TrackingTaskConfig,
+                 windows: ReferenceWindows | None = None, index: int = 0) -> None:
         if not isinstance(config, TrackingTaskConfig):
             raise ValueError(f"config must be a TrackingTaskConfig; got {config!r}")
         self.config = config
@@ -96,8 +106,6 @@ class TrackingAdapter:
                                      obs_spec.external_force)
         self.layout = self.history.layout
         self.observation = obs_spec.kind
-        # per-step values of the reference: name -> (core time, value)
-        self._step_cache: dict[str, tuple[float, np.ndarray]] = {}
         self.core = core
         self.action_mode = action_mode
         self.task = TrackingTask(core, False if config.reference is None else config.reference,
@@ -125,28 +133,55 @@ class TrackingAdapter:
         # the base's command for a label, computed without advancing the base's own state
         self._base_twin = (core.base_twin() if expert.enabled and action_mode == "residual"
                            else None)
+        # the reference quantities of a step: rows of tables sampled a window at a time
+        # (``ReferenceWindows`` with N = 1, the vector env's code)
+        self._formation = obs_spec.kind in FORMATION_KINDS
+        self._with_rates = obs_spec.kind == "formation_rates"
+        feedforward = action_mode == "feedforward"
+        if windows is None:
+            windows, index = ReferenceWindows(
+                1, core.dt, core.params, min(WINDOW_STEPS, max(core.max_steps, 1)),
+                feedforward or self._formation,
+                (feedforward and command_rate in ("action", "reference", "filtered"))
+                or self._with_rates, self._formation), 0
+        self._windows = windows
+        self._index = index
+        self._envs = slice(index, index + 1)  # this env's rows of the tables
+        self._window_reference: Any = None
+        self._constants = formation_constants(core.params)
+        self._rows = np.zeros(1, np.int64)
+        self._skip = np.zeros(1, dtype=np.bool_)
+        self._first = np.zeros(1, dtype=np.bool_)
+        self._payload_pos = np.zeros((1, 3))
 
-    def _once_per_step(self, name: str, compute: Any) -> np.ndarray:
-        """``compute()`` at the core's time, computed once per step: the observation after a
-        step and the next step's command share it (``reset`` clears the cache)."""
-        t = self.core.time_s
-        hit = self._step_cache.get(name)
-        if hit is None or hit[0] != t:
-            hit = (t, compute())
-            self._step_cache[name] = hit
-        return hit[1]
+    def _row(self) -> int:
+        """The reference tables' row of the core's step (the window refilled when the step
+        lies outside it, or when the core's reference is another one)."""
+        core = self.core
+        w = self._windows
+        if core.reference is not self._window_reference:
+            self._window_reference = core.reference
+            w.fill(self._index, core.reference, core._steps)
+        r = w.row(self._index, core.reference, core._steps)
+        self._rows[0] = r
+        return r
 
     def _feedforward_now(self) -> np.ndarray:
-        """(2, 3) ``feedforward_thrust_w`` at the core's time (N)."""
-        core = self.core
-        return self._once_per_step("thrust", lambda: feedforward_thrust_w(
-            core.reference.sample(core.time_s), core.params))
+        """(2, 3) ``feedforward_thrust_w`` at the core's time (N; a row of the reference
+        tables, bit-identical to the direct call)."""
+        w = self._windows
+        if w.feedforward is None:
+            core = self.core
+            return feedforward_thrust_w(core.reference.sample(core.time_s), core.params)
+        return w.feedforward[self._index, self._row()]
 
     def _feedforward_rate_now(self) -> np.ndarray:
         """(2, 3) ``feedforward_rate_w`` at the core's time (N/s)."""
-        core = self.core
-        return self._once_per_step("rate", lambda: feedforward_rate_w(
-            core.reference, core.time_s, core.params))
+        w = self._windows
+        if w.feedforward_rate is None:
+            core = self.core
+            return feedforward_rate_w(core.reference, core.time_s, core.params)
+        return w.feedforward_rate[self._index, self._row()]
 
     def _feedforward_command(self) -> tuple[np.ndarray, None, None]:
         return self._feedforward_now().copy(), None, None
@@ -185,14 +220,37 @@ class TrackingAdapter:
         return core.residual_scale_n if self.action_mode == "residual" else core.thrust_scale_n
 
     def _observation(self, obs_v0: np.ndarray, first: bool = False) -> np.ndarray:
-        """The v1 observation of the core's state (``first``: an episode's first, which
-        starts the error integral)."""
+        """The tracking observation of the core's state (``first``: an episode's first,
+        which restarts the error integral and the force estimate): the batched pieces
+        with N = 1, as the vector env calls them for N envs."""
         core = self.core
-        ff = self._feedforward_now() if self.observation in FORMATION_KINDS else None
-        rate = self._feedforward_rate_now() if self.observation == "formation_rates" else None
-        obs = tracking_observation(core, obs_v0, core.reference, core.time_s,
-                                   core.measured.payload_pos_w, self.observation, ff, rate)
-        return self.history.extend(obs, core.measured, first)
+        w = self._windows
+        self._row()
+        obs = np.empty((1, self.layout.size), dtype=np.float32)
+        obs[0, :OBS_SIZE] = obs_v0
+        e = self._envs
+        if self._formation:
+            c = self._constants
+            rate = w.feedforward_rate if self._with_rates else w.feedforward
+            formation_relative_rows(obs, self._rows, self._skip, w.formation_dir[e],
+                                    w.formation_rate[e], w.tension_ratio[e], w.feedforward[e],
+                                    rate[e], self._with_rates, c.q_hover, c.u_hover,
+                                    c.cable_rate_scale, c.body_rate_scale)
+        self._payload_pos[0] = core.measured.payload_pos_w
+        write_lookahead(w.lookahead[e], w.derivs[e], self._rows, self._payload_pos, self._skip,
+                        obs)
+        history = self.history
+        if history.integral is not None:
+            self._first[0] = first
+            integral = history.integral
+            integrate_errors(obs, self._skip, self._first, integral.dt, integral.state[0],
+                             integral.state[1], INTEGRAL_START, INTEGRAL_SCALE_M_S)
+        if history.force is not None:
+            force = history.force
+            value = force.reset(core.measured) if first else force.advance(core.measured)
+            col = self.layout.size - value.size
+            obs[0, col:] = value.ravel() / EXTERNAL_FORCE_SCALE_N
+        return obs[0]
 
     def _label(self, info: dict[str, Any], terminated: bool = False) -> None:
         """Write the expert's label of the core's state into ``info``: ``expert_action``
@@ -217,7 +275,6 @@ class TrackingAdapter:
               ) -> tuple[np.ndarray, dict[str, Any]]:
         """Draw the episode from ``rng`` and reset the core; ``initial_offset_m`` overrides
         the drawn offset. Returns the v1 observation and the info."""
-        self._step_cache.clear()  # a new episode: a new reference, its time starts again
         offset = self.task.reset(rng)
         if initial_offset_m is not None:
             offset = initial_offset_m

@@ -78,8 +78,9 @@ from slung_env.sim.simulator import STATE_BUFFER_SIZE
 from slung_env.sim.state import SystemState
 from slung_env.vector import kernels as K
 from slung_env.vector.arguments import AUTORESET_MODES, check_arguments
-from slung_env.vector.buffers import state_views, write_state
+from slung_env.vector.buffers import state_views
 from slung_env.vector.info import step_infos
+from slung_env.vector.noise import NoiseRows
 from slung_env.vector.physics import BatchedPhysics
 
 __all__ = ["SlungLoadVectorEnv", "AUTORESET_MODES"]
@@ -165,6 +166,8 @@ class SlungLoadVectorEnv(VectorEnv):
         self._noise = any(c._noise for c in self.cores)
         if self._noise:
             self._mbuf = np.zeros((n, STATE_BUFFER_SIZE))
+        self._noise_rows = NoiseRows(n)
+        self._noise_rngs: list[np.random.Generator] = [c.sim._rng for c in self.cores]
         self._state_ok = np.ones(n, dtype=np.bool_)
         self._ten = np.zeros((n, 2))
         self._a = np.zeros((n, ACTION_SIZE))
@@ -310,9 +313,23 @@ class SlungLoadVectorEnv(VectorEnv):
         self._autoreset[ids] = False
         return self._obs.copy(), infos
 
+    def _measured_of(self, k: int, state: SystemState) -> SystemState:
+        """Sub-env k's measured state: ``state`` with the noisy entries of its row of the
+        measured buffer (``Simulator.measured_state``'s result; its slack flags and rotor
+        state stay the true ones, as there)."""
+        m = self._mbuf[k].copy()
+        return state._replace(
+            payload_pos_w=m[0:3], payload_vel_w=m[3:6], cable_dir=m[6:12].reshape(2, 3),
+            cable_omega_w=m[12:18].reshape(2, 3), uav_pos_w=m[18:24].reshape(2, 3),
+            uav_vel_w=m[24:30].reshape(2, 3), uav_omega_b=m[48:54].reshape(2, 3),
+            tension_n=m[54:56])
+
     def _reset_one(self, k: int, offset: Any = None) -> tuple[np.ndarray, dict[str, Any]]:
         core = self.cores[k]
         obs, info = self._reset_core(k, offset)
+        # this episode's noise and the generator its draws come from (the simulator's)
+        self._noise_rows.set_episode(k, core.sim.disturbances.noise)
+        self._noise_rngs[k] = core.sim._rng
         for hook in self._hooks[k]:  # the vector env's hooks are not on the core
             entries = getattr(hook, "reset_info", None)
             if entries is not None:
@@ -422,20 +439,17 @@ class SlungLoadVectorEnv(VectorEnv):
             warned[list(warnings_k)] = True
         stepped = ~resetting
 
-        # measured state (sensor noise from each sub-env's generator)
+        # measured state (sensor noise from each sub-env's generator, one kernel call)
         if self._noise:
             self._mbuf[:] = self._buf
-        need_states = self._has_hooks or self._noise or self._keep_states
-        if need_states:
+            self._noise_rows.apply(self._mbuf, self._noise_rngs, stepped)
+        if self._has_hooks or self._keep_states:  # the hooks and experts read SystemStates
             for k in range(self.num_envs):
                 if resetting[k]:
                     continue
-                core = self.cores[k]
                 state = self._state_of(k)
-                measured = core.sim.measured_state(state) if core._noise else state
-                self._measured[k] = measured
-                if core._noise:
-                    write_state(self._mbuf[k], measured)
+                self._measured[k] = (self._measured_of(k, state) if self.cores[k]._noise
+                                     else state)
 
         # task: observation, reward terms, violations, cost, termination
         m = self._mviews

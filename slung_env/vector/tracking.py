@@ -40,14 +40,20 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.vector.utils import batch_space
 
-from slung_env.envs.core import OBS_SIZE
+from slung_env.envs.core import ACTION_SIZE, OBS_SIZE
+from slung_env.envs.error_integral import INTEGRAL_SCALE_M_S, INTEGRAL_START, integrate_errors
+from slung_env.envs.formation_observation import (
+    FORMATION_KINDS,
+    formation_constants,
+    formation_relative_rows,
+)
+from slung_env.envs.reference_windows import WINDOW_STEPS, ReferenceWindows, write_lookahead
 from slung_env.envs.task_config import TrackingTaskConfig, tracking_v1_config
-from slung_env.envs.tracking import TRACKING_OBS_SIZE
+from slung_env.envs.tracking import CommandFilter
 from slung_env.envs.tracking_adapter import TrackingAdapter
 from slung_env.sim.state import SystemState
 from slung_env.vector.buffers import state_views
 from slung_env.vector.env import SlungLoadVectorEnv
-from slung_env.vector.reference_windows import WINDOW_STEPS, ReferenceWindows, write_lookahead
 
 __all__ = ["SlungLoadTrackingVectorEnv"]
 
@@ -92,9 +98,21 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         _check_native(cfg)
         super().__init__(num_envs, config=cfg, **kwargs)
         n = self.num_envs
-        # every adapter shares the tree (each draws from its own generator)
-        self.adapters = [TrackingAdapter(core, cfg) for core in self.cores]
         action_mode, command_rate = cfg.action.action_mode, cfg.action.command_rate
+        feedforward = action_mode == "feedforward"
+        kind = cfg.observation.kind
+        self._formation = kind in FORMATION_KINDS
+        self._with_rates = kind == "formation_rates"
+        self._feedforward = feedforward
+        self._windows = ReferenceWindows(
+            n, self.dt, self.params, min(WINDOW_STEPS, self.max_steps),
+            feedforward or self._formation,
+            (feedforward and command_rate in ("action", "reference", "filtered"))
+            or self._with_rates, self._formation)
+        # every adapter shares the tree (each draws from its own generator) and reads its
+        # row of the batch's reference tables
+        self.adapters = [TrackingAdapter(core, cfg, self._windows, k)
+                         for k, core in enumerate(self.cores)]
         randomization = cfg.domain
         first = self.adapters[0]
         self.action_mode = action_mode
@@ -109,17 +127,15 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         self.action_space = batch_space(self.single_action_space, n)
         self.observation_space = batch_space(self.single_observation_space, n)
         self._obs = np.zeros((n, size), np.float32)
-        # formation-relative entries and the error integral: each sub-env's adapter builds
-        # its observation from the batch's v0 block (the single env's code, per sub-env)
-        self._obs_per_env = cfg.observation.kind != "absolute" or size != TRACKING_OBS_SIZE
         self._thrust_scale = float(cfg.action.thrust_scale_n)
         self._obs_v0 = self._obs[:, :OBS_SIZE]
-
-        feedforward = action_mode == "feedforward"
-        self._windows = ReferenceWindows(n, self.dt, self.params,
-                                         min(WINDOW_STEPS, self.max_steps), feedforward,
-                                         feedforward and command_rate in (
-                                             "action", "reference", "filtered"))
+        self._constants = formation_constants(self.params)
+        # the error integral of every sub-env: (I, e_prev) x N x 3 (``integrate_errors``)
+        self._integral = (np.zeros((2, n, 3)) if cfg.observation.error_integral else None)
+        self._no_first = np.zeros(n, dtype=np.bool_)
+        # one filter row per sub-env (``CommandFilter.advance``)
+        self._filter = (CommandFilter(self.dt, cfg.action.command_filter_s, ACTION_SIZE, n)
+                        if command_rate == "filtered" else None)
         self._u_prev = np.zeros((n, 2, 3))  # CommandRate's previous nominal command
         self._has_prev = np.zeros(n, dtype=np.bool_)
         self._zero_rate = np.zeros((n, 2, 3))
@@ -127,8 +143,8 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
             self._noise = True
             self._mbuf = np.zeros_like(self._buf)
             self._mviews = state_views(self._mbuf)
-        # AT-DEA and the per-env observation read each sub-env's measured state
-        self._keep_states = self._expert or self._obs_per_env
+        # AT-DEA reads each sub-env's measured state
+        self._keep_states = self._expert
 
     @classmethod
     def default_config(cls) -> TrackingTaskConfig:
@@ -155,16 +171,22 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         for k in w.stale(self._steps, resetting):
             w.fill(int(k), self.cores[k].reference, int(self._steps[k]))
         self._rows = w.rows(self._steps)
-        if w.feedforward is not None:
+        if self._feedforward:
             self._u_base[:] = w.gather(w.feedforward, self._rows)
 
+    def _base_rates(self) -> np.ndarray:
+        """(N, 2, 3) the rate a zero rate action sends: the feed-forward's analytic rate
+        (feed-forward mode), else 0."""
+        w = self._windows
+        if self._feedforward and w.feedforward_rate is not None:
+            return w.gather(w.feedforward_rate, self._rows)
+        return self._zero_rate
+
     def _filter_actions(self, a_in: np.ndarray, resetting: np.ndarray) -> np.ndarray:
-        if self.command_rate != "filtered":
+        if self._filter is None:
             return a_in
-        a = a_in.copy()  # the core sees (and observes) each sub-env's filtered action
-        for k in np.flatnonzero(~resetting):
-            a[k] = self.adapters[k].filter(np.clip(a_in[k], -1.0, 1.0))
-        return a
+        # every row advances: a resetting sub-env's row is zeroed by its reset below
+        return self._filter.advance(np.clip(a_in, -1.0, 1.0)).copy()
 
     def _command_rates(self, a_in: np.ndarray, resetting: np.ndarray) -> None:
         u, du = self._u, self._du
@@ -178,34 +200,36 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
             self._u_prev[stepping] = u[stepping]
             self._has_prev |= stepping
         elif self.command_rate in ("action", "reference"):
-            w = self._windows
-            base = (w.gather(w.feedforward_rate, self._rows) if w.feedforward_rate is not None
-                    else self._zero_rate)
-            du[:] = base
+            du[:] = self._base_rates()
             if self.command_rate == "action":
                 rate_a = np.clip(a_in[:, du[0].size:], -1.0, 1.0)
                 du += self._rate_scale * rate_a.reshape(du.shape)
             self._interp[:] = True
         elif self.command_rate == "filtered":  # base + thrust scale x the filter's rate
-            w = self._windows
-            du[:] = (w.gather(w.feedforward_rate, self._rows) if w.feedforward_rate is not None
-                     else self._zero_rate)
-            for k, adapter in enumerate(self.adapters):
-                du[k] += self._thrust_scale * adapter.filter.rate.reshape(2, 3)
+            du[:] = self._base_rates() + self._thrust_scale * self._filter.rate.reshape(du.shape)
             self._interp[:] = True
         else:  # "none": hold the command (hooks may not add a rate either)
             self._interp[:] = False
 
     def _finish_step(self, stepped: np.ndarray, terminated: np.ndarray,
                      hook_infos: list[dict[str, Any] | None]) -> None:
+        """The tracking entries of the stepped sub-envs' observations, each piece one
+        kernel call over the N sub-envs (the single env's calls with N = 1)."""
         w = self._windows
-        if self._obs_per_env:
-            for k in np.flatnonzero(stepped):
-                self._sync_core(int(k))
-                self._obs[k] = self.adapters[k]._observation(self._obs_v0[k].copy())
-        else:
-            write_lookahead(w.lookahead, w.derivs, w.rows(self._steps), self._mviews[0],
-                            ~stepped, self._obs)
+        rows = w.rows(self._steps)
+        skip = ~stepped
+        obs = self._obs
+        if self._formation:
+            c = self._constants
+            formation_relative_rows(obs, rows, skip, w.formation_dir, w.formation_rate,
+                                    w.tension_ratio, w.feedforward,
+                                    w.feedforward_rate if self._with_rates else w.feedforward,
+                                    self._with_rates, c.q_hover, c.u_hover,
+                                    c.cable_rate_scale, c.body_rate_scale)
+        write_lookahead(w.lookahead, w.derivs, rows, self._mviews[0], skip, obs)
+        if self._integral is not None:
+            integrate_errors(obs, skip, self._no_first, self.dt, self._integral[0],
+                             self._integral[1], INTEGRAL_START, INTEGRAL_SCALE_M_S)
         if self._expert:
             for k in np.flatnonzero(stepped):
                 info_k = hook_infos[k] if hook_infos[k] is not None else {}
@@ -230,9 +254,13 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         core.measured = measured
 
     def _reset_core(self, k: int, offset: Any) -> tuple[np.ndarray, dict[str, Any]]:
-        obs, info = self.adapters[k].reset(self._rngs[k], offset)
-        self._has_prev[k] = False
-        self._windows.fill(k, self.cores[k].reference, 0)
+        adapter = self.adapters[k]
+        obs, info = adapter.reset(self._rngs[k], offset)
+        self._has_prev[k] = False  # the adapter's reset filled the reference tables' row k
+        if self._filter is not None:
+            self._filter.reset(k)
+        if self._integral is not None:  # the episode's first observation started it
+            self._integral[:, k] = adapter.history.integral.state[:, 0]
         if self._randomized:  # payload mass, cable lengths, rotor efficiency: model edits
             self._models_dirty = True
         return obs, info

@@ -18,7 +18,7 @@ import slung_env.vector.tracking as vector_tracking
 from slung_env.envs.tracking import feedforward_rate_w, feedforward_thrust_w
 from slung_env.model.params import SystemParams
 from slung_env.scenarios.references import Figure8Reference, HoverReference
-from slung_env.vector.reference_windows import feedforward_rate_table, feedforward_thrust_table
+from slung_env.envs.reference_windows import feedforward_rate_table, feedforward_thrust_table
 from slung_env.vector.safety import VectorSafetyProjection
 from slung_env.vector.tracking import SlungLoadTrackingVectorEnv
 from slung_env.wrappers import SafetyProjection
