@@ -34,6 +34,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from slung_env.envs.error_integral import TRACKING_OBS_INTEGRAL, ErrorIntegral
 from slung_env.envs.layout import FlatLayout
@@ -42,7 +43,8 @@ from slung_env.model.params import SystemParams
 from slung_env.sim.state import SystemState
 
 __all__ = ["EXTERNAL_FORCE_FIELDS", "EXTERNAL_FORCE_SCALE_N", "FORCE_FILTER_S",
-           "ExternalForceEstimate", "HistoryInputs", "raw_external_force_n", "tracking_layout"]
+           "ExternalForceEstimate", "HistoryInputs", "raw_external_force_n", "tracking_layout",
+           "estimate_forces", "force_constants"]
 
 #: The appended blocks (name, size, mirror kind), in order.
 EXTERNAL_FORCE_FIELDS = (("external_force_payload", 3, "vector"),
@@ -88,6 +90,71 @@ def raw_external_force_n(state: SystemState, params: SystemParams,
     return out
 
 
+def force_constants(params: SystemParams) -> tuple[float, np.ndarray, float]:
+    """(payload mass kg, (2,) UAV masses kg, g m/s^2) of the nominal model, as
+    ``estimate_forces`` takes them."""
+    return (float(params.payload.mass_kg),
+            np.ascontiguousarray(params.uav_mass_kg, dtype=np.float64),
+            float(params.gravity_m_s2))
+
+
+@njit(cache=True)
+def estimate_forces(skip, first, payload_vel, cable_dir, tension, uav_rot, specific_b,
+                    rotor_thrust, payload_mass, uav_mass, g, dt, gain, value, prev_vel, obs,
+                    column, scale):  # pragma: no cover - numba
+    """One observation of the low-passed estimate for every env not in ``skip`` (module
+    docstring; ``raw_external_force_n``'s arithmetic in its order), written into
+    ``obs[e, column:column + 9]`` (/ ``scale`` N).
+
+    Args:
+        skip, first: (N,) bool; ``first``: an episode's first observation (at rest: the
+            estimate is the raw value, non-finite entries 0).
+        payload_vel: (N, 3) m/s; cable_dir: (N, 2, 3); tension: (N, 2) N; uav_rot: (N, 2,
+            3, 3); specific_b: (N, 2, 3) accelerometer readings (m/s^2, body); rotor_thrust:
+            (N, 2, 4) N: the measured state.
+        payload_mass, uav_mass, g: ``force_constants``; dt: control period (s); gain: the
+            low-pass gain ``1 - exp(-dt / tau)``.
+        value: (N, 3, 3) the estimates; prev_vel: (N, 3) the last finite payload velocities
+            (both updated in place); obs: (N, size) float32.
+    """
+    raw = np.empty((3, 3))
+    for e in range(skip.shape[0]):
+        if skip[e]:
+            continue
+        for j in range(3):
+            acc = 0.0 if first[e] else (payload_vel[e, j] - prev_vel[e, j]) / dt
+            pull_sum = tension[e, 0] * cable_dir[e, 0, j] + tension[e, 1] * cable_dir[e, 1, j]
+            raw[0, j] = payload_mass * acc - pull_sum
+        raw[0, 2] += payload_mass * g
+        for i in range(2):
+            thrust = ((rotor_thrust[e, i, 0] + rotor_thrust[e, i, 1]) + rotor_thrust[e, i, 2]
+                      + rotor_thrust[e, i, 3])
+            for j in range(3):
+                specific_w = (uav_rot[e, i, j, 0] * specific_b[e, i, 0]
+                              + uav_rot[e, i, j, 1] * specific_b[e, i, 1]
+                              + uav_rot[e, i, j, 2] * specific_b[e, i, 2])
+                raw[1 + i, j] = (uav_mass[i] * specific_w - thrust * uav_rot[e, i, j, 2]
+                                 + tension[e, i] * cable_dir[e, i, j])
+        if first[e]:
+            for b in range(3):
+                for j in range(3):
+                    value[e, b, j] = raw[b, j] if np.isfinite(raw[b, j]) else 0.0
+            for j in range(3):
+                prev_vel[e, j] = payload_vel[e, j]
+        else:
+            for b in range(3):
+                for j in range(3):
+                    if np.isfinite(raw[b, j]):
+                        value[e, b, j] += gain * (raw[b, j] - value[e, b, j])
+            if (np.isfinite(payload_vel[e, 0]) and np.isfinite(payload_vel[e, 1])
+                    and np.isfinite(payload_vel[e, 2])):
+                for j in range(3):
+                    prev_vel[e, j] = payload_vel[e, j]
+        for b in range(3):
+            for j in range(3):
+                obs[e, column + 3 * b + j] = value[e, b, j] / scale
+
+
 class ExternalForceEstimate:
     """The low-passed external-force estimate along an episode's measured states.
 
@@ -104,25 +171,40 @@ class ExternalForceEstimate:
         self.params = params
         self.dt = float(dt)
         self.gain = 1.0 - math.exp(-self.dt / tau)
-        self.value = np.zeros((3, 3))   # (payload, uav0, uav1) x xyz, N
-        self._vel = np.zeros(3)         # last finite payload velocity (m/s)
+        self.constants = force_constants(params)
+        #: (1, 3, 3) the estimate (payload, uav0, uav1) x xyz (N) and (1, 3) the last
+        #: finite payload velocity (m/s): the rows of ``estimate_forces`` with N = 1
+        self.values = np.zeros((1, 3, 3))
+        self.velocities = np.zeros((1, 3))
+        self.value = self.values[0]
+        self._skip = np.zeros(1, dtype=np.bool_)
+        self._first = np.zeros(1, dtype=np.bool_)
+        self._out = np.zeros((1, 9), dtype=np.float32)
+
+    def _run(self, state: SystemState, first: bool) -> np.ndarray:
+        if state.uav_specific_force_b is None:
+            raise ValueError("state.uav_specific_force_b is None: the external-force estimate "
+                             "needs each UAV's accelerometer")
+        self._first[0] = first
+        f = np.float64
+        estimate_forces(self._skip, self._first,
+                        np.asarray(state.payload_vel_w, f).reshape(1, 3),
+                        np.asarray(state.cable_dir, f).reshape(1, 2, 3),
+                        np.asarray(state.tension_n, f).reshape(1, 2),
+                        np.asarray(state.uav_rot_w, f).reshape(1, 2, 3, 3),
+                        np.asarray(state.uav_specific_force_b, f).reshape(1, 2, 3),
+                        np.asarray(state.rotor_thrust_n, f).reshape(1, 2, 4),
+                        *self.constants, self.dt, self.gain, self.values, self.velocities,
+                        self._out, 0, EXTERNAL_FORCE_SCALE_N)
+        return self.value
 
     def reset(self, state: SystemState) -> np.ndarray:
         """Start at ``state`` (at rest); returns the (3, 3) estimate (its raw value)."""
-        self._vel[:] = state.payload_vel_w
-        raw = raw_external_force_n(state, self.params, np.zeros(3))
-        self.value[:] = np.where(np.isfinite(raw), raw, 0.0)
-        return self.value
+        return self._run(state, True)
 
     def advance(self, state: SystemState) -> np.ndarray:
         """One control step to ``state``; returns the (3, 3) estimate (N)."""
-        vel = np.asarray(state.payload_vel_w, dtype=float)
-        raw = raw_external_force_n(state, self.params, (vel - self._vel) / self.dt)
-        ok = np.isfinite(raw)
-        self.value[ok] += self.gain * (raw[ok] - self.value[ok])
-        if np.all(np.isfinite(vel)):
-            self._vel[:] = vel
-        return self.value
+        return self._run(state, False)
 
     def extend(self, obs: np.ndarray, state: SystemState, first: bool) -> np.ndarray:
         """float32 ``obs`` followed by the 9 entries: ``reset`` on an episode's ``first``

@@ -89,6 +89,8 @@ class BatchedPhysics:
         self.substeps = sim.substeps
         self.physics_dt_s = sim.physics_dt_s
         self.ncon = np.zeros(n, np.int64)
+        self._accel_adr = [int(a) for a in sim._accel_adr]
+        self._sensordata: list[np.ndarray] | None = None
         self._scratch = [mujoco.MjData(m) for _ in self.parts]
         self._contact = [False] * len(self.parts)
 
@@ -122,6 +124,26 @@ class BatchedPhysics:
             part.batch.set_models(self.models[part.lo:part.hi])
 
     # ------------------------------------------------------------------ all simulations
+    def enable_accelerometers(self) -> None:
+        """Export each simulation's ``sensordata`` after every step (for
+        ``accelerometers``; off by default: the copy costs time every substep)."""
+        if self._sensordata is None:
+            self._sensordata = [p.batch.bind("sensordata") for p in self.parts]
+
+    def accelerometers(self, out: np.ndarray) -> np.ndarray:
+        """(N, 2, 3) each UAV's accelerometer reading of the last physics step (m/s^2,
+        body; ``Simulator.state``'s ``uav_specific_force_b``), written into ``out``.
+
+        Raises:
+            RuntimeError: ``enable_accelerometers`` was not called.
+        """
+        if self._sensordata is None:
+            raise RuntimeError("call enable_accelerometers() before accelerometers()")
+        for part, sd in zip(self.parts, self._sensordata, strict=True):
+            for i, adr in enumerate(self._accel_adr):
+                out[part.lo:part.hi, i] = sd[:, adr:adr + 3]
+        return out
+
     def warning_counts_all(self) -> np.ndarray:
         """(N, nwarning) MuJoCo warning counts of all simulations (a copy)."""
         return np.concatenate([p.batch.warning[:, :, 1] for p in self.parts])

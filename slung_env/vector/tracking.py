@@ -42,6 +42,12 @@ from gymnasium.vector.utils import batch_space
 
 from slung_env.envs.core import ACTION_SIZE, OBS_SIZE
 from slung_env.envs.error_integral import INTEGRAL_SCALE_M_S, INTEGRAL_START, integrate_errors
+from slung_env.envs.external_force import (
+    EXTERNAL_FORCE_FIELDS,
+    EXTERNAL_FORCE_SCALE_N,
+    estimate_forces,
+    force_constants,
+)
 from slung_env.envs.formation_observation import (
     FORMATION_KINDS,
     formation_constants,
@@ -57,13 +63,11 @@ from slung_env.vector.env import SlungLoadVectorEnv
 
 __all__ = ["SlungLoadTrackingVectorEnv"]
 
+EXTERNAL_FORCE_SIZE = sum(size for _, size, _ in EXTERNAL_FORCE_FIELDS)
+
 
 def _check_native(cfg: TrackingTaskConfig) -> None:
     """Refuse the options the batched step cannot reproduce (named)."""
-    if cfg.observation.external_force:
-        raise ValueError("external_force must be False for the native vector env; got True "
-                         "(its estimate reads the accelerometer, which mujoco.batch does not "
-                         "export: use vectorization_mode='sync' or vec_env dummy)")
     if cfg.action.action_mode == "residual":
         raise ValueError("action_mode must be 'feedforward' or 'thrust' for the native "
                          "vector env; got 'residual' (residual mode runs a Python "
@@ -133,6 +137,21 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         # the error integral of every sub-env: (I, e_prev) x N x 3 (``integrate_errors``)
         self._integral = (np.zeros((2, n, 3)) if cfg.observation.error_integral else None)
         self._no_first = np.zeros(n, dtype=np.bool_)
+        # the external-force estimate of every sub-env (``estimate_forces``): the
+        # accelerometers of the batch, each sub-env's accelerometer noise from its own stream
+        self._force = cfg.observation.external_force
+        if self._force:
+            self.physics.enable_accelerometers()
+            self._accel = np.zeros((n, 2, 3))
+            self._accel_z = np.zeros((n, 2, 3))
+            self._accel_sigma = np.zeros(n)
+            self._accel_rngs: list[Any] = [None] * n
+            self._force_value = np.zeros((n, 3, 3))
+            self._force_vel = np.zeros((n, 3))
+            self._force_constants = force_constants(self.params)
+            self._force_gain = first.history.force.gain
+            # the motor state is not noisy: the true buffer's rotor block (a view)
+            self._rotor_thrust = self._buf[:, 56:64].reshape(n, 2, 4)
         # one filter row per sub-env (``CommandFilter.advance``)
         self._filter = (CommandFilter(self.dt, cfg.action.command_filter_s, ACTION_SIZE, n)
                         if command_rate == "filtered" else None)
@@ -230,11 +249,27 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         if self._integral is not None:
             integrate_errors(obs, skip, self._no_first, self.dt, self._integral[0],
                              self._integral[1], INTEGRAL_START, INTEGRAL_SCALE_M_S)
+        if self._force:
+            self._estimate_forces(skip, obs)
         if self._expert:
             for k in np.flatnonzero(stepped):
                 info_k = hook_infos[k] if hook_infos[k] is not None else {}
                 self._label(int(k), info_k, bool(terminated[k]))
                 hook_infos[k] = info_k
+
+    def _estimate_forces(self, skip: np.ndarray, obs: np.ndarray) -> None:
+        """The external-force entries of every stepped sub-env: its measured state (the
+        accelerometers with each sub-env's noise, ``Simulator.measured_state``'s draw)."""
+        accel = self.physics.accelerometers(self._accel)
+        for k in np.flatnonzero(~skip & (self._accel_sigma > 0.0)):
+            self._accel_rngs[k].standard_normal(out=self._accel_z[k])
+            accel[k] = accel[k] + (0.0 + self._accel_sigma[k] * self._accel_z[k])
+        m = self._mviews
+        mass, uav_mass, g = self._force_constants
+        estimate_forces(skip, self._no_first, m[1], m[2], m[7], m[5], accel,
+                        self._rotor_thrust, mass, uav_mass, g, self.dt, self._force_gain,
+                        self._force_value, self._force_vel, obs,
+                        obs.shape[1] - EXTERNAL_FORCE_SIZE, EXTERNAL_FORCE_SCALE_N)
 
     def _label(self, k: int, info: dict[str, Any], terminated: bool = False) -> None:
         """The adapter's expert label of sub-env k, with its core at the batch's state
@@ -261,6 +296,14 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
             self._filter.reset(k)
         if self._integral is not None:  # the episode's first observation started it
             self._integral[:, k] = adapter.history.integral.state[:, 0]
+        if self._force:
+            force = adapter.history.force
+            self._force_value[k] = force.values[0]
+            self._force_vel[k] = force.velocities[0]
+            sim = self.cores[k].sim
+            noise = sim.disturbances.noise
+            self._accel_sigma[k] = noise.accelerometer_m_s2 if noise.active else 0.0
+            self._accel_rngs[k] = sim._accel_rng
         if self._randomized:  # payload mass, cable lengths, rotor efficiency: model edits
             self._models_dirty = True
         return obs, info

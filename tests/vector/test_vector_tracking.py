@@ -181,16 +181,15 @@ def test_bad_arguments_raise():
     {"observation": "formation", "command_rate": "reference", "error_integral": False},
     {"action_mode": "thrust", "observation": "absolute", "error_integral": True},
     {"expert": True},
-], ids=["defaults", "formation", "thrust_integral", "expert"])
+    {"external_force": True},
+    {"external_force": True, "error_integral": False, "observation": "absolute",
+     "domain_randomization": {"noise_scale": [1.0, 2.0]}},
+], ids=["defaults", "formation", "thrust_integral", "expert", "external_force",
+        "external_force_noisy"])
 def test_tracking_task_options_match_single_envs(options, small_windows):
-    """Every option of the named tracking task but the external-force estimate is batched:
-    sub-env k equals the single env (per-env observation pieces and the command filter)."""
+    """Every option of the named tracking task is batched: sub-env k equals the single env
+    (the observation pieces, the command filter, the sensor noise, the accelerometers)."""
     native, sync = make_pair(2, env_id="SlungLoadTracking-v0", episode_length_s=0.6,
                              **options)
     assert native.single_observation_space == sync.single_observation_space
     run_both(native, sync, _actions(150, 2, seed=5), seed=2)
-
-
-def test_external_force_is_refused_by_name():
-    with pytest.raises(ValueError, match="external_force.*accelerometer"):
-        SlungLoadTrackingVectorEnv(2, external_force=True)
