@@ -56,7 +56,8 @@ __all__ = ["LOOKAHEAD_S", "TRACKING_OBS", "TRACKING_OBS_LAYOUT", "TRACKING_OBS_S
            "LOOKAHEAD_SIZE", "lookahead_features", "feedforward_thrust_w", "TrackingTask",
            "ExpertLabeler", "tracking_observation", "EXPERT_CONTROLLER", "CommandRate",
            "feedforward_rate_w", "RATE_ACTION_SCALE_N_S", "CommandFilter", "COMMAND_FILTER_S",
-           "EXPERT_MODELS", "EpisodeTask", "sample_episode_task", "low_pass_rows"]
+           "EXPERT_MODELS", "EpisodeTask", "sample_episode_task", "low_pass_rows",
+           "WIND_EXPERT_MODELS"]
 
 #: Lookahead horizons (s) of the reference positions in the observation.
 LOOKAHEAD_S = (0.1, 0.25, 0.5, 1.0)
@@ -75,7 +76,7 @@ TRACKING_OBS_LAYOUT: tuple[tuple[int, int, str, str], ...] = tuple(
 EXPERT_CONTROLLER = "at-dea"
 #: The models told the rotor efficiencies / the wind force.
 _ROTOR_MODELS = ("true_rotors", "true_rotors_wind")
-_WIND_MODELS = ("true_wind", "true_rotors_wind")
+_WIND_MODELS = WIND_EXPERT_MODELS = ("true_wind", "true_rotors_wind")
 
 _TIMES = np.array((0.0, *LOOKAHEAD_S))
 

@@ -35,16 +35,16 @@ def autoreset_mode(value: Any) -> AutoresetMode:
 
 
 def check_arguments(num_envs: Any, num_threads: Any, mode: Any, max_episode_steps: Any,
-                    render_mode: Any, action_mode: str) -> tuple[int, int, AutoresetMode]:
+                    render_mode: Any) -> tuple[int, int, AutoresetMode]:
     """Validate the vector env's arguments.
 
     Returns:
         (N, thread count (default: the CPUs this process may use), autoreset mode).
 
     Raises:
-        ValueError: a bad value (the message names it and the allowed range), a
-            ``render_mode``, or ``action_mode="residual"`` (the task config's, already
-            validated; unknown keyword arguments are refused by the task config).
+        ValueError: a bad value (the message names it and the allowed range) or a
+            ``render_mode`` (the task's options are validated by its config, which also
+            refuses unknown keyword arguments).
     """
     if not (_is_int(num_envs) and num_envs >= 1):
         raise ValueError(f"num_envs must be an integer >= 1; got {num_envs!r}")
@@ -60,8 +60,4 @@ def check_arguments(num_envs: Any, num_threads: Any, mode: Any, max_episode_step
                                               and max_episode_steps >= 1):
         raise ValueError(f"max_episode_steps must be an integer >= 1 or None; got "
                          f"{max_episode_steps!r}")
-    if action_mode != "thrust":
-        raise ValueError("action_mode must be 'thrust' for the native vector env; got "
-                         f"{action_mode!r} (residual mode runs a Python "
-                         "controller per env: use vectorization_mode='sync')")
     return int(num_envs), int(num_threads), autoreset_mode(mode)

@@ -21,8 +21,10 @@ How a step runs (no Python per simulation unless a feature needs it, see below):
 Per-simulation Python runs only for: resets (``SlungLoadCore.reset`` of that sub-env, so
 domain randomisation is the single env's, then its integration state is copied into the
 batch row), wind (each sub-env's gust process draws from its own generator), sensor noise
-(likewise), command hooks (the safety projection: one QP per sub-env), a sub-env in contact
-(its tension is read from its ``efc_force``) and a sub-env whose MuJoCo warning counters rose.
+(its draws; the noise itself is one kernel call, ``slung_env.vector.noise``), the residual
+base controllers, command hooks (the safety projection: one QP per sub-env), a sub-env in
+contact (its tension is read from its ``efc_force``) and a sub-env whose MuJoCo warning
+counters rose.
 
 Each sub-env keeps a ``SlungLoadCore`` (``env.cores[k]``): it owns that sub-env's model (the
 batch runs each simulation on its core's model, so per-env payload mass and cable lengths
@@ -39,8 +41,9 @@ default) unless ``autoreset_mode="same_step"`` is passed (then ``info["final_obs
 ``info["final_info"]`` carry the end of the episode, as in ``SyncVectorEnv``; the SB3
 adapter uses this mode). ``reset(options={"reset_mask": mask})`` resets a subset.
 
-Supported: ``action_mode="thrust"`` (the default). ``"residual"`` needs a Python controller
-per sub-env and raises ``ValueError`` here (use ``vectorization_mode="sync"``).
+Supported: ``action_mode="thrust"`` (the default) and ``"residual"`` (each sub-env's base
+controller runs in Python on its core, from the batch's measured state; a base that sets
+a rotor thrust gain raises ``ValueError``).
 
 Subclasses (``slung_env.vector.tracking``, SlungLoad-v1) change a step through the
 ``_prepare_step`` / ``_filter_actions`` / ``_command_rates`` / ``_finish_step`` / ``_reset_core`` /
@@ -104,6 +107,8 @@ class SlungLoadVectorEnv(VectorEnv):
         render_mode: only None (rendering a sub-env: ``env.cores[k].sim``).
         config: the task's tree (``HoverTaskConfig``; None: its defaults).
         params: the nominal model (``SystemParams``).
+        base_controller, base_controller_config: the residual base (a registered name and
+            its config, as ``SlungLoadEnv``; None: the default base), one per sub-env.
         **options: keyword overrides of ``config`` (``HoverTaskConfig.keywords()``: the
             options of ``SlungLoadEnv``), validated by the same code.
 
@@ -114,7 +119,7 @@ class SlungLoadVectorEnv(VectorEnv):
 
     Raises:
         ValueError: bad ``num_envs`` / ``num_threads`` / ``autoreset_mode``, a
-            ``render_mode``, ``action_mode="residual"``, or any invalid env argument.
+            ``render_mode``, or any invalid env argument.
         TypeError: unknown keyword arguments.
     """
 
@@ -123,16 +128,23 @@ class SlungLoadVectorEnv(VectorEnv):
                  max_episode_steps: int | None = MAX_EPISODE_STEPS,
                  threading: str = "batch",
                  render_mode: str | None = None, config: Any = None,
-                 params: SystemParams | None = None, **options: Any) -> None:
+                 params: SystemParams | None = None, base_controller: str | None = None,
+                 base_controller_config: dict[str, Any] | None = None,
+                 **options: Any) -> None:
         self.config = self._resolve_config(config, options)
+        if base_controller is not None and not isinstance(base_controller, str):
+            raise ValueError("base_controller must be a registered controller name for the "
+                             f"native vector env (one controller per sub-env); got "
+                             f"{type(base_controller).__name__}")
         n, num_threads, mode = check_arguments(num_envs, num_threads, autoreset_mode,
-                                               max_episode_steps, render_mode,
-                                               self.config.core_kwargs()["action_mode"])
+                                               max_episode_steps, render_mode)
         self.num_envs = n
         self.autoreset_mode = mode
         self.metadata = {"autoreset_mode": self.autoreset_mode, "render_modes": []}
         self.render_mode = None
-        self.cores = [SlungLoadCore(params=params, **self.config.core_kwargs())
+        self.cores = [SlungLoadCore(params=params, base_controller=base_controller,
+                                    base_controller_config=base_controller_config,
+                                    **self.config.core_kwargs())
                       for _ in range(n)]
         core = self.cores[0]
         self.params = core.params
@@ -190,10 +202,16 @@ class SlungLoadVectorEnv(VectorEnv):
         self._hooks: list[list[CommandHook]] = [[] for _ in range(n)]
         self._started = False
         self._has_hooks = False
-        self._keep_states = False  # keep each sub-env's SystemState even without hooks/noise
+        # residual mode: each sub-env's base controller reads its measured SystemState
+        self._residual = self.config.core_kwargs()["action_mode"] == "residual"
+        self._keep_states = self._residual  # keep each sub-env's SystemState without hooks
+        self._base_rate = np.zeros((n, 2, 3))
+        self._base_has_rate = np.zeros(n, dtype=np.bool_)
+        self._base_extra: list[dict[str, Any]] = [{} for _ in range(n)]
         self._no_reset = np.zeros(n, dtype=np.bool_)  # read-only "none" mask
         self._no_extra = np.zeros((n, 0))
         self._wind_envs: list[int] = []  # sub-envs whose episode has a wind process
+        self._mirror_wind = False  # also apply each wind draw to its core's own MjData
         self._tviews = state_views(self._buf)
         self._mviews = state_views(self._mbuf)
         # (N, ...) episode-constant info entries (domain_*, the tracking task's), per sub-env
@@ -235,6 +253,29 @@ class SlungLoadVectorEnv(VectorEnv):
 
     def _prepare_step(self, resetting: np.ndarray) -> None:
         """Before the action mapping: set ``_u_base`` (N, 2, 3) (v0: the hover thrust)."""
+
+    def _residual_bases(self, resetting: np.ndarray) -> None:
+        """Residual mode: each stepped sub-env's base command (its core's controller at the
+        batch's measured state and time, ``SlungLoadCore``'s residual rule) into
+        ``_u_base``, its rate into ``_base_rate``.
+
+        Raises:
+            ValueError: a base controller that also sets a rotor thrust gain (the batched
+                physics applies none; use ``vectorization_mode="sync"``).
+        """
+        for k in np.flatnonzero(~resetting):
+            core = self.cores[k]
+            core._steps = int(self._steps[k])
+            core.measured = self._measured[k]
+            u_base, rate, extra = core._residual_command()
+            if core._thrust_gain is not None:
+                raise ValueError("base_controller must not set a rotor thrust gain for the "
+                                 f"native vector env; {core.controller!r} does (use "
+                                 "vectorization_mode='sync')")
+            self._u_base[k] = u_base
+            self._base_has_rate[k] = rate is not None
+            self._base_rate[k] = 0.0 if rate is None else rate
+            self._base_extra[k] = extra
 
     def _filter_actions(self, a_in: np.ndarray, resetting: np.ndarray) -> np.ndarray:
         """The (N, A) actions the task maps to commands (a subclass may low-pass them)."""
@@ -392,10 +433,15 @@ class SlungLoadVectorEnv(VectorEnv):
             self._no_reset
         any_resetting = bool(resetting.any())
         self._prepare_step(resetting)
+        if self._residual:
+            self._residual_bases(resetting)
         u = self._u
         a_in = self._filter_actions(a_in, resetting)
         K.prepare_actions(a_in, self._a, self._a_prev, self._clip, self._u_base, self._scale, u)
         self._command_rates(a_in, resetting)
+        if self._residual:  # the base controller's rate is sent (the single env's rule)
+            self._du[:] = self._base_rate
+            self._interp[:] = self._base_has_rate
 
         # command hooks (the safety projection), per sub-env
         hook_infos: list[dict[str, Any] | None] = [None] * self.num_envs
@@ -423,10 +469,20 @@ class SlungLoadVectorEnv(VectorEnv):
                 raise ValueError(f"thrust_w[{i}, {j}] of env {k} (from a command hook) must be "
                                  f"finite; got {u[k, i, j]}")
 
+        if self._residual:  # the base's entries of each stepped sub-env's info
+            for k in np.flatnonzero(~resetting):
+                info_k = hook_infos[k] if hook_infos[k] is not None else {}
+                info_k.update(self._base_extra[k])
+                hook_infos[k] = info_k
+
         # wind: each sub-env's gust process, from its own generator
         for k in self._wind_envs:
             if not resetting[k]:
-                self.physics.set_wind(k, self.cores[k].sim._wind.step())
+                sim = self.cores[k].sim
+                force = sim._wind.step()
+                self.physics.set_wind(k, force)
+                if self._mirror_wind:  # what the core's sim.wind_force_n reports
+                    sim.data.xfrc_applied[sim._body_ids, :3] = force
 
         # physics: substeps x (inner loop, batch step) of all N, then the state read-out
         self.physics.step(u, self._du, self._yaw, resetting if any_resetting else None,

@@ -11,25 +11,27 @@ autoreset modes, info, the shield) plus, per sub-env, what the tracking task add
   ``reset`` draws the reference and the domain from that sub-env's generator exactly as
   the single env does (so resets are the single env's code);
 - the reference quantities of a step (the feed-forward action origin and its analytic rate,
-  the reference derivatives, the lookahead positions) are rows of per-sub-env tables that
-  ``ReferenceWindows`` samples a window of steps at a time;
+  the reference derivatives, the lookahead positions, the formation of the
+  formation-relative observation) are rows of per-sub-env tables that
+  ``ReferenceWindows`` samples a window of steps at a time (shared with the adapters);
 - the thrust-rate feed-forward (``command_rate``) is computed for all N at once
   (``"finite_difference"``: ``CommandRate``'s backward difference; ``"action"``: the rate
   half of the (N, 12) actions around the feed-forward's analytic rate; ``"reference"``: that
-  analytic rate alone; ``"filtered"``: that rate plus the rate of each sub-env's
-  ``CommandFilter``, which low-passes its action first; ``"none"``) and
-  the physics interpolates the command across the substeps as ``Simulator.step`` does;
-- the lookahead block of the (N, 62) observations is one kernel call
-  (``reference_windows.write_lookahead``) with the absolute observation and no history
-  entries; the formation-relative observations and the error integral are built per
-  sub-env by its adapter from the batch's v0 block (the single env's code);
-- expert labels (``expert=True``), the command filter and sensor noise stay per sub-env
-  Python (AT-DEA per sub-env; each sub-env's generator), as the wind does in v0.
+  analytic rate alone; ``"filtered"``: that rate plus the rate of the (N, 6)
+  ``CommandFilter``, which low-passes the actions first; ``"none"``) and the physics
+  interpolates the command across the substeps as ``Simulator.step`` does;
+- each observation piece is one kernel call over the N sub-envs, the same kernels the
+  single env calls with N = 1: ``formation_observation.formation_relative_rows``,
+  ``reference_windows.write_lookahead``, ``error_integral.integrate_errors`` and
+  ``external_force.estimate_forces`` (on the batch's accelerometers,
+  ``BatchedPhysics.accelerometers``, with each sub-env's accelerometer noise from its own
+  stream);
+- expert labels (``expert=True``: AT-DEA per sub-env) and the residual base controllers
+  (``action_mode="residual"``, ``SlungLoadVectorEnv``) stay per sub-env Python, as the
+  wind's draws do.
 
-Supported: ``action_mode`` ``"feedforward"`` (default) and ``"thrust"``, every command rate,
-observation and the error integral; ``"residual"`` runs a Python controller per sub-env and
-``external_force=True`` reads the accelerometer (not exported by ``mujoco.batch``): both
-raise ``ValueError`` (use ``vectorization_mode="sync"``).
+Every option of the task is supported (tested against single envs for each, shielded and
+unshielded).
 """
 
 from __future__ import annotations
@@ -55,7 +57,7 @@ from slung_env.envs.formation_observation import (
 )
 from slung_env.envs.reference_windows import WINDOW_STEPS, ReferenceWindows, write_lookahead
 from slung_env.envs.task_config import TrackingTaskConfig, tracking_v1_config
-from slung_env.envs.tracking import CommandFilter
+from slung_env.envs.tracking import WIND_EXPERT_MODELS, CommandFilter
 from slung_env.envs.tracking_adapter import TrackingAdapter
 from slung_env.sim.state import SystemState
 from slung_env.vector.buffers import state_views
@@ -64,14 +66,6 @@ from slung_env.vector.env import SlungLoadVectorEnv
 __all__ = ["SlungLoadTrackingVectorEnv"]
 
 EXTERNAL_FORCE_SIZE = sum(size for _, size, _ in EXTERNAL_FORCE_FIELDS)
-
-
-def _check_native(cfg: TrackingTaskConfig) -> None:
-    """Refuse the options the batched step cannot reproduce (named)."""
-    if cfg.action.action_mode == "residual":
-        raise ValueError("action_mode must be 'feedforward' or 'thrust' for the native "
-                         "vector env; got 'residual' (residual mode runs a Python "
-                         "controller per env: use vectorization_mode='sync')")
 
 
 class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
@@ -83,23 +77,21 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
             ``SlungLoad-v1`` interface).
         **kwargs: keyword overrides of ``config`` (``TrackingTaskConfig.keywords()``, as
             ``SlungLoadTrackingEnv``) and those of ``SlungLoadVectorEnv`` (``num_threads``,
-            ``threading``, ``autoreset_mode``, ``max_episode_steps``, ``params``).
-            Not available here: ``action_mode="residual"`` and ``external_force=True``
-            (``ValueError`` naming the option).
+            ``threading``, ``autoreset_mode``, ``max_episode_steps``, ``params``,
+            ``base_controller``, ``base_controller_config``).
 
     Spaces: ``single_action_space`` ``Box(-1, 1, (6,))`` (``(12,)`` with
     ``command_rate="action"``), ``single_observation_space`` ``Box(-inf, inf, (62,))``
-    (``(65,)`` with the error integral).
+    (``(65,)`` with the error integral, 71 / 74 with the external-force estimate).
 
     Raises:
-        ValueError: ``action_mode="residual"`` or any invalid argument (named).
+        ValueError: any invalid argument (named).
         TypeError: unknown keyword arguments.
     """
 
     def __init__(self, num_envs: int = 1, *, config: Any = None, **kwargs: Any) -> None:
         cfg = self._resolve_config(config, {k: kwargs.pop(k) for k in list(kwargs)
                                             if k in TrackingTaskConfig.keywords()})
-        _check_native(cfg)
         super().__init__(num_envs, config=cfg, **kwargs)
         n = self.num_envs
         action_mode, command_rate = cfg.action.action_mode, cfg.action.command_rate
@@ -162,8 +154,10 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
             self._noise = True
             self._mbuf = np.zeros_like(self._buf)
             self._mviews = state_views(self._mbuf)
-        # AT-DEA reads each sub-env's measured state
-        self._keep_states = self._expert
+        # an expert told the wind reads it from its core's simulator (sim.wind_force_n)
+        self._mirror_wind = self._expert and cfg.expert.model in WIND_EXPERT_MODELS
+        # AT-DEA and the residual base read each sub-env's measured state
+        self._keep_states = self._expert or self._residual
 
     @classmethod
     def default_config(cls) -> TrackingTaskConfig:

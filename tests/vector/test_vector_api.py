@@ -143,7 +143,7 @@ def test_bad_construction_arguments_raise():
     with pytest.raises(ValueError, match="autoreset_mode"):
         SlungLoadVectorEnv(2, autoreset_mode="disabled")
     with pytest.raises(ValueError, match="action_mode"):
-        SlungLoadVectorEnv(2, action_mode="residual")
+        SlungLoadVectorEnv(2, action_mode="hover")
     with pytest.raises(ValueError, match="thrust_scale_n"):
         SlungLoadVectorEnv(2, thrust_scale_n=-1.0)
     with pytest.raises(RuntimeError, match="reset"):

@@ -120,3 +120,15 @@ def test_floor_contact_matches_single_envs(on_contact):
     assert contact_steps >= (1 if on_contact else 20)
     seen = run_both(native, sync, a, seed=0)
     assert (seen["terminated"] >= 1) == on_contact
+
+
+@pytest.mark.parametrize("base", ["hover-pd", "at-dea"])
+def test_residual_mode_matches_single_envs(base):
+    """Residual mode on the hover task: each sub-env's base controller at the batch's
+    measured state (sensor noise on, so the base sees the noisy state)."""
+    native, sync = make_pair(2, episode_length_s=0.5, action_mode="residual",
+                             base_controller=base, scenario="noise")
+    rng = np.random.default_rng(4)
+    seen = run_both(native, sync, rng.uniform(-0.5, 0.5, (120, 2, 6)).astype(np.float32),
+                    seed=6)
+    assert seen["truncated"] >= 2

@@ -15,10 +15,10 @@ from gymnasium.vector import AutoresetMode
 from vector_helpers import make_pair, run_both
 
 import slung_env.vector.tracking as vector_tracking
+from slung_env.envs.reference_windows import feedforward_rate_table, feedforward_thrust_table
 from slung_env.envs.tracking import feedforward_rate_w, feedforward_thrust_w
 from slung_env.model.params import SystemParams
 from slung_env.scenarios.references import Figure8Reference, HoverReference
-from slung_env.envs.reference_windows import feedforward_rate_table, feedforward_thrust_table
 from slung_env.vector.safety import VectorSafetyProjection
 from slung_env.vector.tracking import SlungLoadTrackingVectorEnv
 from slung_env.wrappers import SafetyProjection
@@ -162,8 +162,6 @@ def test_bad_actions_raise_naming_env_and_element():
 
 
 def test_bad_arguments_raise():
-    with pytest.raises(ValueError, match="residual.*sync"):
-        SlungLoadTrackingVectorEnv(2, action_mode="residual")
     with pytest.raises(ValueError, match="action_mode"):
         SlungLoadTrackingVectorEnv(2, action_mode="hover")
     with pytest.raises(ValueError, match="command_rate"):
@@ -184,11 +182,20 @@ def test_bad_arguments_raise():
     {"external_force": True},
     {"external_force": True, "error_integral": False, "observation": "absolute",
      "domain_randomization": {"noise_scale": [1.0, 2.0]}},
+    {"action_mode": "residual", "command_rate": "finite_difference"},
+    # the shipped residual policy's interface: privileged expert, force estimate, noise
+    {"action_mode": "residual", "command_rate": "finite_difference",
+     "observation": "formation", "external_force": True,
+     "expert": True, "expert_model": "true_rotors_wind",
+     "domain_randomization": {"noise_scale": [0.5, 1.0]}},
+    {"tracking": False, "domain_randomization": False, "scenario": "figure8",
+     "command_rate": "finite_difference"},
 ], ids=["defaults", "formation", "thrust_integral", "expert", "external_force",
-        "external_force_noisy"])
+        "external_force_noisy", "residual", "residual_expert_force", "scripted_scenario"])
 def test_tracking_task_options_match_single_envs(options, small_windows):
     """Every option of the named tracking task is batched: sub-env k equals the single env
-    (the observation pieces, the command filter, the sensor noise, the accelerometers)."""
+    (the observation pieces, the command filter, the sensor noise, the accelerometers, the
+    residual base controllers)."""
     native, sync = make_pair(2, env_id="SlungLoadTracking-v0", episode_length_s=0.6,
                              **options)
     assert native.single_observation_space == sync.single_observation_space
