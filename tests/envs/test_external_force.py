@@ -143,6 +143,3 @@ def test_bad_values_are_refused_with_the_field_named():
     with pytest.raises(ValueError, match="uav_specific_force_b"):
         raw_external_force_n(_state(params)._replace(uav_specific_force_b=None), params,
                              np.zeros(3))
-    from slung_env.vector import SlungLoadTrackingVectorEnv
-    with pytest.raises(ValueError, match="external_force must be False for the native"):
-        SlungLoadTrackingVectorEnv(2, external_force=True)

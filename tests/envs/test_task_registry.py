@@ -60,10 +60,11 @@ def test_make_vec_warns_about_nothing(name):
         sync.close()
 
 
-def test_the_native_vector_env_names_what_it_does_not_batch():
-    with pytest.raises(ValueError, match="external_force.*native vector env.*sync"):
-        gymnasium.make_vec(TRACKING_TASK_ID, num_envs=2, vectorization_mode="vector_entry_point",
-                           external_force=True)
+def test_the_native_vector_env_builds_every_option():
+    envs = gymnasium.make_vec(TRACKING_TASK_ID, num_envs=2,
+                              vectorization_mode="vector_entry_point", external_force=True,
+                              action_mode="residual", command_rate="finite_difference")
+    assert envs.single_observation_space.shape == (74,)  # + integral + force estimate
 
 
 def test_each_id_builds_its_default_config():
