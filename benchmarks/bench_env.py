@@ -42,7 +42,8 @@ so the figures are env cost only; episodes that end are reset outside the timed 
 (``gym.make``; ``tracking_single_steps_per_s``, resets untimed, and ``..._with_resets``) and
 the native vector env at N = 16 and 64 on ``TRACKING_THREADS`` = 2 threads
 (``tracking_vector_<N>_steps_per_s``, autoresets included), in alternating rounds, with
-the targets of ``TRACKING_TARGETS``.
+the targets of ``TRACKING_TARGETS``; ``..._per_cpu_s``: steps per CPU second of the process
+(all its threads), a figure a shared machine disturbs less.
 """
 
 from __future__ import annotations
@@ -124,9 +125,12 @@ class _SingleChunks:
 
     def rate(self, steps: int) -> float:
         """Env steps/s of ``steps`` steps; ``rate_with_resets`` is set to the rate counting
-        the resets of the episodes that ended."""
+        the resets of the episodes that ended, ``rate_per_cpu_s`` to steps per CPU second
+        of this process (resets included: on a shared machine, closer to the idle rate)."""
         actions = self.rng.uniform(-1, 1, (steps, *self.shape)).astype(np.float32)
+        cpu0 = time.process_time()
         step_time, reset_time, _ = _timed_steps(self.env, actions)
+        self.rate_per_cpu_s = steps / (time.process_time() - cpu0)
         self.rate_with_resets = steps / (step_time + reset_time)
         return steps / step_time
 
@@ -147,10 +151,14 @@ class _VectorChunks:
         n = self.shape[0]
         steps = max(1, env_steps // n)
         actions = self.rng.uniform(-1, 1, (steps, *self.shape)).astype(np.float32)
+        cpu0 = time.process_time()
         t0 = time.perf_counter()
         for k in range(steps):
             self.env.step(actions[k])
-        return steps * n / (time.perf_counter() - t0)
+        wall = time.perf_counter() - t0
+        # env steps per CPU second of this process, all its threads (``rate`` is per wall s)
+        self.rate_per_cpu_s = steps * n / (time.process_time() - cpu0)
+        return steps * n / wall
 
 
 def _physics_thread_ratio(n: int, repeats: int, calls: int = 200) -> dict[str, float]:
@@ -281,12 +289,16 @@ def bench_tracking(steps: int, repeats: int, path: str = TRACKING_CONFIG) -> dic
                for n in TRACKING_N}
     raw: list[float] = []
     raw_resets: list[float] = []
+    raw_cpu: list[float] = []
     vec: dict[int, list[float]] = {n: [] for n in TRACKING_N}
+    vec_cpu: dict[int, list[float]] = {n: [] for n in TRACKING_N}
     for _ in range(repeats):
         raw.append(single.rate(steps))
         raw_resets.append(single.rate_with_resets)
+        raw_cpu.append(single.rate_per_cpu_s)
         for n in TRACKING_N:
             vec[n].append(vectors[n].rate(4 * steps))
+            vec_cpu[n].append(vectors[n].rate_per_cpu_s)
     out: dict[str, Any] = {"tracking_config": path, "tracking_env_id": env_id,
                            "tracking_env_kwargs": {k: repr(v) for k, v in kwargs.items()},
                            "tracking_single_steps_per_s": statistics.median(raw),
@@ -295,8 +307,11 @@ def bench_tracking(steps: int, repeats: int, path: str = TRACKING_CONFIG) -> dic
                            "tracking_threads": TRACKING_THREADS,
                            "tracking_all_runs": {"single": raw,
                                                  **{f"vector_{n}": vec[n] for n in TRACKING_N}}}
+    out["tracking_single_steps_per_cpu_s"] = statistics.median(raw_cpu)
     for n in TRACKING_N:
         out[f"tracking_vector_{n}_steps_per_s"] = statistics.median(vec[n])
+        out[f"tracking_vector_{n}_steps_per_cpu_s"] = statistics.median(vec_cpu[n])
+    out["load_average"] = os.getloadavg() if hasattr(os, "getloadavg") else None
     out["tracking_targets"] = TRACKING_TARGETS
     out.update(steps=steps, repeats=repeats, python=platform.python_version(),
                machine=platform.machine())
@@ -314,7 +329,9 @@ def _print_tracking(r: dict[str, Any]) -> None:
     for key, label in rows:
         target = TRACKING_TARGETS.get(key)
         note = f"  (target >= {target:,.0f})" if target else ""
-        print(f"  {label:28s} {r[key]:>8,.0f}{note}")
+        cpu = r[key.replace("_per_s", "_per_cpu_s")]
+        print(f"  {label:28s} {r[key]:>8,.0f}  per CPU s {cpu:>8,.0f}{note}")
+    print(f"  load average {r['load_average']}")
     print(f"  {'single env with resets':28s} {r['tracking_single_steps_per_s_with_resets']:>8,.0f}")
 
 

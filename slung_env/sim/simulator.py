@@ -30,12 +30,20 @@ from slung_env.model.mjcf import TAUT_STRETCH_M, build_model, rotor_positions_b,
 from slung_env.model.params import SystemParams
 from slung_env.sim.disturbances import DisturbanceConfig, WindProcess
 from slung_env.sim.inner_loop import attitude_control, mixer_matrix
+from slung_env.sim.sensor_noise import (
+    NOISE_DRAWS,
+    add_noise,
+    noise_draw_count,
+    noise_draws,
+    noise_sigmas,
+)
 from slung_env.sim.state import SystemState
 
 __all__ = ["Simulator", "SimulatorError", "STATE_BUFFER_SIZE", "read_state",
            "tendon_limit_forces"]
 
 _LIMIT_TENDON = int(mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON)
+_ONE = np.ones(1, dtype=np.bool_)  # add_noise's mask for one state
 #: Length of the flat float64 state buffer ``read_state`` fills (layout: ``read_state``); the
 #: native vector env keeps one such row per simulation.
 STATE_BUFFER_SIZE = 3 + 3 + 6 + 6 + 6 + 6 + 18 + 6 + 2 + 8
@@ -354,18 +362,24 @@ class Simulator:
         nz = self.disturbances.noise
         if not nz.active:
             return s
-        r = self._rng
-        q = s.cable_dir + r.normal(0.0, nz.cable_dir, (2, 3)) if nz.cable_dir else s.cable_dir
-        q = q / np.linalg.norm(q, axis=1, keepdims=True)
+        # the N = 1 case of slung_env.sim.sensor_noise (the vector env's noise, N sub-envs)
+        f = np.float64
+        pos = np.array(s.payload_pos_w, f).reshape(1, 3)
+        vel = np.array(s.payload_vel_w, f).reshape(1, 3)
+        q = np.array(s.cable_dir, f).reshape(1, 2, 3)
+        w = np.array(s.cable_omega_w, f).reshape(1, 2, 3)
+        uav_pos = np.array(s.uav_pos_w, f).reshape(1, 2, 3)
+        uav_vel = np.array(s.uav_vel_w, f).reshape(1, 2, 3)
+        omega = np.array(s.uav_omega_b, f).reshape(1, 2, 3)
+        ten = np.array(s.tension_n, f).reshape(1, 2)
+        z = np.empty((1, NOISE_DRAWS))
+        noise_draws(self._rng, noise_draw_count(nz), z[0])
+        add_noise(_ONE, noise_sigmas(nz).reshape(1, 6), z, pos, vel, q, w, uav_pos, uav_vel,
+                  omega, ten)
         return s._replace(
-            payload_pos_w=s.payload_pos_w + r.normal(0.0, nz.position_m, 3),
-            payload_vel_w=s.payload_vel_w + r.normal(0.0, nz.velocity_m_s, 3),
-            cable_dir=q,
-            cable_omega_w=s.cable_omega_w + r.normal(0.0, nz.cable_rate_rad_s, (2, 3)),
-            uav_pos_w=s.uav_pos_w + r.normal(0.0, nz.position_m, (2, 3)),
-            uav_vel_w=s.uav_vel_w + r.normal(0.0, nz.velocity_m_s, (2, 3)),
-            uav_omega_b=s.uav_omega_b + r.normal(0.0, nz.body_rate_rad_s, (2, 3)),
-            tension_n=np.maximum(s.tension_n + r.normal(0.0, nz.tension_n, 2), 0.0),
+            payload_pos_w=pos[0], payload_vel_w=vel[0], cable_dir=q[0], cable_omega_w=w[0],
+            uav_pos_w=uav_pos[0], uav_vel_w=uav_vel[0], uav_omega_b=omega[0],
+            tension_n=ten[0],
             uav_specific_force_b=(s.uav_specific_force_b
                                   + self._accel_rng.normal(0.0, nz.accelerometer_m_s2, (2, 3))
                                   if nz.accelerometer_m_s2 and s.uav_specific_force_b is not None
