@@ -20,10 +20,12 @@ import dataclasses
 import math
 
 import numpy as np
+from numba import njit
 
 from slung_env.model.params import CableParams, PayloadParams, SystemParams
 
-__all__ = ["WindConfig", "NoiseConfig", "DisturbanceConfig", "WindProcess", "mismatched"]
+__all__ = ["WindConfig", "NoiseConfig", "DisturbanceConfig", "WindProcess", "mismatched",
+           "advance_gusts"]
 
 
 def _nonneg(owner: str, name: str, value: float) -> None:
@@ -124,20 +126,54 @@ class WindProcess:
 
     def __init__(self, config: WindConfig, dt_s: float, rng: np.random.Generator) -> None:
         self.config = config
-        self._rng = rng
+        self.rng = rng
         # Exact discretisation of the OU process keeps the variance independent of dt.
-        self._phi = math.exp(-dt_s / config.gust_time_constant_s)
-        self._noise_std = config.gust_std_m_s * math.sqrt(1.0 - self._phi**2)
-        self._mean = np.asarray(config.mean_m_s, dtype=float)
-        self._drag = np.asarray(config.drag_n_s_m, dtype=float)[:, None]
-        self.gust_m_s = rng.normal(0.0, config.gust_std_m_s, 3) if config.gust_std_m_s else \
-            np.zeros(3)
+        self.phi = math.exp(-dt_s / config.gust_time_constant_s)
+        self.noise_std = config.gust_std_m_s * math.sqrt(1.0 - self.phi**2)
+        self.mean = np.asarray(config.mean_m_s, dtype=float)
+        self.drag = np.asarray(config.drag_n_s_m, dtype=float)
+        gust = rng.normal(0.0, config.gust_std_m_s, 3) if config.gust_std_m_s else np.zeros(3)
+        # the N = 1 rows of ``advance_gusts``
+        self._gust = gust.reshape(1, 3)
+        self._rows = (np.ones(1, dtype=np.bool_), np.array([self.phi]),
+                      np.array([self.noise_std]), self.mean.reshape(1, 3),
+                      self.drag.reshape(1, 3))
+        self._z = np.zeros((1, 3))
+
+    @property
+    def gust_m_s(self) -> np.ndarray:
+        """(3,) the gust velocity (m/s, world)."""
+        return self._gust[0]
 
     def step(self) -> np.ndarray:
         """Advance one step; returns the (3 bodies, 3) wind forces (N), world frame."""
-        if self._noise_std > 0:
-            self.gust_m_s = self._phi * self.gust_m_s + self._rng.normal(0.0, self._noise_std, 3)
-        return self._drag * (self._mean + self.gust_m_s)
+        if self.noise_std > 0:
+            self.rng.standard_normal(out=self._z[0])
+        active, phi, std, mean, drag = self._rows
+        out = np.empty((1, 3, 3))
+        advance_gusts(active, phi, std, self._z, mean, drag, self._gust, out)
+        return out[0]
+
+
+@njit(cache=True)
+def advance_gusts(active, phi, noise_std, z, mean, drag, gust, force):  # pragma: no cover
+    """``WindProcess.step`` for every row e with ``active[e]``: ``g = phi g + (0 + s z)``
+    (where ``s > 0``; ``z`` (N, 3) standard normal draws), then ``force[e, b] = drag_b
+    (mean + g)`` for the bodies b = payload, uav0, uav1.
+
+    Args:
+        active: (N,) bool; phi, noise_std: (N,); z, mean, drag: (N, 3) (drag in N s/m per
+            body); gust: (N, 3) m/s, updated in place; force: (N, 3, 3) N, written.
+    """
+    for e in range(active.shape[0]):
+        if not active[e]:
+            continue
+        if noise_std[e] > 0:
+            for j in range(3):
+                gust[e, j] = phi[e] * gust[e, j] + (0.0 + noise_std[e] * z[e, j])
+        for b in range(3):
+            for j in range(3):
+                force[e, b, j] = drag[e, b] * (mean[e, j] + gust[e, j])
 
 
 def mismatched(params: SystemParams, payload_mass_kg: float | None = None,

@@ -20,8 +20,9 @@ How a step runs (no Python per simulation unless a feature needs it, see below):
 
 Per-simulation Python runs only for: resets (``SlungLoadCore.reset`` of that sub-env, so
 domain randomisation is the single env's, then its integration state is copied into the
-batch row), wind (each sub-env's gust process draws from its own generator), sensor noise
-(its draws; the noise itself is one kernel call, ``slung_env.vector.noise``), the residual
+batch row), the draws of wind gusts and sensor noise (each sub-env's from its own
+generator; the gust process and the noise are then one kernel call each,
+``disturbances.advance_gusts`` and ``slung_env.vector.noise``), the residual
 base controllers, command hooks (the safety projection: one QP per sub-env), a sub-env in
 contact (its tension is read from its ``efc_force``) and a sub-env whose MuJoCo warning
 counters rose.
@@ -77,6 +78,7 @@ from slung_env.envs.task import N_OUT, O_ALIVE, O_COST, O_POS_ERR, O_TERMS, O_VI
 from slung_env.envs.task_config import HoverTaskConfig
 from slung_env.model.params import SystemParams
 from slung_env.safety.feedforward import corrected_thrust_rate
+from slung_env.sim.disturbances import advance_gusts
 from slung_env.sim.simulator import STATE_BUFFER_SIZE
 from slung_env.sim.state import SystemState
 from slung_env.vector import kernels as K
@@ -212,6 +214,13 @@ class SlungLoadVectorEnv(VectorEnv):
         self._no_extra = np.zeros((n, 0))
         self._wind_envs: list[int] = []  # sub-envs whose episode has a wind process
         self._mirror_wind = False  # also apply each wind draw to its core's own MjData
+        # the gust processes of all sub-envs (``advance_gusts`` rows; each sub-env's draws
+        # from its own generator)
+        self._winds = {"active": np.zeros(n, dtype=np.bool_), "phi": np.zeros(n),
+                       "std": np.zeros(n), "z": np.zeros((n, 3)), "mean": np.zeros((n, 3)),
+                       "drag": np.zeros((n, 3)), "gust": np.zeros((n, 3)),
+                       "force": np.zeros((n, 3, 3))}
+        self._wind_rngs: list[np.random.Generator | None] = [None] * n
         self._tviews = state_views(self._buf)
         self._mviews = state_views(self._mbuf)
         # (N, ...) episode-constant info entries (domain_*, the tracking task's), per sub-env
@@ -253,6 +262,22 @@ class SlungLoadVectorEnv(VectorEnv):
 
     def _prepare_step(self, resetting: np.ndarray) -> None:
         """Before the action mapping: set ``_u_base`` (N, 2, 3) (v0: the hover thrust)."""
+
+    def _step_winds(self, resetting: np.ndarray) -> None:
+        """Advance the gust process of every stepped sub-env with wind (``WindProcess.step``
+        over the N rows, the draws from each sub-env's generator) and apply the forces."""
+        w = self._winds
+        stepping = w["active"] & ~resetting
+        for k in self._wind_envs:
+            if stepping[k] and w["std"][k] > 0:
+                self._wind_rngs[k].standard_normal(out=w["z"][k])
+        advance_gusts(stepping, w["phi"], w["std"], w["z"], w["mean"], w["drag"], w["gust"],
+                      w["force"])
+        self.physics.set_winds(w["force"], stepping)
+        if self._mirror_wind:  # what each core's sim.wind_force_n reports
+            for k in np.flatnonzero(stepping):
+                sim = self.cores[k].sim
+                sim.data.xfrc_applied[sim._body_ids, :3] = w["force"][k]
 
     def _residual_bases(self, resetting: np.ndarray) -> None:
         """Residual mode: each stepped sub-env's base command (its core's controller at the
@@ -393,9 +418,17 @@ class SlungLoadVectorEnv(VectorEnv):
         self._measured[k] = core.measured
         if core.randomization.physical:
             self._models_dirty = True
-        has_wind = core.sim._wind is not None
+        wind = core.sim._wind
+        has_wind = wind is not None
         if has_wind != (k in self._wind_envs):
             self._wind_envs = sorted(set(self._wind_envs) ^ {k})
+        w = self._winds
+        w["active"][k] = has_wind
+        if has_wind:  # the episode's gust process, continued in the batch's rows
+            w["gust"][k] = wind.gust_m_s
+            w["phi"][k], w["std"][k] = wind.phi, wind.noise_std
+            w["mean"][k], w["drag"][k] = wind.mean, wind.drag
+            self._wind_rngs[k] = wind.rng
         return obs, info
 
     def _finish_resets(self) -> None:
@@ -476,13 +509,8 @@ class SlungLoadVectorEnv(VectorEnv):
                 hook_infos[k] = info_k
 
         # wind: each sub-env's gust process, from its own generator
-        for k in self._wind_envs:
-            if not resetting[k]:
-                sim = self.cores[k].sim
-                force = sim._wind.step()
-                self.physics.set_wind(k, force)
-                if self._mirror_wind:  # what the core's sim.wind_force_n reports
-                    sim.data.xfrc_applied[sim._body_ids, :3] = force
+        if self._wind_envs:
+            self._step_winds(resetting)
 
         # physics: substeps x (inner loop, batch step) of all N, then the state read-out
         self.physics.step(u, self._du, self._yaw, resetting if any_resetting else None,

@@ -118,6 +118,13 @@ class BatchedPhysics:
         part, j = self._locate(k)
         part.xfrc[j, self.body_ids, :3] = force_w
 
+    def set_winds(self, forces_w: np.ndarray, mask: np.ndarray) -> None:
+        """(N, 3 bodies, 3) wind forces of the simulations in ``mask`` (N,) bool."""
+        for part in self.parts:
+            rows = np.flatnonzero(mask[part.lo:part.hi])
+            if rows.size:
+                part.xfrc[rows[:, None], self.body_ids[None, :], :3] = forces_w[part.lo + rows]
+
     def set_models(self) -> None:
         """Re-read the per-sim models (after an in-place edit)."""
         for part in self.parts:
