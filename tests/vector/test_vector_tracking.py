@@ -16,6 +16,7 @@ from vector_helpers import make_pair, run_both
 
 import slung_env.vector.tracking as vector_tracking
 from slung_env.envs.reference_windows import feedforward_rate_table, feedforward_thrust_table
+from slung_env.envs.task_config import TrackingTaskConfig
 from slung_env.envs.tracking import feedforward_rate_w, feedforward_thrust_w
 from slung_env.model.params import SystemParams
 from slung_env.scenarios.references import Figure8Reference, HoverReference
@@ -174,7 +175,7 @@ def test_bad_arguments_raise():
         SlungLoadTrackingVectorEnv(1, wrong_name=1)
 
 
-@pytest.mark.parametrize("options", [
+OPTIONS = [
     {},  # SlungLoadTracking-v0's defaults: filtered rate, formation_rates, error integral
     {"observation": "formation", "command_rate": "reference", "error_integral": False},
     {"action_mode": "thrust", "observation": "absolute", "error_integral": True},
@@ -190,8 +191,19 @@ def test_bad_arguments_raise():
      "domain_randomization": {"noise_scale": [0.5, 1.0]}},
     {"tracking": False, "domain_randomization": False, "scenario": "figure8",
      "command_rate": "finite_difference"},
-], ids=["defaults", "formation", "thrust_integral", "expert", "external_force",
-        "external_force_noisy", "residual", "residual_expert_force", "scripted_scenario"])
+    # the numeric leaves and the hover task's branches, changed from their defaults
+    {"command_filter_s": 0.03, "thrust_scale_n": 3.0, "reward_weights": {"alive": 4.0},
+     "cost_weights": {"tension_per_n": 2.0}, "termination": {"max_tilt_deg": 60.0},
+     "randomization": {"payload_mass_kg": [0.3, 0.4]}},
+    {"command_rate": "action", "rate_scale_n_s": 20.0},
+    {"action_mode": "residual", "command_rate": "none", "residual_scale_n": 1.0},
+]
+OPTION_IDS = ["defaults", "formation", "thrust_integral", "expert", "external_force",
+              "external_force_noisy", "residual", "residual_expert_force", "scripted_scenario",
+              "numeric_leaves", "rate_scale", "residual_scale"]
+
+
+@pytest.mark.parametrize("options", OPTIONS, ids=OPTION_IDS)
 def test_tracking_task_options_match_single_envs(options, small_windows):
     """Every option of the named tracking task is batched: sub-env k equals the single env
     (the observation pieces, the command filter, the sensor noise, the accelerometers, the
@@ -199,4 +211,13 @@ def test_tracking_task_options_match_single_envs(options, small_windows):
     native, sync = make_pair(2, env_id="SlungLoadTracking-v0", episode_length_s=0.6,
                              **options)
     assert native.single_observation_space == sync.single_observation_space
-    run_both(native, sync, _actions(150, 2, seed=5), seed=2)
+    size = native.single_action_space.shape[0]
+    run_both(native, sync, _actions(150, 2, size, seed=5), seed=2)
+
+
+def test_every_option_of_the_tracking_task_is_in_the_equivalence_cases():
+    """A new option of the task's config tree needs a case above (or it may be refused or
+    mis-batched unseen)."""
+    covered = {key for options in OPTIONS for key in options}
+    covered |= {"episode_length_s", "action_mode", "command_rate"}  # every test sets them
+    assert covered == set(TrackingTaskConfig.keywords())
