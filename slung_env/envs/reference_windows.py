@@ -24,27 +24,20 @@ import math
 import numpy as np
 from numba import njit
 
-from slung_env.envs.config import OBSERVATION_SCALES
-from slung_env.envs.core import OBS_SIZE
-from slung_env.envs.tracking import LOOKAHEAD_S, LOOKAHEAD_SIZE, feedforward_rate_w
+from slung_env.envs.tracking import LOOKAHEAD_S, feedforward_rate_w
 from slung_env.model.kernels import FREE_FALL_TOL, formation
 from slung_env.model.params import SystemParams
 from slung_env.scenarios.formation import formation_reference
 from slung_env.scenarios.references import PayloadReference
 
 __all__ = ["WINDOW_STEPS", "ReferenceWindows", "feedforward_thrust_table",
-           "feedforward_rate_table", "formation_table", "write_lookahead"]
+           "feedforward_rate_table", "formation_table"]
 
 #: Steps per window (1.28 s at 200 Hz): a refill samples ~(1 + 4) x 257 reference times.
 WINDOW_STEPS = 256
 _H = np.array(LOOKAHEAD_S, dtype=np.float64)
 #: The central-difference half step of ``feedforward_rate_w`` (s).
 _RATE_STEP_S = float(inspect.signature(feedforward_rate_w).parameters["step_s"].default)
-# lookahead block of the v1 observation: positions (H x 3), then the reference velocity
-_O_LOOK = OBS_SIZE
-_O_VEL = OBS_SIZE + 3 * len(LOOKAHEAD_S)
-_C_POS = float(OBSERVATION_SCALES.position_m)
-_C_VEL = float(OBSERVATION_SCALES.velocity_m_s)
 
 
 @njit(cache=True, error_model="numpy")
@@ -210,31 +203,3 @@ class ReferenceWindows:
     def gather(self, table: np.ndarray, rows: np.ndarray) -> np.ndarray:
         """(N, ...) ``table[k, rows[k]]`` of every sub-env."""
         return table[self._envs, rows]
-
-
-@njit(cache=True)
-def write_lookahead(lookahead, derivs, rows, payload_pos_w, skip, obs):  # pragma: no cover
-    """``tracking.lookahead_features`` of every sub-env not in ``skip`` into ``obs[:, 47:]``.
-
-    Args:
-        lookahead: (N, W + 1, H, 3) reference positions at ``t + LOOKAHEAD_S`` (m).
-        derivs: (N, W + 1, 5, 3) reference samples at ``t`` (the velocity row is read).
-        rows: (N,) window row of each sub-env's current time.
-        payload_pos_w: (N, 3) measured payload positions (m).
-        obs: (N, TRACKING_OBS_SIZE) float32; non-finite entries of the extension become 0
-            (``tracking_observation``).
-    """
-    for e in range(obs.shape[0]):
-        if skip[e]:
-            continue
-        r = rows[e]
-        for h in range(lookahead.shape[2]):
-            for j in range(3):
-                obs[e, _O_LOOK + 3 * h + j] = ((lookahead[e, r, h, j] - payload_pos_w[e, j])
-                                               / _C_POS)
-        for j in range(3):
-            obs[e, _O_VEL + j] = derivs[e, r, 1, j] / _C_VEL
-        for j in range(_O_LOOK, _O_LOOK + LOOKAHEAD_SIZE):
-            if not np.isfinite(obs[e, j]):
-                obs[e, j] = 0.0
-

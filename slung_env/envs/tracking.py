@@ -57,7 +57,7 @@ __all__ = ["LOOKAHEAD_S", "TRACKING_OBS", "TRACKING_OBS_LAYOUT", "TRACKING_OBS_S
            "ExpertLabeler", "tracking_observation", "EXPERT_CONTROLLER", "CommandRate",
            "feedforward_rate_w", "RATE_ACTION_SCALE_N_S", "CommandFilter", "COMMAND_FILTER_S",
            "EXPERT_MODELS", "EpisodeTask", "sample_episode_task", "low_pass_rows",
-           "WIND_EXPERT_MODELS"]
+           "WIND_EXPERT_MODELS", "write_lookahead"]
 
 #: Lookahead horizons (s) of the reference positions in the observation.
 LOOKAHEAD_S = (0.1, 0.25, 0.5, 1.0)
@@ -79,11 +79,19 @@ _ROTOR_MODELS = ("true_rotors", "true_rotors_wind")
 _WIND_MODELS = WIND_EXPERT_MODELS = ("true_wind", "true_rotors_wind")
 
 _TIMES = np.array((0.0, *LOOKAHEAD_S))
+_ROW0 = np.zeros(1, np.int64)
+_NO_SKIP = np.zeros(1, dtype=np.bool_)
+# lookahead block of the observation: positions (H x 3), then the reference velocity
+_O_LOOK = OBS_SIZE
+_O_VEL = OBS_SIZE + 3 * len(LOOKAHEAD_S)
+_C_POS = float(OBSERVATION_SCALES.position_m)
+_C_VEL = float(OBSERVATION_SCALES.velocity_m_s)
 
 
 def lookahead_features(reference: PayloadReference, t: float, payload_pos_w: np.ndarray,
                        out: np.ndarray | None = None) -> np.ndarray:
-    """(LOOKAHEAD_SIZE,) float32: ``(P_ref(t + h) - P_L) / 1 m`` per horizon, ``dP_ref(t) / 2 m/s``.
+    """(LOOKAHEAD_SIZE,) float32: ``(P_ref(t + h) - P_L) / 1 m`` per horizon, ``dP_ref(t) / 2 m/s``
+    (``write_lookahead`` with N = 1; a non-finite entry, a terminal state, becomes 0).
 
     Args:
         reference: the episode's payload reference.
@@ -92,13 +100,41 @@ def lookahead_features(reference: PayloadReference, t: float, payload_pos_w: np.
         out: optional (LOOKAHEAD_SIZE,) float32 array to write into.
     """
     d = reference.sample_many(t + _TIMES)
+    obs = np.empty((1, OBS_SIZE + LOOKAHEAD_SIZE), dtype=np.float32)
+    write_lookahead(d[None, None, 1:, 0], d[None, :1], _ROW0, np.asarray(
+        payload_pos_w, dtype=np.float64).reshape(1, 3), _NO_SKIP, obs)
     if out is None:
         out = np.empty(LOOKAHEAD_SIZE, dtype=np.float32)
-    n = len(LOOKAHEAD_S)
-    out[:3 * n] = ((d[1:, 0] - np.asarray(payload_pos_w)) / OBSERVATION_SCALES.position_m
-                   ).ravel()
-    out[3 * n:] = d[0, 1] / OBSERVATION_SCALES.velocity_m_s
+    out[:] = obs[0, OBS_SIZE:]
     return out
+
+
+@njit(cache=True)
+def write_lookahead(lookahead, derivs, rows, payload_pos_w, skip, obs):  # pragma: no cover
+    """The lookahead block of every env not in ``skip`` into ``obs[:, 47:62]`` (N = 1 for
+    ``lookahead_features``; the vector env's N sub-envs).
+
+    Args:
+        lookahead: (N, W + 1, H, 3) reference positions at ``t + LOOKAHEAD_S`` (m).
+        derivs: (N, W + 1, 5, 3) reference samples at ``t`` (the velocity row is read).
+        rows: (N,) window row of each sub-env's current time.
+        payload_pos_w: (N, 3) measured payload positions (m).
+        obs: (N, TRACKING_OBS_SIZE) float32; non-finite entries of the extension become 0
+            (``tracking_observation``).
+    """
+    for e in range(obs.shape[0]):
+        if skip[e]:
+            continue
+        r = rows[e]
+        for h in range(lookahead.shape[2]):
+            for j in range(3):
+                obs[e, _O_LOOK + 3 * h + j] = ((lookahead[e, r, h, j] - payload_pos_w[e, j])
+                                               / _C_POS)
+        for j in range(3):
+            obs[e, _O_VEL + j] = derivs[e, r, 1, j] / _C_VEL
+        for j in range(_O_LOOK, _O_LOOK + LOOKAHEAD_SIZE):
+            if not np.isfinite(obs[e, j]):
+                obs[e, j] = 0.0
 
 
 def tracking_observation(core: SlungLoadCore, obs_v0: np.ndarray, reference: PayloadReference,

@@ -22,7 +22,7 @@ from slung_env.envs.formation_observation import (
     formation_relative_rows,
 )
 from slung_env.envs.info import fresh
-from slung_env.envs.reference_windows import WINDOW_STEPS, ReferenceWindows, write_lookahead
+from slung_env.envs.reference_windows import WINDOW_STEPS, ReferenceWindows
 from slung_env.envs.task_config import COMMAND_RATES, TRACKING_ACTION_MODES, TrackingTaskConfig
 from slung_env.envs.tracking import (
     CommandFilter,
@@ -31,6 +31,7 @@ from slung_env.envs.tracking import (
     TrackingTask,
     feedforward_rate_w,
     feedforward_thrust_w,
+    write_lookahead,
 )
 
 __all__ = ["TrackingAdapter", "V1_ACTION_MODES", "COMMAND_RATES", "core_action_mode"]

@@ -22,7 +22,7 @@ autoreset modes, info, the shield) plus, per sub-env, what the tracking task add
   interpolates the command across the substeps as ``Simulator.step`` does;
 - each observation piece is one kernel call over the N sub-envs, the same kernels the
   single env calls with N = 1: ``formation_observation.formation_relative_rows``,
-  ``reference_windows.write_lookahead``, ``error_integral.integrate_errors`` and
+  ``tracking.write_lookahead``, ``error_integral.integrate_errors`` and
   ``external_force.estimate_forces`` (on the batch's accelerometers,
   ``BatchedPhysics.accelerometers``, with each sub-env's accelerometer noise from its own
   stream);
@@ -55,9 +55,9 @@ from slung_env.envs.formation_observation import (
     formation_constants,
     formation_relative_rows,
 )
-from slung_env.envs.reference_windows import WINDOW_STEPS, ReferenceWindows, write_lookahead
+from slung_env.envs.reference_windows import WINDOW_STEPS, ReferenceWindows
 from slung_env.envs.task_config import TrackingTaskConfig, tracking_v1_config
-from slung_env.envs.tracking import WIND_EXPERT_MODELS, CommandFilter
+from slung_env.envs.tracking import WIND_EXPERT_MODELS, CommandFilter, write_lookahead
 from slung_env.envs.tracking_adapter import TrackingAdapter
 from slung_env.sim.state import SystemState
 from slung_env.vector.buffers import state_views
