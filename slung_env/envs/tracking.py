@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
+from numba import njit
 
 from slung_env.control.registry import make_controller
 from slung_env.envs.config import COMMAND_FILTER_S, OBSERVATION_SCALES, check, is_num
@@ -55,7 +56,8 @@ __all__ = ["LOOKAHEAD_S", "TRACKING_OBS", "TRACKING_OBS_LAYOUT", "TRACKING_OBS_S
            "LOOKAHEAD_SIZE", "lookahead_features", "feedforward_thrust_w", "TrackingTask",
            "ExpertLabeler", "tracking_observation", "EXPERT_CONTROLLER", "CommandRate",
            "feedforward_rate_w", "RATE_ACTION_SCALE_N_S", "CommandFilter", "COMMAND_FILTER_S",
-           "EXPERT_MODELS", "EpisodeTask", "sample_episode_task"]
+           "EXPERT_MODELS", "EpisodeTask", "sample_episode_task", "low_pass_rows",
+           "WIND_EXPERT_MODELS", "write_lookahead"]
 
 #: Lookahead horizons (s) of the reference positions in the observation.
 LOOKAHEAD_S = (0.1, 0.25, 0.5, 1.0)
@@ -74,14 +76,22 @@ TRACKING_OBS_LAYOUT: tuple[tuple[int, int, str, str], ...] = tuple(
 EXPERT_CONTROLLER = "at-dea"
 #: The models told the rotor efficiencies / the wind force.
 _ROTOR_MODELS = ("true_rotors", "true_rotors_wind")
-_WIND_MODELS = ("true_wind", "true_rotors_wind")
+_WIND_MODELS = WIND_EXPERT_MODELS = ("true_wind", "true_rotors_wind")
 
 _TIMES = np.array((0.0, *LOOKAHEAD_S))
+_ROW0 = np.zeros(1, np.int64)
+_NO_SKIP = np.zeros(1, dtype=np.bool_)
+# lookahead block of the observation: positions (H x 3), then the reference velocity
+_O_LOOK = OBS_SIZE
+_O_VEL = OBS_SIZE + 3 * len(LOOKAHEAD_S)
+_C_POS = float(OBSERVATION_SCALES.position_m)
+_C_VEL = float(OBSERVATION_SCALES.velocity_m_s)
 
 
 def lookahead_features(reference: PayloadReference, t: float, payload_pos_w: np.ndarray,
                        out: np.ndarray | None = None) -> np.ndarray:
-    """(LOOKAHEAD_SIZE,) float32: ``(P_ref(t + h) - P_L) / 1 m`` per horizon, ``dP_ref(t) / 2 m/s``.
+    """(LOOKAHEAD_SIZE,) float32: ``(P_ref(t + h) - P_L) / 1 m`` per horizon, ``dP_ref(t) / 2 m/s``
+    (``write_lookahead`` with N = 1; a non-finite entry, a terminal state, becomes 0).
 
     Args:
         reference: the episode's payload reference.
@@ -90,13 +100,41 @@ def lookahead_features(reference: PayloadReference, t: float, payload_pos_w: np.
         out: optional (LOOKAHEAD_SIZE,) float32 array to write into.
     """
     d = reference.sample_many(t + _TIMES)
+    obs = np.empty((1, OBS_SIZE + LOOKAHEAD_SIZE), dtype=np.float32)
+    write_lookahead(d[None, None, 1:, 0], d[None, :1], _ROW0, np.asarray(
+        payload_pos_w, dtype=np.float64).reshape(1, 3), _NO_SKIP, obs)
     if out is None:
         out = np.empty(LOOKAHEAD_SIZE, dtype=np.float32)
-    n = len(LOOKAHEAD_S)
-    out[:3 * n] = ((d[1:, 0] - np.asarray(payload_pos_w)) / OBSERVATION_SCALES.position_m
-                   ).ravel()
-    out[3 * n:] = d[0, 1] / OBSERVATION_SCALES.velocity_m_s
+    out[:] = obs[0, OBS_SIZE:]
     return out
+
+
+@njit(cache=True)
+def write_lookahead(lookahead, derivs, rows, payload_pos_w, skip, obs):  # pragma: no cover
+    """The lookahead block of every env not in ``skip`` into ``obs[:, 47:62]`` (N = 1 for
+    ``lookahead_features``; the vector env's N sub-envs).
+
+    Args:
+        lookahead: (N, W + 1, H, 3) reference positions at ``t + LOOKAHEAD_S`` (m).
+        derivs: (N, W + 1, 5, 3) reference samples at ``t`` (the velocity row is read).
+        rows: (N,) window row of each sub-env's current time.
+        payload_pos_w: (N, 3) measured payload positions (m).
+        obs: (N, TRACKING_OBS_SIZE) float32; non-finite entries of the extension become 0
+            (``tracking_observation``).
+    """
+    for e in range(obs.shape[0]):
+        if skip[e]:
+            continue
+        r = rows[e]
+        for h in range(lookahead.shape[2]):
+            for j in range(3):
+                obs[e, _O_LOOK + 3 * h + j] = ((lookahead[e, r, h, j] - payload_pos_w[e, j])
+                                               / _C_POS)
+        for j in range(3):
+            obs[e, _O_VEL + j] = derivs[e, r, 1, j] / _C_VEL
+        for j in range(_O_LOOK, _O_LOOK + LOOKAHEAD_SIZE):
+            if not np.isfinite(obs[e, j]):
+                obs[e, j] = 0.0
 
 
 def tracking_observation(core: SlungLoadCore, obs_v0: np.ndarray, reference: PayloadReference,
@@ -283,27 +321,56 @@ class CommandFilter:
     (feed-forward mode, 2 N per unit, shielded; experiments/expert_ceiling): AT-DEA's own
     command flies figure8 at 0.14 / 0.11 / 0.09 m with the reference's rate alone (an
     oscillation grows after 13 s), 0.008 / 0.011 / 0.008 m through this filter at tau 0.06 s.
+
+    Args:
+        dt: control period (s); tau_s: the time constant (s), > 0; size: action entries.
+        num_envs: None (one action of ``size``, ``__call__``) or N (``advance`` of (N,
+            size) actions: the vector env's filters, one row per env).
+
+    Attributes:
+        value, rate: the filtered action and its rate, (size,) or (N, size).
     """
 
-    def __init__(self, dt: float, tau_s: float, size: int = 6) -> None:
+    def __init__(self, dt: float, tau_s: float, size: int = 6,
+                 num_envs: int | None = None) -> None:
         check(is_num(tau_s) and tau_s > 0, "command_filter_s", "a finite number > 0 (s)",
               tau_s)
         self.dt = float(dt)
         self.tau_s = float(tau_s)
         self.alpha = 1.0 - math.exp(-self.dt / self.tau_s)
-        self.value = np.zeros(size)
-        self.rate = np.zeros(size)
+        self._value = np.zeros((1 if num_envs is None else num_envs, size))
+        self._rate = np.zeros_like(self._value)
+        self.value = self._value[0] if num_envs is None else self._value
+        self.rate = self._rate[0] if num_envs is None else self._rate
 
-    def reset(self) -> None:
-        self.value[:] = 0.0
-        self.rate[:] = 0.0
+    def reset(self, k: int | None = None) -> None:
+        """Zero the filter (``k``: only env k's row)."""
+        rows = slice(None) if k is None else k
+        self._value[rows] = 0.0
+        self._rate[rows] = 0.0
 
     def __call__(self, action: np.ndarray) -> np.ndarray:
         """Advance by one step towards ``action`` (size,); returns the filtered action."""
-        step = self.alpha * (np.asarray(action, dtype=float) - self.value)
-        self.value += step
-        self.rate[:] = step / self.dt
-        return self.value.copy()
+        a = np.asarray(action, dtype=np.float64).reshape(1, -1)
+        low_pass_rows(a, self._value, self._rate, self.alpha, self.dt)
+        return self._value[0].copy()
+
+    def advance(self, actions: np.ndarray) -> np.ndarray:
+        """Advance every row by one step towards ``actions`` (N, size) float64; returns the
+        (N, size) filtered actions (the filter's own array: copy to keep it)."""
+        low_pass_rows(actions, self._value, self._rate, self.alpha, self.dt)
+        return self._value
+
+
+@njit(cache=True)
+def low_pass_rows(actions, value, rate, alpha, dt):  # pragma: no cover - numba
+    """``CommandFilter``'s step for every row: ``step = alpha (a - c)``, ``c += step``,
+    ``rate = step / dt`` (all (N, size) float64; ``value`` and ``rate`` in place)."""
+    for e in range(value.shape[0]):
+        for j in range(value.shape[1]):
+            step = alpha * (actions[e, j] - value[e, j])
+            value[e, j] += step
+            rate[e, j] = step / dt
 
 
 class CommandRate:

@@ -20,9 +20,12 @@ How a step runs (no Python per simulation unless a feature needs it, see below):
 
 Per-simulation Python runs only for: resets (``SlungLoadCore.reset`` of that sub-env, so
 domain randomisation is the single env's, then its integration state is copied into the
-batch row), wind (each sub-env's gust process draws from its own generator), sensor noise
-(likewise), command hooks (the safety projection: one QP per sub-env), a sub-env in contact
-(its tension is read from its ``efc_force``) and a sub-env whose MuJoCo warning counters rose.
+batch row), the draws of wind gusts and sensor noise (each sub-env's from its own
+generator; the gust process and the noise are then one kernel call each,
+``disturbances.advance_gusts`` and ``slung_env.vector.noise``), the residual
+base controllers, command hooks (the safety projection: one QP per sub-env), a sub-env in
+contact (its tension is read from its ``efc_force``) and a sub-env whose MuJoCo warning
+counters rose.
 
 Each sub-env keeps a ``SlungLoadCore`` (``env.cores[k]``): it owns that sub-env's model (the
 batch runs each simulation on its core's model, so per-env payload mass and cable lengths
@@ -39,8 +42,9 @@ default) unless ``autoreset_mode="same_step"`` is passed (then ``info["final_obs
 ``info["final_info"]`` carry the end of the episode, as in ``SyncVectorEnv``; the SB3
 adapter uses this mode). ``reset(options={"reset_mask": mask})`` resets a subset.
 
-Supported: ``action_mode="thrust"`` (the default). ``"residual"`` needs a Python controller
-per sub-env and raises ``ValueError`` here (use ``vectorization_mode="sync"``).
+Supported: ``action_mode="thrust"`` (the default) and ``"residual"`` (each sub-env's base
+controller runs in Python on its core, from the batch's measured state; a base that sets
+a rotor thrust gain raises ``ValueError``).
 
 Subclasses (``slung_env.vector.tracking``, SlungLoad-v1) change a step through the
 ``_prepare_step`` / ``_filter_actions`` / ``_command_rates`` / ``_finish_step`` / ``_reset_core`` /
@@ -74,12 +78,14 @@ from slung_env.envs.task import N_OUT, O_ALIVE, O_COST, O_POS_ERR, O_TERMS, O_VI
 from slung_env.envs.task_config import HoverTaskConfig
 from slung_env.model.params import SystemParams
 from slung_env.safety.feedforward import corrected_thrust_rate
+from slung_env.sim.disturbances import advance_gusts
 from slung_env.sim.simulator import STATE_BUFFER_SIZE
 from slung_env.sim.state import SystemState
 from slung_env.vector import kernels as K
 from slung_env.vector.arguments import AUTORESET_MODES, check_arguments
-from slung_env.vector.buffers import state_views, write_state
+from slung_env.vector.buffers import state_views
 from slung_env.vector.info import step_infos
+from slung_env.vector.noise import NoiseRows
 from slung_env.vector.physics import BatchedPhysics
 
 __all__ = ["SlungLoadVectorEnv", "AUTORESET_MODES"]
@@ -103,6 +109,8 @@ class SlungLoadVectorEnv(VectorEnv):
         render_mode: only None (rendering a sub-env: ``env.cores[k].sim``).
         config: the task's tree (``HoverTaskConfig``; None: its defaults).
         params: the nominal model (``SystemParams``).
+        base_controller, base_controller_config: the residual base (a registered name and
+            its config, as ``SlungLoadEnv``; None: the default base), one per sub-env.
         **options: keyword overrides of ``config`` (``HoverTaskConfig.keywords()``: the
             options of ``SlungLoadEnv``), validated by the same code.
 
@@ -113,7 +121,7 @@ class SlungLoadVectorEnv(VectorEnv):
 
     Raises:
         ValueError: bad ``num_envs`` / ``num_threads`` / ``autoreset_mode``, a
-            ``render_mode``, ``action_mode="residual"``, or any invalid env argument.
+            ``render_mode``, or any invalid env argument.
         TypeError: unknown keyword arguments.
     """
 
@@ -122,16 +130,23 @@ class SlungLoadVectorEnv(VectorEnv):
                  max_episode_steps: int | None = MAX_EPISODE_STEPS,
                  threading: str = "batch",
                  render_mode: str | None = None, config: Any = None,
-                 params: SystemParams | None = None, **options: Any) -> None:
+                 params: SystemParams | None = None, base_controller: str | None = None,
+                 base_controller_config: dict[str, Any] | None = None,
+                 **options: Any) -> None:
         self.config = self._resolve_config(config, options)
+        if base_controller is not None and not isinstance(base_controller, str):
+            raise ValueError("base_controller must be a registered controller name for the "
+                             f"native vector env (one controller per sub-env); got "
+                             f"{type(base_controller).__name__}")
         n, num_threads, mode = check_arguments(num_envs, num_threads, autoreset_mode,
-                                               max_episode_steps, render_mode,
-                                               self.config.core_kwargs()["action_mode"])
+                                               max_episode_steps, render_mode)
         self.num_envs = n
         self.autoreset_mode = mode
         self.metadata = {"autoreset_mode": self.autoreset_mode, "render_modes": []}
         self.render_mode = None
-        self.cores = [SlungLoadCore(params=params, **self.config.core_kwargs())
+        self.cores = [SlungLoadCore(params=params, base_controller=base_controller,
+                                    base_controller_config=base_controller_config,
+                                    **self.config.core_kwargs())
                       for _ in range(n)]
         core = self.cores[0]
         self.params = core.params
@@ -165,6 +180,8 @@ class SlungLoadVectorEnv(VectorEnv):
         self._noise = any(c._noise for c in self.cores)
         if self._noise:
             self._mbuf = np.zeros((n, STATE_BUFFER_SIZE))
+        self._noise_rows = NoiseRows(n)
+        self._noise_rngs: list[np.random.Generator] = [c.sim._rng for c in self.cores]
         self._state_ok = np.ones(n, dtype=np.bool_)
         self._ten = np.zeros((n, 2))
         self._a = np.zeros((n, ACTION_SIZE))
@@ -187,10 +204,23 @@ class SlungLoadVectorEnv(VectorEnv):
         self._hooks: list[list[CommandHook]] = [[] for _ in range(n)]
         self._started = False
         self._has_hooks = False
-        self._keep_states = False  # keep each sub-env's SystemState even without hooks/noise
+        # residual mode: each sub-env's base controller reads its measured SystemState
+        self._residual = self.config.core_kwargs()["action_mode"] == "residual"
+        self._keep_states = self._residual  # keep each sub-env's SystemState without hooks
+        self._base_rate = np.zeros((n, 2, 3))
+        self._base_has_rate = np.zeros(n, dtype=np.bool_)
+        self._base_extra: list[dict[str, Any]] = [{} for _ in range(n)]
         self._no_reset = np.zeros(n, dtype=np.bool_)  # read-only "none" mask
         self._no_extra = np.zeros((n, 0))
         self._wind_envs: list[int] = []  # sub-envs whose episode has a wind process
+        self._mirror_wind = False  # also apply each wind draw to its core's own MjData
+        # the gust processes of all sub-envs (``advance_gusts`` rows; each sub-env's draws
+        # from its own generator)
+        self._winds = {"active": np.zeros(n, dtype=np.bool_), "phi": np.zeros(n),
+                       "std": np.zeros(n), "z": np.zeros((n, 3)), "mean": np.zeros((n, 3)),
+                       "drag": np.zeros((n, 3)), "gust": np.zeros((n, 3)),
+                       "force": np.zeros((n, 3, 3))}
+        self._wind_rngs: list[np.random.Generator | None] = [None] * n
         self._tviews = state_views(self._buf)
         self._mviews = state_views(self._mbuf)
         # (N, ...) episode-constant info entries (domain_*, the tracking task's), per sub-env
@@ -232,6 +262,45 @@ class SlungLoadVectorEnv(VectorEnv):
 
     def _prepare_step(self, resetting: np.ndarray) -> None:
         """Before the action mapping: set ``_u_base`` (N, 2, 3) (v0: the hover thrust)."""
+
+    def _step_winds(self, resetting: np.ndarray) -> None:
+        """Advance the gust process of every stepped sub-env with wind (``WindProcess.step``
+        over the N rows, the draws from each sub-env's generator) and apply the forces."""
+        w = self._winds
+        stepping = w["active"] & ~resetting
+        for k in self._wind_envs:
+            if stepping[k] and w["std"][k] > 0:
+                self._wind_rngs[k].standard_normal(out=w["z"][k])
+        advance_gusts(stepping, w["phi"], w["std"], w["z"], w["mean"], w["drag"], w["gust"],
+                      w["force"])
+        self.physics.set_winds(w["force"], stepping)
+        if self._mirror_wind:  # what each core's sim.wind_force_n reports
+            for k in np.flatnonzero(stepping):
+                sim = self.cores[k].sim
+                sim.data.xfrc_applied[sim._body_ids, :3] = w["force"][k]
+
+    def _residual_bases(self, resetting: np.ndarray) -> None:
+        """Residual mode: each stepped sub-env's base command (its core's controller at the
+        batch's measured state and time, ``SlungLoadCore``'s residual rule) into
+        ``_u_base``, its rate into ``_base_rate``.
+
+        Raises:
+            ValueError: a base controller that also sets a rotor thrust gain (the batched
+                physics applies none; use ``vectorization_mode="sync"``).
+        """
+        for k in np.flatnonzero(~resetting):
+            core = self.cores[k]
+            core._steps = int(self._steps[k])
+            core.measured = self._measured[k]
+            u_base, rate, extra = core._residual_command()
+            if core._thrust_gain is not None:
+                raise ValueError("base_controller must not set a rotor thrust gain for the "
+                                 f"native vector env; {core.controller!r} does (use "
+                                 "vectorization_mode='sync')")
+            self._u_base[k] = u_base
+            self._base_has_rate[k] = rate is not None
+            self._base_rate[k] = 0.0 if rate is None else rate
+            self._base_extra[k] = extra
 
     def _filter_actions(self, a_in: np.ndarray, resetting: np.ndarray) -> np.ndarray:
         """The (N, A) actions the task maps to commands (a subclass may low-pass them)."""
@@ -310,9 +379,23 @@ class SlungLoadVectorEnv(VectorEnv):
         self._autoreset[ids] = False
         return self._obs.copy(), infos
 
+    def _measured_of(self, k: int, state: SystemState) -> SystemState:
+        """Sub-env k's measured state: ``state`` with the noisy entries of its row of the
+        measured buffer (``Simulator.measured_state``'s result; its slack flags and rotor
+        state stay the true ones, as there)."""
+        m = self._mbuf[k].copy()
+        return state._replace(
+            payload_pos_w=m[0:3], payload_vel_w=m[3:6], cable_dir=m[6:12].reshape(2, 3),
+            cable_omega_w=m[12:18].reshape(2, 3), uav_pos_w=m[18:24].reshape(2, 3),
+            uav_vel_w=m[24:30].reshape(2, 3), uav_omega_b=m[48:54].reshape(2, 3),
+            tension_n=m[54:56])
+
     def _reset_one(self, k: int, offset: Any = None) -> tuple[np.ndarray, dict[str, Any]]:
         core = self.cores[k]
         obs, info = self._reset_core(k, offset)
+        # this episode's noise and the generator its draws come from (the simulator's)
+        self._noise_rows.set_episode(k, core.sim.disturbances.noise)
+        self._noise_rngs[k] = core.sim._rng
         for hook in self._hooks[k]:  # the vector env's hooks are not on the core
             entries = getattr(hook, "reset_info", None)
             if entries is not None:
@@ -335,9 +418,17 @@ class SlungLoadVectorEnv(VectorEnv):
         self._measured[k] = core.measured
         if core.randomization.physical:
             self._models_dirty = True
-        has_wind = core.sim._wind is not None
+        wind = core.sim._wind
+        has_wind = wind is not None
         if has_wind != (k in self._wind_envs):
             self._wind_envs = sorted(set(self._wind_envs) ^ {k})
+        w = self._winds
+        w["active"][k] = has_wind
+        if has_wind:  # the episode's gust process, continued in the batch's rows
+            w["gust"][k] = wind.gust_m_s
+            w["phi"][k], w["std"][k] = wind.phi, wind.noise_std
+            w["mean"][k], w["drag"][k] = wind.mean, wind.drag
+            self._wind_rngs[k] = wind.rng
         return obs, info
 
     def _finish_resets(self) -> None:
@@ -375,10 +466,15 @@ class SlungLoadVectorEnv(VectorEnv):
             self._no_reset
         any_resetting = bool(resetting.any())
         self._prepare_step(resetting)
+        if self._residual:
+            self._residual_bases(resetting)
         u = self._u
         a_in = self._filter_actions(a_in, resetting)
         K.prepare_actions(a_in, self._a, self._a_prev, self._clip, self._u_base, self._scale, u)
         self._command_rates(a_in, resetting)
+        if self._residual:  # the base controller's rate is sent (the single env's rule)
+            self._du[:] = self._base_rate
+            self._interp[:] = self._base_has_rate
 
         # command hooks (the safety projection), per sub-env
         hook_infos: list[dict[str, Any] | None] = [None] * self.num_envs
@@ -406,10 +502,15 @@ class SlungLoadVectorEnv(VectorEnv):
                 raise ValueError(f"thrust_w[{i}, {j}] of env {k} (from a command hook) must be "
                                  f"finite; got {u[k, i, j]}")
 
+        if self._residual:  # the base's entries of each stepped sub-env's info
+            for k in np.flatnonzero(~resetting):
+                info_k = hook_infos[k] if hook_infos[k] is not None else {}
+                info_k.update(self._base_extra[k])
+                hook_infos[k] = info_k
+
         # wind: each sub-env's gust process, from its own generator
-        for k in self._wind_envs:
-            if not resetting[k]:
-                self.physics.set_wind(k, self.cores[k].sim._wind.step())
+        if self._wind_envs:
+            self._step_winds(resetting)
 
         # physics: substeps x (inner loop, batch step) of all N, then the state read-out
         self.physics.step(u, self._du, self._yaw, resetting if any_resetting else None,
@@ -422,20 +523,17 @@ class SlungLoadVectorEnv(VectorEnv):
             warned[list(warnings_k)] = True
         stepped = ~resetting
 
-        # measured state (sensor noise from each sub-env's generator)
+        # measured state (sensor noise from each sub-env's generator, one kernel call)
         if self._noise:
             self._mbuf[:] = self._buf
-        need_states = self._has_hooks or self._noise or self._keep_states
-        if need_states:
+            self._noise_rows.apply(self._mbuf, self._noise_rngs, stepped)
+        if self._has_hooks or self._keep_states:  # the hooks and experts read SystemStates
             for k in range(self.num_envs):
                 if resetting[k]:
                     continue
-                core = self.cores[k]
                 state = self._state_of(k)
-                measured = core.sim.measured_state(state) if core._noise else state
-                self._measured[k] = measured
-                if core._noise:
-                    write_state(self._mbuf[k], measured)
+                self._measured[k] = (self._measured_of(k, state) if self.cores[k]._noise
+                                     else state)
 
         # task: observation, reward terms, violations, cost, termination
         m = self._mviews

@@ -11,25 +11,27 @@ autoreset modes, info, the shield) plus, per sub-env, what the tracking task add
   ``reset`` draws the reference and the domain from that sub-env's generator exactly as
   the single env does (so resets are the single env's code);
 - the reference quantities of a step (the feed-forward action origin and its analytic rate,
-  the reference derivatives, the lookahead positions) are rows of per-sub-env tables that
-  ``ReferenceWindows`` samples a window of steps at a time;
+  the reference derivatives, the lookahead positions, the formation of the
+  formation-relative observation) are rows of per-sub-env tables that
+  ``ReferenceWindows`` samples a window of steps at a time (shared with the adapters);
 - the thrust-rate feed-forward (``command_rate``) is computed for all N at once
   (``"finite_difference"``: ``CommandRate``'s backward difference; ``"action"``: the rate
   half of the (N, 12) actions around the feed-forward's analytic rate; ``"reference"``: that
-  analytic rate alone; ``"filtered"``: that rate plus the rate of each sub-env's
-  ``CommandFilter``, which low-passes its action first; ``"none"``) and
-  the physics interpolates the command across the substeps as ``Simulator.step`` does;
-- the lookahead block of the (N, 62) observations is one kernel call
-  (``reference_windows.write_lookahead``) with the absolute observation and no history
-  entries; the formation-relative observations and the error integral are built per
-  sub-env by its adapter from the batch's v0 block (the single env's code);
-- expert labels (``expert=True``), the command filter and sensor noise stay per sub-env
-  Python (AT-DEA per sub-env; each sub-env's generator), as the wind does in v0.
+  analytic rate alone; ``"filtered"``: that rate plus the rate of the (N, 6)
+  ``CommandFilter``, which low-passes the actions first; ``"none"``) and the physics
+  interpolates the command across the substeps as ``Simulator.step`` does;
+- each observation piece is one kernel call over the N sub-envs, the same kernels the
+  single env calls with N = 1: ``formation_observation.formation_relative_rows``,
+  ``tracking.write_lookahead``, ``error_integral.integrate_errors`` and
+  ``external_force.estimate_forces`` (on the batch's accelerometers,
+  ``BatchedPhysics.accelerometers``, with each sub-env's accelerometer noise from its own
+  stream);
+- expert labels (``expert=True``: AT-DEA per sub-env) and the residual base controllers
+  (``action_mode="residual"``, ``SlungLoadVectorEnv``) stay per sub-env Python, as the
+  wind's draws do.
 
-Supported: ``action_mode`` ``"feedforward"`` (default) and ``"thrust"``, every command rate,
-observation and the error integral; ``"residual"`` runs a Python controller per sub-env and
-``external_force=True`` reads the accelerometer (not exported by ``mujoco.batch``): both
-raise ``ValueError`` (use ``vectorization_mode="sync"``).
+Every option of the task is supported (tested against single envs for each, shielded and
+unshielded).
 """
 
 from __future__ import annotations
@@ -40,28 +42,30 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.vector.utils import batch_space
 
-from slung_env.envs.core import OBS_SIZE
+from slung_env.envs.core import ACTION_SIZE, OBS_SIZE
+from slung_env.envs.error_integral import INTEGRAL_SCALE_M_S, INTEGRAL_START, integrate_errors
+from slung_env.envs.external_force import (
+    EXTERNAL_FORCE_FIELDS,
+    EXTERNAL_FORCE_SCALE_N,
+    estimate_forces,
+    force_constants,
+)
+from slung_env.envs.formation_observation import (
+    FORMATION_KINDS,
+    formation_constants,
+    formation_relative_rows,
+)
+from slung_env.envs.reference_windows import WINDOW_STEPS, ReferenceWindows
 from slung_env.envs.task_config import TrackingTaskConfig, tracking_v1_config
-from slung_env.envs.tracking import TRACKING_OBS_SIZE
+from slung_env.envs.tracking import WIND_EXPERT_MODELS, CommandFilter, write_lookahead
 from slung_env.envs.tracking_adapter import TrackingAdapter
 from slung_env.sim.state import SystemState
 from slung_env.vector.buffers import state_views
 from slung_env.vector.env import SlungLoadVectorEnv
-from slung_env.vector.reference_windows import WINDOW_STEPS, ReferenceWindows, write_lookahead
 
 __all__ = ["SlungLoadTrackingVectorEnv"]
 
-
-def _check_native(cfg: TrackingTaskConfig) -> None:
-    """Refuse the options the batched step cannot reproduce (named)."""
-    if cfg.observation.external_force:
-        raise ValueError("external_force must be False for the native vector env; got True "
-                         "(its estimate reads the accelerometer, which mujoco.batch does not "
-                         "export: use vectorization_mode='sync' or vec_env dummy)")
-    if cfg.action.action_mode == "residual":
-        raise ValueError("action_mode must be 'feedforward' or 'thrust' for the native "
-                         "vector env; got 'residual' (residual mode runs a Python "
-                         "controller per env: use vectorization_mode='sync')")
+EXTERNAL_FORCE_SIZE = sum(size for _, size, _ in EXTERNAL_FORCE_FIELDS)
 
 
 class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
@@ -73,28 +77,38 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
             ``SlungLoad-v1`` interface).
         **kwargs: keyword overrides of ``config`` (``TrackingTaskConfig.keywords()``, as
             ``SlungLoadTrackingEnv``) and those of ``SlungLoadVectorEnv`` (``num_threads``,
-            ``threading``, ``autoreset_mode``, ``max_episode_steps``, ``params``).
-            Not available here: ``action_mode="residual"`` and ``external_force=True``
-            (``ValueError`` naming the option).
+            ``threading``, ``autoreset_mode``, ``max_episode_steps``, ``params``,
+            ``base_controller``, ``base_controller_config``).
 
     Spaces: ``single_action_space`` ``Box(-1, 1, (6,))`` (``(12,)`` with
     ``command_rate="action"``), ``single_observation_space`` ``Box(-inf, inf, (62,))``
-    (``(65,)`` with the error integral).
+    (``(65,)`` with the error integral, 71 / 74 with the external-force estimate).
 
     Raises:
-        ValueError: ``action_mode="residual"`` or any invalid argument (named).
+        ValueError: any invalid argument (named).
         TypeError: unknown keyword arguments.
     """
 
     def __init__(self, num_envs: int = 1, *, config: Any = None, **kwargs: Any) -> None:
         cfg = self._resolve_config(config, {k: kwargs.pop(k) for k in list(kwargs)
                                             if k in TrackingTaskConfig.keywords()})
-        _check_native(cfg)
         super().__init__(num_envs, config=cfg, **kwargs)
         n = self.num_envs
-        # every adapter shares the tree (each draws from its own generator)
-        self.adapters = [TrackingAdapter(core, cfg) for core in self.cores]
         action_mode, command_rate = cfg.action.action_mode, cfg.action.command_rate
+        feedforward = action_mode == "feedforward"
+        kind = cfg.observation.kind
+        self._formation = kind in FORMATION_KINDS
+        self._with_rates = kind == "formation_rates"
+        self._feedforward = feedforward
+        self._windows = ReferenceWindows(
+            n, self.dt, self.params, min(WINDOW_STEPS, self.max_steps),
+            feedforward or self._formation,
+            (feedforward and command_rate in ("action", "reference", "filtered"))
+            or self._with_rates, self._formation)
+        # every adapter shares the tree (each draws from its own generator) and reads its
+        # row of the batch's reference tables
+        self.adapters = [TrackingAdapter(core, cfg, self._windows, k)
+                         for k, core in enumerate(self.cores)]
         randomization = cfg.domain
         first = self.adapters[0]
         self.action_mode = action_mode
@@ -109,17 +123,30 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         self.action_space = batch_space(self.single_action_space, n)
         self.observation_space = batch_space(self.single_observation_space, n)
         self._obs = np.zeros((n, size), np.float32)
-        # formation-relative entries and the error integral: each sub-env's adapter builds
-        # its observation from the batch's v0 block (the single env's code, per sub-env)
-        self._obs_per_env = cfg.observation.kind != "absolute" or size != TRACKING_OBS_SIZE
         self._thrust_scale = float(cfg.action.thrust_scale_n)
         self._obs_v0 = self._obs[:, :OBS_SIZE]
-
-        feedforward = action_mode == "feedforward"
-        self._windows = ReferenceWindows(n, self.dt, self.params,
-                                         min(WINDOW_STEPS, self.max_steps), feedforward,
-                                         feedforward and command_rate in (
-                                             "action", "reference", "filtered"))
+        self._constants = formation_constants(self.params)
+        # the error integral of every sub-env: (I, e_prev) x N x 3 (``integrate_errors``)
+        self._integral = (np.zeros((2, n, 3)) if cfg.observation.error_integral else None)
+        self._no_first = np.zeros(n, dtype=np.bool_)
+        # the external-force estimate of every sub-env (``estimate_forces``): the
+        # accelerometers of the batch, each sub-env's accelerometer noise from its own stream
+        self._force = cfg.observation.external_force
+        if self._force:
+            self.physics.enable_accelerometers()
+            self._accel = np.zeros((n, 2, 3))
+            self._accel_z = np.zeros((n, 2, 3))
+            self._accel_sigma = np.zeros(n)
+            self._accel_rngs: list[Any] = [None] * n
+            self._force_value = np.zeros((n, 3, 3))
+            self._force_vel = np.zeros((n, 3))
+            self._force_constants = force_constants(self.params)
+            self._force_gain = first.history.force.gain
+            # the motor state is not noisy: the true buffer's rotor block (a view)
+            self._rotor_thrust = self._buf[:, 56:64].reshape(n, 2, 4)
+        # one filter row per sub-env (``CommandFilter.advance``)
+        self._filter = (CommandFilter(self.dt, cfg.action.command_filter_s, ACTION_SIZE, n)
+                        if command_rate == "filtered" else None)
         self._u_prev = np.zeros((n, 2, 3))  # CommandRate's previous nominal command
         self._has_prev = np.zeros(n, dtype=np.bool_)
         self._zero_rate = np.zeros((n, 2, 3))
@@ -127,8 +154,10 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
             self._noise = True
             self._mbuf = np.zeros_like(self._buf)
             self._mviews = state_views(self._mbuf)
-        # AT-DEA and the per-env observation read each sub-env's measured state
-        self._keep_states = self._expert or self._obs_per_env
+        # an expert told the wind reads it from its core's simulator (sim.wind_force_n)
+        self._mirror_wind = self._expert and cfg.expert.model in WIND_EXPERT_MODELS
+        # AT-DEA and the residual base read each sub-env's measured state
+        self._keep_states = self._expert or self._residual
 
     @classmethod
     def default_config(cls) -> TrackingTaskConfig:
@@ -155,16 +184,22 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         for k in w.stale(self._steps, resetting):
             w.fill(int(k), self.cores[k].reference, int(self._steps[k]))
         self._rows = w.rows(self._steps)
-        if w.feedforward is not None:
+        if self._feedforward:
             self._u_base[:] = w.gather(w.feedforward, self._rows)
 
+    def _base_rates(self) -> np.ndarray:
+        """(N, 2, 3) the rate a zero rate action sends: the feed-forward's analytic rate
+        (feed-forward mode), else 0."""
+        w = self._windows
+        if self._feedforward and w.feedforward_rate is not None:
+            return w.gather(w.feedforward_rate, self._rows)
+        return self._zero_rate
+
     def _filter_actions(self, a_in: np.ndarray, resetting: np.ndarray) -> np.ndarray:
-        if self.command_rate != "filtered":
+        if self._filter is None:
             return a_in
-        a = a_in.copy()  # the core sees (and observes) each sub-env's filtered action
-        for k in np.flatnonzero(~resetting):
-            a[k] = self.adapters[k].filter(np.clip(a_in[k], -1.0, 1.0))
-        return a
+        # every row advances: a resetting sub-env's row is zeroed by its reset below
+        return self._filter.advance(np.clip(a_in, -1.0, 1.0)).copy()
 
     def _command_rates(self, a_in: np.ndarray, resetting: np.ndarray) -> None:
         u, du = self._u, self._du
@@ -178,39 +213,57 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
             self._u_prev[stepping] = u[stepping]
             self._has_prev |= stepping
         elif self.command_rate in ("action", "reference"):
-            w = self._windows
-            base = (w.gather(w.feedforward_rate, self._rows) if w.feedforward_rate is not None
-                    else self._zero_rate)
-            du[:] = base
+            du[:] = self._base_rates()
             if self.command_rate == "action":
                 rate_a = np.clip(a_in[:, du[0].size:], -1.0, 1.0)
                 du += self._rate_scale * rate_a.reshape(du.shape)
             self._interp[:] = True
         elif self.command_rate == "filtered":  # base + thrust scale x the filter's rate
-            w = self._windows
-            du[:] = (w.gather(w.feedforward_rate, self._rows) if w.feedforward_rate is not None
-                     else self._zero_rate)
-            for k, adapter in enumerate(self.adapters):
-                du[k] += self._thrust_scale * adapter.filter.rate.reshape(2, 3)
+            du[:] = self._base_rates() + self._thrust_scale * self._filter.rate.reshape(du.shape)
             self._interp[:] = True
         else:  # "none": hold the command (hooks may not add a rate either)
             self._interp[:] = False
 
     def _finish_step(self, stepped: np.ndarray, terminated: np.ndarray,
                      hook_infos: list[dict[str, Any] | None]) -> None:
+        """The tracking entries of the stepped sub-envs' observations, each piece one
+        kernel call over the N sub-envs (the single env's calls with N = 1)."""
         w = self._windows
-        if self._obs_per_env:
-            for k in np.flatnonzero(stepped):
-                self._sync_core(int(k))
-                self._obs[k] = self.adapters[k]._observation(self._obs_v0[k].copy())
-        else:
-            write_lookahead(w.lookahead, w.derivs, w.rows(self._steps), self._mviews[0],
-                            ~stepped, self._obs)
+        rows = w.rows(self._steps)
+        skip = ~stepped
+        obs = self._obs
+        if self._formation:
+            c = self._constants
+            formation_relative_rows(obs, rows, skip, w.formation_dir, w.formation_rate,
+                                    w.tension_ratio, w.feedforward,
+                                    w.feedforward_rate if self._with_rates else w.feedforward,
+                                    self._with_rates, c.q_hover, c.u_hover,
+                                    c.cable_rate_scale, c.body_rate_scale)
+        write_lookahead(w.lookahead, w.derivs, rows, self._mviews[0], skip, obs)
+        if self._integral is not None:
+            integrate_errors(obs, skip, self._no_first, self.dt, self._integral[0],
+                             self._integral[1], INTEGRAL_START, INTEGRAL_SCALE_M_S)
+        if self._force:
+            self._estimate_forces(skip, obs)
         if self._expert:
             for k in np.flatnonzero(stepped):
                 info_k = hook_infos[k] if hook_infos[k] is not None else {}
                 self._label(int(k), info_k, bool(terminated[k]))
                 hook_infos[k] = info_k
+
+    def _estimate_forces(self, skip: np.ndarray, obs: np.ndarray) -> None:
+        """The external-force entries of every stepped sub-env: its measured state (the
+        accelerometers with each sub-env's noise, ``Simulator.measured_state``'s draw)."""
+        accel = self.physics.accelerometers(self._accel)
+        for k in np.flatnonzero(~skip & (self._accel_sigma > 0.0)):
+            self._accel_rngs[k].standard_normal(out=self._accel_z[k])
+            accel[k] = accel[k] + (0.0 + self._accel_sigma[k] * self._accel_z[k])
+        m = self._mviews
+        mass, uav_mass, g = self._force_constants
+        estimate_forces(skip, self._no_first, m[1], m[2], m[7], m[5], accel,
+                        self._rotor_thrust, mass, uav_mass, g, self.dt, self._force_gain,
+                        self._force_value, self._force_vel, obs,
+                        obs.shape[1] - EXTERNAL_FORCE_SIZE, EXTERNAL_FORCE_SCALE_N)
 
     def _label(self, k: int, info: dict[str, Any], terminated: bool = False) -> None:
         """The adapter's expert label of sub-env k, with its core at the batch's state
@@ -230,9 +283,21 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         core.measured = measured
 
     def _reset_core(self, k: int, offset: Any) -> tuple[np.ndarray, dict[str, Any]]:
-        obs, info = self.adapters[k].reset(self._rngs[k], offset)
-        self._has_prev[k] = False
-        self._windows.fill(k, self.cores[k].reference, 0)
+        adapter = self.adapters[k]
+        obs, info = adapter.reset(self._rngs[k], offset)
+        self._has_prev[k] = False  # the adapter's reset filled the reference tables' row k
+        if self._filter is not None:
+            self._filter.reset(k)
+        if self._integral is not None:  # the episode's first observation started it
+            self._integral[:, k] = adapter.history.integral.state[:, 0]
+        if self._force:
+            force = adapter.history.force
+            self._force_value[k] = force.values[0]
+            self._force_vel[k] = force.velocities[0]
+            sim = self.cores[k].sim
+            noise = sim.disturbances.noise
+            self._accel_sigma[k] = noise.accelerometer_m_s2 if noise.active else 0.0
+            self._accel_rngs[k] = sim._accel_rng
         if self._randomized:  # payload mass, cable lengths, rotor efficiency: model edits
             self._models_dirty = True
         return obs, info
