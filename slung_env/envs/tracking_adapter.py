@@ -13,19 +13,15 @@ from typing import Any
 
 import numpy as np
 
-from slung_env.envs.core import ACTION_SIZE, SlungLoadCore, StepResult
-from slung_env.envs.external_force import HistoryInputs
-from slung_env.envs.formation_observation import FORMATION_KINDS
+from slung_env.envs.core import SlungLoadCore, StepResult
 from slung_env.envs.info import fresh
+from slung_env.envs.policy_interface import CommandInterface, TrackingObserver
 from slung_env.envs.task_config import COMMAND_RATES, TRACKING_ACTION_MODES, TrackingTaskConfig
 from slung_env.envs.tracking import (
-    CommandFilter,
-    CommandRate,
     ExpertLabeler,
     TrackingTask,
     feedforward_rate_w,
     feedforward_thrust_w,
-    tracking_observation,
 )
 
 __all__ = ["TrackingAdapter", "V1_ACTION_MODES", "COMMAND_RATES", "core_action_mode"]
@@ -92,9 +88,11 @@ class TrackingAdapter:
         self.config = config
         act, obs_spec = config.action, config.observation
         action_mode, command_rate = act.action_mode, act.command_rate
-        self.history = HistoryInputs(core.params, core.dt, obs_spec.error_integral,
-                                     obs_spec.external_force)
-        self.layout = self.history.layout
+        # the observation after the core's v0 block and the action interface: the objects
+        # a saved policy's controller runs too (slung_env.envs.policy_interface)
+        self.observer = TrackingObserver(core, obs_spec)
+        self.history = self.observer.history
+        self.layout = self.observer.layout
         self.observation = obs_spec.kind
         # per-step values of the reference: name -> (core time, value)
         self._step_cache: dict[str, tuple[float, np.ndarray]] = {}
@@ -106,20 +104,12 @@ class TrackingAdapter:
             core.set_base_command(self._feedforward_command)
         self.command_rate = command_rate
         self.rate_scale_n_s = act.rate_scale_n_s
-        self.action_size = 2 * ACTION_SIZE if command_rate == "action" else ACTION_SIZE
-        self._rate_a = np.zeros(ACTION_SIZE)
-        self.rate = CommandRate(core.dt)
-        self.filter = (CommandFilter(core.dt, act.command_filter_s, ACTION_SIZE)
-                       if command_rate == "filtered" else None)
-        if action_mode != "residual":
-            if command_rate == "finite_difference":
-                core.set_command_rate(self.rate)
-            elif command_rate == "action":
-                core.set_command_rate(self._action_rate)
-            elif command_rate == "reference":
-                core.set_command_rate(self._reference_rate)
-            elif command_rate == "filtered":
-                core.set_command_rate(self._filtered_rate)
+        self.interface = CommandInterface(core.dt, act, core.thrust_scale_n)
+        self.action_size = self.interface.action_size
+        self.rate = self.interface.rate
+        self.filter = self.interface.filter
+        if self.interface.sets_rate:
+            core.set_command_rate(self._command_rate)
         expert = config.expert
         self.expert = ExpertLabeler(core.params, model=expert.model) if expert.enabled else None
         # the base's command for a label, computed without advancing the base's own state
@@ -169,14 +159,10 @@ class TrackingAdapter:
             return self._feedforward_rate_now().copy()
         return np.zeros((2, 3))
 
-    def _reference_rate(self, u_nominal: np.ndarray, base_rate: Any = None) -> np.ndarray:
-        return self.base_rate_w()
-
-    def _action_rate(self, u_nominal: np.ndarray, base_rate: Any = None) -> np.ndarray:
-        return self.base_rate_w() + self.rate_scale_n_s * self._rate_a.reshape(2, 3)
-
-    def _filtered_rate(self, u_nominal: np.ndarray, base_rate: Any = None) -> np.ndarray:
-        return self.base_rate_w() + self.core.thrust_scale_n * self.filter.rate.reshape(2, 3)
+    def _command_rate(self, u_nominal: np.ndarray, base_rate: Any = None) -> Any:
+        interface = self.interface
+        origin = self.base_rate_w() if interface.needs_origin_rate else None
+        return interface.command_rate_w(u_nominal, base_rate, origin)
 
     @property
     def action_scale_n(self) -> float:
@@ -187,12 +173,11 @@ class TrackingAdapter:
     def _observation(self, obs_v0: np.ndarray, first: bool = False) -> np.ndarray:
         """The v1 observation of the core's state (``first``: an episode's first, which
         starts the error integral)."""
-        core = self.core
-        ff = self._feedforward_now() if self.observation in FORMATION_KINDS else None
-        rate = self._feedforward_rate_now() if self.observation == "formation_rates" else None
-        obs = tracking_observation(core, obs_v0, core.reference, core.time_s,
-                                   core.measured.payload_pos_w, self.observation, ff, rate)
-        return self.history.extend(obs, core.measured, first)
+        core, observer = self.core, self.observer
+        ff = self._feedforward_now() if observer.needs_feedforward else None
+        rate = self._feedforward_rate_now() if observer.needs_feedforward_rate else None
+        return observer.extend(obs_v0, core.time_s, core.reference, core.measured, first, ff,
+                               rate)
 
     def _label(self, info: dict[str, Any], terminated: bool = False) -> None:
         """Write the expert's label of the core's state into ``info``: ``expert_action``
@@ -222,9 +207,7 @@ class TrackingAdapter:
         if initial_offset_m is not None:
             offset = initial_offset_m
         obs, info = self.core.reset(rng, offset)
-        self.rate.reset()
-        if self.filter is not None:
-            self.filter.reset()
+        self.interface.reset()
         self.core.add_episode_info(self.task.info())
         info.update(fresh(self.core.episode_info))
         if self.expert is not None:
@@ -240,18 +223,6 @@ class TrackingAdapter:
         Raises:
             ValueError: wrong action shape or a non-finite entry (named).
         """
-        if self.command_rate in ("action", "filtered"):
-            a = np.asarray(action, dtype=np.float64)
-            if a.shape != (self.action_size,):
-                raise ValueError(f"action must have shape ({self.action_size},); got {a.shape}")
-            bad = np.flatnonzero(~np.isfinite(a))
-            if bad.size:
-                raise ValueError(f"action[{bad[0]}] must be finite; got {a[bad[0]]}")
-            if self.filter is not None:  # the core sees (and observes) the filtered action
-                action = self.filter(np.clip(a, -1.0, 1.0))
-            else:
-                self._rate_a[:] = np.clip(a[ACTION_SIZE:], -1.0, 1.0)
-                action = a[:ACTION_SIZE]
-        r = self.core.step(action)
+        r = self.core.step(self.interface.core_action(action))
         self._label(r.info, r.terminated)
         return r._replace(obs=self._observation(r.obs))
