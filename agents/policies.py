@@ -38,25 +38,22 @@ import numpy as np
 
 from agents.common import artefact_paths, config_path
 from agents.config import TrainingConfig, load_config
-from agents.rllib.export import load_exported
+from agents.numpy_actor import NumpyActor
+from agents.rllib.export import ExportedPolicy, load_exported
 from agents.spaces import POLICY_KINDS, check_spaces
 from slung_env.control.base import ControlOutput
 from slung_env.control.registry import make_controller
+from slung_env.envs.actions import map_thrust
 from slung_env.envs.core import (
     ACTION_SIZE,
     SlungLoadCore,
     mirror_permutation,
 )
-from slung_env.envs.external_force import HistoryInputs, tracking_layout
+from slung_env.envs.external_force import tracking_layout
 from slung_env.envs.multi_agent import MIRROR_ACTION
 from slung_env.envs.observation import OBS, ObservationBuilder
-from slung_env.envs.tracking import (
-    CommandFilter,
-    CommandRate,
-    feedforward_rate_w,
-    feedforward_thrust_w,
-    tracking_observation,
-)
+from slung_env.envs.policy_interface import CommandInterface, TrackingObserver
+from slung_env.envs.tracking import feedforward_rate_w, feedforward_thrust_w
 from slung_env.envs.tracking_env import SlungLoadTrackingEnv
 from slung_env.evaluation import evaluate
 from slung_env.model.params import SystemParams
@@ -67,7 +64,8 @@ from slung_env.sim.state import SystemState
 
 __all__ = ["PolicyController", "ObsNormalizer", "agent_views", "joint_action", "load_policy",
            "make_policy_controller", "make_controller_from_spec", "evaluate_any", "POLICY_KINDS",
-           "is_policy_spec", "resolve_policy_path", "shipped_policies", "mirror_of"]
+           "is_policy_spec", "resolve_policy_path", "shipped_policies", "mirror_of",
+           "numpy_actor"]
 
 #: Accepted spec prefixes: a kind, optionally forcing the shield on (+) or off (-).
 POLICY_HEADS = tuple(k + s for k in POLICY_KINDS for s in ("", "+shield", "-shield"))
@@ -161,7 +159,8 @@ class PolicyController:
     """A trained SB3 policy acting as a payload-layer ``Controller``.
 
     Args:
-        model: an SB3 model with ``predict(obs, deterministic=True)``.
+        model: an SB3 model with ``predict(obs, deterministic=True)`` (or an exported
+            RLlib policy, ``agents.rllib.export.ExportedPolicy``).
         config: the training config (action mode and scales, scenario-independent).
         kind: ``"ppo"`` (6 actions, world frame) or ``"marl"`` (3 per vehicle, shared policy,
             agent-relative mirrored observations).
@@ -170,19 +169,31 @@ class PolicyController:
         shield: project the command with ``SafetyProjector`` (None: as in training).
         name: name recorded in the run log.
 
-    Building one sets torch, if loaded, to one thread in this process (``set_num_threads(1)``):
-    the policy acts on one observation per cycle, and with torch's default of one thread per
-    core a [256, 256] network took 15 ms per forward pass instead of ~0.1 ms whenever other
-    processes kept the cores busy (measured on this 2-core machine; the comparison's
-    workers are such processes).
+    Every cycle it builds the env's observation with the env's own pieces (the v0 kernel
+    ``ObservationBuilder``, and on the tracking task ``TrackingObserver``: the
+    formation-relative transform, the lookahead and ``HistoryInputs``), acts, and maps the
+    action to the command with the env's action interface (``CommandInterface``: the
+    command filter or the rate entries, the thrust-rate rule; ``map_thrust``: ``u = u_base
+    + scale a``). The reference's feed-forward thrusts and rate are computed once per cycle
+    and shared by the observation and the command, as the env shares them within a step.
+
+    The actor runs in numpy (``agents.numpy_actor.NumpyActor``, weights copied here: a model
+    trained further needs a new controller) when the policy is one it computes, else
+    through ``model.predict``. Building one also sets torch, if loaded, to one thread in
+    this process (``set_num_threads(1)``): the policy acts on one observation per cycle,
+    and with torch's default of one thread per core a [256, 256] network took 15 ms per
+    forward pass instead of ~0.1 ms whenever other processes kept the cores busy (measured
+    on this 2-core machine; the comparison's workers are such processes).
     """
 
     def __init__(self, model: Any, config: TrainingConfig, kind: str = "ppo",
                  normalizer: ObsNormalizer | None = None, params: SystemParams | None = None,
                  shield: bool | None = None, name: str = "") -> None:
         env = config.env
-        self._rate_action = env.env_id == "SlungLoad-v1" and env.command_rate == "action"
-        check_spaces(model, kind, env_id=env.env_id, rate_action=self._rate_action,
+        self._tracking = env.env_id == "SlungLoad-v1"
+        task = env.task_config()
+        rate_action = self._tracking and task.action.command_rate == "action"
+        check_spaces(model, kind, env_id=env.env_id, rate_action=rate_action,
                      error_integral=env.error_integral, external_force=env.external_force)
         torch = sys.modules.get("torch")  # an SB3 model has loaded it; a numpy export has not
         if torch is not None:
@@ -197,34 +208,34 @@ class PolicyController:
         kw = env.env_kwargs()
         kw.pop("randomization", None)
         kw.pop("episode_length_s", None)
-        self._tracking = env.env_id == "SlungLoad-v1"
-        self._feedforward = env.action_mode == "feedforward"
+        self._feedforward = self._tracking and task.action.action_mode == "feedforward"
+        self._observer: TrackingObserver | None = None
+        self._interface: CommandInterface | None = None
         if self._tracking:
             for key in ("tracking", "domain_randomization", "expert"):
                 kw.pop(key, None)
             self._core = SlungLoadTrackingEnv(params=self.params, tracking=False,
                                               domain_randomization=False, **kw).core
+            self._observer = TrackingObserver(self._core, task.observation)
+            self._interface = CommandInterface(self._core.dt, task.action,
+                                               self._core.thrust_scale_n)
         else:
             self._core = SlungLoadCore(params=self.params, **kw)
+        if self._core.controller is not None:
+            self._scale = self._core.residual_scale_n
+        else:
+            self._scale = self._core.thrust_scale_n
         self.shield = env.shield if shield is None else bool(shield)
         self._projector = None
         if self.shield:
             self._projector = SafetyProjector(self.params)
         self._observe = ObservationBuilder(self.params)
+        #: the numpy actor (``agents.numpy_actor``), or None: ``model.predict`` acts
+        self.actor = numpy_actor(model, normalizer, kind)
         self._a = np.zeros(ACTION_SIZE)
         self._a_prev = np.zeros(ACTION_SIZE)
         self._u_prev = self.params.hover_thrusts_w()
-        # v1 sends the backward-difference rate of the nominal command (as the env does)
-        self._command_rate = (CommandRate(self.params.rates.control_dt_s)
-                              if self._tracking and env.command_rate == "finite_difference"
-                              and env.action_mode != "residual" else None)
-        self._rate_a = np.zeros(ACTION_SIZE)
-        self._filter = (CommandFilter(self.params.rates.control_dt_s, env.command_filter_s,
-                                      ACTION_SIZE)
-                        if self._tracking and env.command_rate == "filtered" else None)
-        self._history = (HistoryInputs(self.params, self.params.rates.control_dt_s,
-                                       env.error_integral, env.external_force)
-                         if self._tracking else None)
+        self._zero_rate = np.zeros((2, 3))
         self._episode_start = True
         self.name = name or f"{kind}{'+shield' if self.shield else ''}"
 
@@ -232,62 +243,75 @@ class PolicyController:
         self._a[:] = 0.0
         self._a_prev[:] = 0.0
         self._u_prev = self.params.hover_thrusts_w()
-        if self._command_rate is not None:
-            self._command_rate.reset()
-        if self._filter is not None:
-            self._filter.reset()
+        if self._interface is not None:
+            self._interface.reset()
         self._episode_start = True
         if self._core.controller is not None:
             self._core.controller.reset(state)
+
+    def _feedforward_at(self, t: float, derivs: np.ndarray, reference: Any
+                        ) -> tuple[np.ndarray | None, np.ndarray | None]:
+        """(feed-forward thrusts, their rate) at ``t`` where the observation or the command
+        uses them (else None), computed once for both."""
+        obs, cmd = self._observer, self._interface
+        ff = rate = None
+        if self._feedforward or obs.needs_feedforward:
+            ff = feedforward_thrust_w(derivs, self.params)
+        if obs.needs_feedforward_rate or (self._feedforward and cmd.needs_origin_rate):
+            rate = feedforward_rate_w(reference, t, self.params)
+        return ff, rate
+
+    def _observation(self, t: float, state: SystemState, reference: Any, derivs: np.ndarray,
+                     ff: np.ndarray | None, ff_rate: np.ndarray | None) -> np.ndarray:
+        obs = self._observe(state, derivs, self._a)
+        if self._observer is not None:
+            obs = self._observer.extend(obs, t, reference, state, self._episode_start, ff,
+                                        ff_rate)
+        self._episode_start = False
+        return obs
 
     def observation(self, t: float, state: SystemState, reference: Any) -> np.ndarray:
         """The env's world-frame observation of ``state`` at time ``t`` (float32; 47 entries
         for SlungLoad-v0, 62 for v1, 65 with ``error_integral``, 71 with ``external_force``,
         74 with both: then it advances the error integral and the force estimate, so call it
         once per control cycle, as ``compute`` does)."""
-        obs = self._observe(state, reference.sample(t), self._a)
-        if self._tracking:
-            obs = tracking_observation(self._core, obs, reference, t, state.payload_pos_w,
-                                       self.config.env.observation)
-        if self._history is not None:
-            obs = self._history.extend(obs, state, self._episode_start)
-        self._episode_start = False
-        return obs
+        derivs = reference.sample(t)
+        ff = ff_rate = None
+        if self._observer is not None:
+            ff, ff_rate = self._feedforward_at(t, derivs, reference)
+        return self._observation(t, state, reference, derivs, ff, ff_rate)
 
     def _act(self, obs: np.ndarray) -> np.ndarray:
-        """World-frame (6,) action in [-1, 1] for the world-frame observation."""
-        a = joint_action(self.model, self.normalizer, obs[None], self.kind)[0]
-        if self._rate_action:
-            self._rate_a = a[ACTION_SIZE:]
-        return a[:ACTION_SIZE]
+        """World-frame action in [-1, 1] (``action_size``,) for the world-frame observation."""
+        if self.actor is not None:
+            return self.actor(obs)
+        return joint_action(self.model, self.normalizer, obs[None], self.kind)[0]
 
     def compute(self, t: float, state: SystemState, reference: Any) -> ControlOutput:
-        env = self.config.env
-        obs = self.observation(t, state, reference)
+        derivs = reference.sample(t)
+        ff = ff_rate = None
+        if self._observer is not None:
+            ff, ff_rate = self._feedforward_at(t, derivs, reference)
+        obs = self._observation(t, state, reference, derivs, ff, ff_rate)
         a = self._act(obs)
-        if self._filter is not None:  # the env's core is stepped with the filtered action
-            a = self._filter(a)
+        cmd = self._interface
+        if cmd is not None:  # the filtered action, or the rate entries split off
+            a = cmd.core_action(a)
         rate = None
         if self._core.controller is not None:
             base = self._core.controller.compute(t, state, reference)
             u_base, rate = np.asarray(base.thrust_w, dtype=float), base.thrust_rate_w
-            scale = self._core.residual_scale_n
         elif self._feedforward:
-            u_base = feedforward_thrust_w(reference.sample(t), self.params)
-            scale = self._core.thrust_scale_n
+            u_base = ff
         else:
-            u_base, scale = self._core.hover_thrust_w, self._core.thrust_scale_n
-        u_nom = u_base + scale * a.reshape(2, 3)
-        if self._command_rate is not None:
-            rate = self._command_rate(u_nom, rate)
-        elif self._tracking and env.command_rate in ("action", "reference", "filtered") \
-                and self._core.controller is None:
-            rate = (feedforward_rate_w(reference, t, self.params) if self._feedforward
-                    else np.zeros((2, 3)))
-            if self._rate_action:
-                rate = rate + env.rate_scale_n_s * self._rate_a.reshape(2, 3)
-            elif self._filter is not None:
-                rate = rate + scale * self._filter.rate.reshape(2, 3)
+            u_base = self._core.hover_thrust_w
+        u_nom = np.empty((2, 3))
+        map_thrust(u_base, self._scale, a, u_nom)
+        if cmd is not None and cmd.sets_rate:
+            origin = None
+            if cmd.needs_origin_rate:
+                origin = ff_rate.copy() if self._feedforward else self._zero_rate.copy()
+            rate = cmd.command_rate_w(u_nom, rate, origin)
         diagnostics = None
         u = u_nom
         if self._projector is not None:
@@ -298,6 +322,19 @@ class PolicyController:
         self._u_prev = u
         return ControlOutput(thrust_w=u, nominal_thrust_w=u_nom, ok=True,
                              diagnostics=diagnostics, thrust_rate_w=rate)
+
+
+def numpy_actor(model: Any, normalizer: ObsNormalizer | None, kind: str) -> NumpyActor | None:
+    """The numpy actor of ``model`` (an SB3 model or an exported RLlib policy) with its
+    normalisation, or None if it is not one ``NumpyActor`` computes (``model.predict``
+    then acts)."""
+    agents = kind == "marl"
+    mirror = mirror_of(model.observation_space.shape[0]) if agents else None
+    if isinstance(model, ExportedPolicy):
+        return NumpyActor.from_exported(model, agents, mirror)
+    if not hasattr(model, "policy"):
+        return None
+    return NumpyActor.from_sb3(model, normalizer, agents, mirror)
 
 
 def shipped_policies() -> tuple[str, ...]:

@@ -58,8 +58,8 @@ def test_v1_observation_command_and_rate_match_the_env(mode, rate, observation, 
     for _ in range(30):
         out = ctrl.compute(core.time_s, core.measured, core.reference)
         np.testing.assert_allclose(model.seen[-1][0], obs, atol=1e-6)
-        action = {"action": np.concatenate([ctrl._a, ctrl._rate_a]),
-                  "filtered": model.last}.get(rate, ctrl._a)  # the env filters it itself
+        # the policy's own action: the env filters it / splits the rate entries off itself
+        action = model.last if rate in ("action", "filtered") else ctrl._a
         obs, _, term, _, info = env.step(action)
         np.testing.assert_allclose(out.thrust_w, info["thrust_w"], atol=1e-9)
         if out.thrust_rate_w is None:

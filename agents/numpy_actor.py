@@ -1,0 +1,196 @@
+"""A saved policy's deterministic actor in numpy: one observation in, the action out.
+
+SB3's ``predict`` on one observation costs ~0.4 ms (tensor conversion, the distribution
+object, the mode switch) and a direct torch forward pass of a [256, 256] MLP ~0.13 ms
+(measured on this 2-core machine); the same matmuls in numpy on (256,) vectors take a few
+microseconds each. ``NumpyActor`` copies the actor's weights once (``from_sb3``,
+``from_exported``) and computes, per control cycle:
+
+    x = clip((o - mean) / scale, +-clip)            float32 (the training normalisation)
+    a = clip(W_L act(... act(W_1 x + b_1) ...) + b_L, -1, 1)
+
+with the mirrored views of the shared per-vehicle policies:
+
+- ``views="single"``: an SB3 ``MlpPolicy`` (``ppo:``): ``a = pi(norm(o))`` (6 or 12).
+- ``views="mirror"``: the mirror-equivariant actor (``agents.mirror_policy``):
+  ``a = [f(x), M f(P x)]`` with ``x = norm(o)``, ``P`` and ``M`` the network's own buffers.
+- ``views="agents"``: a shared MARL policy (``marl:``, SB3 or an RLlib export): both
+  agents' views ``[o, P o]`` normalised (per agent row for RLlib) and acted on,
+  ``a = [pi(o), M pi(P o)]``.
+
+It equals the torch actor's deterministic action to float32 rounding (tested to 1e-6 per
+shipped policy, ``tests/agents/test_numpy_actor.py``); the weights are a copy, so a model
+trained further needs a new actor.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import numpy as np
+
+from slung_env.envs.multi_agent import MIRROR_ACTION
+
+__all__ = ["NumpyActor", "ACTIVATIONS", "VIEWS"]
+
+#: Activation modules / names the actor knows.
+ACTIVATIONS = {"tanh": np.tanh, "relu": lambda x: np.maximum(x, np.float32(0.0))}
+#: How the observation becomes the actor's rows (module docstring).
+VIEWS = ("single", "mirror", "agents")
+
+
+@dataclasses.dataclass(frozen=True)
+class NumpyActor:
+    """The deterministic actor of a policy (module docstring).
+
+    Attributes:
+        weights: per linear layer, (out, in) float32 (torch's ``Linear.weight``).
+        biases: per linear layer, (out,) float32.
+        activation: ``"tanh"`` or ``"relu"``, after every layer but the last.
+        views: ``"single"``, ``"mirror"`` or ``"agents"``.
+        obs_mean, obs_scale: (n,) or (rows, n) float64: ``x = (o - mean) / scale`` (None:
+            no normalisation).
+        obs_clip: clip of the normalised observation (None: none).
+        perm, sign: (n,) the mirror of the observation layout (``views`` other than
+            ``"single"``): the other vehicle's view of ``x`` is ``x[perm] * sign``.
+        batched: both views in one matrix product (an RLlib export's own order of
+            operations, so the actions are bit-identical to ``ExportedPolicy.predict``);
+            False: one row at a time (faster).
+    """
+
+    weights: tuple[np.ndarray, ...]
+    biases: tuple[np.ndarray, ...]
+    activation: str
+    views: str = "single"
+    obs_mean: np.ndarray | None = None
+    obs_scale: np.ndarray | None = None
+    obs_clip: float | None = None
+    perm: np.ndarray | None = None
+    sign: np.ndarray | None = None
+    batched: bool = False
+
+    def __post_init__(self) -> None:
+        if self.activation not in ACTIVATIONS:
+            raise ValueError(f"activation must be one of {sorted(ACTIVATIONS)}; got "
+                             f"{self.activation!r}")
+        if self.views not in VIEWS:
+            raise ValueError(f"views must be one of {VIEWS}; got {self.views!r}")
+        if len(self.weights) != len(self.biases) or not self.weights:
+            raise ValueError("weights and biases must be non-empty and of equal length")
+        if self.views != "single" and (self.perm is None or self.sign is None):
+            raise ValueError(f"views {self.views!r} needs the mirror (perm, sign)")
+
+    @property
+    def obs_dim(self) -> int:
+        return int(self.weights[0].shape[1])
+
+    def _normalize(self, x: np.ndarray) -> np.ndarray:
+        if self.obs_mean is None:
+            return x
+        y = (x - self.obs_mean) / self.obs_scale
+        if self.obs_clip is not None:
+            y = np.clip(y, -self.obs_clip, self.obs_clip)
+        return y.astype(np.float32)
+
+    def _mlp(self, x: np.ndarray) -> np.ndarray:
+        """The network on (n,) or (rows, n) float32 inputs."""
+        if x.ndim == 2 and not self.batched:
+            return np.stack([self._mlp(row) for row in x])
+        act = ACTIVATIONS[self.activation]
+        last = len(self.weights) - 1
+        for i, (w, b) in enumerate(zip(self.weights, self.biases, strict=True)):
+            # one row: a matrix-vector product (BLAS gemv), 3-5x faster here than the
+            # matrix-matrix product numpy takes for a (2, 256) batch
+            x = (w @ x if x.ndim == 1 else x @ w.T) + b
+            if i < last:
+                x = act(x)
+        return x
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        """(A,) float64 action in [-1, 1] for the (n,) float32 observation (A = 6, or 12
+        for a single policy with the rate in its action)."""
+        o = np.asarray(obs, dtype=np.float32)
+        if self.views == "single":
+            return np.clip(self._mlp(self._normalize(o)), -1.0, 1.0).astype(np.float64)
+        if self.views == "mirror":
+            x = self._normalize(o)
+            out = self._mlp(np.stack([x, x[self.perm] * self.sign]))
+        else:
+            out = self._mlp(self._normalize(np.stack([o, o[self.perm] * self.sign])))
+        a = np.clip(out, -1.0, 1.0).astype(np.float64)
+        return np.concatenate([a[0], a[1] * MIRROR_ACTION])
+
+    # ------------------------------------------------------------------ builders
+    @classmethod
+    def from_exported(cls, policy: Any, agents: bool,
+                      mirror: tuple[np.ndarray, np.ndarray] | None = None) -> NumpyActor:
+        """The actor of an exported RLlib policy (``agents.rllib.export.ExportedPolicy``);
+        ``agents``: a shared multi-agent policy, acting on both views (needs ``mirror``)."""
+        scale = None if policy.obs_std is None else policy.obs_std + policy.obs_epsilon
+        mean = policy.obs_mean
+        if mean is not None and not agents:
+            mean, scale = mean[0], scale[0]
+        perm, sign = mirror if mirror is not None else (None, None)
+        return cls(tuple(np.asarray(w, dtype=np.float32) for w in policy.weights),
+                   tuple(np.asarray(b, dtype=np.float32) for b in policy.biases),
+                   policy.activation, "agents" if agents else "single", mean, scale,
+                   policy.obs_clip, perm, sign, batched=True)
+
+    @classmethod
+    def from_sb3(cls, model: Any, normalizer: Any = None, agents: bool = False,
+                 mirror: tuple[np.ndarray, np.ndarray] | None = None) -> NumpyActor | None:
+        """The actor of an SB3 PPO ``model`` with its ``ObsNormalizer`` (or None), or None
+        if its policy is not one this class computes (a features extractor other than
+        flattening, a squashed or non-Gaussian action distribution, a layer other than
+        ``Linear`` / ``Tanh`` / ``ReLU``): the caller then keeps ``model.predict``.
+
+        Args:
+            model: the SB3 model (``model.policy`` an ``ActorCriticPolicy``, plain or
+                mirror-equivariant).
+            normalizer: the observation normalisation (``agents.policies.ObsNormalizer``).
+            agents: a shared per-vehicle policy (``marl:``), acting on both views.
+            mirror: (perm, sign) of the observation layout, needed with ``agents``.
+        """
+        from stable_baselines3.common.distributions import DiagGaussianDistribution
+        from stable_baselines3.common.torch_layers import FlattenExtractor, MlpExtractor
+        from torch import nn
+
+        policy = model.policy
+        if (not isinstance(policy.pi_features_extractor, FlattenExtractor)
+                or not isinstance(policy.action_dist, DiagGaussianDistribution)
+                or getattr(policy, "squash_output", False) or getattr(policy, "use_sde", False)):
+            return None
+        extractor, head = policy.mlp_extractor, policy.action_net
+        views = "agents" if agents else "single"
+        if isinstance(extractor, MlpExtractor) and isinstance(head, nn.Linear):
+            trunk = extractor.policy_net
+        elif (not agents and isinstance(getattr(head, "linear", None), nn.Linear)
+              and hasattr(head, "mirror") and hasattr(extractor, "perm")):
+            # the mirror-equivariant actor: its trunk on both views, its head per vehicle
+            trunk, head, views = extractor.policy_net, head.linear, "mirror"
+            mirror = (extractor.perm.cpu().numpy(), extractor.sign.cpu().numpy())
+            if not np.array_equal(head_mirror := np.asarray(
+                    policy.action_net.mirror.cpu().numpy(), dtype=float), MIRROR_ACTION):
+                raise ValueError(f"the mirror head's action mirror {head_mirror} is not "
+                                 f"MIRROR_ACTION {MIRROR_ACTION}")
+        else:
+            return None
+        layers = list(trunk) + [head]
+        linears = [m for m in layers if isinstance(m, nn.Linear)]
+        acts = {type(m) for m in layers if not isinstance(m, nn.Linear)}
+        names = {nn.Tanh: "tanh", nn.ReLU: "relu"}
+        if len(acts) > 1 or not acts <= set(names) or len(layers) != 2 * len(linears) - 1 \
+                or any(isinstance(m, nn.Linear) != (i % 2 == 0) for i, m in enumerate(layers)):
+            return None
+        activation = names[acts.pop()] if acts else "tanh"
+        mean = scale = clip = None
+        if normalizer is not None:
+            mean = np.asarray(normalizer.mean, dtype=np.float64)
+            scale = np.sqrt(np.asarray(normalizer.var) + normalizer.epsilon)
+            clip = float(normalizer.clip_obs)
+        perm, sign = mirror if mirror is not None else (None, None)
+        return cls(tuple(np.ascontiguousarray(m.weight.detach().cpu().numpy(), dtype=np.float32)
+                         for m in linears),
+                   tuple(m.bias.detach().cpu().numpy().astype(np.float32) for m in linears),
+                   activation, views, mean, scale, clip, perm, sign)
