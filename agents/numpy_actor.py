@@ -1,10 +1,10 @@
-"""A saved policy's deterministic actor in numpy: one observation in, the action out.
+"""A saved policy's deterministic actor without torch: one observation in, the action out.
 
 SB3's ``predict`` on one observation costs ~0.4 ms (tensor conversion, the distribution
-object, the mode switch) and a direct torch forward pass of a [256, 256] MLP ~0.13 ms
-(measured on this 2-core machine); the same matmuls in numpy on (256,) vectors take a few
-microseconds each. ``NumpyActor`` copies the actor's weights once (``from_sb3``,
-``from_exported``) and computes, per control cycle:
+object, the mode switch) and a direct torch forward pass of a [64, 64] MLP ~0.13 ms
+(measured on this 2-core machine), nearly all of it per-call overhead. ``NumpyActor``
+copies the actor's weights once (``from_sb3``, ``from_exported``) and computes, per
+control cycle, in one compiled call (matrix-vector products through BLAS):
 
     x = clip((o - mean) / scale, +-clip)            float32 (the training normalisation)
     a = clip(W_L act(... act(W_1 x + b_1) ...) + b_L, -1, 1)
@@ -18,24 +18,26 @@ with the mirrored views of the shared per-vehicle policies:
   agents' views ``[o, P o]`` normalised (per agent row for RLlib) and acted on,
   ``a = [pi(o), M pi(P o)]``.
 
-It equals the torch actor's deterministic action to float32 rounding (tested to 1e-6 per
-shipped policy, ``tests/agents/test_numpy_actor.py``); the weights are a copy, so a model
-trained further needs a new actor.
+It equals the torch (or exported) actor's deterministic action to float32 rounding (tested
+to 1e-6 per shipped policy, ``tests/agents/test_numpy_actor.py``); the weights are a copy,
+so a model trained further needs a new actor.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from slung_env.envs.multi_agent import MIRROR_ACTION
 
 __all__ = ["NumpyActor", "ACTIVATIONS", "VIEWS"]
 
-#: Activation modules / names the actor knows.
-ACTIVATIONS = {"tanh": np.tanh, "relu": lambda x: np.maximum(x, np.float32(0.0))}
+#: Activations the actor knows (after every layer but the last).
+ACTIVATIONS = ("tanh", "relu")
 #: How the observation becomes the actor's rows (module docstring).
 VIEWS = ("single", "mirror", "agents")
 
@@ -54,9 +56,6 @@ class NumpyActor:
         obs_clip: clip of the normalised observation (None: none).
         perm, sign: (n,) the mirror of the observation layout (``views`` other than
             ``"single"``): the other vehicle's view of ``x`` is ``x[perm] * sign``.
-        batched: both views in one matrix product (an RLlib export's own order of
-            operations, so the actions are bit-identical to ``ExportedPolicy.predict``);
-            False: one row at a time (faster).
     """
 
     weights: tuple[np.ndarray, ...]
@@ -68,7 +67,6 @@ class NumpyActor:
     obs_clip: float | None = None
     perm: np.ndarray | None = None
     sign: np.ndarray | None = None
-    batched: bool = False
 
     def __post_init__(self) -> None:
         if self.activation not in ACTIVATIONS:
@@ -80,46 +78,33 @@ class NumpyActor:
             raise ValueError("weights and biases must be non-empty and of equal length")
         if self.views != "single" and (self.perm is None or self.sign is None):
             raise ValueError(f"views {self.views!r} needs the mirror (perm, sign)")
+        n = self.obs_dim
+        mean = np.zeros((1, n)) if self.obs_mean is None else np.atleast_2d(self.obs_mean)
+        scale = np.ones((1, n)) if self.obs_scale is None else np.atleast_2d(self.obs_scale)
+        single = self.views == "single"
+        perm = np.arange(n) if single else np.asarray(self.perm, dtype=np.int64)
+        sign = np.ones(n, np.float32) if single else np.asarray(self.sign, dtype=np.float32)
+        size = self.weights[-1].shape[0] * (1 if single else 2)
+        # the kernel's arguments, packed once (a frozen dataclass: set through object)
+        object.__setattr__(self, "_kernel_args", (
+            VIEWS.index(self.views), perm, sign, np.ascontiguousarray(mean, dtype=np.float64),
+            np.ascontiguousarray(scale, dtype=np.float64),
+            np.inf if self.obs_clip is None else float(self.obs_clip),
+            tuple(np.ascontiguousarray(w, dtype=np.float32) for w in self.weights),
+            tuple(np.ascontiguousarray(b, dtype=np.float32) for b in self.biases),
+            self.activation == "relu", MIRROR_ACTION.astype(np.float64), size))
 
     @property
     def obs_dim(self) -> int:
         return int(self.weights[0].shape[1])
 
-    def _normalize(self, x: np.ndarray) -> np.ndarray:
-        if self.obs_mean is None:
-            return x
-        y = (x - self.obs_mean) / self.obs_scale
-        if self.obs_clip is not None:
-            y = np.clip(y, -self.obs_clip, self.obs_clip)
-        return y.astype(np.float32)
-
-    def _mlp(self, x: np.ndarray) -> np.ndarray:
-        """The network on (n,) or (rows, n) float32 inputs."""
-        if x.ndim == 2 and not self.batched:
-            return np.stack([self._mlp(row) for row in x])
-        act = ACTIVATIONS[self.activation]
-        last = len(self.weights) - 1
-        for i, (w, b) in enumerate(zip(self.weights, self.biases, strict=True)):
-            # one row: a matrix-vector product (BLAS gemv), 3-5x faster here than the
-            # matrix-matrix product numpy takes for a (2, 256) batch
-            x = (w @ x if x.ndim == 1 else x @ w.T) + b
-            if i < last:
-                x = act(x)
-        return x
-
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        """(A,) float64 action in [-1, 1] for the (n,) float32 observation (A = 6, or 12
-        for a single policy with the rate in its action)."""
-        o = np.asarray(obs, dtype=np.float32)
-        if self.views == "single":
-            return np.clip(self._mlp(self._normalize(o)), -1.0, 1.0).astype(np.float64)
-        if self.views == "mirror":
-            x = self._normalize(o)
-            out = self._mlp(np.stack([x, x[self.perm] * self.sign]))
-        else:
-            out = self._mlp(self._normalize(np.stack([o, o[self.perm] * self.sign])))
-        a = np.clip(out, -1.0, 1.0).astype(np.float64)
-        return np.concatenate([a[0], a[1] * MIRROR_ACTION])
+        """(A,) float64 action in [-1, 1] for the (n,) observation (A = 6, or 12 for a
+        single policy with the rate in its action)."""
+        k = self._kernel_args
+        out = np.empty(k[-1])
+        _act(np.asarray(obs, dtype=np.float32), *k[:-1], out)
+        return out
 
     # ------------------------------------------------------------------ builders
     @classmethod
@@ -135,7 +120,7 @@ class NumpyActor:
         return cls(tuple(np.asarray(w, dtype=np.float32) for w in policy.weights),
                    tuple(np.asarray(b, dtype=np.float32) for b in policy.biases),
                    policy.activation, "agents" if agents else "single", mean, scale,
-                   policy.obs_clip, perm, sign, batched=True)
+                   policy.obs_clip, perm, sign)
 
     @classmethod
     def from_sb3(cls, model: Any, normalizer: Any = None, agents: bool = False,
@@ -194,3 +179,49 @@ class NumpyActor:
                          for m in linears),
                    tuple(m.bias.detach().cpu().numpy().astype(np.float32) for m in linears),
                    activation, views, mean, scale, clip, perm, sign)
+
+
+@njit(cache=True)
+def _act(obs, views, perm, sign, mean, scale, clip, weights, biases, relu, mirror_action,
+         out):  # pragma: no cover - numba
+    """``NumpyActor.__call__`` in one compiled call (one call instead of ~15 small numpy
+    calls: their overhead, not the arithmetic, is most of a small network's time).
+
+    Args:
+        obs: (n,) float32 observation; views: index in ``VIEWS``; perm, sign: (n,) mirror.
+        mean, scale: (1 or 2, n) float64 normalisation (a row per agent view, or one);
+        clip: normalised-observation clip (inf: none); weights, biases: per layer (out,
+        in) / (out,) float32; relu: ReLU (else tanh); mirror_action: (3,) ``M``.
+        out: (A,) float64, written.
+    """
+    n = obs.shape[0]
+    rows = 1 if views == 0 else 2
+    x = np.empty((rows, n), dtype=np.float32)
+    for j in range(n):
+        x[0, j] = obs[j]
+        if views == 2:  # the other agent's raw view, normalised with its own row
+            x[1, j] = obs[perm[j]] * sign[j]
+    for r in range(1 if views == 1 else rows):
+        m = r if mean.shape[0] > 1 else 0
+        for j in range(n):
+            y = (np.float64(x[r, j]) - mean[m, j]) / scale[m, j]
+            if y > clip:
+                y = clip
+            elif y < -clip:
+                y = -clip
+            x[r, j] = np.float32(y)
+    if views == 1:  # the mirror-equivariant actor mirrors the normalised observation
+        for j in range(n):
+            x[1, j] = x[0, perm[j]] * sign[j]
+    last = len(weights) - 1
+    for r in range(rows):
+        h = x[r].copy()
+        for i in range(len(weights)):
+            h = np.dot(weights[i], h) + biases[i]
+            if i < last:
+                for j in range(h.shape[0]):
+                    h[j] = max(h[j], np.float32(0.0)) if relu else math.tanh(h[j])
+        size = h.shape[0]
+        for j in range(size):
+            a = min(max(np.float64(h[j]), -1.0), 1.0)
+            out[r * size + j] = a * mirror_action[j] if r == 1 else a
