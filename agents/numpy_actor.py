@@ -93,6 +93,7 @@ class NumpyActor:
             tuple(np.ascontiguousarray(w, dtype=np.float32) for w in self.weights),
             tuple(np.ascontiguousarray(b, dtype=np.float32) for b in self.biases),
             self.activation == "relu", MIRROR_ACTION.astype(np.float64), size))
+        self(np.zeros(n, np.float32))  # loads the compiled kernel now, not in a control cycle
 
     @property
     def obs_dim(self) -> int:

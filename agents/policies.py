@@ -236,6 +236,7 @@ class PolicyController:
         self._a_prev = np.zeros(ACTION_SIZE)
         self._u_prev = self.params.hover_thrusts_w()
         self._zero_rate = np.zeros((2, 3))
+        map_thrust(self._zero_rate, 1.0, self._a, np.empty((2, 3)))  # load the kernel now
         self._episode_start = True
         self.name = name or f"{kind}{'+shield' if self.shield else ''}"
 
