@@ -239,6 +239,16 @@ class PolicyController:
         map_thrust(self._zero_rate, 1.0, self._a, np.empty((2, 3)))  # load the kernel now
         self._episode_start = True
         self.name = name or f"{kind}{'+shield' if self.shield else ''}"
+        self._load_kernels()
+
+    def _load_kernels(self) -> None:
+        """Build one observation of a hover state, so that the env's compiled kernels are
+        loaded here and not in the first control cycle (~40 ms on the tracking task). The
+        history entries restart at the first cycle of every episode, so nothing carries
+        over."""
+        state = self._core.sim.reset(rng=np.random.default_rng(0), payload_pos_w=np.zeros(3))
+        self.observation(0.0, state, self._core.reference)
+        self._episode_start = True
 
     def reset(self, state: SystemState | None = None) -> None:
         self._a[:] = 0.0
