@@ -19,6 +19,7 @@ skip_if_feasible: true   # return an already-feasible command without calling th
 eps_abs: 1.0e-9          # solver tolerance on the scaled problem
 eps_gap: 1.0e-8          # piqp duality-gap tolerance (scaled)
 refine: daqp             # after piqp: "daqp" or "none" (ProjectionConfig)
+daqp_first: true         # piqp backend: daqp first, piqp (+ refine) only if daqp fails
 max_iter: 100            # solver iterations per fallback stage
 feasibility_tol_n: 1.0e-6  # hard-row violation (N) above which an answer is rejected
 active_tol_n: 1.0e-6     # a row is reported active when g_r - s_r >= -active_tol_n (N)

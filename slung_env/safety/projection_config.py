@@ -113,6 +113,10 @@ class ProjectionConfig:
             active-set solver, started from the active set piqp identified: an exact
             vertex/face solution and duals; piqp's answer is kept if daqp fails) or
             ``"none"``. Ignored by the daqp backend.
+        daqp_first: piqp backend: first solve with daqp (from an empty working set) and
+            take its answer when it reports the optimum (unique: the QP is strictly
+            convex, so it is the one piqp + refinement finds); piqp (+ ``refine``) only
+            when it does not. Ignored by the daqp backend.
         max_iter: solver iteration limit per stage.
         feasibility_tol_n: an answer violating a hard row by more than this (N) is rejected
             and the fallback chain continues.
@@ -134,6 +138,7 @@ class ProjectionConfig:
     eps_abs: float = _from_file("eps_abs")
     eps_gap: float = _from_file("eps_gap")
     refine: str = _from_file("refine")
+    daqp_first: bool = _from_file("daqp_first")
     max_iter: int = _from_file("max_iter")
     feasibility_tol_n: float = _from_file("feasibility_tol_n")
     active_tol_n: float = _from_file("active_tol_n")
@@ -162,7 +167,7 @@ class ProjectionConfig:
         _check(len(w) in (3, 6) and all(_pos(x) for x in w), "weights",
                "3 or 6 finite numbers > 0", self.weights)
         object.__setattr__(self, "weights", tuple(float(x) for x in w))
-        for name in ("cbf", "tension_max_hard", "skip_if_feasible"):
+        for name in ("cbf", "tension_max_hard", "skip_if_feasible", "daqp_first"):
             _check(isinstance(getattr(self, name), bool), name, "a bool", getattr(self, name))
         _check(self.refine in REFINEMENTS, "refine", f"one of {REFINEMENTS}", self.refine)
         _check(self.invalid_input in ("raise", "fallback"), "invalid_input",

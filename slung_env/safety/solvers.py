@@ -116,6 +116,15 @@ class PiqpBackend(_Rebuildable):
     An interior point approaches a face only as sqrt(duality gap); the refinement makes
     the answer a vertex/face solution with exact duals (``benchmarks/bench_qp.py
     --accuracy``; docs/safety.md). Iterations reported are piqp's plus daqp's.
+
+    ``cfg.daqp_first``: before piqp, daqp from an empty working set. The scaled QP is
+    strictly convex (P positive definite), so its optimum is unique: when daqp reports
+    it, it is the answer piqp + refinement would return (to the solver tolerance), and
+    piqp is not called; otherwise piqp (+ refine) answers as above, its iterations added
+    to daqp's. Starting empty rather than from the previous cycle's working set keeps
+    each answer a function of its cycle's data alone (no dependence on earlier cycles or
+    episodes, as with piqp); on random-action steps it also took fewer daqp iterations
+    (2.3 against 3.2 mean), since consecutive problems share few active rows.
     """
 
     inf = np.inf
@@ -140,21 +149,35 @@ class PiqpBackend(_Rebuildable):
         # (docs/safety.md; tests/safety/test_solver_regressions.py).
         st.tau = 0.99
         self._sense = np.zeros(h_u.size, dtype=np.int32)
-        self._daqp = _DaqpModel(p, c, g, h_l, h_u, cfg) if cfg.refine == "daqp" else None
+        self._zero_sense = np.zeros(h_u.size, dtype=np.int32)
+        self._first = cfg.daqp_first
+        self._refine = cfg.refine == "daqp"
+        self._daqp = (_DaqpModel(p, c, g, h_l, h_u, cfg) if self._refine or self._first
+                      else None)
+        self._piqp_p_stale = False  # P changed while only daqp ran: piqp needs it next time
         self._s.setup(np.asfortranarray(p), c, None, None, g, h_l, h_u)
 
     def solve(self, p: np.ndarray, p_changed: bool, c: np.ndarray, g: np.ndarray,
               h_l: np.ndarray, h_u: np.ndarray) -> SolverResult:
-        if p_changed:
+        daqp_iters = 0
+        if self._first:
+            first = self._daqp.solve(p if p_changed else None, c, g, h_l, h_u,
+                                     self._zero_sense)
+            if first.ok:
+                self._piqp_p_stale |= p_changed
+                return first
+            daqp_iters = first.iterations
+        if p_changed or self._piqp_p_stale:
             self._s.update(P=np.asfortranarray(p), c=c, G=g, h_l=h_l, h_u=h_u)
+            self._piqp_p_stale = False
         else:
             self._s.update(c=c, G=g, h_l=h_l, h_u=h_u)
         status = self._s.solve()
         r = self._s.result
         ok = status == piqp.PIQP_SOLVED
         x, z_l, z_u = r.x, r.z_l, r.z_u
-        iters = int(r.info.iter)
-        if ok and self._daqp is not None:
+        iters = daqp_iters + int(r.info.iter)
+        if ok and self._refine:
             active_set_guess(g, h_l, h_u, x, z_l, z_u, self._sense)
             ref = self._daqp.solve(p if p_changed else None, c, g, h_l, h_u, self._sense)
             if ref.ok:

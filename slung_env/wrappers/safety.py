@@ -103,15 +103,17 @@ class ProjectionHook:
     def __call__(self, state: SystemState, thrust_w: np.ndarray) -> HookResult:
         u_safe, info = self.projector.project(state, thrust_w)
         corr = info.correction_norm
-        slack = info.slack_n
+        # ProjectionInfo's arrays are fresh each cycle, so ``active`` is handed on as it is;
+        # the thrusts are copied (the caller may reuse its command buffer). Python floats
+        # and lists here: a numpy reduction or conversion costs ~1 us each, per step.
         safety = {
             "safety_correction_norm_n": np.float64(corr),
             "safety_status": _STATUS_CODE[info.status.value],
             "safety_solved": flag(info.solved),
             "safety_fallback": _FALLBACK_CODE[info.fallback],
-            "safety_slack_n": np.float64(slack.max() if slack.size else 0.0),
+            "safety_slack_n": np.float64(max(info.slack_n.tolist(), default=0.0)),
             "safety_hard_violation_n": np.float64(info.hard_violation_n),
-            "safety_active": np.array(info.active, dtype=np.bool_),
+            "safety_active": info.active,
             "safety_iterations": np.int64(info.iterations),
             "safety_nominal_thrust_w": np.array(thrust_w, dtype=float),
             "safety_safe_thrust_w": np.array(u_safe, dtype=float),

@@ -372,8 +372,9 @@ def test_system_state_input_and_flat_actions_agree():
     assert set(i1.active_names) <= set(proj.names)
 
 
-def test_solver_is_set_up_once_and_only_updated():
-    proj = SafetyProjector(PARAMS)
+@pytest.mark.parametrize("daqp_first", [False, True])
+def test_solver_is_set_up_once_and_only_updated(daqp_first):
+    proj = SafetyProjector(PARAMS, ProjectionConfig(daqp_first=daqp_first))
 
     class Spy:
         def __init__(self, inner):
@@ -388,13 +389,20 @@ def test_solver_is_set_up_once_and_only_updated():
                 return wrapped
             return attr
 
-    spy = Spy(proj._backend._s)
-    proj._backend._s = spy
+    piqp_spy = Spy(proj._backend._s)
+    proj._backend._s = piqp_spy
+    daqp_spy = Spy(proj._backend._daqp.model)
+    proj._backend._daqp.model = daqp_spy
     rng = np.random.default_rng(1)
     for _ in range(20):
         proj.project((PARAMS.hover_cable_dirs, np.zeros((2, 3))),
                      PARAMS.hover_thrusts_w() + rng.normal(scale=10.0, size=(2, 3)))
-    assert "setup" not in spy.calls and spy.calls.count("update") >= 5
+    assert "setup" not in piqp_spy.calls and "setup" not in daqp_spy.calls
+    # daqp_first: daqp answers (piqp only when daqp fails); else piqp, refined by daqp.
+    first, second = (daqp_spy, piqp_spy) if daqp_first else (piqp_spy, daqp_spy)
+    assert first.calls.count("update") >= 5
+    if not daqp_first:
+        assert second.calls.count("update") == first.calls.count("update")
 
 
 @pytest.mark.parametrize("backend", BACKENDS)

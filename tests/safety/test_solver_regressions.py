@@ -48,17 +48,20 @@ def _case(name: str):
     return cfg, np.array(q), np.array(w), np.array(u_nom)
 
 
+@pytest.mark.parametrize("daqp_first", [False, True])
 @pytest.mark.parametrize("refine", ["daqp", "none"])
 @pytest.mark.parametrize("name", list(CASES))
-def test_piqp_finds_a_strictly_feasible_command(name, refine):
+def test_piqp_finds_a_strictly_feasible_command(name, refine, daqp_first):
     cfg, q, w, u_nom = _case(name)
     proj = SafetyProjector(PARAMS, ProjectionConfig(backend="piqp", skip_if_feasible=False,
-                                                    refine=refine, **cfg))
+                                                    refine=refine, daqp_first=daqp_first,
+                                                    **cfg))
     a, b = stack(reference_rows(PARAMS, proj.config, q, w))
     assert (a @ u_nom - b).max() < -1e-3  # premise: strictly inside every row
     u, info = proj.project((q, w), u_nom)
     assert info.status is ProjectionStatus.SOLVED, info.message
-    assert info.solver_status == "PIQP_SOLVED"
+    # daqp_first: daqp answers these (piqp is not called); else piqp must.
+    assert info.solver_status == ("DAQP_EXITFLAG_1" if daqp_first else "PIQP_SOLVED")
     # The jam ran to max_iter (100); a healthy solve of this 10-variable QP takes ~10.
     assert info.iterations <= 30, info.iterations
     np.testing.assert_allclose(u.ravel(), u_nom, atol=1e-6 if refine == "daqp" else 1e-5)
