@@ -5,8 +5,10 @@
 Measures env steps/s (median over repeats) of
 
 - ``raw``: ``gym.make("SlungLoad-v0")`` (thrust mode, hover scenario),
-- ``shielded``: the same wrapped in ``SafetyProjection`` (piqp, the default backend;
-  ``shielded_daqp`` with the daqp backend),
+- ``shielded``: the same wrapped in ``SafetyProjection`` (the safety configuration file:
+  piqp backend, daqp warm-started first), ``shielded_piqp_refined`` (piqp + daqp
+  refinement on every solve, ``daqp_first: false``) and ``shielded_daqp`` (the daqp
+  backend), timed in alternating rounds with the unshielded env (``bench_shielded``),
 - ``residual``: ``action_mode="residual"`` on each available base controller (hover-pd,
   dea-nominal, at-dea, ...); ``residual_steps_per_s`` is the env's default base (the best
   registered one that can be built), whose own cost is included,
@@ -34,7 +36,8 @@ edits the compiled model in place). Actions are drawn up front from a seeded gen
 so the figures are env cost only; episodes that end are reset outside the timed steps
 (``*_with_resets`` includes them). Never asserted in tests (SPEC 11).
 
-``--only vector`` runs just raw, the vector figures and the scaling table.
+``--only vector`` runs just raw, the vector figures and the scaling table; ``--only
+shielded`` just ``bench_shielded``.
 """
 
 from __future__ import annotations
@@ -273,6 +276,79 @@ def _time_gym(make: Callable[[], gym.Env], steps: int, repeats: int, seed: int =
             "reset_ms_median": 1e3 * statistics.median(resets) if resets else None}
 
 
+#: The shield variants of ``bench_shielded`` (``ProjectionConfig`` overrides of the safety
+#: configuration file): the default, piqp + daqp refinement on every solve, daqp alone.
+SHIELD_VARIANTS: dict[str, dict[str, Any] | None] = {
+    "shielded": None, "shielded_piqp_refined": {"daqp_first": False},
+    "shielded_daqp": {"backend": "daqp"}}
+
+
+def bench_shielded(steps: int, repeats: int, seed: int = 0) -> dict[str, Any]:
+    """The hover task under ``SafetyProjection`` with random actions, per shield variant
+    (``SHIELD_VARIANTS``), and unshielded, in alternating rounds of the same run.
+
+    Keys ``<variant>_steps_per_s`` (median over repeats of wall-clock steps/s, resets
+    untimed), ``<variant>_steps_per_cpu_s`` (the same over this thread's CPU time: robust
+    to other jobs taking the cores), ``<variant>_qp_fraction`` (share of steps on which
+    the QP was solved, i.e. not the feasible fast path), ``shielded_raw_*`` (the
+    unshielded env in the same rounds) and ``shielded_all_runs``.
+    """
+    def shield(config: dict[str, Any] | None) -> Callable[[], gym.Env]:  # one per variant
+        return lambda: SafetyProjection(gym.make("SlungLoad-v0"), config)
+    makers = {"shielded_raw": lambda: gym.make("SlungLoad-v0"),
+              **{k: shield(c) for k, c in SHIELD_VARIANTS.items()}}
+    chunks = {k: _SingleChunks(make(), seed) for k, make in makers.items()}
+    wall: dict[str, list[float]] = {k: [] for k in chunks}
+    cpu: dict[str, list[float]] = {k: [] for k in chunks}
+    for _ in range(repeats):
+        for k, c in chunks.items():
+            w, t = _wall_and_cpu_rate(c, steps)
+            wall[k].append(w)
+            cpu[k].append(t)
+    out: dict[str, Any] = {}
+    for k in chunks:
+        out[f"{k}_steps_per_s"] = statistics.median(wall[k])
+        out[f"{k}_steps_per_cpu_s"] = statistics.median(cpu[k])
+    for k in SHIELD_VARIANTS:  # after the timed rounds: counting costs a call per step
+        out[f"{k}_qp_fraction"] = _qp_fraction(chunks[k], steps)
+    out["shielded_all_runs"] = {"wall": wall, "cpu": cpu}
+    for c in chunks.values():
+        c.env.close()
+    return out
+
+
+def _wall_and_cpu_rate(chunks: _SingleChunks, steps: int) -> tuple[float, float]:
+    """(steps per wall second, steps per thread-CPU second) of ``steps`` random-action
+    steps; episodes that end are reset outside the timed steps."""
+    env = chunks.env
+    actions = chunks.rng.uniform(-1, 1, (steps, *chunks.shape)).astype(np.float32)
+    wall = cpu = 0.0
+    for a in actions:
+        t0, c0 = time.perf_counter(), time.thread_time()
+        _, _, terminated, truncated, _ = env.step(a)
+        cpu += time.thread_time() - c0
+        wall += time.perf_counter() - t0
+        if terminated or truncated:
+            env.reset()
+    return steps / wall, steps / cpu
+
+
+def _qp_fraction(chunks: _SingleChunks, steps: int) -> float:
+    """Share of ``steps`` further random-action steps whose projection solved the QP (not
+    the feasible fast path)."""
+    proj = chunks.env.projector
+    project, solves = proj.project, [0]
+
+    def counted(*args: Any, **kwargs: Any) -> Any:
+        u, info = project(*args, **kwargs)
+        solves[0] += info.solver_status != "skipped"
+        return u, info
+    proj.project = counted
+    chunks.rate(steps)
+    proj.project = project
+    return solves[0] / steps
+
+
 def _time_parallel(steps: int, repeats: int, seed: int = 0) -> dict[str, Any]:
     env = parallel_env()
     rng = np.random.default_rng(seed)
@@ -316,11 +392,8 @@ def bench(steps: int, repeats: int, only: str | None = None) -> dict[str, Any]:
         return out
     raw = _time_gym(lambda: gym.make("SlungLoad-v0"), steps, repeats)
     out["raw_steps_per_s_separate_run"] = raw["steps_per_s"]
-    shielded = _time_gym(lambda: SafetyProjection(gym.make("SlungLoad-v0")), steps, repeats)
-    out["shielded_steps_per_s"] = shielded["steps_per_s"]
-    shielded_daqp = _time_gym(lambda: SafetyProjection(gym.make("SlungLoad-v0"),
-                                                       {"backend": "daqp"}), steps, repeats)
-    out["shielded_daqp_steps_per_s"] = shielded_daqp["steps_per_s"]
+    shielded = bench_shielded(steps, repeats)
+    out.update(shielded)
 
     residual: dict[str, Any] = {}
     for name in BASE_CONTROLLER_PREFERENCE[::-1]:
@@ -365,9 +438,7 @@ def bench(steps: int, repeats: int, only: str | None = None) -> dict[str, Any]:
             "SlungLoad-v0", action_mode="residual", base_controller="hover-pd")),
     }
     out["raw_steps_per_s_with_resets"] = raw["steps_per_s_with_resets"]
-    out["shielded_steps_per_s_with_resets"] = shielded["steps_per_s_with_resets"]
-    out["all_runs"] = {"raw": raw["all_runs_steps_per_s"],
-                       "shielded": shielded["all_runs_steps_per_s"]}
+    out["all_runs"] = {"raw": raw["all_runs_steps_per_s"]}
     out["targets"] = {**TARGETS, "vector_speedup": VECTOR_SPEEDUP_TARGET}
     out["steps"] = steps
     out["repeats"] = repeats
@@ -402,15 +473,34 @@ def _print_vector(r: dict[str, Any]) -> None:
         print(f"  {threads:10s} " + "  ".join(f"N={n}: {v:,.0f}" for n, v in row.items()))
 
 
+def _print_shielded(r: dict[str, Any]) -> None:
+    print(f"  shielded variants, alternating rounds (unshielded "
+          f"{r['shielded_raw_steps_per_s']:,.0f}, per CPU s "
+          f"{r['shielded_raw_steps_per_cpu_s']:,.0f}, in the same rounds):")
+    for k, config in SHIELD_VARIANTS.items():
+        print(f"  {k:26s} {r[f'{k}_steps_per_s']:>8,.0f}  (per CPU s "
+              f"{r[f'{k}_steps_per_cpu_s']:,.0f}; QP on {100 * r[f'{k}_qp_fraction']:.0f} % "
+              f"of steps; {config or 'safety.yaml'})")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--steps", type=int, default=4000)
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--json", type=str, default=None, help="write the figures to this file")
-    ap.add_argument("--only", choices=["vector"], default=None,
-                    help="only raw, the vector env and its scaling")
+    ap.add_argument("--only", choices=["vector", "shielded"], default=None,
+                    help="only raw, the vector env and its scaling; or only the shielded "
+                         "variants (bench_shielded)")
     args = ap.parse_args()
+    if args.only == "shielded":
+        r = bench_shielded(args.steps, args.repeats)
+        r.update(steps=args.steps, repeats=args.repeats, load_average=os.getloadavg())
+        _print_shielded(r)
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(r, f, indent=2)
+        return
     r = bench(args.steps, args.repeats, args.only)
     _print_vector(r)
     if args.only == "vector":
@@ -423,7 +513,7 @@ def main() -> None:
         shown = "n/a" if v is None else f"{v:,.0f}"
         note = f", base {r['residual_base']}" if key == "residual_steps_per_s" else ""
         print(f"{key:24s} {shown:>8s}  (target >= {target:,.0f}{note})")
-    print(f"{'shielded (daqp)':24s} {r['shielded_daqp_steps_per_s']:>8,.0f}")
+    _print_shielded(r)
     print(f"{'multi-agent parallel':24s} {r['multi_agent_steps_per_s']:>8,.0f}")
     for name, v in r["residual_by_base"].items():
         s = "error: " + v["error"] if v.get("steps_per_s") is None else f"{v['steps_per_s']:,.0f}"
