@@ -158,6 +158,7 @@ class SafetyProjector:
         self._c = np.zeros(n)
         self._p = np.zeros((n, n))
         self._h_default = cfg.default_hessian()
+        self._cst = np.empty(3)  # scale (N), dual scale (N), active tolerance (N)
         self._set_cost(self._h_default)
 
         # Set the solver up once, on hover data; every cycle only updates it.
@@ -166,6 +167,14 @@ class SafetyProjector:
                  self._s_lo, self._inf, False, self._g, self._hl, self._hu, self._c)
         self._backend = backend_cls(self._p, self._c, self._g, self._hl, self._hu, cfg)
         self._p_dirty = False
+        # The kernels' per-cycle arguments that are always the same arrays, bound once
+        # (the attribute look-ups cost ~1 us per cycle).
+        self._prepare_args = (self._q, self._w, con._m_uav, con._length, con._consts,
+                              self._a, self._b, con.n_actuator_rows, 1.0 / self._scale,
+                              self._p, self._s_up, self._s_lo, self._inf,
+                              cfg.skip_if_feasible, self._g, self._hl, self._hu, self._c)
+        self._rows_args = (self.hard, self._nmap, self.soft_rows, self._cst)
+        self._m, self._n_soft = m, self.soft_rows.size
         # Actuator rows are built once, here; set_thrust_cap_scale rescales the cap rows.
         self._cap_rows = tuple(np.array([r for r, n in enumerate(self.names)
                                          if n.startswith(f"uav{i}/thrust_max")]) for i in range(2))
@@ -392,11 +401,7 @@ class SafetyProjector:
 
         Returns (problem bit mask, 0 if the inputs are usable; max_r g_r(u) in N).
         """
-        con = self.constraints
-        return prepare_cycle(u, q_raw, w_raw, self._q, self._w, con._m_uav, con._length,
-                        con._consts, self._a, self._b, con.n_actuator_rows, 1.0 / self._scale,
-                        self._p, self._s_up, self._s_lo, self._inf,
-                        self.config.skip_if_feasible, self._g, self._hl, self._hu, self._c)
+        return prepare_cycle(u, q_raw, w_raw, *self._prepare_args)
 
     @staticmethod
     def _describe(code: int, u: np.ndarray, q_raw: np.ndarray, w_raw: np.ndarray,
@@ -446,7 +451,7 @@ class SafetyProjector:
         idx = np.arange(6, self._n)
         self._p[idx, idx] = self.config.rho / lam
         self._p_dirty = True
-        self._cst = np.array([self._scale, self._scale * lam, self.config.active_tol_n])
+        self._cst[:] = (self._scale, self._scale * lam, self.config.active_tol_n)
 
     def _run(self) -> tuple[SolverResult, float]:
         t = time.perf_counter()
@@ -463,11 +468,11 @@ class SafetyProjector:
     def _evaluate(self, u: np.ndarray, u_nom: np.ndarray, res: SolverResult | None,
                   rows: np.ndarray, zero_slack: bool = False) -> _Eval:
         """Named-row evaluation of a candidate ``u`` (6,) N (and the solver's duals)."""
-        m = self._a.shape[0]
+        m = self._m
         g = np.empty(m)
         mu = np.empty(m)
         active = np.empty(m, dtype=np.bool_)
-        slack = np.empty(self.soft_rows.size)
+        slack = np.empty(self._n_soft)
         if res is None:  # fast path or clip: no solver data, no duals
             x = self._zeros_x
             zl = zu = self._zeros_ms
@@ -480,8 +485,8 @@ class SafetyProjector:
             if x.shape != (self._n,) or zl.shape != zu.shape or zu.shape != (self._ms,):
                 return _Eval(u, g, mu, active, slack, np.inf, np.inf, np.inf)
         viol_rows, viol_all, corr = evaluate_rows(
-            self._a, self._b, u, u_nom, x, zl, zu, signed, not zero_slack, rows, self.hard,
-            self._nmap, self.soft_rows, self._cst, g, mu, active, slack)
+            self._a, self._b, u, u_nom, x, zl, zu, signed, not zero_slack, rows,
+            *self._rows_args, g, mu, active, slack)
         return _Eval(u, g, mu, active, slack, viol_rows, viol_all, corr)
 
     def _clip(self, q: np.ndarray | None, u_nom: np.ndarray, first: str, iters: int,

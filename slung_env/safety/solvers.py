@@ -17,8 +17,9 @@ import daqp
 import numpy as np
 import piqp
 
+from slung_env.arrays import float_array
 from slung_env.safety.projection_config import ProjectionConfig
-from slung_env.safety.qp_kernels import active_set_guess
+from slung_env.safety.qp_kernels import active_set_guess, daqp_bounds
 
 __all__ = ["BACKEND_CLASSES", "DAQP_INF", "DaqpBackend", "PiqpBackend", "SolverResult"]
 
@@ -79,8 +80,7 @@ class _DaqpModel:
 
     def _bounds(self, h_l: np.ndarray, h_u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(upper, lower) bounds with +-inf replaced by daqp's infinity."""
-        np.minimum(h_u, DAQP_INF, out=self._bu)
-        np.maximum(h_l, -DAQP_INF, out=self._bl)
+        daqp_bounds(h_l, h_u, DAQP_INF, self._bl, self._bu)
         return self._bu, self._bl
 
     @property
@@ -95,7 +95,7 @@ class _DaqpModel:
         set) and solve; multipliers are signed (> 0 upper bound active)."""
         bu, bl = self._bounds(h_l, h_u)
         flag = self.model.update(H=None if p is None else np.ascontiguousarray(p), f=c,
-                                 A=np.ascontiguousarray(g), bupper=bu, blower=bl,
+                                 A=float_array(g), bupper=bu, blower=bl,
                                  sense=sense)
         if flag < 0:
             zero = np.zeros(self.m)
@@ -128,7 +128,9 @@ class PiqpBackend(_Rebuildable):
     """
 
     inf = np.inf
-    order = "F"  # piqp's dense interface takes column-major G
+    # G is laid out row-major, as daqp (asked first) takes it; piqp's dense interface takes
+    # column-major and gets a copy on the cycles it runs.
+    order = "C"
 
     def __init__(self, p: np.ndarray, c: np.ndarray, g: np.ndarray, h_l: np.ndarray,
                  h_u: np.ndarray, cfg: ProjectionConfig) -> None:
@@ -155,7 +157,7 @@ class PiqpBackend(_Rebuildable):
         self._daqp = (_DaqpModel(p, c, g, h_l, h_u, cfg) if self._refine or self._first
                       else None)
         self._piqp_p_stale = False  # P changed while only daqp ran: piqp needs it next time
-        self._s.setup(np.asfortranarray(p), c, None, None, g, h_l, h_u)
+        self._s.setup(np.asfortranarray(p), c, None, None, np.asfortranarray(g), h_l, h_u)
 
     def solve(self, p: np.ndarray, p_changed: bool, c: np.ndarray, g: np.ndarray,
               h_l: np.ndarray, h_u: np.ndarray) -> SolverResult:
@@ -167,11 +169,12 @@ class PiqpBackend(_Rebuildable):
                 self._piqp_p_stale |= p_changed
                 return first
             daqp_iters = first.iterations
+        g_f = np.asfortranarray(g)
         if p_changed or self._piqp_p_stale:
-            self._s.update(P=np.asfortranarray(p), c=c, G=g, h_l=h_l, h_u=h_u)
+            self._s.update(P=np.asfortranarray(p), c=c, G=g_f, h_l=h_l, h_u=h_u)
             self._piqp_p_stale = False
         else:
-            self._s.update(c=c, G=g, h_l=h_l, h_u=h_u)
+            self._s.update(c=c, G=g_f, h_l=h_l, h_u=h_u)
         status = self._s.solve()
         r = self._s.result
         ok = status == piqp.PIQP_SOLVED
