@@ -1,8 +1,8 @@
 """Benchmark the QP safety projection (SPEC 6 / 11: QP mean <= 50 us, <= 15 iterations).
 
 Three workloads, each a few thousand (state, proposed command) pairs, identical for every
-solver variant (``VARIANTS``: piqp alone at three tolerances, piqp + daqp refinement, daqp
-alone):
+solver variant (``VARIANTS``: piqp alone at three tolerances, piqp + daqp refinement, the
+default (daqp first, piqp + refinement when daqp fails), daqp alone):
 
 * ``hover``: hover formation with the cable directions tilted by up to 5 deg, |w_i| <= 0.3
   rad/s, proposals = hover thrust + Gaussian noise of 1, 5 or 15 N per axis.
@@ -22,7 +22,7 @@ soft-row excess over its slack (N), the KKT stationarity residual
 ``|H (u* - u_nom) + A^T mu|`` and ``|rho s - mu_soft|`` (N), complementarity
 ``max |mu_r (g_r - s_r)|`` (N^2), and the distance to daqp's exact answer (N).
 
-    python benchmarks/bench_qp.py [--cycles 3000] [--seed 0] [--variants piqp+daqp daqp]
+    python benchmarks/bench_qp.py [--cycles 3000] [--seed 0] [--variants piqp+daqp default daqp]
                                [--accuracy] [--json OUT]
 """
 
@@ -49,11 +49,13 @@ def _stats(x: np.ndarray) -> dict[str, float]:
 
 # Solver variants compared (ProjectionConfig overrides of the safety configuration).
 VARIANTS: dict[str, dict] = {
-    "piqp": {"backend": "piqp", "refine": "none"},
-    "piqp-gap1e-10": {"backend": "piqp", "refine": "none", "eps_gap": 1e-10},
+    "piqp": {"backend": "piqp", "refine": "none", "daqp_first": False},
+    "piqp-gap1e-10": {"backend": "piqp", "refine": "none", "eps_gap": 1e-10,
+                      "daqp_first": False},
     "piqp-gap1e-12": {"backend": "piqp", "refine": "none", "eps_gap": 1e-12,
-                      "eps_abs": 1e-11},
-    "piqp+daqp": {"backend": "piqp", "refine": "daqp"},
+                      "eps_abs": 1e-11, "daqp_first": False},
+    "piqp+daqp": {"backend": "piqp", "refine": "daqp", "daqp_first": False},
+    "default": {},  # the safety configuration file: daqp first, piqp + daqp if it fails
     "daqp": {"backend": "daqp"},
 }
 
@@ -166,8 +168,9 @@ def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cycles", type=int, default=3000, help="cycles per workload")
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--variants", "--backends", nargs="+", default=["piqp+daqp", "daqp"],
-                    choices=list(VARIANTS), help="solver variants (VARIANTS)")
+    ap.add_argument("--variants", "--backends", nargs="+",
+                    default=["piqp+daqp", "default", "daqp"], choices=list(VARIANTS),
+                    help="solver variants (VARIANTS)")
     ap.add_argument("--accuracy", action="store_true",
                     help="also measure KKT accuracy and the distance to daqp's answer")
     ap.add_argument("--workloads", nargs="+", default=["hover", "perturbed", "sequence"],

@@ -172,7 +172,8 @@ class SafetyProjector:
         self._prepare_args = (self._q, self._w, con._m_uav, con._length, con._consts,
                               self._a, self._b, con.n_actuator_rows, 1.0 / self._scale,
                               self._p, self._s_up, self._s_lo, self._inf,
-                              cfg.skip_if_feasible, self._g, self._hl, self._hu, self._c)
+                              cfg.skip_if_feasible, self._g, self._hl, self._hu, self._c,
+                              cfg.active_tol_n)
         self._rows_args = (self.hard, self._nmap, self.soft_rows, self._cst)
         self._m, self._n_soft = m, self.soft_rows.size
         # Actuator rows are built once, here; set_thrust_cap_scale rescales the cap rows.
@@ -311,7 +312,8 @@ class SafetyProjector:
         h_new = self._read_hessian(H)
         if h_new is not None:
             self._set_cost(h_new)
-        code, gmax = self._prepare(u_nom, q_raw, w_raw)
+        g_nom, active_nom = np.empty(self._m), np.empty(self._m, dtype=np.bool_)
+        code, gmax = self._prepare(u_nom, q_raw, w_raw, g_nom, active_nom)
         message = ""
         invalid = code != 0
         if invalid:
@@ -323,12 +325,15 @@ class SafetyProjector:
                 u_nom = self._hover.copy()
             if code & (2 | 4 | 8):  # the state itself is unusable
                 return self._clip(None, u_nom, "not_run", 0, 0.0, message, True)
-            code, gmax = self._prepare(u_nom, q_raw, w_raw)
+            code, gmax = self._prepare(u_nom, q_raw, w_raw, g_nom, active_nom)
         q = self._q
         status_ok = ProjectionStatus.INVALID_INPUT if invalid else ProjectionStatus.SOLVED
         fb_ok = "hover_command" if invalid else None
         if self.config.skip_if_feasible and gmax <= 0.0:
-            ev = self._evaluate(u_nom.copy(), u_nom, None, self._all_rows)  # never alias input
+            # Every row holds at u_nom: no slack, no duals, no correction, no violation;
+            # the row values came with the check (``prepare_cycle``).
+            ev = _Eval(u_nom.copy(), g_nom, np.zeros(self._m), active_nom,  # never alias input
+                       np.zeros(self._n_soft), 0.0, 0.0, 0.0)
             return self._report(ev, status_ok, not invalid, fb_ok, "skipped", 0, 0.0, message)
 
         # Stage 0: the full QP.
@@ -396,12 +401,13 @@ class SafetyProjector:
         return u, q_raw, w_raw, names
 
     def _prepare(self, u: np.ndarray, q_raw: np.ndarray, w_raw: np.ndarray,
-                 ) -> tuple[int, float]:
-        """Sanitise the inputs, build this cycle's rows and the solver data (one kernel).
+                 g_nom: np.ndarray, active_nom: np.ndarray) -> tuple[int, float]:
+        """Sanitise the inputs, build this cycle's rows, their values ``g_nom`` (m,) at u
+        (N) and ``active_nom``, and the solver data (one kernel).
 
         Returns (problem bit mask, 0 if the inputs are usable; max_r g_r(u) in N).
         """
-        return prepare_cycle(u, q_raw, w_raw, *self._prepare_args)
+        return prepare_cycle(u, q_raw, w_raw, *self._prepare_args, g_nom, active_nom)
 
     @staticmethod
     def _describe(code: int, u: np.ndarray, q_raw: np.ndarray, w_raw: np.ndarray,

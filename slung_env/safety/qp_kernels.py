@@ -17,13 +17,29 @@ __all__ = ["active_set_guess", "daqp_bounds", "evaluate_rows", "fill_qp", "prepa
 
 @numba.njit(cache=True)
 def prepare_cycle(u, q_raw, w_raw, q, w, m_uav, length, consts, a, b, k_act, inv_scale, p,
-                  s_up, s_lo, inf, skip, g, hl, hu, c):  # pragma: no cover - numba
-    """``sanitize_state``, then (if the inputs are usable) the state rows and ``fill_qp``."""
+                  s_up, s_lo, inf, skip, g, hl, hu, c, active_tol, g_nom, active_nom
+                  ):  # pragma: no cover - numba
+    """``sanitize_state``, then (if the inputs are usable) the state rows, the named rows'
+    values at ``u`` (``g_nom`` (m,) = A u - b in N, ``active_nom`` = g_nom >= -active_tol:
+    the feasible fast path's report, as ``evaluate_rows`` gives it with zero slack) and,
+    unless ``skip`` and every row holds, ``fill_qp``. Returns (code, max_r g_nom_r)."""
     code = sanitize_state(u, q_raw, w_raw, q, w)
     if code != 0:
         return code, np.inf
     state_rows(q, w, m_uav, length, consts, a, b, k_act)
-    return 0, fill_qp(a, b, u, inv_scale, p, s_up, s_lo, inf, skip, g, hl, hu, c)
+    gmax = -np.inf
+    for r in range(a.shape[0]):
+        acc = -b[r]
+        for k in range(6):
+            acc += a[r, k] * u[k]
+        g_nom[r] = acc
+        active_nom[r] = acc >= -active_tol
+        if acc > gmax:
+            gmax = acc
+    if skip and gmax <= 0.0:
+        return 0, gmax
+    fill_qp(a, b, u, inv_scale, p, s_up, s_lo, inf, False, g, hl, hu, c)
+    return 0, gmax
 
 
 @numba.njit(cache=True)

@@ -128,6 +128,12 @@ def test_strictly_feasible_command_is_unchanged(backend, skip, data):
     if skip:
         assert info.solver_status == "skipped" and info.iterations == 0
         np.testing.assert_array_equal(u.ravel(), u_nom)
+        # The fast path's report: the rows' values at u_nom, no slack, duals or violation.
+        g = info.a_ineq @ u_nom - info.b_ineq
+        np.testing.assert_allclose(info.constraint_values_n, g, rtol=0, atol=1e-9)
+        np.testing.assert_array_equal(info.active, g >= -proj.config.active_tol_n)
+        assert not info.duals.any() and not info.slack_n.any()
+        assert info.hard_violation_n == 0.0 and info.correction_norm == 0.0
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
