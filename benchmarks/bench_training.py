@@ -19,7 +19,9 @@ as microseconds per env step:
 - ``collection``: ``PPO.collect_rollouts`` (env steps, policy inference, buffer,
   normalisation), of which
   - ``env``: the SB3 vec env's ``step_wait`` (physics, observation, reward, shield, monitor),
-    of which ``shield``: the ``ProjectionHook`` calls (the QP projection of each sub-env),
+    of which ``shield``: the ``ProjectionHook`` calls (the QP projection of each sub-env;
+    ``qp_fraction``: the share of them that solved the QP, the others took the feasible
+    fast path),
   - ``inference``: the policy's forward passes during collection,
 - ``updates``: ``PPO.train`` (the gradient steps of all epochs; ``target_kl`` may stop the
   epochs early, as in training: ``epochs_run`` says how many ran).
@@ -66,11 +68,24 @@ class _Clock:
     def __init__(self) -> None:
         self.total = dict.fromkeys(PHASES, 0.0)
         self.calls = dict.fromkeys(PHASES, 0)
+        self.qp_solves = 0  # shield calls that solved the QP (not the feasible fast path)
 
     def reset(self) -> None:
         for k in PHASES:
             self.total[k] = 0.0
             self.calls[k] = 0
+        self.qp_solves = 0
+
+    def timed_shield(self, call: Callable[..., Any]) -> Callable[..., Any]:
+        """``ProjectionHook.__call__`` timed as ``shield``, counting its QP solves."""
+        timed = self.timed("shield", call)
+
+        @functools.wraps(call)
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
+            res = timed(*args, **kwargs)
+            self.qp_solves += int(res.info["safety_iterations"] > 0)
+            return res
+        return wrapper
 
     def timed(self, phase: str, fn: Callable[..., Any]) -> Callable[..., Any]:
         @functools.wraps(fn)
@@ -159,6 +174,7 @@ class _Run:
         out["collection_steps_per_s"] = n / tot["collection"]
         out["update_s"] = tot["updates"]
         out["shield_calls"] = self.clock.calls["shield"]
+        out["qp_fraction"] = self.clock.qp_solves / max(self.clock.calls["shield"], 1)
         out["gradient_steps"] = self.gradient_steps
         batches = -(-n // self.cfg.ppo.batch_size)  # per epoch
         out["epochs_run"] = self.gradient_steps / batches
@@ -176,6 +192,7 @@ def _median_figures(runs: list[dict[str, Any]]) -> dict[str, Any]:
     med["shield_calls_per_env_step"] = statistics.median(
         r["shield_calls"] / r["env_steps"] for r in runs)
     med["epochs_run"] = statistics.median(r["epochs_run"] for r in runs)
+    med["qp_fraction"] = statistics.median(r["qp_fraction"] for r in runs)
     med["ms_per_gradient_step"] = statistics.median(
         r["ms_per_gradient_step"] or 0.0 for r in runs)
     return med
@@ -184,7 +201,7 @@ def _median_figures(runs: list[dict[str, Any]]) -> dict[str, Any]:
 def bench(tasks: list[str], n_envs: int, repeats: int, variants: list[str],
           n_steps: int | None = None) -> dict[str, Any]:
     clock = _Clock()
-    ProjectionHook.__call__ = clock.timed("shield", ProjectionHook.__call__)
+    ProjectionHook.__call__ = clock.timed_shield(ProjectionHook.__call__)
     out: dict[str, Any] = {"n_envs": n_envs, "repeats": repeats, "threads": _cpus(),
                            "torch_threads": None, "target_steps_per_s": TARGET_STEPS_PER_S,
                            "python": platform.python_version(),
@@ -222,7 +239,7 @@ def _print(r: dict[str, Any]) -> None:
               f"batch {t['batch_size']}, {t['n_epochs']} epochs, target_kl {t['target_kl']})")
         print(f"  {'variant':14s} {'steps/s':>8s} {'collect/s':>9s}   us per env step: "
               f"{'env':>6s} {'shield':>6s} {'infer':>6s} {'c.other':>7s} {'update':>6s} "
-              f"{'other':>6s}  epochs  ms/grad step")
+              f"{'other':>6s}  epochs  ms/grad step  QP share")
         for v, fig in t["variants"].items():
             m = fig["median"]
             us = m["us_per_env_step"]
@@ -230,7 +247,8 @@ def _print(r: dict[str, Any]) -> None:
                   f"   {'':16s}{us['env_excluding_shield']:>6.1f} {us['shield']:>6.1f} "
                   f"{us['inference']:>6.1f} {us['collection_other']:>7.1f} "
                   f"{us['updates']:>6.1f} {us['other']:>6.1f}  "
-                  f"{m['epochs_run']:>6.2f}  {m['ms_per_gradient_step']:.2f}")
+                  f"{m['epochs_run']:>6.2f}  {m['ms_per_gradient_step']:>12.2f}  "
+                  f"{100 * m['qp_fraction']:.1f} %")
         print(f"  (target >= {r['target_steps_per_s']:,.0f} env steps/s end to end; 'env' "
               "excludes the shield)")
 
