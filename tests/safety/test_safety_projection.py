@@ -128,6 +128,12 @@ def test_strictly_feasible_command_is_unchanged(backend, skip, data):
     if skip:
         assert info.solver_status == "skipped" and info.iterations == 0
         np.testing.assert_array_equal(u.ravel(), u_nom)
+        # The fast path's report: the rows' values at u_nom, no slack, duals or violation.
+        g = info.a_ineq @ u_nom - info.b_ineq
+        np.testing.assert_allclose(info.constraint_values_n, g, rtol=0, atol=1e-9)
+        np.testing.assert_array_equal(info.active, g >= -proj.config.active_tol_n)
+        assert not info.duals.any() and not info.slack_n.any()
+        assert info.hard_violation_n == 0.0 and info.correction_norm == 0.0
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
@@ -372,8 +378,9 @@ def test_system_state_input_and_flat_actions_agree():
     assert set(i1.active_names) <= set(proj.names)
 
 
-def test_solver_is_set_up_once_and_only_updated():
-    proj = SafetyProjector(PARAMS)
+@pytest.mark.parametrize("daqp_first", [False, True])
+def test_solver_is_set_up_once_and_only_updated(daqp_first):
+    proj = SafetyProjector(PARAMS, ProjectionConfig(daqp_first=daqp_first))
 
     class Spy:
         def __init__(self, inner):
@@ -388,13 +395,20 @@ def test_solver_is_set_up_once_and_only_updated():
                 return wrapped
             return attr
 
-    spy = Spy(proj._backend._s)
-    proj._backend._s = spy
+    piqp_spy = Spy(proj._backend._s)
+    proj._backend._s = piqp_spy
+    daqp_spy = Spy(proj._backend._daqp.model)
+    proj._backend._daqp.model = daqp_spy
     rng = np.random.default_rng(1)
     for _ in range(20):
         proj.project((PARAMS.hover_cable_dirs, np.zeros((2, 3))),
                      PARAMS.hover_thrusts_w() + rng.normal(scale=10.0, size=(2, 3)))
-    assert "setup" not in spy.calls and spy.calls.count("update") >= 5
+    assert "setup" not in piqp_spy.calls and "setup" not in daqp_spy.calls
+    # daqp_first: daqp answers (piqp only when daqp fails); else piqp, refined by daqp.
+    first, second = (daqp_spy, piqp_spy) if daqp_first else (piqp_spy, daqp_spy)
+    assert first.calls.count("update") >= 5
+    if not daqp_first:
+        assert second.calls.count("update") == first.calls.count("update")
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
