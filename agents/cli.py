@@ -180,7 +180,10 @@ def _evaluate_distribution(args: argparse.Namespace) -> None:
 
 
 def _compare(args: argparse.Namespace, ap: argparse.ArgumentParser, command: str) -> None:
-    scenarios = args.scenarios or list(scenario_names())
+    if args.no_scenarios and not (args.update and args.distribution is not None):
+        ap.error("--no-scenarios needs --update and --distribution N (it only adds the "
+                 "entries' distribution rows to the table in --out)")
+    scenarios = [] if args.no_scenarios else (args.scenarios or list(scenario_names()))
     unknown = sorted(set(scenarios) - set(scenario_names()))
     if unknown:
         ap.error(f"unknown scenario(s) {unknown}; available: {', '.join(scenario_names())}")
@@ -232,6 +235,9 @@ def evaluate_main(argv: Sequence[str] | None = None, command_name: str = "slung-
     many.add_argument("--scenarios", nargs="+", default=None, help="default: all")
     many.add_argument("--seeds", nargs="+", type=int, default=[0])
     many.add_argument("--out", type=Path, default=Path("results/comparison"))
+    many.add_argument("--no-scenarios", action="store_true",
+                      help="with --update --distribution N: fly only the distribution, "
+                           "keep the scenario rows")
     many.add_argument("--no-plots", action="store_true")
     many.add_argument("--videos", action="store_true", help="one MP4 per scenario and entry")
     many.add_argument("--update", action="store_true",

@@ -289,7 +289,7 @@ def merge_tables(out_dir: str | Path, rows: Sequence[dict[str, Any]],
     old = json.loads(path.read_text())
     old_seeds = sorted({s for r in old["rows"] for s in r["seeds"]})
     new_seeds = sorted({s for r in rows for s in r["seeds"]})
-    if new_seeds != old_seeds:
+    if rows and new_seeds != old_seeds:  # no rows: only the distribution table changes
         raise ValueError(f"seeds {new_seeds} differ from the table's {old_seeds}: a merged "
                          "table must average the same seeds")
     labels = {r["policy"] for r in rows}

@@ -1,6 +1,6 @@
 """Training configuration: typed, validated dataclasses parsed from ``configs/training/*.yaml``.
 
-A training YAML has four sections (all optional except ``algo``)::
+A training YAML has these sections (all optional except ``algo``)::
 
     algo: ppo            # "ppo" (single agent, SlungLoad-v0) or "marl" (shared-parameter PPO
                          # on the PettingZoo env)
@@ -8,6 +8,8 @@ A training YAML has four sections (all optional except ``algo``)::
     ppo: {...}           # PPOConfig: SB3 PPO hyper-parameters
     train: {...}         # TrainConfig: budget, parallelism, evaluation, checkpoints
     lagrangian: {...}    # LagrangianConfig: PPO with a penalty lambda * info["cost"] (optional)
+    bc: {...}            # BCConfig: DAgger of the env's expert (optional)
+    curriculum: {...}    # CurriculumConfig: the tracking task's level raised on success (optional)
     notes: "..."         # free text (the learning curve that justifies the defaults)
 
 Unknown keys and ill-typed values raise ``ValueError`` naming the key (``env.thrust_scale_n``);
@@ -194,6 +196,10 @@ class PPOConfig:
     ``mirror_equivariant``: the actor is one per-vehicle network applied to both vehicles'
     mirrored views, ``a(o) = [f(o), M f(P o)]`` (``agents.mirror_policy``; ``algo: ppo``
     with the 6-action interface only).
+    ``privileged_critic``: asymmetric actor-critic (``agents.asymmetric``): the critic also
+    sees the episode's true payload mass, cable lengths, rotor efficiencies, wind and
+    progress (``slung_env.envs.privileged``), the actor only the observation (tracking
+    task, ``algo: ppo``).
     """
 
     learning_rate: float = 3e-4
@@ -218,9 +224,13 @@ class PPOConfig:
     init_drop_inputs: tuple[str, ...] = ()
     critic_warmup_steps: int = 0
     mirror_equivariant: bool = False
+    privileged_critic: bool = False
 
     def __post_init__(self) -> None:
         _positive("ppo.learning_rate", self.learning_rate)
+        if not isinstance(self.privileged_critic, bool):
+            raise ValueError("ppo.privileged_critic must be true or false; got "
+                             f"{self.privileged_critic!r}")
         if not isinstance(self.mirror_equivariant, bool):
             raise ValueError("ppo.mirror_equivariant must be true or false; got "
                              f"{self.mirror_equivariant!r}")
@@ -258,6 +268,11 @@ class TrainConfig:
         eval_freq: env steps between closed-loop evaluations (0: none).
         eval_scenario: scenario of the closed-loop evaluation (``run_closed_loop``).
         eval_seeds: seeds of the evaluation runs.
+        eval_draws: > 0: validate on this many draws of the tracking task's distribution
+            instead of ``eval_scenario`` (``slung_env.distribution``; success rate and RMSE
+            quantiles), the draws seeded ``eval_draw_seed`` onwards.
+        eval_draw_seed: first validation draw (below the evaluation range, and away from
+            the training envs' seeds).
         checkpoint_freq: env steps between checkpoints (0: none).
         device: torch device.
     """
@@ -272,6 +287,8 @@ class TrainConfig:
     eval_freq: int = 100_000
     eval_scenario: str = "hover"
     eval_seeds: tuple[int, ...] = (0,)
+    eval_draws: int = 0
+    eval_draw_seed: int = 900_000
     checkpoint_freq: int = 200_000
     device: str = "cpu"
 
@@ -280,7 +297,7 @@ class TrainConfig:
             raise ValueError(f"train.total_timesteps must be >= 1; got {self.total_timesteps}")
         if self.n_envs < 1:
             raise ValueError(f"train.n_envs must be >= 1; got {self.n_envs}")
-        for name in ("eval_freq", "checkpoint_freq"):
+        for name in ("eval_freq", "checkpoint_freq", "eval_draws", "eval_draw_seed"):
             if getattr(self, name) < 0:
                 raise ValueError(f"train.{name} must be >= 0; got {getattr(self, name)}")
         _positive("train.clip_obs", self.clip_obs)
@@ -375,6 +392,42 @@ class LagrangianConfig:
 
 
 @dataclasses.dataclass(frozen=True)
+class CurriculumConfig:
+    """Raise the tracking task's difficulty as the policy succeeds (``agents.curriculum``).
+
+    Training starts at ``start_level`` (``slung_env.envs.curriculum``: 0 is slow references
+    on the nominal plant, 1 the task as configured); after every ``window`` finished
+    episodes at the current level, if at least ``success_rate`` of them were successes (not
+    terminated, and the RMS payload position error over the episode at most
+    ``success_error_m``), the level rises by ``step`` (capped at 1).
+
+    Attributes:
+        start_level: in [0, 1].
+        step: in (0, 1].
+        window: finished episodes per decision (>= 1).
+        success_rate: in (0, 1].
+        success_error_m: RMS position error bound of a success (m, > 0).
+    """
+
+    start_level: float = 0.0
+    step: float = 0.1
+    window: int = 32
+    success_rate: float = 0.8
+    success_error_m: float = 0.2
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.start_level) and 0.0 <= self.start_level <= 1.0):
+            raise ValueError(f"curriculum.start_level must be in [0, 1]; got {self.start_level!r}")
+        for name in ("step", "success_rate"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and 0.0 < v <= 1.0):
+                raise ValueError(f"curriculum.{name} must be in (0, 1]; got {v!r}")
+        if self.window < 1:
+            raise ValueError(f"curriculum.window must be an integer >= 1; got {self.window!r}")
+        _positive("curriculum.success_error_m", self.success_error_m)
+
+
+@dataclasses.dataclass(frozen=True)
 class TrainingConfig:
     """A whole training YAML (``bc``: optional behaviour-cloning warm start, SlungLoad-v1;
     ``lagrangian``: optional cost penalty with dual ascent, single-agent PPO without ``bc``)."""
@@ -385,9 +438,16 @@ class TrainingConfig:
     train: TrainConfig = dataclasses.field(default_factory=TrainConfig)
     bc: BCConfig | None = None
     lagrangian: LagrangianConfig | None = None
+    curriculum: CurriculumConfig | None = None
     notes: str = ""
 
     def __post_init__(self) -> None:
+        tracking = self.env.env_id == "SlungLoad-v1"
+        for name, on in (("ppo.privileged_critic", self.ppo.privileged_critic),
+                         ("curriculum", self.curriculum is not None)):
+            if on and not (tracking and self.algo == "ppo"):
+                raise ValueError(f"{name} needs algo 'ppo' on the tracking task; got algo "
+                                 f"{self.algo!r}, env.env_id {self.env.env_id!r}")
         if self.lagrangian is not None and (self.algo != "ppo" or self.bc is not None):
             raise ValueError("lagrangian needs algo 'ppo' without a bc section; got algo "
                              f"{self.algo!r}" + (" with bc" if self.bc is not None else ""))

@@ -31,10 +31,11 @@ from torch import nn
 from agents.policies import mirror_of
 from slung_env.envs.multi_agent import MIRROR_ACTION
 
-__all__ = ["MirrorEquivariantPolicy", "MirrorExtractor", "MirrorHead", "symmetric_statistics"]
+__all__ = ["MirrorEquivariantPolicy", "MirrorExtractor", "MirrorHead", "symmetric_statistics",
+           "mlp"]
 
 
-def _mlp(n_in: int, widths: list[int], activation: type[nn.Module]) -> nn.Sequential:
+def mlp(n_in: int, widths: list[int], activation: type[nn.Module]) -> nn.Sequential:
     layers: list[nn.Module] = []
     for w in widths:
         layers += [nn.Linear(n_in, w), activation()]
@@ -46,28 +47,34 @@ class MirrorExtractor(nn.Module):
     """SB3 ``MlpExtractor`` stand-in: the actor latent is ``[g(x), g(P x)]`` (B, 2 w).
 
     Args:
-        feature_dim: observation size n (its mirror is looked up by size).
+        feature_dim: input size (the observation, or with ``actor_dim`` the observation
+            and the critic's privileged entries after it).
         pi, vf: hidden widths of the shared per-vehicle trunk ``g`` and of the critic.
         activation: activation module class.
+        actor_dim: n, the observation's size, the actor's input (its mirror is looked up
+            by size; default ``feature_dim``); the critic reads all ``feature_dim``.
     """
 
     def __init__(self, feature_dim: int, pi: list[int], vf: list[int],
-                 activation: type[nn.Module]) -> None:
+                 activation: type[nn.Module], actor_dim: int | None = None) -> None:
         super().__init__()
-        perm, sign = mirror_of(feature_dim)
+        n = feature_dim if actor_dim is None else int(actor_dim)
+        self.actor_obs_dim = n
+        perm, sign = mirror_of(n)
         self.register_buffer("perm", torch.as_tensor(perm, dtype=torch.long))
         self.register_buffer("sign", torch.as_tensor(sign, dtype=torch.float32))
-        self.policy_net = _mlp(feature_dim, pi, activation)
-        self.value_net = _mlp(feature_dim, vf, activation)
-        self.latent_dim_pi = 2 * (pi[-1] if pi else feature_dim)
+        self.policy_net = mlp(n, pi, activation)
+        self.value_net = mlp(feature_dim, vf, activation)
+        self.latent_dim_pi = 2 * (pi[-1] if pi else n)
         self.latent_dim_vf = vf[-1] if vf else feature_dim
 
     def forward(self, features: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         return self.forward_actor(features), self.forward_critic(features)
 
     def forward_actor(self, features: torch.Tensor) -> torch.Tensor:
-        mirrored = features[:, self.perm] * self.sign
-        return torch.cat([self.policy_net(features), self.policy_net(mirrored)], dim=1)
+        own = features[:, :self.actor_obs_dim]
+        mirrored = own[:, self.perm] * self.sign
+        return torch.cat([self.policy_net(own), self.policy_net(mirrored)], dim=1)
 
     def forward_critic(self, features: torch.Tensor) -> torch.Tensor:
         return self.value_net(features)

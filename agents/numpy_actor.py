@@ -107,6 +107,29 @@ class NumpyActor:
         _act(np.asarray(obs, dtype=np.float32), *k[:-1], out)
         return out
 
+    def vehicle_actors(self) -> tuple[NumpyActor, NumpyActor]:
+        """Decentralised execution of a ``"mirror"`` actor: one ``"single"`` actor per
+        vehicle on that vehicle's own observation (its PettingZoo observation, in its own
+        frame: ``o`` for ``uav_0``, ``P o`` for ``uav_1``), returning its 3 actions in that
+        frame. Both share the network; ``uav_1``'s normalisation is the mirror image of
+        ``uav_0``'s (``mean_1 = P mean``, ``scale_1 = |P| scale``), which gives the joint
+        actor's action exactly: the mirror is a signed permutation, and it commutes with the
+        normalisation and the clip.
+
+        Raises:
+            ValueError: the actor's views are not ``"mirror"``.
+        """
+        if self.views != "mirror":
+            raise ValueError(f"vehicle_actors needs a mirror-equivariant actor; got views "
+                             f"{self.views!r}")
+        n = self.obs_dim
+        mean = np.zeros(n) if self.obs_mean is None else np.asarray(self.obs_mean).reshape(n)
+        scale = np.ones(n) if self.obs_scale is None else np.asarray(self.obs_scale).reshape(n)
+        perm, sign = np.asarray(self.perm), np.asarray(self.sign, dtype=np.float64)
+        rows = ((mean, scale), (mean[perm] * sign, scale[perm]))
+        return tuple(NumpyActor(self.weights, self.biases, self.activation, "single", m, sc,
+                                self.obs_clip) for m, sc in rows)
+
     # ------------------------------------------------------------------ builders
     @classmethod
     def from_exported(cls, policy: Any, agents: bool,
@@ -149,7 +172,11 @@ class NumpyActor:
             return None
         extractor, head = policy.mlp_extractor, policy.action_net
         views = "agents" if agents else "single"
-        if isinstance(extractor, MlpExtractor) and isinstance(head, nn.Linear):
+        # a plain MLP actor, or the asymmetric one (``agents.asymmetric``) on the first
+        # ``actor_obs_dim`` inputs
+        plain = isinstance(extractor, MlpExtractor) or (
+            hasattr(extractor, "actor_obs_dim") and not hasattr(extractor, "perm"))
+        if plain and isinstance(head, nn.Linear):
             trunk = extractor.policy_net
         elif (not agents and isinstance(getattr(head, "linear", None), nn.Linear)
               and hasattr(head, "mirror") and hasattr(extractor, "perm")):
@@ -171,9 +198,10 @@ class NumpyActor:
             return None
         activation = names[acts.pop()] if acts else "tanh"
         mean = scale = clip = None
-        if normalizer is not None:
-            mean = np.asarray(normalizer.mean, dtype=np.float64)
-            scale = np.sqrt(np.asarray(normalizer.var) + normalizer.epsilon)
+        if normalizer is not None:  # an asymmetric actor reads the first n entries
+            n_in = linears[0].in_features
+            mean = np.asarray(normalizer.mean, dtype=np.float64)[:n_in]
+            scale = np.sqrt(np.asarray(normalizer.var)[:n_in] + normalizer.epsilon)
             clip = float(normalizer.clip_obs)
         perm, sign = mirror if mirror is not None else (None, None)
         return cls(tuple(np.ascontiguousarray(m.weight.detach().cpu().numpy(), dtype=np.float32)

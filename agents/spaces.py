@@ -42,6 +42,10 @@ def check_spaces(model: Any, kind: str, where: str = "model",
                                            external_force)
     env_name = env_id if kind == "ppo" else f"the PettingZoo env (per agent, {env_id})"
     mo, ma = model.observation_space, model.action_space
+    # an asymmetric actor-critic (agents.asymmetric) acts on the first n inputs only
+    n_actor = getattr(getattr(model, "policy", None), "actor_obs_dim", None)
+    if isinstance(mo, spaces.Box) and n_actor is not None:
+        mo = spaces.Box(-np.inf, np.inf, (int(n_actor),), np.float32)
     if not isinstance(mo, spaces.Box) or mo.shape != obs_space.shape:
         raise ValueError(f"{where}: observation space {mo} does not match {env_name}'s "
                          f"{obs_space} (a policy trained for another env or env version?)")

@@ -10,8 +10,10 @@ everything after that is here and identical for both:
   episode outcomes (episodes, terminations by the name of ``info["termination_code"]``, the
   sum of ``info["cost"]``);
 - ``ClosedLoopEval``: every ``eval_freq`` steps, the closed-loop RMSE of the current policy
-  through ``slung_env.evaluation.evaluate`` (the numbers of scripts/evaluate.py); keeps
-  ``best_model.zip`` and ``curve.json``;
+  through ``slung_env.evaluation.evaluate`` (the numbers of scripts/evaluate.py), or with
+  ``train.eval_draws`` its success rate and RMSE on draws of the tracking task
+  (``evaluate_policy_draws``); keeps ``best_model.zip`` (the point ``checkpoint_score``
+  ranks first) and ``curve.json``;
 - ``save_artefacts``: a model and its companion files (``agents.common.artefact_paths``);
 - ``run_training``: callbacks, ``learn``, checkpoints, resume, final evaluation, summary.
 
@@ -35,6 +37,7 @@ then the overall target, and the curve of the earlier run is kept (read from
 from __future__ import annotations
 
 import json
+import math
 import time
 from pathlib import Path
 from typing import Any
@@ -46,16 +49,19 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, Check
 from stable_baselines3.common.utils import get_linear_fn
 from stable_baselines3.common.vec_env import VecNormalize
 
+from agents.asymmetric import AsymmetricPolicy, find_attr
 from agents.common import HARD_LIMIT_KINDS, artefact_paths, vecnormalize_for
 from agents.config import TrainingConfig, save_config
 from agents.mirror_policy import MirrorEquivariantPolicy
 from agents.policies import ObsNormalizer, PolicyController
 from agents.warm_start import CriticWarmup, warm_start
+from slung_env.distribution import check_training_seeds, evaluate_distribution
 from slung_env.envs.termination import termination_name
 from slung_env.evaluation import evaluate
 
 __all__ = ["build_model", "wrap_normalize", "HardLimitCounter", "ClosedLoopEval",
-           "save_artefacts", "run_training", "evaluate_policy_rmse"]
+           "save_artefacts", "run_training", "evaluate_policy_rmse", "evaluate_policy_draws",
+           "checkpoint_score"]
 
 
 def evaluate_policy_rmse(controller: PolicyController, scenario: str, seeds: tuple[int, ...]
@@ -73,6 +79,33 @@ def evaluate_policy_rmse(controller: PolicyController, scenario: str, seeds: tup
             "max_abs_error_m": {a: float(np.max([r["max_abs_error_m"][a] for r in rows]))
                                 for a in "xyz"},
             "terminated": [r["terminated"] for r in rows]}
+
+
+def evaluate_policy_draws(controller: PolicyController, draws: int, seed: int
+                          ) -> dict[str, Any]:
+    """The policy on draws ``seed .. seed + draws - 1`` of the tracking task's distribution
+    (``slung_env.distribution.evaluate_distribution``, in this process), summarised as
+    ``evaluate_policy_rmse`` is (per-axis RMSE: the median over the draws) plus
+    ``success_rate``; ``terminated`` lists each draw's termination reason (None: none).
+
+    Raises:
+        ValueError: draws reaching into the evaluation range.
+    """
+    check_training_seeds(seed, draws, "train.eval_draw_seed")
+    report = evaluate_distribution(lambda: controller, draws, seed)
+    rmse = {a: report["rmse_m"][a]["median"] for a in "xyz"}
+    return {"rmse_m": rmse, "rmse_max_axis_m": max(rmse.values()),
+            "rmse_3d_m": float(np.sqrt(sum(v * v for v in rmse.values()))),
+            "success_rate": report["success_rate"],
+            "terminated": [d["termination_reason"] for d in report["per_draw"]]}
+
+
+def checkpoint_score(point: dict[str, Any]) -> tuple[float, float]:
+    """The rule that picks ``best_model.zip`` among a curve's points (larger is better):
+    on the task's distribution, the success rate first, then the lower per-axis median RMSE;
+    on a scenario, a flight that did not terminate first, then the lower RMSE."""
+    first = point["success_rate"] if "success_rate" in point else float(not point["terminated"])
+    return (first, -point["rmse_max_axis_m"])
 
 
 def new_hard_limit_counts() -> dict[str, int]:
@@ -165,6 +198,8 @@ class ClosedLoopEval(BaseCallback):
         self.elapsed_offset_s = elapsed_offset_s
         self.curve = list(curve or [])
         self.best = min((p["rmse_max_axis_m"] for p in self.curve), default=float("inf"))
+        self.best_score = max((checkpoint_score(p) for p in self.curve),
+                              default=(-math.inf, -math.inf))
         self.counter = counter
         self._next = 0
 
@@ -186,13 +221,19 @@ class ClosedLoopEval(BaseCallback):
     def evaluate(self) -> dict[str, Any]:
         t_eval = time.time()
         ctrl = PolicyController(self.model, self.cfg, self.kind, self._normalizer())
-        res = evaluate_policy_rmse(ctrl, self.cfg.train.eval_scenario, self.cfg.train.eval_seeds)
+        t = self.cfg.train
+        if t.eval_draws:
+            res = evaluate_policy_draws(ctrl, t.eval_draws, t.eval_draw_seed)
+        else:
+            res = evaluate_policy_rmse(ctrl, t.eval_scenario, t.eval_seeds)
         elapsed = self.elapsed_offset_s + (t_eval - self.start_time)
         point = {"timesteps": int(self.num_timesteps), "wall_s": round(elapsed, 1),
                  **{f"rmse_{a}_m": round(res["rmse_m"][a], 4) for a in "xyz"},
                  "rmse_max_axis_m": round(res["rmse_max_axis_m"], 4),
                  "rmse_3d_m": round(res["rmse_3d_m"], 4),
                  "terminated": any(t is not None for t in res["terminated"])}
+        if "success_rate" in res:
+            point["success_rate"] = round(res["success_rate"], 4)
         ep = [e["r"] for e in self.model.ep_info_buffer] if self.model.ep_info_buffer else []
         point["ep_rew_mean"] = round(float(np.mean(ep)), 2) if ep else None
         if self.counter is not None:
@@ -207,7 +248,10 @@ class ClosedLoopEval(BaseCallback):
             self.logger.record(f"eval/rmse_{a}_m", res["rmse_m"][a])
         self.logger.record("eval/rmse_max_axis_m", res["rmse_max_axis_m"])
         self.logger.record("eval/wall_s", elapsed)
-        if res["rmse_max_axis_m"] < self.best and not point["terminated"]:
+        # on a scenario, a flight that terminated is never kept
+        keep = "success_rate" in point or not point["terminated"]
+        if keep and checkpoint_score(point) > self.best_score:
+            self.best_score = checkpoint_score(point)
             self.best = res["rmse_max_axis_m"]
             save_artefacts(self.model, self.cfg, self.out_dir / "best_model.zip",
                            summary={"eval": point})
@@ -250,7 +294,14 @@ def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,
     lr = p.learning_rate if p.lr_schedule == "constant" else get_linear_fn(p.learning_rate,
                                                                             0.0, 1.0)
     policy: Any = "MlpPolicy"
-    if p.mirror_equivariant:
+    if p.privileged_critic:
+        wrapper = find_attr(venv, "actor_obs_dim")
+        if wrapper is None:
+            raise ValueError("ppo.privileged_critic needs the vec env wrapped in "
+                             "agents.asymmetric.PrivilegedCritic")
+        policy = AsymmetricPolicy
+        policy_kwargs.update(actor_obs_dim=wrapper.actor_obs_dim, mirror=p.mirror_equivariant)
+    elif p.mirror_equivariant:
         policy = MirrorEquivariantPolicy
     model = PPO(policy, venv, learning_rate=lr, n_steps=p.n_steps,
                batch_size=p.batch_size, n_epochs=p.n_epochs, gamma=p.gamma,

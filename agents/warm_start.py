@@ -87,6 +87,12 @@ def input_indices(names: tuple[str, ...] | list[str], size: int,
     return np.array(sorted(set(out)), dtype=int)
 
 
+#: Tensors of a mirror-equivariant actor (``agents.mirror_policy``) and their name in a
+#: per-vehicle source policy.
+_PER_VEHICLE_NAMES = {"action_net.linear.weight": "action_net.weight",
+                      "action_net.linear.bias": "action_net.bias"}
+
+
 def _first_layers(names: list[str]) -> set[str]:
     """The weight names that read the observation (the first layer of each MLP)."""
     return {n for n in names if n.endswith(".0.weight") and ("policy_net" in n
@@ -148,15 +154,25 @@ def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1
     src_state = src.policy.state_dict()
     new_state = model.policy.state_dict()
     first = _first_layers(list(new_state))
+    buffers = {name for name, _ in model.policy.named_buffers()}
     with torch.no_grad():
         for name, value in new_state.items():
-            if name not in src_state:
+            # a per-vehicle (marl) source into a mirror-equivariant actor: its head is the
+            # per-vehicle head, its log std that of each vehicle's half
+            src_name = name if name in src_state else _PER_VEHICLE_NAMES.get(name)
+            if src_name not in src_state:
+                if name in buffers:  # the mirror's fixed permutations: the model's own
+                    continue
                 raise ValueError(f"ppo.init_from: the source has no tensor {name!r}")
-            s = src_state[name]
-            if name in first and s.shape[0] == value.shape[0] and s.shape[1] == n_src:
+            s = src_state[src_name]
+            if name == "log_std" and value.shape[0] == 2 * s.shape[0]:
+                value.copy_(torch.cat([s, s]))
+            elif name in first and s.shape[0] == value.shape[0] and s.shape[1] == n_src:
                 value.zero_()
                 value[:, :n_src] = s
-                value.mul_(keep)  # columns of missing and never-varying inputs start at 0
+                # columns of missing and never-varying inputs start at 0 (an asymmetric
+                # actor reads the first entries only, its critic all of them)
+                value.mul_(keep[:value.shape[1]])
             elif s.shape == value.shape:
                 value.copy_(s)
             else:

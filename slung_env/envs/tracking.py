@@ -33,6 +33,7 @@ from numba import njit
 from slung_env.control.registry import make_controller
 from slung_env.envs.config import COMMAND_FILTER_S, OBSERVATION_SCALES, check, is_num
 from slung_env.envs.core import OBS_SIZE, SlungLoadCore
+from slung_env.envs.curriculum import check_level, randomization_at_level, tracking_at_level
 from slung_env.envs.formation_observation import FORMATION_KINDS, formation_relative
 from slung_env.envs.layout import FlatLayout
 from slung_env.envs.observation import OBS
@@ -276,6 +277,20 @@ class TrackingTask:
         self.randomization = resolve_randomization(domain_randomization)
         self.draw: TrackingDraw | None = None
         self.domain: DomainSample | None = None
+        # the task as configured: ``set_level`` scales from these (level 1 restores them)
+        self._full = (None if self.sampler is None else self.sampler.config, self.randomization)
+        self.level = 1.0
+
+    def set_level(self, level: float) -> None:
+        """Draw the next episodes at curriculum ``level`` in [0, 1] (1: the task as
+        configured; ``slung_env.envs.curriculum``). Raises ``ValueError`` outside [0, 1]."""
+        self.level = check_level(level)
+        tracking, randomization = self._full
+        if tracking is not None:
+            self.sampler.config = tracking_at_level(tracking, self.level)
+        if randomization is not None:
+            self.randomization = randomization_at_level(
+                randomization, self.level, self.core.params.payload.mass_kg)
 
     def sample(self, rng: np.random.Generator) -> EpisodeTask:
         """The next episode's draw from ``rng``, without installing it (``reset`` installs

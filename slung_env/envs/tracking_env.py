@@ -10,6 +10,7 @@ from gymnasium import spaces
 
 from slung_env.control.base import Controller
 from slung_env.envs.core import warn_unknown_options
+from slung_env.envs.privileged import episode_constants, privileged_rows
 from slung_env.envs.single_agent import SlungLoadEnv
 from slung_env.envs.task_config import TrackingTaskConfig, tracking_v1_config
 from slung_env.envs.tracking import TrackingTask
@@ -132,6 +133,22 @@ class SlungLoadTrackingEnv(SlungLoadEnv):
     def task(self) -> TrackingTask:
         """The per-episode reference and domain draws."""
         return self.v1.task
+
+    def set_curriculum_level(self, level: float) -> None:
+        """Draw the next episodes at curriculum ``level`` in [0, 1] (1: the task as
+        configured; ``slung_env.envs.curriculum``)."""
+        self.v1.task.set_level(level)
+
+    def privileged_state(self) -> np.ndarray:
+        """(12,) float32 what a critic may see and the policy may not, at the current step
+        (``slung_env.envs.privileged``)."""
+        core = self.core
+        wind = core.sim.wind
+        mean = np.zeros((1, 3)) if wind is None else wind.mean.reshape(1, 3)
+        gust = np.zeros((1, 3)) if wind is None else wind.gust_m_s.reshape(1, 3)
+        constants = episode_constants(self.v1.task.domain, core.params).reshape(1, -1)
+        progress = np.array([core.steps / max(core.max_steps, 1)])
+        return privileged_rows(constants, mean, gust, progress)[0]
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None
               ) -> tuple[np.ndarray, dict[str, Any]]:

@@ -322,6 +322,11 @@ class Simulator:
         return self.state()
 
     @property
+    def wind(self) -> WindProcess | None:
+        """The episode's wind process (mean and gust velocity), or None without wind."""
+        return self._wind
+
+    @property
     def wind_force_n(self) -> np.ndarray:
         """(3, 3) wind force on the payload, uav0 and uav1 (rows; N, world) applied over the
         last step: zeros after ``reset`` and without wind. A copy (fancy indexing)."""

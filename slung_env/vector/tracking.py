@@ -55,6 +55,12 @@ from slung_env.envs.formation_observation import (
     formation_constants,
     formation_relative_rows,
 )
+from slung_env.envs.privileged import (
+    CONSTANT_SIZE,
+    PRIVILEGED_SIZE,
+    episode_constants,
+    privileged_rows,
+)
 from slung_env.envs.reference_windows import WINDOW_STEPS, ReferenceWindows
 from slung_env.envs.task_config import TrackingTaskConfig, tracking_v1_config
 from slung_env.envs.tracking import WIND_EXPERT_MODELS, CommandFilter, write_lookahead
@@ -158,6 +164,9 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         self._mirror_wind = self._expert and cfg.expert.model in WIND_EXPERT_MODELS
         # AT-DEA and the residual base read each sub-env's measured state
         self._keep_states = self._expert or self._residual
+        # the episode-constant privileged entries of every sub-env (``privileged_state``)
+        self._privileged_constants = np.zeros((n, CONSTANT_SIZE))
+        self._privileged = np.zeros((n, PRIVILEGED_SIZE), np.float32)
 
     @classmethod
     def default_config(cls) -> TrackingTaskConfig:
@@ -170,6 +179,21 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         if isinstance(config, TrackingTaskConfig) and not options:
             return config
         return TrackingTaskConfig.resolve(config, options, cls.default_config())
+
+    def set_curriculum_level(self, level: float) -> None:
+        """Draw every sub-env's next episodes at curriculum ``level`` in [0, 1] (1: the
+        task as configured; ``slung_env.envs.curriculum``)."""
+        for adapter in self.adapters:
+            adapter.task.set_level(level)
+
+    def privileged_state(self) -> np.ndarray:
+        """(N, 12) float32 what a critic may see and the policy may not, at each sub-env's
+        current step (``slung_env.envs.privileged``; a view, overwritten by the next call)."""
+        w = self._winds
+        active = w["active"][:, None]
+        return privileged_rows(self._privileged_constants, np.where(active, w["mean"], 0.0),
+                               np.where(active, w["gust"], 0.0),
+                               self._steps / max(self.max_steps, 1), self._privileged)
 
     # ------------------------------------------------------------------ subclass hooks
     def _reference_table(self) -> np.ndarray:
@@ -300,4 +324,5 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
             self._accel_rngs[k] = sim._accel_rng
         if self._randomized:  # payload mass, cable lengths, rotor efficiency: model edits
             self._models_dirty = True
+        episode_constants(adapter.task.domain, self.params, self._privileged_constants[k])
         return obs, info

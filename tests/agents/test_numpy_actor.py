@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from agents.asymmetric import actor_obs_dim
 from agents.numpy_actor import NumpyActor
 from agents.policies import joint_action, make_policy_controller
 
@@ -15,6 +16,8 @@ SHIPPED = {
     "ppo:residual_gust": "single",
     "ppo:dagger_track": "mirror",
     "ppo:dagger_residual_track": "mirror",
+    "ppo:ppo_track": "single",      # asymmetric actor-critic: the actor on the observation
+    "ppo:mappo_track": "mirror",
     "marl:marl_hover": "agents",
     "marl:dagger_marl_track": "agents",
     "rllib:agents/pretrained/rllib_marl_hover": "agents",
@@ -34,9 +37,15 @@ def test_numpy_actor_equals_the_policy_it_was_copied_from(spec):
     assert isinstance(actor, NumpyActor)
     assert actor.views == SHIPPED[spec]
     rng = np.random.default_rng(7)
-    obs = _observations(ctrl.model.observation_space.shape[0], rng)
+    n_actor = actor_obs_dim(ctrl.model) if hasattr(ctrl.model, "policy") else \
+        ctrl.model.observation_space.shape[0]
+    obs = _observations(n_actor, rng)
+    # the privileged entries an asymmetric critic reads (agents.asymmetric): the actor does not
+    extra = ctrl.model.observation_space.shape[0] - n_actor
     # SB3's predict / the export's, one observation per call as the controller acts
-    want = np.stack([joint_action(ctrl.model, ctrl.normalizer, o[None], ctrl.kind)[0]
+    want = np.stack([joint_action(ctrl.model, ctrl.normalizer,
+                                  np.concatenate([o, rng.normal(size=extra)])[None].astype(
+                                      np.float32), ctrl.kind)[0]
                      for o in obs])
     got = np.stack([actor(o) for o in obs])
     assert got.shape == want.shape == (len(obs), 6)
@@ -94,3 +103,25 @@ def test_unknown_network_falls_back_to_predict():
     o = np.random.default_rng(0).normal(size=(16, 3)).astype(np.float32)
     want = np.clip(model.predict(o, deterministic=True)[0], -1, 1)
     np.testing.assert_allclose(np.stack([actor(x) for x in o]), want, atol=1e-6)
+
+
+def test_vehicle_actors_act_on_their_own_observations_as_the_joint_actor():
+    """Decentralised execution: each vehicle's actor on its own PettingZoo observation gives
+    its half of the mirror-equivariant joint action."""
+    from slung_env.envs.multi_agent import MIRROR_ACTION
+    from slung_env.envs.tracking_multi_agent import tracking_parallel_env
+    ctrl = make_policy_controller("ppo:dagger_track")
+    joint = ctrl.actor
+    v0, v1 = joint.vehicle_actors()
+    env = tracking_parallel_env(**ctrl.config.env.env_kwargs())
+    obs, _ = env.reset(seed=4)
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        a = joint(obs["uav_0"])  # uav_0's view is the world frame: the joint observation
+        np.testing.assert_allclose(v0(obs["uav_0"]), a[:3], atol=1e-6)
+        np.testing.assert_allclose(v1(obs["uav_1"]) * MIRROR_ACTION, a[3:], atol=1e-6)
+        act = {"uav_0": a[:3] + 0.05 * rng.normal(size=3),
+               "uav_1": a[3:] * MIRROR_ACTION + 0.05 * rng.normal(size=3)}
+        obs, *_ = env.step({k: np.clip(v, -1, 1).astype(np.float32) for k, v in act.items()})
+    with pytest.raises(ValueError, match="mirror-equivariant"):
+        make_policy_controller("ppo:ppo_shielded_hover").actor.vehicle_actors()

@@ -154,3 +154,48 @@ def test_a_training_checkpoint_brings_its_vecnormalize_statistics(source, tmp_pa
     assert info["shared_inputs"] == 47
     np.testing.assert_allclose(venv.obs_rms.mean[:47], np.linspace(-1.0, 1.0, 47))
     np.testing.assert_allclose(venv.obs_rms.var[:47], np.linspace(0.5, 2.0, 47))
+
+
+def test_a_per_vehicle_source_starts_an_asymmetric_mirror_actor(tmp_path):
+    """marl -> mirror-equivariant actor with a privileged critic: each vehicle's half is the
+    per-vehicle source on that vehicle's view; the critic reads the source's inputs."""
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    from agents.asymmetric import AsymmetricPolicy, PrivilegedCritic
+    from agents.policies import mirror_of
+    from slung_env.envs.multi_agent import MIRROR_ACTION
+    from slung_env.vector.sb3 import make_sb3_vec_env
+    src_venv = VecNormalize(DummyVecEnv([lambda: gymnasium.make("SlungLoad-v0")]))
+    obs3 = gymnasium.spaces.Box(-1.0, 1.0, (3,), np.float32)
+    src_venv.action_space = obs3
+    src = PPO("MlpPolicy", src_venv, policy_kwargs={"net_arch": [16, 16]}, seed=1,
+              device="cpu")
+    with torch.no_grad():
+        src.policy.action_net.weight.normal_(0, 0.3)
+        src.policy.log_std.copy_(torch.tensor([-1.0, -1.5, -2.0]))
+    path = tmp_path / "per_vehicle.zip"
+    src.save(path)
+    venv = VecNormalize(PrivilegedCritic(VecMonitor(make_sb3_vec_env(
+        {"config": "SlungLoadTracking-v0", "error_integral": False}, 2, 0,
+        env_id="SlungLoadTracking-v0"))))
+    new = PPO(AsymmetricPolicy, venv, policy_kwargs={
+        "actor_obs_dim": 62, "mirror": True, "net_arch": {"pi": [16, 16], "vf": [16, 16]}},
+        seed=2, device="cpu")
+    warm_start(new, venv, path)
+    perm, sign = mirror_of(62)
+    rng = np.random.default_rng(4)
+    x = torch.as_tensor(rng.normal(size=(8, 62 + 12)), dtype=torch.float32)
+    x[:, 47:62] = 0.0  # the tracking inputs the source lacks start at zero weight anyway
+    mirrored = x[:, :62][:, perm] * torch.as_tensor(sign, dtype=torch.float32)
+    with torch.no_grad():
+        a = new.policy.get_distribution(x).distribution.mean
+        own = src.policy.get_distribution(x[:, :47]).distribution.mean
+        other = src.policy.get_distribution(mirrored[:, :47]).distribution.mean
+        v_new = new.policy.predict_values(x)
+        v_src = src.policy.predict_values(x[:, :47])
+    torch.testing.assert_close(a[:, :3], own)
+    mirror = torch.as_tensor(MIRROR_ACTION, dtype=torch.float32)
+    torch.testing.assert_close(a[:, 3:], other * mirror)
+    torch.testing.assert_close(v_new, v_src)
+    torch.testing.assert_close(new.policy.log_std, torch.tensor([-1.0, -1.5, -2.0] * 2))
+    venv.close()
