@@ -79,8 +79,8 @@ class Curriculum(BaseCallback):
         n = self.training_env.num_envs
         self._sum_sq = np.zeros(n)
         self._steps = np.zeros(n, dtype=np.int64)
-        # the level each env's current episode was drawn at (the first ones: before any
-        # level was set, so they are not judged)
+        # the level each env's current episode was drawn at; the first episodes are not
+        # judged (the env may have drawn them before any level was set)
         self._started_at = np.full(n, -1.0)
         self._apply()
         self.logger.record("curriculum/level", self.level)

@@ -107,6 +107,29 @@ def test_update_replaces_and_adds_entries_and_keeps_the_rest(tmp_path):
         run_comparison(["pd"], ["hover"], out_dir=out, update=True, seeds=[1], verbose=False)
 
 
+def test_an_update_without_scenarios_adds_distribution_rows_only(tmp_path):
+    """``--no-scenarios`` (``scenarios=[]`` with ``update``): the scenario rows and runs stay
+    as they were, the entries' distribution rows are added."""
+    from agents.comparison import run_comparison
+
+    out = tmp_path / "cmp"
+    short = tmp_path / "short.yaml"
+    short.write_text("reference: {name: hover, duration_s: 1.0}\n")
+    run_comparison(["hover-pd"], [str(short)], out_dir=out, command="first", seeds=[0],
+                   verbose=False, plots=False)
+    before = json.loads((out / "comparison.json").read_text())
+    run_comparison(["at-dea"], [], out_dir=out, command="second", update=True,
+                   verbose=False, distribution=2, distribution_seed=5, distribution_duration_s=0.2)
+    after = json.loads((out / "comparison.json").read_text())
+    assert after["rows"] == before["rows"] and after["runs"] == before["runs"]
+    assert [d["policy"] for d in after["distribution"]] == ["at-dea"]
+    assert after["distribution"][0]["seeds"] == [5, 6]
+    script = [sys.executable, str(ROOT / "scripts" / "evaluate.py")]
+    r = subprocess.run(script + ["--compare", "dea", "--no-scenarios"], capture_output=True,
+                       text=True, cwd=ROOT)
+    assert r.returncode == 2 and "--no-scenarios needs --update and --distribution" in r.stderr
+
+
 def test_mode_errors_are_named():
     script = [sys.executable, str(ROOT / "scripts" / "evaluate.py")]
     r = subprocess.run(script + ["--controller", "dea"], capture_output=True, text=True,
