@@ -23,7 +23,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from agents.asymmetric import find_attr
 from agents.config import CurriculumConfig
 
-__all__ = ["Curriculum", "episode_success", "resumed_curriculum"]
+__all__ = ["Curriculum", "episode_success", "resumed_curriculum", "set_level"]
 
 
 def episode_success(terminated: bool, sum_sq_error_m2: float, steps: int,
@@ -33,6 +33,16 @@ def episode_success(terminated: bool, sum_sq_error_m2: float, steps: int,
     if terminated or steps <= 0:
         return False
     return bool(np.sqrt(sum_sq_error_m2 / steps) <= success_error_m)
+
+
+def set_level(venv: Any, level: float) -> None:
+    """Set the curriculum level of every env of an SB3 vec env: the native vector env's
+    ``set_curriculum_level`` if one lies below ``venv``, else each sub-env's (``env_method``)."""
+    target = find_attr(venv, "set_curriculum_level")
+    if target is not None:
+        target.set_curriculum_level(level)
+    else:
+        venv.env_method("set_curriculum_level", level)
 
 
 def resumed_curriculum(out_dir: Path) -> tuple[float | None, list[dict[str, Any]]]:
@@ -66,16 +76,11 @@ class Curriculum(BaseCallback):
         self.level = float(cfg.start_level if level is None else level)
         self.history: list[dict[str, Any]] = list(history or [])
         self._window: list[bool] = []
-        self._target: Any = None
 
     def _apply(self) -> None:
-        if self._target is not None:
-            self._target.set_curriculum_level(self.level)
-        else:
-            self.training_env.env_method("set_curriculum_level", self.level)
+        set_level(self.training_env, self.level)
 
     def _on_training_start(self) -> None:
-        self._target = find_attr(self.training_env, "set_curriculum_level")
         n = self.training_env.num_envs
         self._sum_sq = np.zeros(n)
         self._steps = np.zeros(n, dtype=np.int64)

@@ -17,10 +17,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from agents.asymmetric import PrivilegedCritic, find_attr
+from agents.asymmetric import PrivilegedCritic
 from agents.common import make_env, make_vec_env  # re-exported: the single-agent envs
 from agents.config import TrainingConfig
-from agents.curriculum import Curriculum, resumed_curriculum
+from agents.curriculum import Curriculum, resumed_curriculum, set_level
 from agents.lagrangian import DualAscent, LagrangianPenalty, resumed_multiplier
 from agents.training import run_training
 
@@ -45,12 +45,7 @@ def train(cfg: TrainingConfig, out_dir: str | Path, resume: str | Path | None = 
     if cfg.curriculum is not None:
         level, history = resumed_curriculum(Path(out_dir)) if resume else (None, [])
         curriculum = Curriculum(cfg.curriculum, level, Path(out_dir), history)
-        # now, before the first reset: the first episodes are drawn at that level too
-        target = find_attr(venv, "set_curriculum_level")
-        if target is not None:
-            target.set_curriculum_level(curriculum.level)
-        else:
-            venv.env_method("set_curriculum_level", curriculum.level)
+        set_level(venv, curriculum.level)  # before the first reset: its episodes too
         extra.append(curriculum)
     if cfg.lagrangian is not None:
         # Below VecNormalize (run_training adds it): the penalty is in the env's reward units.
