@@ -211,7 +211,8 @@ def vecnormalize_for(checkpoint: Path) -> Path | None:
 #: in the training envs, because SB3 deep-copies (DummyVecEnv) or pickles (SubprocVecEnv)
 #: every info dict: ~100 us a step for the full one.
 KEPT_INFO = (*HARD_LIMIT_INFO_KEYS, "termination_code", "position_error_m", "cost",
-             "expert_action", "safety_fallback", "safety_correction_norm_n")
+             "expert_action", "safety_fallback", "safety_correction_norm_n", "tension_n",
+             "uav_tilt_deg")
 
 
 def slim_info(info: dict[str, Any]) -> dict[str, Any]:

@@ -58,8 +58,10 @@ from agents.warm_start import CriticWarmup, warm_start
 from slung_env.distribution import check_training_seeds, evaluate_distribution
 from slung_env.envs.termination import termination_name
 from slung_env.evaluation import evaluate
+from slung_env.model.params import SystemParams
 
 __all__ = ["build_model", "wrap_normalize", "HardLimitCounter", "ClosedLoopEval",
+           "TRUE_STATE_KINDS", "true_state_violations", "new_hard_limit_counts", "count_hard_limits",
            "save_artefacts", "run_training", "evaluate_policy_rmse", "evaluate_policy_draws",
            "checkpoint_score"]
 
@@ -108,14 +110,41 @@ def checkpoint_score(point: dict[str, Any]) -> tuple[float, float]:
     return (first, -point["rmse_max_axis_m"])
 
 
+#: Hard limits on the true state with the true parameters, counted beside the monitor's
+#: (``HARD_LIMIT_KINDS``: the applied command at the state the shield measures): what the
+#: vehicles lived through. ``slack``: a cable's true tension at or below
+#: ``cables.slack_threshold_n``; ``tension_max``: a true tension above
+#: ``limits.tension_max_n``; ``tilt``: a UAV's body tilt (``info["uav_tilt_deg"]``) above
+#: ``limits.tilt_max_deg``. The limits are the nominal ``SystemParams()``' (no task changes
+#: them; the randomised parameters move the state, not the limits).
+TRUE_STATE_KINDS = ("slack", "tension_max", "tilt")
+_NOMINAL = SystemParams()
+_SLACK_N = _NOMINAL.cables.slack_threshold_n
+_TENSION_MAX_N = _NOMINAL.limits.tension_max_n
+_TILT_MAX_DEG = _NOMINAL.limits.tilt_max_deg
+
+
 def new_hard_limit_counts() -> dict[str, int]:
-    """Zeroed counts of ``count_hard_limits``."""
+    """Zeroed counts of ``count_hard_limits``: the monitor's kinds, ``any``, ``steps``, the
+    shield's fallbacks and corrections, and ``true_<kind>`` / ``true_any`` per
+    ``TRUE_STATE_KINDS``."""
     return {k: 0 for k in (*HARD_LIMIT_KINDS, "any", "steps", "shield_fallbacks",
-                           "shield_corrections")}
+                           "shield_corrections", *(f"true_{k}" for k in TRUE_STATE_KINDS),
+                           "true_any")}
+
+
+def true_state_violations(info: dict[str, Any]) -> dict[str, bool]:
+    """Which ``TRUE_STATE_KINDS`` a step's true state breaks (``info["tension_n"]`` (2,) N,
+    ``info["uav_tilt_deg"]`` (2,) deg), either vehicle or cable."""
+    tension = np.asarray(info["tension_n"])
+    return {"slack": bool(np.any(tension <= _SLACK_N)),
+            "tension_max": bool(np.any(tension > _TENSION_MAX_N)),
+            "tilt": bool(np.any(np.asarray(info["uav_tilt_deg"]) > _TILT_MAX_DEG))}
 
 
 def count_hard_limits(counts: dict[str, int], info: dict[str, Any]) -> None:
-    """Add one env step's ``hard_limit_*`` flags (and shield activity: ``safety_fallback``,
+    """Add one env step's ``hard_limit_*`` flags, its true-state violations
+    (``true_state_violations``) and the shield's activity (``safety_fallback``,
     ``safety_correction_norm_n``) to ``counts``; a step without the monitor's entries is not
     counted."""
     if "hard_limit_any" not in info:
@@ -123,6 +152,11 @@ def count_hard_limits(counts: dict[str, int], info: dict[str, Any]) -> None:
     counts["steps"] += 1
     for k in (*HARD_LIMIT_KINDS, "any"):
         counts[k] += int(info[f"hard_limit_{k}"])
+    if "uav_tilt_deg" in info:
+        true = true_state_violations(info)
+        for k, broken in true.items():
+            counts[f"true_{k}"] += int(broken)
+        counts["true_any"] += int(any(true.values()))
     if "safety_fallback" in info:
         counts["shield_fallbacks"] += int(info["safety_fallback"] != 0)
         counts["shield_corrections"] += int(info["safety_correction_norm_n"] > 1e-9)
@@ -240,6 +274,7 @@ class ClosedLoopEval(BaseCallback):
             c, o = self.counter.counts, self.counter.outcomes
             point["hard_limit_steps"] = c["any"]
             point["hard_limit_counts"] = {k: c[k] for k in (*HARD_LIMIT_KINDS, "steps")}
+            point["true_state_counts"] = {k: c[f"true_{k}"] for k in (*TRUE_STATE_KINDS, "any")}
             point["episodes"] = o["episodes"]
             point["terminations"] = dict(o["terminations"])
             point["cost_sum"] = round(o["cost_sum"], 6)

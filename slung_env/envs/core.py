@@ -57,6 +57,7 @@ from slung_env.envs.info import (
     REWARD_INFO_KEYS,
     VIOLATION_INFO_KEYS,
     as_entry,
+    body_tilt_deg,
     flag,
     fresh,
     reward_key,
@@ -467,6 +468,7 @@ class SlungLoadCore:
         info["cost"] = zero
         info.update(dict.fromkeys(VIOLATION_INFO_KEYS, zero))
         info["tension_n"] = self.state.tension_n.copy()
+        info["uav_tilt_deg"] = body_tilt_deg(self.state.uav_rot_w)
         info["termination_code"] = _CODES[_T_NONE]
         info["action_clipped"] = flag(False)
         info["action_clip_amount"] = zero
@@ -571,6 +573,7 @@ class SlungLoadCore:
         info.update(zip(VIOLATION_INFO_KEYS, vals[O_VIOL:O_VIOL + len(VIOLATION_NAMES)],
                         strict=True))
         info["tension_n"] = state.tension_n.copy()
+        info["uav_tilt_deg"] = body_tilt_deg(state.uav_rot_w)
         info["termination_code"] = _CODES[code]
         info["action_clipped"] = flag(clip > 0.0)
         info["action_clip_amount"] = np.float64(clip)

@@ -10,7 +10,12 @@ with ``SafetyProjection`` / ``HardLimitMonitor`` installed) returns an ``info`` 
 - keys are the same at ``reset`` and at every ``step`` of an env (Gymnasium MuJoCo v5
   style). At reset the entries that describe a step (reward terms, cost, violations,
   clipping, applied thrust, expert label) are 0 and the state entries (``tension_n``,
-  ``time_s``, ``position_error_m``) are the initial state's.
+  ``uav_tilt_deg``, ``time_s``, ``position_error_m``) are the initial state's.
+
+The state entries are the true state's: ``tension_n`` (2,) the cable tensions (N),
+``uav_tilt_deg`` (2,) each UAV's body tilt, the angle between its body z axis and the world
+z axis (deg, ``body_tilt_deg``), ``position_error_m`` the payload's distance from the
+reference (m).
 
 Nested records are flattened to prefixed keys: ``reward_<term>`` (``REWARD_TERMS``;
 ``reward == sum of the reward_* entries``, see ``reward_terms_of``), ``violation_<name>_<unit>``
@@ -34,7 +39,7 @@ from slung_env.envs.costs import VIOLATION_NAMES
 from slung_env.envs.rewards import REWARD_TERMS
 
 __all__ = ["REWARD_PREFIX", "REWARD_INFO_KEYS", "VIOLATION_UNITS", "VIOLATION_INFO_KEYS",
-           "DOMAIN_INFO_KEYS", "reward_key", "reward_terms_of", "violations_of", "flag",
+           "DOMAIN_INFO_KEYS", "body_tilt_deg", "reward_key", "reward_terms_of", "violations_of", "flag",
            "as_entry", "fresh", "is_contract_value"]
 
 REWARD_PREFIX = "reward_"
@@ -46,6 +51,13 @@ VIOLATION_INFO_KEYS = tuple(f"violation_{name}_{unit}"
 #: and ``domain_noise_scale`` when it randomises the domain).
 DOMAIN_INFO_KEYS = ("domain_payload_mass_kg", "domain_cable_length_m", "domain_wind_mean_m_s",
                     "domain_gust_std_m_s", "domain_initial_offset_m")
+
+
+def body_tilt_deg(uav_rot_w: np.ndarray) -> np.ndarray:
+    """(..., 2) angle between each UAV's body z axis and the world z axis (deg), from the
+    attitudes ``uav_rot_w`` (..., 2, 3, 3) (body -> world): ``acos(R[2, 2])``."""
+    cos_tilt = np.clip(np.asarray(uav_rot_w, dtype=np.float64)[..., 2, 2], -1.0, 1.0)
+    return np.degrees(np.arccos(cos_tilt))
 
 
 def reward_key(term: str) -> str:

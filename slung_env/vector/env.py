@@ -73,7 +73,7 @@ from slung_env.envs.core import (
     SlungLoadCore,
     warn_unknown_options,
 )
-from slung_env.envs.info import REWARD_INFO_KEYS, VIOLATION_INFO_KEYS, reward_key
+from slung_env.envs.info import REWARD_INFO_KEYS, VIOLATION_INFO_KEYS, body_tilt_deg, reward_key
 from slung_env.envs.task import N_OUT, O_ALIVE, O_COST, O_POS_ERR, O_TERMS, O_VIOL
 from slung_env.envs.task_config import HoverTaskConfig
 from slung_env.model.params import SystemParams
@@ -559,6 +559,7 @@ class SlungLoadVectorEnv(VectorEnv):
         step_values.update({key: cols[O_VIOL + j] for j, key in enumerate(VIOLATION_INFO_KEYS)})
         step_values.update({
             "tension_n": t[7].copy(),
+            "uav_tilt_deg": body_tilt_deg(t[5]),
             "termination_code": codes.copy(),
             "action_clipped": self._clip > 0.0,
             "action_clip_amount": self._clip.copy(),

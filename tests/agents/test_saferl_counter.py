@@ -1,5 +1,5 @@
-"""The training counter's episode outcomes (agents/training.py ``HardLimitCounter``):
-episodes, terminations by reason and the cost sum that the safe-RL table reports."""
+"""The training counter (agents/training.py ``HardLimitCounter``): episodes, terminations by
+reason, the cost sum, and the true-state violations that the safe-RL tables report."""
 
 from __future__ import annotations
 
@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 
 from agents.common import HARD_LIMIT_KINDS
-from agents.training import HardLimitCounter
+from agents.training import TRUE_STATE_KINDS, HardLimitCounter, true_state_violations
 from slung_env.envs.info import flag
 from slung_env.envs.termination import TERMINATION_NAMES
+from slung_env.model.params import SystemParams
 
 
 def _info(cost, reason=None, **flags):
@@ -51,3 +52,34 @@ def test_counter_continues_a_resumed_run():
     _step(c, [_info(0.25, "collision")], [True])
     assert c.outcomes == {"episodes": 3, "terminations": {"collision": 2}, "cost_sum": 0.75}
     assert c.counts["steps"] == 11 and c.counts["any"] == 3
+
+
+def _true_state(info, tension=(3.0, 3.0), tilt=(5.0, 5.0)):
+    """``info`` with the true-state entries the env writes: tensions (N), body tilts (deg)."""
+    return {**info, "tension_n": np.array(tension, dtype=float),
+            "uav_tilt_deg": np.array(tilt, dtype=float)}
+
+
+def test_counter_counts_the_true_state_against_the_nominal_limits():
+    """Slack at the slack threshold, tension above T_max and body tilt above tilt_max count
+    on their own; a step that breaks two counts once in ``true_any``."""
+    p = SystemParams()
+    slack, t_max, tilt = p.cables.slack_threshold_n, p.limits.tension_max_n, p.limits.tilt_max_deg
+    c = HardLimitCounter()
+    _step(c, [_true_state(_info(0.0), tension=(slack, 3.0)),          # slack (at the threshold)
+              _true_state(_info(0.0), tension=(3.0, t_max + 0.01)),   # too taut
+              _true_state(_info(0.0), tilt=(1.0, tilt + 0.01)),        # tilted past the limit
+              _true_state(_info(0.0), tension=(2 * slack, t_max), tilt=(tilt, 0.0)),  # at limits
+              _true_state(_info(0.0), tension=(0.0, 3.0), tilt=(tilt + 1, 0.0))],  # two kinds
+          [False] * 5)
+    assert (c.counts["true_slack"], c.counts["true_tension_max"], c.counts["true_tilt"],
+            c.counts["true_any"]) == (2, 1, 2, 4)
+    assert c.counts["any"] == 0  # the command's view is a separate count
+    assert true_state_violations(_true_state(_info(0.0))) == dict.fromkeys(TRUE_STATE_KINDS,
+                                                                            False)
+
+
+def test_counter_skips_the_true_state_where_the_env_does_not_write_it():
+    c = HardLimitCounter()
+    _step(c, [_info(0.0)], [False])
+    assert c.counts["steps"] == 1 and c.counts["true_any"] == 0

@@ -97,3 +97,50 @@ def test_build_writes_table_curves_and_csv(tmp_path):
 def test_missing_run_names_the_file(tmp_path):
     with pytest.raises(FileNotFoundError, match="model_summary.json"):
         st.load_run(tmp_path)
+
+
+def test_plotted_points_drop_a_final_evaluation_close_to_the_last():
+    curve = [_point(100_000, 1, {}, 0.0, 0.5), _point(200_000, 2, {}, 0.0, 0.5),
+             _point(201_408, 3, {}, 0.0, 0.5)]
+    kept = st.plotted_points(curve)
+    assert [p["timesteps"] for p in kept] == [100_000, 200_000]
+    assert st.plotted_points(curve, min_fraction=0.0) == curve
+
+
+def test_arm_table_pools_seeds_and_reports_true_state_and_distribution(tmp_path):
+    """Two seeds of one arm: counts pooled per 1M steps (true-state kinds included), the
+    held-out max-axis RMSE and the distribution success as mean (min-max) over seeds."""
+    base = {"thrust": 0, "tilt": 0, "tension": 0, "tension_max": 0, "any": 0, "steps": 4000,
+            "shield_fallbacks": 0, "true_tension_max": 0}
+    _write_run(tmp_path / "a0", True, {**base, "shield_corrections": 40, "true_slack": 2,
+                                       "true_tilt": 6, "true_any": 8}, {"out_of_bounds": 1}, 4.0)
+    _write_run(tmp_path / "a1", True, {**base, "shield_corrections": 0, "true_slack": 0,
+                                       "true_tilt": 0, "true_any": 0}, {"collision": 3}, 12.0)
+    ev = tmp_path / "eval"
+    ev.mkdir()
+    for label, x, rate in (("a0", 0.1, 0.5), ("a1", 0.3, 0.25)):
+        (ev / f"{label}_figure8_s0.json").write_text(json.dumps(
+            {"rmse_m": {"x": x, "y": 0.05, "z": 0.02}, "terminated": None}))
+        (ev / f"{label}_distribution_s1000000.json").write_text(json.dumps(
+            {"success_rate": rate, "draws": 4}))
+    out = tmp_path / "out"
+    st.build({"a0": tmp_path / "a0", "a1": tmp_path / "a1"}, ev, out, scenarios=("figure8",),
+             arms={"shield": ["a0", "a1"]})
+    lines = (out / "arms.md").read_text().strip().splitlines()
+    cols = [c.strip() for c in lines[0].strip("|").split("|")]
+    row = dict(zip(cols, [c.strip() for c in lines[2].strip("|").split("|")], strict=True))
+    assert row["seeds"] == "2" and row["steps per seed"] == "4,000"
+    assert row["true slack / 1M"] == "250"        # 2 in 8000 steps
+    assert row["true tilt / 1M"] == "750"
+    assert row["shield corrections / 1M"] == "5,000"
+    assert row["crashes / 1M (by reason)"] == "500 (collision 3, out_of_bounds 1)"
+    assert row["cost / step"] == "0.002 (0.001-0.003)"  # 4 / 4000 and 12 / 4000
+    assert row["figure8 max-axis RMSE (m)"] == "0.200 (0.100-0.300)"
+    assert row["distribution success (%)"] == "38 (25-50), 4 draws each"
+    run_lines = (out / "table.md").read_text().strip().splitlines()
+    run_cols = [c.strip() for c in run_lines[0].strip("|").split("|")]
+    first = dict(zip(run_cols, [c.strip() for c in run_lines[2].strip("|").split("|")],
+                     strict=True))
+    assert first["true tilt steps"] == "6" and first["distribution success"] == "50 % (4 draws)"
+    with pytest.raises(ValueError, match="not given"):
+        st.build({"a0": tmp_path / "a0"}, ev, out, arms={"shield": ["a0", "zz"]})

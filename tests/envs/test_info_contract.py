@@ -206,3 +206,24 @@ def test_native_vector_env(env_id: str, shield: bool, autoreset: str) -> None:
         _, _, _, _, info = env.step(np.zeros(env.action_space.shape))  # the autoreset step
     assert vector_signature(info, n) == ref
     env.close()
+
+
+def test_tilt_entry_is_the_true_body_tilt() -> None:
+    """``uav_tilt_deg`` is the angle between each UAV's body z axis (the third column of
+    its true attitude) and the world z axis, at reset and after steps that tilt the
+    vehicles; stated here with atan2 of the cross and dot products."""
+    env = SlungLoadTrackingEnv()
+    _, info = env.reset(seed=3)
+    rng = np.random.default_rng(1)
+    for step in range(40):
+        rot = env.core.state.uav_rot_w
+        body_z = rot[:, :, 2]
+        e3 = np.array([0.0, 0.0, 1.0])
+        expected = np.degrees(np.arctan2(np.linalg.norm(np.cross(body_z, e3), axis=1),
+                                         body_z @ e3))
+        np.testing.assert_allclose(info["uav_tilt_deg"], expected, atol=1e-9, rtol=0)
+        assert info["uav_tilt_deg"].shape == (2,)
+        _, _, term, trunc, info = env.step(rng.uniform(-1, 1, 6).astype(np.float32))
+        if term or trunc:
+            break
+    assert np.max(info["uav_tilt_deg"]) > 1.0  # the random commands did tilt them

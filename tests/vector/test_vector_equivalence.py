@@ -83,6 +83,7 @@ def test_sub_env_k_is_the_single_env_seeded_seed_plus_k():
         assert abs(rew[2] - r) <= 1e-9 and term[2] == te and trunc[2] == tr
         assert_same(info["thrust_w"][2], i["thrust_w"], f"thrust {t}")
         assert_same(info["tension_n"][2], i["tension_n"], f"tension {t}")
+        assert_same(info["uav_tilt_deg"][2], i["uav_tilt_deg"], f"tilt {t}")
 
 
 def test_threads_and_threading_mode_do_not_change_results():
