@@ -61,7 +61,8 @@ from slung_env.evaluation import evaluate
 from slung_env.model.params import SystemParams
 
 __all__ = ["build_model", "wrap_normalize", "HardLimitCounter", "ClosedLoopEval",
-           "TRUE_STATE_KINDS", "true_state_violations", "new_hard_limit_counts", "count_hard_limits",
+           "TRUE_STATE_KINDS", "true_state_violations", "new_hard_limit_counts",
+           "count_hard_limits",
            "save_artefacts", "run_training", "evaluate_policy_rmse", "evaluate_policy_draws",
            "checkpoint_score"]
 

@@ -39,8 +39,8 @@ from slung_env.envs.costs import VIOLATION_NAMES
 from slung_env.envs.rewards import REWARD_TERMS
 
 __all__ = ["REWARD_PREFIX", "REWARD_INFO_KEYS", "VIOLATION_UNITS", "VIOLATION_INFO_KEYS",
-           "DOMAIN_INFO_KEYS", "body_tilt_deg", "reward_key", "reward_terms_of", "violations_of", "flag",
-           "as_entry", "fresh", "is_contract_value"]
+           "DOMAIN_INFO_KEYS", "body_tilt_deg", "reward_key", "reward_terms_of", "violations_of",
+           "flag", "as_entry", "fresh", "is_contract_value"]
 
 REWARD_PREFIX = "reward_"
 #: Unit suffix of each violation, in ``VIOLATION_NAMES`` order (``slung_env.envs.costs``).

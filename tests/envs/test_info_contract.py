@@ -215,7 +215,7 @@ def test_tilt_entry_is_the_true_body_tilt() -> None:
     env = SlungLoadTrackingEnv()
     _, info = env.reset(seed=3)
     rng = np.random.default_rng(1)
-    for step in range(40):
+    for _ in range(40):
         rot = env.core.state.uav_rot_w
         body_z = rot[:, :, 2]
         e3 = np.array([0.0, 0.0, 1.0])
