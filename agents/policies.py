@@ -53,7 +53,6 @@ from slung_env.envs.external_force import tracking_layout
 from slung_env.envs.multi_agent import MIRROR_ACTION
 from slung_env.envs.observation import OBS, ObservationBuilder
 from slung_env.envs.policy_interface import CommandInterface, TrackingObserver
-from slung_env.envs.tracking import feedforward_rate_w, feedforward_thrust_w
 from slung_env.envs.tracking_env import SlungLoadTrackingEnv
 from slung_env.evaluation import evaluate
 from slung_env.model.params import SystemParams
@@ -170,12 +169,14 @@ class PolicyController:
         name: name recorded in the run log.
 
     Every cycle it builds the env's observation with the env's own pieces (the v0 kernel
-    ``ObservationBuilder``, and on the tracking task ``TrackingObserver``: the
-    formation-relative transform, the lookahead and ``HistoryInputs``), acts, and maps the
-    action to the command with the env's action interface (``CommandInterface``: the
-    command filter or the rate entries, the thrust-rate rule; ``map_thrust``: ``u = u_base
-    + scale a``). The reference's feed-forward thrusts and rate are computed once per cycle
-    and shared by the observation and the command, as the env shares them within a step.
+    ``ObservationBuilder``, and on the tracking task the env's ``TrackingObserver``: the
+    formation-relative transform, the lookahead and ``HistoryInputs``, read from the rows
+    of reference tables sampled a window at a time, as ``TrackingAdapter`` does), acts, and
+    maps the action to the command with the env's action interface (``CommandInterface``:
+    the command filter or the rate entries, the thrust-rate rule; ``map_thrust``: ``u =
+    u_base + scale a``). The feed-forward thrusts and their rate come from the same rows, so
+    the observation and the command share them, as the env's step does. On the tracking
+    task ``t`` must be a step ``k * dt`` of the control period (the runner's times).
 
     The actor runs in numpy (``agents.numpy_actor.NumpyActor``, weights copied here: a model
     trained further needs a new controller) when the policy is one it computes, else
@@ -216,9 +217,11 @@ class PolicyController:
                 kw.pop(key, None)
             self._core = SlungLoadTrackingEnv(params=self.params, tracking=False,
                                               domain_randomization=False, **kw).core
-            self._observer = TrackingObserver(self._core, task.observation)
             self._interface = CommandInterface(self._core.dt, task.action,
                                                self._core.thrust_scale_n)
+            self._observer = TrackingObserver(
+                self._core, task.observation, self._feedforward,
+                self._feedforward and self._interface.needs_origin_rate)
         else:
             self._core = SlungLoadCore(params=self.params, **kw)
         if self._core.controller is not None:
@@ -260,24 +263,29 @@ class PolicyController:
         if self._core.controller is not None:
             self._core.controller.reset(state)
 
-    def _feedforward_at(self, t: float, derivs: np.ndarray, reference: Any
-                        ) -> tuple[np.ndarray | None, np.ndarray | None]:
-        """(feed-forward thrusts, their rate) at ``t`` where the observation or the command
-        uses them (else None), computed once for both."""
-        obs, cmd = self._observer, self._interface
-        ff = rate = None
-        if self._feedforward or obs.needs_feedforward:
-            ff = feedforward_thrust_w(derivs, self.params)
-        if obs.needs_feedforward_rate or (self._feedforward and cmd.needs_origin_rate):
-            rate = feedforward_rate_w(reference, t, self.params)
-        return ff, rate
+    def _step_of(self, t: float) -> int:
+        """The control step k of time ``t`` (``t == k * dt``, as the closed-loop runner and
+        the env form it: the observer's tables are sampled at those times).
 
-    def _observation(self, t: float, state: SystemState, reference: Any, derivs: np.ndarray,
-                     ff: np.ndarray | None, ff_rate: np.ndarray | None) -> np.ndarray:
-        obs = self._observe(state, derivs, self._a)
-        if self._observer is not None:
-            obs = self._observer.extend(obs, t, reference, state, self._episode_start, ff,
-                                        ff_rate)
+        Raises:
+            ValueError: ``t`` is not a step of the control period.
+        """
+        dt = self._core.dt
+        k = round(t / dt)
+        if k * dt != t:
+            raise ValueError(f"t must be a step k * dt of the control period dt = {dt} s "
+                             f"(k = 0, 1, ...), as the runner forms it; got {t!r}")
+        return k
+
+    def _observation(self, t: float, state: SystemState, reference: Any) -> np.ndarray:
+        if self._observer is None:
+            obs = self._observe(state, reference.sample(t), self._a)
+        else:
+            step = self._step_of(t)
+            observer = self._observer
+            derivs = observer.windows.derivs[0, observer.row(reference, step)]
+            obs = observer.observe(self._observe(state, derivs, self._a), reference, step,
+                                   state, self._episode_start)
         self._episode_start = False
         return obs
 
@@ -285,12 +293,13 @@ class PolicyController:
         """The env's world-frame observation of ``state`` at time ``t`` (float32; 47 entries
         for SlungLoad-v0, 62 for v1, 65 with ``error_integral``, 71 with ``external_force``,
         74 with both: then it advances the error integral and the force estimate, so call it
-        once per control cycle, as ``compute`` does)."""
-        derivs = reference.sample(t)
-        ff = ff_rate = None
-        if self._observer is not None:
-            ff, ff_rate = self._feedforward_at(t, derivs, reference)
-        return self._observation(t, state, reference, derivs, ff, ff_rate)
+        once per control cycle, as ``compute`` does). On the tracking task ``t`` is a step
+        ``k * dt`` of the control period.
+
+        Raises:
+            ValueError: on the tracking task, a ``t`` off the control period's steps.
+        """
+        return self._observation(t, state, reference)
 
     def _act(self, obs: np.ndarray) -> np.ndarray:
         """World-frame action in [-1, 1] (``action_size``,) for the world-frame observation."""
@@ -299,11 +308,7 @@ class PolicyController:
         return joint_action(self.model, self.normalizer, obs[None], self.kind)[0]
 
     def compute(self, t: float, state: SystemState, reference: Any) -> ControlOutput:
-        derivs = reference.sample(t)
-        ff = ff_rate = None
-        if self._observer is not None:
-            ff, ff_rate = self._feedforward_at(t, derivs, reference)
-        obs = self._observation(t, state, reference, derivs, ff, ff_rate)
+        obs = self._observation(t, state, reference)
         a = self._act(obs)
         cmd = self._interface
         if cmd is not None:  # the filtered action, or the rate entries split off
@@ -313,7 +318,7 @@ class PolicyController:
             base = self._core.controller.compute(t, state, reference)
             u_base, rate = np.asarray(base.thrust_w, dtype=float), base.thrust_rate_w
         elif self._feedforward:
-            u_base = ff
+            u_base = self._observer.feedforward_w(reference, self._step_of(t))
         else:
             u_base = self._core.hover_thrust_w
         u_nom = np.empty((2, 3))
@@ -321,7 +326,8 @@ class PolicyController:
         if cmd is not None and cmd.sets_rate:
             origin = None
             if cmd.needs_origin_rate:
-                origin = ff_rate.copy() if self._feedforward else self._zero_rate.copy()
+                origin = (self._observer.feedforward_rate_w(reference, self._step_of(t)).copy()
+                          if self._feedforward else self._zero_rate.copy())
             rate = cmd.command_rate_w(u_nom, rate, origin)
         diagnostics = None
         u = u_nom

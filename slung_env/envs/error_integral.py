@@ -88,17 +88,6 @@ class ErrorIntegral:
         self._skip = np.zeros(1, dtype=np.bool_)
         self._first = np.zeros(1, dtype=np.bool_)
 
-    def extend(self, obs: np.ndarray, first: bool) -> np.ndarray:
-        """(65,) ``obs`` (62,) followed by the integral: restarted on an episode's ``first``
-        observation, else advanced one step (``integrate_errors`` with N = 1); call it once
-        per observation."""
-        out = np.empty((1, TRACKING_OBS_INTEGRAL.size), dtype=np.float32)
-        out[0, :TRACKING_OBS.size] = obs
-        self._first[0] = first
-        integrate_errors(out, self._skip, self._first, self.dt, self.state[0],
-                         self.state[1], INTEGRAL_START, INTEGRAL_SCALE_M_S)
-        return out[0]
-
 
 def with_integral(obs: np.ndarray, integral: np.ndarray) -> np.ndarray:
     """(65,) float32: the (62,) v1 observation ``obs`` followed by ``integral`` / 1 m s."""

@@ -206,18 +206,12 @@ class ExternalForceEstimate:
         """One control step to ``state``; returns the (3, 3) estimate (N)."""
         return self._run(state, False)
 
-    def extend(self, obs: np.ndarray, state: SystemState, first: bool) -> np.ndarray:
-        """float32 ``obs`` followed by the 9 entries: ``reset`` on an episode's ``first``
-        observation, else ``advance``; call it once per observation."""
-        value = self.reset(state) if first else self.advance(state)
-        return np.concatenate([np.asarray(obs, dtype=np.float32),
-                               (value.ravel() / EXTERNAL_FORCE_SCALE_N).astype(np.float32)])
-
 
 class HistoryInputs:
     """The v1 observation's optional entries that depend on the episode so far: the error
     integral, then the external-force estimate (the order of ``tracking_layout``). The env
-    and ``PolicyController`` each keep one, so both build the observation the same way.
+    and ``PolicyController`` each keep one (in their ``TrackingObserver``), so both build
+    the observation the same way.
 
     Args:
         params: the nominal model.
@@ -233,13 +227,3 @@ class HistoryInputs:
         self.integral = ErrorIntegral(dt) if error_integral else None
         self.force = ExternalForceEstimate(params, dt) if external_force else None
         self.layout = tracking_layout(error_integral, external_force)
-
-    def extend(self, obs: np.ndarray, state: SystemState, first: bool) -> np.ndarray:
-        """The (62,) ``obs`` of the measured ``state`` followed by the entries that are on
-        (``first``: an episode's first observation, which restarts them); call it once per
-        observation."""
-        if self.integral is not None:
-            obs = self.integral.extend(obs, first)
-        if self.force is not None:
-            obs = self.force.extend(obs, state, first)
-        return obs

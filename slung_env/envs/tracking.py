@@ -34,7 +34,6 @@ from slung_env.control.registry import make_controller
 from slung_env.envs.config import COMMAND_FILTER_S, OBSERVATION_SCALES, check, is_num
 from slung_env.envs.core import OBS_SIZE, SlungLoadCore
 from slung_env.envs.curriculum import check_level, randomization_at_level, tracking_at_level
-from slung_env.envs.formation_observation import FORMATION_KINDS, formation_relative
 from slung_env.envs.layout import FlatLayout
 from slung_env.envs.observation import OBS
 from slung_env.envs.task_config import (
@@ -55,7 +54,7 @@ from slung_env.scenarios.tracking_config import FAMILIES, TrackingConfig
 
 __all__ = ["LOOKAHEAD_S", "TRACKING_OBS", "TRACKING_OBS_LAYOUT", "TRACKING_OBS_SIZE",
            "LOOKAHEAD_SIZE", "lookahead_features", "feedforward_thrust_w", "TrackingTask",
-           "ExpertLabeler", "tracking_observation", "EXPERT_CONTROLLER", "CommandRate",
+           "ExpertLabeler", "EXPERT_CONTROLLER", "CommandRate",
            "feedforward_rate_w", "RATE_ACTION_SCALE_N_S", "CommandFilter", "COMMAND_FILTER_S",
            "EXPERT_MODELS", "EpisodeTask", "sample_episode_task", "low_pass_rows",
            "WIND_EXPERT_MODELS", "write_lookahead"]
@@ -121,7 +120,7 @@ def write_lookahead(lookahead, derivs, rows, payload_pos_w, skip, obs):  # pragm
         rows: (N,) window row of each sub-env's current time.
         payload_pos_w: (N, 3) measured payload positions (m).
         obs: (N, TRACKING_OBS_SIZE) float32; non-finite entries of the extension become 0
-            (``tracking_observation``).
+            (a terminal observation stays inside the space).
     """
     for e in range(obs.shape[0]):
         if skip[e]:
@@ -136,31 +135,6 @@ def write_lookahead(lookahead, derivs, rows, payload_pos_w, skip, obs):  # pragm
         for j in range(_O_LOOK, _O_LOOK + LOOKAHEAD_SIZE):
             if not np.isfinite(obs[e, j]):
                 obs[e, j] = 0.0
-
-
-def tracking_observation(core: SlungLoadCore, obs_v0: np.ndarray, reference: PayloadReference,
-                         t: float, payload_pos_w: np.ndarray, observation: str = "absolute",
-                         feedforward_w: np.ndarray | None = None,
-                         feedforward_rate: np.ndarray | None = None) -> np.ndarray:
-    """The (TRACKING_OBS_SIZE,) float32 v1 observation: ``obs_v0`` then the lookahead
-    (``observation="formation"`` / ``"formation_rates"``: the v0 block made
-    formation-relative first, ``slung_env.envs.formation_observation``, with
-    ``feedforward_w`` the (2, 3) feed-forward at ``t`` and ``feedforward_rate`` its (2, 3)
-    rate if the caller has them)."""
-    obs = np.empty(TRACKING_OBS_SIZE, dtype=np.float32)
-    obs[:OBS_SIZE] = obs_v0
-    if observation in FORMATION_KINDS:
-        d = reference.sample(t)
-        if feedforward_w is None:
-            feedforward_w = feedforward_thrust_w(d, core.params)
-        if observation == "formation_rates" and feedforward_rate is None:
-            feedforward_rate = feedforward_rate_w(reference, t, core.params)
-        formation_relative(obs[:OBS_SIZE], d, feedforward_w, core.params,
-                           feedforward_rate if observation == "formation_rates" else None)
-    lookahead_features(reference, t, payload_pos_w, obs[OBS_SIZE:])
-    if not np.isfinite(obs[OBS_SIZE:]).all():  # keep a terminal observation inside the space
-        obs[OBS_SIZE:][~np.isfinite(obs[OBS_SIZE:])] = 0.0
-    return obs
 
 
 def feedforward_thrust_w(derivs: np.ndarray, params: SystemParams) -> np.ndarray:

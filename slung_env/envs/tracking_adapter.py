@@ -13,24 +13,14 @@ from typing import Any
 
 import numpy as np
 
-from slung_env.envs.core import OBS_SIZE, SlungLoadCore, StepResult
-from slung_env.envs.error_integral import INTEGRAL_SCALE_M_S, INTEGRAL_START, integrate_errors
-from slung_env.envs.external_force import EXTERNAL_FORCE_SCALE_N
-from slung_env.envs.formation_observation import (
-    FORMATION_KINDS,
-    formation_constants,
-    formation_relative_rows,
-)
+from slung_env.envs.core import SlungLoadCore, StepResult
 from slung_env.envs.info import fresh
 from slung_env.envs.policy_interface import CommandInterface, TrackingObserver
-from slung_env.envs.reference_windows import WINDOW_STEPS, ReferenceWindows
+from slung_env.envs.reference_windows import ReferenceWindows
 from slung_env.envs.task_config import COMMAND_RATES, TRACKING_ACTION_MODES, TrackingTaskConfig
 from slung_env.envs.tracking import (
     ExpertLabeler,
     TrackingTask,
-    feedforward_rate_w,
-    feedforward_thrust_w,
-    write_lookahead,
 )
 
 __all__ = ["TrackingAdapter", "V1_ACTION_MODES", "COMMAND_RATES", "core_action_mode"]
@@ -103,8 +93,13 @@ class TrackingAdapter:
         act, obs_spec = config.action, config.observation
         action_mode, command_rate = act.action_mode, act.command_rate
         # the observation after the core's v0 block and the action interface: the objects
-        # a saved policy's controller runs too (slung_env.envs.policy_interface)
-        self.observer = TrackingObserver(core, obs_spec)
+        # a saved policy's controller runs too (slung_env.envs.policy_interface); the
+        # observer reads the reference quantities of a step from tables sampled a window
+        # at a time (``ReferenceWindows``: its own with N = 1, or the vector env's)
+        feedforward = action_mode == "feedforward"
+        self.observer = TrackingObserver(
+            core, obs_spec, feedforward,
+            feedforward and command_rate in ("action", "reference", "filtered"), windows, index)
         self.history = self.observer.history
         self.layout = self.observer.layout
         self.observation = obs_spec.kind
@@ -127,55 +122,17 @@ class TrackingAdapter:
         # the base's command for a label, computed without advancing the base's own state
         self._base_twin = (core.base_twin() if expert.enabled and action_mode == "residual"
                            else None)
-        # the reference quantities of a step: rows of tables sampled a window at a time
-        # (``ReferenceWindows`` with N = 1, the vector env's code)
-        self._formation = obs_spec.kind in FORMATION_KINDS
-        self._with_rates = obs_spec.kind == "formation_rates"
-        feedforward = action_mode == "feedforward"
-        if windows is None:
-            windows, index = ReferenceWindows(
-                1, core.dt, core.params, min(WINDOW_STEPS, max(core.max_steps, 1)),
-                feedforward or self._formation,
-                (feedforward and command_rate in ("action", "reference", "filtered"))
-                or self._with_rates, self._formation), 0
-        self._windows = windows
-        self._index = index
-        self._envs = slice(index, index + 1)  # this env's rows of the tables
-        self._window_reference: Any = None
-        self._constants = formation_constants(core.params)
-        self._rows = np.zeros(1, np.int64)
-        self._skip = np.zeros(1, dtype=np.bool_)
-        self._first = np.zeros(1, dtype=np.bool_)
-        self._payload_pos = np.zeros((1, 3))
-
-    def _row(self) -> int:
-        """The reference tables' row of the core's step (the window refilled when the step
-        lies outside it, or when the core's reference is another one)."""
-        core = self.core
-        w = self._windows
-        if core.reference is not self._window_reference:
-            self._window_reference = core.reference
-            w.fill(self._index, core.reference, core._steps)
-        r = w.row(self._index, core.reference, core._steps)
-        self._rows[0] = r
-        return r
 
     def _feedforward_now(self) -> np.ndarray:
         """(2, 3) ``feedforward_thrust_w`` at the core's time (N; a row of the reference
         tables, bit-identical to the direct call)."""
-        w = self._windows
-        if w.feedforward is None:
-            core = self.core
-            return feedforward_thrust_w(core.reference.sample(core.time_s), core.params)
-        return w.feedforward[self._index, self._row()]
+        core = self.core
+        return self.observer.feedforward_w(core.reference, core._steps)
 
     def _feedforward_rate_now(self) -> np.ndarray:
         """(2, 3) ``feedforward_rate_w`` at the core's time (N/s)."""
-        w = self._windows
-        if w.feedforward_rate is None:
-            core = self.core
-            return feedforward_rate_w(core.reference, core.time_s, core.params)
-        return w.feedforward_rate[self._index, self._row()]
+        core = self.core
+        return self.observer.feedforward_rate_w(core.reference, core._steps)
 
     def _feedforward_command(self) -> tuple[np.ndarray, None, None]:
         return self._feedforward_now().copy(), None, None
@@ -211,36 +168,9 @@ class TrackingAdapter:
 
     def _observation(self, obs_v0: np.ndarray, first: bool = False) -> np.ndarray:
         """The tracking observation of the core's state (``first``: an episode's first,
-        which restarts the error integral and the force estimate): the batched pieces
-        with N = 1, as the vector env calls them for N envs."""
+        which restarts the error integral and the force estimate)."""
         core = self.core
-        w = self._windows
-        self._row()
-        obs = np.empty((1, self.layout.size), dtype=np.float32)
-        obs[0, :OBS_SIZE] = obs_v0
-        e = self._envs
-        if self._formation:
-            c = self._constants
-            rate = w.feedforward_rate if self._with_rates else w.feedforward
-            formation_relative_rows(obs, self._rows, self._skip, w.formation_dir[e],
-                                    w.formation_rate[e], w.tension_ratio[e], w.feedforward[e],
-                                    rate[e], self._with_rates, c.q_hover, c.u_hover,
-                                    c.cable_rate_scale, c.body_rate_scale)
-        self._payload_pos[0] = core.measured.payload_pos_w
-        write_lookahead(w.lookahead[e], w.derivs[e], self._rows, self._payload_pos, self._skip,
-                        obs)
-        history = self.history
-        if history.integral is not None:
-            self._first[0] = first
-            integral = history.integral
-            integrate_errors(obs, self._skip, self._first, integral.dt, integral.state[0],
-                             integral.state[1], INTEGRAL_START, INTEGRAL_SCALE_M_S)
-        if history.force is not None:
-            force = history.force
-            value = force.reset(core.measured) if first else force.advance(core.measured)
-            col = self.layout.size - value.size
-            obs[0, col:] = value.ravel() / EXTERNAL_FORCE_SCALE_N
-        return obs[0]
+        return self.observer.observe(obs_v0, core.reference, core._steps, core.measured, first)
 
     def _label(self, info: dict[str, Any], terminated: bool = False) -> None:
         """Write the expert's label of the core's state into ``info``: ``expert_action``

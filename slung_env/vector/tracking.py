@@ -55,6 +55,7 @@ from slung_env.envs.formation_observation import (
     formation_constants,
     formation_relative_rows,
 )
+from slung_env.envs.policy_interface import interface_rate_rows
 from slung_env.envs.privileged import (
     CONSTANT_SIZE,
     PRIVILEGED_SIZE,
@@ -236,14 +237,14 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
             stepping = ~resetting
             self._u_prev[stepping] = u[stepping]
             self._has_prev |= stepping
-        elif self.command_rate in ("action", "reference"):
+        elif self.command_rate == "reference":
             du[:] = self._base_rates()
-            if self.command_rate == "action":
-                rate_a = np.clip(a_in[:, du[0].size:], -1.0, 1.0)
-                du += self._rate_scale * rate_a.reshape(du.shape)
             self._interp[:] = True
-        elif self.command_rate == "filtered":  # base + thrust scale x the filter's rate
-            du[:] = self._base_rates() + self._thrust_scale * self._filter.rate.reshape(du.shape)
+        elif self.command_rate in ("action", "filtered"):  # the base's rate plus the action's
+            rate_a = np.clip(a_in[:, ACTION_SIZE:], -1.0, 1.0)
+            filter_rate = self._filter.rate if self._filter is not None else None
+            du[:] = interface_rate_rows(self.command_rate, self._base_rates(), self._rate_scale,
+                                        rate_a, self._thrust_scale, filter_rate)
             self._interp[:] = True
         else:  # "none": hold the command (hooks may not add a rate either)
             self._interp[:] = False

@@ -107,3 +107,20 @@ def test_the_controllers_stateful_inputs_restart_at_every_reset(env_extra, appen
             np.testing.assert_allclose(model.seen[-1][0], obs, atol=1e-5)
             obs, *_ = env.step(model.last)
         assert np.abs(obs[-appended:]).max() > least
+
+
+def test_a_tracking_policy_acts_at_the_control_period_steps():
+    """The observer reads the step's row of the reference tables: a time off the control
+    period's steps is refused with the period in the message; ``k * dt`` is accepted."""
+    cfg = parse_config({"algo": "ppo", "env": {
+        "env_id": "SlungLoad-v1", "shield": False, "episode_length_s": 1.0,
+        "domain_randomization": False}})
+    env = gymnasium.make("SlungLoad-v1", **cfg.env.env_kwargs())
+    model = ScriptedModel(n_act=env.action_space.shape[0], n_obs=env.observation_space.shape[0])
+    ctrl = PolicyController(model, cfg, "ppo")
+    env.reset(seed=1)
+    core = env.unwrapped.core
+    ctrl.reset(core.measured)
+    ctrl.compute(3 * core.dt, core.measured, core.reference)
+    with pytest.raises(ValueError, match=r"k \* dt of the control period dt = 0\.005"):
+        ctrl.compute(3.5 * core.dt, core.measured, core.reference)
