@@ -40,7 +40,7 @@ so the figures are env cost only; episodes that end are reset outside the timed 
 shielded`` just ``bench_shielded``.
 
 ``--only tracking`` (``bench_tracking``): the tracking task exactly as the shipped
-``configs/training/dagger_track.yaml`` builds it (its ``env`` section read through
+``configs/training/ppo_track.yaml`` builds it (its ``env`` section read through
 ``agents.config``, so the options are the shipped ones; unshielded): the single env
 (``gym.make``; ``tracking_single_steps_per_s``, resets untimed, and ``..._with_resets``) and
 the native vector env at N = 16 and 64 on ``TRACKING_THREADS`` = 2 threads
@@ -76,7 +76,7 @@ TARGETS = {"raw_steps_per_s": 6000.0, "shielded_steps_per_s": 4000.0,
 VECTOR_SPEEDUP_TARGET = 2.5
 VECTOR_N = 16
 #: The shipped config the tracking figures build their env from, and its targets.
-TRACKING_CONFIG = "configs/training/dagger_track.yaml"
+TRACKING_CONFIG = "configs/training/ppo_track.yaml"
 TRACKING_TARGETS = {"tracking_single_steps_per_s": 5000.0,
                     "tracking_vector_64_steps_per_s": 25000.0}
 TRACKING_THREADS = 2

@@ -3,7 +3,7 @@
     python benchmarks/bench_training.py [--tasks tracking hover] [--n-envs 16]
         [--repeats 3] [--variants default piqp_refined] [--json OUT]
 
-For each task, the shipped config (``tracking``: ``configs/training/dagger_track.yaml``, its
+For each task, the shipped config (``tracking``: ``configs/training/ppo_track.yaml``, its
 ``ppo`` section and env; ``hover``: ``configs/training/ppo_shielded_hover.yaml``) is trained
 as ``scripts/train_ppo.py`` would train it with ``train.vec_env: native``: the native
 vector env with ``--n-envs`` sub-envs (one ``mujoco.batch`` on all CPUs), each shielded by
@@ -49,6 +49,7 @@ import numpy as np
 import torch
 from stable_baselines3.common.vec_env import VecMonitor
 
+from agents.asymmetric import PrivilegedCritic
 from agents.common import KEPT_INFO, HardLimitMonitor, slim_info
 from agents.config import TrainingConfig, apply_overrides, load_config
 from agents.training import build_model, wrap_normalize
@@ -56,7 +57,7 @@ from slung_env import resources
 from slung_env.vector.sb3 import make_sb3_vec_env
 from slung_env.wrappers.safety import ProjectionHook
 
-TASKS = {"tracking": "training/dagger_track.yaml", "hover": "training/ppo_shielded_hover.yaml"}
+TASKS = {"tracking": "training/ppo_track.yaml", "hover": "training/ppo_shielded_hover.yaml"}
 VARIANTS: dict[str, dict[str, Any]] = {"default": {}, "piqp_refined": {"daqp_first": False}}
 TARGET_STEPS_PER_S = 8000.0
 PHASES = ("collection", "env", "shield", "inference", "updates")
@@ -137,6 +138,8 @@ class _Run:
         self.cfg = cfg
         self.clock = clock
         self.sb3_env, venv = native_vec_env(cfg, shield_config)
+        if cfg.ppo.privileged_critic:  # as agents.ppo: below VecNormalize
+            venv = PrivilegedCritic(venv)
         venv = wrap_normalize(cfg, venv, None)
         self.model = build_model(cfg, venv, None)  # sets torch to 1 thread
         m = self.model
