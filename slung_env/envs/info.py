@@ -30,10 +30,12 @@ Enumerations are integer codes with a name table: ``termination_code``
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from slung_env.envs.costs import VIOLATION_NAMES
 from slung_env.envs.rewards import REWARD_TERMS
@@ -55,9 +57,18 @@ DOMAIN_INFO_KEYS = ("domain_payload_mass_kg", "domain_cable_length_m", "domain_w
 
 def body_tilt_deg(uav_rot_w: np.ndarray) -> np.ndarray:
     """(..., 2) angle between each UAV's body z axis and the world z axis (deg), from the
-    attitudes ``uav_rot_w`` (..., 2, 3, 3) (body -> world): ``acos(R[2, 2])``."""
-    cos_tilt = np.clip(np.asarray(uav_rot_w, dtype=np.float64)[..., 2, 2], -1.0, 1.0)
-    return np.degrees(np.arccos(cos_tilt))
+    attitudes ``uav_rot_w`` (..., 2, 3, 3) (body -> world): ``acos(R[2, 2])``. One compiled
+    call (the single env's info pays it every step)."""
+    rot = np.ascontiguousarray(uav_rot_w, dtype=np.float64)
+    out = np.empty(rot.shape[:-2])
+    _tilt_deg(rot.reshape(-1, 3, 3), out.reshape(-1))
+    return out
+
+
+@njit(cache=True)
+def _tilt_deg(rot, out):  # pragma: no cover - numba
+    for k in range(rot.shape[0]):
+        out[k] = math.degrees(math.acos(min(1.0, max(-1.0, rot[k, 2, 2]))))
 
 
 def reward_key(term: str) -> str:
