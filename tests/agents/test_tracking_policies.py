@@ -55,9 +55,10 @@ def test_unshielded_command_is_the_feedforward_plus_at_most_one_scale(name):
     ctrl.reset(core.state)
     scale = ctrl.config.env.thrust_scale_n
     moved = 0.0
-    for t in np.linspace(0.0, 5.0, 50):
-        u = np.asarray(ctrl.compute(float(t), core.state, reference).thrust_w)
-        u_ff = feedforward_thrust_w(reference.sample(float(t)), params)
+    for k in range(0, 1000, 20):  # control steps: the controller acts at t = k * dt
+        t = k * core.dt
+        u = np.asarray(ctrl.compute(t, core.state, reference).thrust_w)
+        u_ff = feedforward_thrust_w(reference.sample(t), params)
         assert np.all(np.abs(u - u_ff) <= scale + 1e-9)
         moved = max(moved, float(np.abs(u - u_ff).max()))
     assert moved > 1e-3
