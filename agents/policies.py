@@ -283,7 +283,7 @@ class PolicyController:
         else:
             step = self._step_of(t)
             observer = self._observer
-            derivs = observer.windows.derivs[0, observer.row(reference, step)]
+            derivs = observer.derivatives(reference, step)
             obs = observer.observe(self._observe(state, derivs, self._a), reference, step,
                                    state, self._episode_start)
         self._episode_start = False

@@ -108,6 +108,10 @@ class TrackingObserver:
         self._rows[0] = r
         return r
 
+    def derivatives(self, reference: PayloadReference, step: int) -> np.ndarray:
+        """(5, 3) ``reference.sample`` at step ``step`` (a view of the tables' row)."""
+        return self.windows.derivs[self._index, self.row(reference, step)]
+
     def feedforward_w(self, reference: PayloadReference, step: int) -> np.ndarray:
         """(2, 3) ``feedforward_thrust_w`` at step ``step`` (N; a view of the tables' row
         when they keep it)."""
