@@ -53,14 +53,15 @@ from slung_env.model.kernels import (
 from slung_env.model.payload_dynamics import PayloadLayerModel
 from slung_env.safety.qp_kernels import sanitize_state
 from slung_env.sim.state import SystemState
+from slung_env.vector.hooks import BatchHookResult, CommandBatch
 from slung_env.wrappers import SafetyProjection
 
 if TYPE_CHECKING:
     from agents.config import TrainingConfig
 
-__all__ = ["HARD_LIMIT_KINDS", "HARD_LIMIT_INFO_KEYS", "HardLimitMonitor", "install_monitor",
-           "artefact_paths", "config_path", "vecnormalize_for",
-           "TOLERANCE", "SlimInfo", "slim_info", "make_env", "make_vec_env"]
+__all__ = ["HARD_LIMIT_KINDS", "HARD_LIMIT_INFO_KEYS", "HardLimitMonitor",
+           "BatchHardLimitMonitor", "install_monitor", "artefact_paths", "config_path",
+           "vecnormalize_for", "TOLERANCE", "SlimInfo", "slim_info", "make_env", "make_vec_env"]
 
 HARD_LIMIT_KINDS = ("thrust", "tilt", "tension", "tension_max")
 #: Numerical slack allowed before a step counts (N for thrust/tension, deg for tilt): the
@@ -148,6 +149,60 @@ def _violations(u, q_raw, w_raw, c, q, w, out):  # pragma: no cover - numba
                  band_violation(tension[1], 0.0, math.inf))
     out[3] = max(band_violation(tension[0], -math.inf, c[9]),
                  band_violation(tension[1], -math.inf, c[9]))
+
+
+@njit(cache=True)
+def _violations_all(u, q_raw, w_raw, run, c, q, w, out):  # pragma: no cover - numba
+    """``_violations`` of every env k with ``run[k]``: u, q_raw, w_raw (N, 2, 3), c (N, 11)
+    each env's constants, out (N, 4)."""
+    for k in range(u.shape[0]):
+        if run[k]:
+            _violations(u[k], q_raw[k], w_raw[k], c[k], q, w, out[k])
+
+
+class BatchHardLimitMonitor:
+    """``HardLimitMonitor`` of every sub-env of a native vector env, as one batch hook
+    (``slung_env.vector.hooks``): the same checks of each sub-env's applied command, one
+    compiled call per step, the same info entries.
+
+    Args:
+        vec_env: a ``SlungLoadVectorEnv`` (``cores``: each sub-env's nominal model).
+    """
+
+    reward_term_names: tuple[str, ...] = ()
+
+    def __init__(self, vec_env: Any) -> None:
+        self.monitors = [HardLimitMonitor(core) for core in vec_env.cores]
+        self._consts = np.ascontiguousarray(np.stack([m._consts for m in self.monitors]))
+        self._tol = np.array([TOLERANCE[k] for k in HARD_LIMIT_KINDS])
+        self._q, self._w = np.empty((2, 3)), np.empty((2, 3))
+        n = len(self.monitors)
+        self._out = np.zeros((n, len(HARD_LIMIT_KINDS)))
+        #: per-kind counts of flagged steps and the number of checked steps, all sub-envs
+        self.counts = dict.fromkeys(HARD_LIMIT_KINDS, 0)
+        self.steps = 0
+
+    def reset_info(self) -> dict[str, Any]:
+        """A sub-env's entries of the reset info (all 0)."""
+        return self.monitors[0].reset_info()
+
+    def __call__(self, batch: CommandBatch) -> BatchHookResult:
+        run = batch.stepping
+        out = self._out
+        out[:] = 0.0
+        _violations_all(batch.thrust_w, np.ascontiguousarray(batch.cable_dir),
+                        np.ascontiguousarray(batch.cable_omega_w), run, self._consts,
+                        self._q, self._w, out)
+        flags = (out > self._tol) & run[:, None]
+        self.steps += int(run.sum())
+        for j, k in enumerate(HARD_LIMIT_KINDS):
+            self.counts[k] += int(flags[:, j].sum())
+        info: dict[str, np.ndarray] = {f"hard_limit_{k}": flags[:, j].copy()
+                                       for j, k in enumerate(HARD_LIMIT_KINDS)}
+        info["hard_limit_any"] = flags.any(axis=1)
+        info.update({f"hard_limit_{k}_magnitude": out[:, j].copy()
+                     for j, k in enumerate(HARD_LIMIT_KINDS)})
+        return BatchHookResult(batch.thrust_w, info)
 
 
 def install_monitor(env: Any) -> HardLimitMonitor:
@@ -266,8 +321,9 @@ def make_vec_env(cfg: TrainingConfig, seed: int | None = None) -> Any:
         return VecMonitor(make_sb3_vec_env(
             cfg.env.env_kwargs(), cfg.train.n_envs, seed, env_id=cfg.env.env_id,
             shield=cfg.env.shield,
-            shield_penalty_per_n=cfg.env.shield_penalty_per_n, hook_factories=(HardLimitMonitor,),
-            info_keys=KEPT_INFO, info_filter=slim_info))
+            shield_penalty_per_n=cfg.env.shield_penalty_per_n,
+            batch_hook_factories=(BatchHardLimitMonitor,), info_keys=KEPT_INFO,
+            info_filter=slim_info))
     fns = [make_env(cfg, seed + k) for k in range(cfg.train.n_envs)]
     if cfg.train.vec_env == "subproc" and cfg.train.n_envs > 1:
         venv = SubprocVecEnv(fns, start_method="fork")

@@ -19,9 +19,10 @@ as microseconds per env step:
 - ``collection``: ``PPO.collect_rollouts`` (env steps, policy inference, buffer,
   normalisation), of which
   - ``env``: the SB3 vec env's ``step_wait`` (physics, observation, reward, shield, monitor),
-    of which ``shield``: the ``ProjectionHook`` calls (the QP projection of each sub-env;
-    ``qp_fraction``: the share of them that solved the QP, the others took the feasible
-    fast path),
+    of which ``shield``: the ``VectorSafetyProjection`` batch hook (the rows and fast-path
+    check of all sub-envs in one call, then a QP for each infeasible command;
+    ``qp_fraction``: the share of the checked commands that solved the QP, the others took
+    the feasible fast path),
   - ``inference``: the policy's forward passes during collection,
 - ``updates``: ``PPO.train`` (the gradient steps of all epochs; ``target_kl`` may stop the
   epochs early, as in training: ``epochs_run`` says how many ran).
@@ -50,12 +51,12 @@ import torch
 from stable_baselines3.common.vec_env import VecMonitor
 
 from agents.asymmetric import PrivilegedCritic
-from agents.common import KEPT_INFO, HardLimitMonitor, slim_info
+from agents.common import KEPT_INFO, BatchHardLimitMonitor, slim_info
 from agents.config import TrainingConfig, apply_overrides, load_config
 from agents.training import build_model, wrap_normalize
 from slung_env import resources
+from slung_env.vector.safety import VectorSafetyProjection
 from slung_env.vector.sb3 import make_sb3_vec_env
-from slung_env.wrappers.safety import ProjectionHook
 
 TASKS = {"tracking": "training/ppo_track.yaml", "hover": "training/ppo_shielded_hover.yaml"}
 VARIANTS: dict[str, dict[str, Any]] = {"default": {}, "piqp_refined": {"daqp_first": False}}
@@ -69,22 +70,26 @@ class _Clock:
     def __init__(self) -> None:
         self.total = dict.fromkeys(PHASES, 0.0)
         self.calls = dict.fromkeys(PHASES, 0)
-        self.qp_solves = 0  # shield calls that solved the QP (not the feasible fast path)
+        self.checks = 0  # sub-env commands the shield checked
+        self.qp_solves = 0  # of them, those that solved the QP (not the feasible fast path)
 
     def reset(self) -> None:
         for k in PHASES:
             self.total[k] = 0.0
             self.calls[k] = 0
+        self.checks = 0
         self.qp_solves = 0
 
     def timed_shield(self, call: Callable[..., Any]) -> Callable[..., Any]:
-        """``ProjectionHook.__call__`` timed as ``shield``, counting its QP solves."""
+        """``VectorSafetyProjection.__call__`` (the batch hook) timed as ``shield``,
+        counting the sub-env commands it checked and the QPs it solved."""
         timed = self.timed("shield", call)
 
         @functools.wraps(call)
-        def wrapper(*args: Any, **kwargs: Any) -> Any:
-            res = timed(*args, **kwargs)
-            self.qp_solves += int(res.info["safety_iterations"] > 0)
+        def wrapper(hook: Any, batch: Any) -> Any:
+            res = timed(hook, batch)
+            self.checks += int(batch.stepping.sum())
+            self.qp_solves += int((res.info["safety_iterations"] > 0).sum())
             return res
         return wrapper
 
@@ -119,14 +124,14 @@ def shipped_config(task: str, n_envs: int, n_steps: int | None = None) -> Traini
 
 def native_vec_env(cfg: TrainingConfig, shield_config: dict[str, Any]) -> Any:
     """``agents.common.make_vec_env``'s native branch, with the shield's ``ProjectionConfig``
-    overrides ``shield_config``: sub-env k gets the ``ProjectionHook`` that
-    ``VectorSafetyProjection`` installs, then the ``HardLimitMonitor``."""
-    shield = functools.partial(ProjectionHook, config=dict(shield_config) or None,
-                               penalty_per_n=cfg.env.shield_penalty_per_n)
+    overrides ``shield_config``: ``VectorSafetyProjection``, then the
+    ``BatchHardLimitMonitor``."""
     venv = make_sb3_vec_env(cfg.env.env_kwargs(), cfg.train.n_envs, cfg.train.seed,
-                            env_id=cfg.env.env_id, shield=False,
-                            hook_factories=(shield, HardLimitMonitor), info_keys=KEPT_INFO,
-                            info_filter=slim_info)
+                            env_id=cfg.env.env_id, shield=True,
+                            shield_config=dict(shield_config) or None,
+                            shield_penalty_per_n=cfg.env.shield_penalty_per_n,
+                            batch_hook_factories=(BatchHardLimitMonitor,),
+                            info_keys=KEPT_INFO, info_filter=slim_info)
     return venv, VecMonitor(venv)
 
 
@@ -176,8 +181,8 @@ class _Run:
         out["share"] = {k: tot[k] / wall for k in PHASES}
         out["collection_steps_per_s"] = n / tot["collection"]
         out["update_s"] = tot["updates"]
-        out["shield_calls"] = self.clock.calls["shield"]
-        out["qp_fraction"] = self.clock.qp_solves / max(self.clock.calls["shield"], 1)
+        out["shield_checks"] = self.clock.checks
+        out["qp_fraction"] = self.clock.qp_solves / max(self.clock.checks, 1)
         out["gradient_steps"] = self.gradient_steps
         batches = -(-n // self.cfg.ppo.batch_size)  # per epoch
         out["epochs_run"] = self.gradient_steps / batches
@@ -192,8 +197,8 @@ def _median_figures(runs: list[dict[str, Any]]) -> dict[str, Any]:
                                r["collection_steps_per_s"] for r in runs)}
     med["us_per_env_step"] = {k: statistics.median(r["us_per_env_step"][k] for r in runs)
                               for k in runs[0]["us_per_env_step"]}
-    med["shield_calls_per_env_step"] = statistics.median(
-        r["shield_calls"] / r["env_steps"] for r in runs)
+    med["shield_checks_per_env_step"] = statistics.median(
+        r["shield_checks"] / r["env_steps"] for r in runs)
     med["epochs_run"] = statistics.median(r["epochs_run"] for r in runs)
     med["qp_fraction"] = statistics.median(r["qp_fraction"] for r in runs)
     med["ms_per_gradient_step"] = statistics.median(
@@ -204,7 +209,7 @@ def _median_figures(runs: list[dict[str, Any]]) -> dict[str, Any]:
 def bench(tasks: list[str], n_envs: int, repeats: int, variants: list[str],
           n_steps: int | None = None) -> dict[str, Any]:
     clock = _Clock()
-    ProjectionHook.__call__ = clock.timed_shield(ProjectionHook.__call__)
+    VectorSafetyProjection.__call__ = clock.timed_shield(VectorSafetyProjection.__call__)
     out: dict[str, Any] = {"n_envs": n_envs, "repeats": repeats, "threads": _cpus(),
                            "torch_threads": None, "target_steps_per_s": TARGET_STEPS_PER_S,
                            "python": platform.python_version(),

@@ -23,7 +23,7 @@ import numpy as np
 from gymnasium.vector import VectorWrapper
 
 import slung_env  # noqa: F401  (registers SlungLoad-v0)
-from agents.common import HardLimitMonitor, make_env
+from agents.common import BatchHardLimitMonitor, make_env
 from agents.config import TrainingConfig
 from agents.rllib.config import (
     SHARED_POLICY,  # re-exported: the env creators and the algorithm config share it
@@ -64,8 +64,7 @@ def make_single_agent_env(ctx: Any) -> Any:
     if cfg.env.shield:
         venv = VectorSafetyProjection(venv, penalty_per_n=cfg.env.shield_penalty_per_n)
     base = venv.unwrapped
-    for k, core in enumerate(base.cores):
-        base.add_command_hook(k, HardLimitMonitor(core))
+    base.add_batch_command_hook(BatchHardLimitMonitor(base))
     return _VectorSlimScaled(venv, scale)
 
 

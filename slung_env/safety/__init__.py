@@ -6,9 +6,11 @@ payload layer's safe set; see ``slung_env.safety.projection`` for the QP, the so
 scaling and the fallback chain, and ``slung_env.safety.constraints`` for the rows and the
 polyhedral thrust approximation. ``ProjectionConfig()`` is the one safety configuration
 (``configs/controllers/safety.yaml``, ``load_safety_config``) that the fusion controllers
-and the ``SafetyProjection`` wrapper share.
+and the ``SafetyProjection`` wrapper share. ``BatchedProjector`` checks the commands of N
+projectors in one call (the native vector env's shield).
 """
 
+from slung_env.safety.batch import BatchedProjector
 from slung_env.safety.constraints import (
     ConstraintGroup,
     ConstraintRow,
@@ -24,6 +26,7 @@ from slung_env.safety.projection import (
 from slung_env.safety.projection_config import load_safety_config
 
 __all__ = [
+    "BatchedProjector",
     "ConstraintGroup",
     "ConstraintRow",
     "PayloadConstraints",

@@ -189,6 +189,27 @@ class SafetyProjector:
         self.project((params.hover_cable_dirs, np.zeros((2, 3))),
                      hover + np.array([[30.0, 0.0, 0.0], [0.0, 0.0, 30.0]]))
 
+    def bind_row_buffers(self, a: np.ndarray, b: np.ndarray) -> None:
+        """Keep the rows A (m, 6) and b (m,) in the given arrays from now on (their current
+        values are copied in), e.g. row k of a batch's (N, m, 6) and (N, m) arrays, which
+        ``BatchedProjector`` fills for N projectors in one kernel call.
+
+        Raises:
+            ValueError: not writable float64 C-contiguous arrays of shapes (m, 6), (m,).
+        """
+        m = self._m
+        for arr, shape, name in ((a, (m, 6), "a"), (b, (m,), "b")):
+            if (not isinstance(arr, np.ndarray) or arr.shape != shape or arr.dtype != np.float64
+                    or not arr.flags.c_contiguous or not arr.flags.writeable):
+                raise ValueError(f"{name} must be a writable C-contiguous float64 array of "
+                                 f"shape {shape}")
+        a[:] = self._a
+        b[:] = self._b
+        self._a, self._b = a, b
+        args = list(self._prepare_args)
+        args[5], args[6] = a, b  # the kernels' a, b (see __init__)
+        self._prepare_args = tuple(args)
+
     def _build_layout(self) -> None:
         """Map the m named one-sided rows to the solver's two-sided rows (module docstring)."""
         con = self.constraints

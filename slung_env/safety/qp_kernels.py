@@ -11,18 +11,31 @@ import numpy as np
 
 from slung_env.safety.constraints import state_rows
 
-__all__ = ["active_set_guess", "daqp_bounds", "evaluate_rows", "fill_qp", "prepare_cycle",
-           "sanitize_state"]
+__all__ = ["active_set_guess", "cycle_rows", "cycle_rows_all", "daqp_bounds", "evaluate_rows",
+           "fill_qp", "prepare_cycle", "sanitize_state"]
 
 
 @numba.njit(cache=True)
 def prepare_cycle(u, q_raw, w_raw, q, w, m_uav, length, consts, a, b, k_act, inv_scale, p,
                   s_up, s_lo, inf, skip, g, hl, hu, c, active_tol, g_nom, active_nom
                   ):  # pragma: no cover - numba
-    """``sanitize_state``, then (if the inputs are usable) the state rows, the named rows'
-    values at ``u`` (``g_nom`` (m,) = A u - b in N, ``active_nom`` = g_nom >= -active_tol:
-    the feasible fast path's report, as ``evaluate_rows`` gives it with zero slack) and,
-    unless ``skip`` and every row holds, ``fill_qp``. Returns (code, max_r g_nom_r)."""
+    """``cycle_rows``, then (if the inputs are usable), unless ``skip`` and every row
+    holds, ``fill_qp``. Returns (code, max_r g_nom_r)."""
+    code, gmax = cycle_rows(u, q_raw, w_raw, q, w, m_uav, length, consts, a, b, k_act,
+                            active_tol, g_nom, active_nom)
+    if code != 0 or (skip and gmax <= 0.0):
+        return code, gmax
+    fill_qp(a, b, u, inv_scale, p, s_up, s_lo, inf, False, g, hl, hu, c)
+    return 0, gmax
+
+
+@numba.njit(cache=True)
+def cycle_rows(u, q_raw, w_raw, q, w, m_uav, length, consts, a, b, k_act, active_tol, g_nom,
+               active_nom):  # pragma: no cover - numba
+    """``sanitize_state``, then (if the inputs are usable) the state rows and the named
+    rows' values at ``u`` (``g_nom`` (m,) = A u - b in N, ``active_nom`` = g_nom >=
+    -active_tol: the feasible fast path's report, as ``evaluate_rows`` gives it with zero
+    slack). Returns (code, max_r g_nom_r; inf if the inputs are unusable)."""
     code = sanitize_state(u, q_raw, w_raw, q, w)
     if code != 0:
         return code, np.inf
@@ -36,10 +49,20 @@ def prepare_cycle(u, q_raw, w_raw, q, w, m_uav, length, consts, a, b, k_act, inv
         active_nom[r] = acc >= -active_tol
         if acc > gmax:
             gmax = acc
-    if skip and gmax <= 0.0:
-        return 0, gmax
-    fill_qp(a, b, u, inv_scale, p, s_up, s_lo, inf, False, g, hl, hu, c)
     return 0, gmax
+
+
+@numba.njit(cache=True)
+def cycle_rows_all(u, q_raw, w_raw, run, q, w, m_uav, length, consts, a, b, k_act, active_tol,
+                   g_nom, active_nom, codes, gmax):  # pragma: no cover - numba
+    """``cycle_rows`` of every env k with ``run[k]``: u (N, 6), q_raw, w_raw (N, 2, 3),
+    a (N, m, 6), b (N, m), g_nom / active_nom (N, m), codes / gmax (N,) out; the
+    constants are shared (one nominal model), q, w (2, 3) scratch."""
+    for k in range(u.shape[0]):
+        if run[k]:
+            codes[k], gmax[k] = cycle_rows(u[k], q_raw[k], w_raw[k], q, w, m_uav, length,
+                                           consts, a[k], b[k], k_act, active_tol, g_nom[k],
+                                           active_nom[k])
 
 
 @numba.njit(cache=True)

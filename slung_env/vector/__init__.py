@@ -3,7 +3,8 @@
 ``gymnasium.make_vec("SlungLoad-v0", num_envs=N, vectorization_mode="vector_entry_point")``
 returns a ``SlungLoadVectorEnv`` (``"SlungLoad-v1"``: its tracking-task subclass
 ``SlungLoadTrackingVectorEnv``); ``VectorSafetyProjection`` shields either, ``SB3VecEnv``
-adapts them to stable-baselines3. The modules load MuJoCo and numba only when used.
+adapts them to stable-baselines3; ``slung_env.vector.hooks`` defines the batch command
+hooks (``CommandBatch``, ``BatchHookResult``). The modules load MuJoCo and numba only when used.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 __all__ = ["SlungLoadVectorEnv", "SlungLoadTrackingVectorEnv", "VectorSafetyProjection",
-           "SB3VecEnv"]
+           "SB3VecEnv", "CommandBatch", "BatchHookResult"]
 
 
 def __getattr__(name: str) -> Any:
@@ -27,4 +28,7 @@ def __getattr__(name: str) -> Any:
     if name == "SB3VecEnv":
         from slung_env.vector.sb3 import SB3VecEnv
         return SB3VecEnv
+    if name in ("CommandBatch", "BatchHookResult"):
+        from slung_env.vector import hooks
+        return getattr(hooks, name)
     raise AttributeError(f"module 'slung_env.vector' has no attribute {name!r}")

@@ -84,6 +84,7 @@ from slung_env.sim.state import SystemState
 from slung_env.vector import kernels as K
 from slung_env.vector.arguments import AUTORESET_MODES, check_arguments
 from slung_env.vector.buffers import state_views
+from slung_env.vector.hooks import BatchCommandHook, CommandBatch
 from slung_env.vector.info import step_infos
 from slung_env.vector.noise import NoiseRows
 from slung_env.vector.physics import BatchedPhysics
@@ -204,6 +205,14 @@ class SlungLoadVectorEnv(VectorEnv):
         self._hooks: list[list[CommandHook]] = [[] for _ in range(n)]
         self._started = False
         self._has_hooks = False
+        self._batch_hooks: list[BatchCommandHook] = []
+        # what batch hooks read: each sub-env's measured cable state, and whether its
+        # measured SystemState must be rebuilt from the buffers (only kept per sub-env for
+        # per-sub-env hooks and experts)
+        self._hook_q = np.zeros((n, 2, 3))
+        self._hook_w = np.zeros((n, 2, 3))
+        self._core_noise = np.zeros(n, dtype=np.bool_)
+        self._state_stale = np.zeros(n, dtype=np.bool_)
         # residual mode: each sub-env's base controller reads its measured SystemState
         self._residual = self.config.core_kwargs()["action_mode"] == "residual"
         self._keep_states = self._residual  # keep each sub-env's SystemState without hooks
@@ -321,9 +330,18 @@ class SlungLoadVectorEnv(VectorEnv):
 
     # ------------------------------------------------------------------ hooks
     def add_command_hook(self, k: int, hook: CommandHook) -> None:
-        """Install ``hook`` on sub-env k (called after the action mapping, in order)."""
+        """Install ``hook`` on sub-env k (called after the action mapping, in order).
+
+        Raises:
+            ValueError: a batch hook is installed already (per-sub-env hooks run first, so
+                this one would not see its commands).
+        """
         if not callable(hook):
             raise TypeError(f"hook must be callable; got {type(hook).__name__}")
+        if self._batch_hooks:
+            raise ValueError("install per-sub-env command hooks before batch hooks (e.g. "
+                             "VectorSafetyProjection): they run first; use a batch hook "
+                             "(slung_env.vector.hooks) to act after one")
         self._hooks[k].append(hook)
         self._has_hooks = True
 
@@ -331,6 +349,49 @@ class SlungLoadVectorEnv(VectorEnv):
         if hook in self._hooks[k]:
             self._hooks[k].remove(hook)
         self._has_hooks = any(self._hooks)
+
+    def add_batch_command_hook(self, hook: BatchCommandHook) -> None:
+        """Install ``hook`` on all sub-envs at once (``slung_env.vector.hooks``), called after
+        the per-sub-env hooks, in order."""
+        if not callable(hook):
+            raise TypeError(f"hook must be callable; got {type(hook).__name__}")
+        self._batch_hooks.append(hook)
+
+    def remove_batch_command_hook(self, hook: BatchCommandHook) -> None:
+        if hook in self._batch_hooks:
+            self._batch_hooks.remove(hook)
+
+    def _measured_state(self, k: int) -> SystemState:
+        """Sub-env k's measured ``SystemState`` now (what its command hooks read)."""
+        if self._state_stale[k]:
+            state = self._state_of(k)
+            self._measured[k] = (self._measured_of(k, state) if self.cores[k]._noise
+                                 else state)
+            self._state_stale[k] = False
+        measured = self._measured[k]
+        assert measured is not None, "reset() sets every sub-env's measured state"
+        return measured
+
+    def _run_batch_hooks(self, stepping: np.ndarray, hook_terms: dict[str, np.ndarray]
+                         ) -> dict[str, np.ndarray]:
+        """The batch hooks on ``_u`` (applied in place, with the feed-forward rule of a
+        corrected command); returns their info entries, adds their reward terms."""
+        u = self._u
+        values: dict[str, np.ndarray] = {}
+        for hook in self._batch_hooks:
+            res = hook(CommandBatch(u, self._hook_q, self._hook_w, stepping,
+                                    self._measured_state))
+            u_new = np.asarray(res.thrust_w, dtype=np.float64).reshape(u.shape)
+            for k in np.flatnonzero(stepping & (u_new != u).any(axis=(1, 2))):
+                rate = corrected_thrust_rate(self._du[k] if self._interp[k] else None, u[k],
+                                             u_new[k])
+                u[k] = u_new[k]
+                self._interp[k] = rate is not None
+                self._du[k] = 0.0 if rate is None else rate
+            values.update(res.info)
+            for name, value in (res.reward_terms or {}).items():
+                hook_terms[name] = np.where(stepping, value, 0.0)
+        return values
 
     # ------------------------------------------------------------------ reset
     def reset(self, *, seed: int | Sequence[int | None] | None = None,
@@ -396,7 +457,7 @@ class SlungLoadVectorEnv(VectorEnv):
         # this episode's noise and the generator its draws come from (the simulator's)
         self._noise_rows.set_episode(k, core.sim.disturbances.noise)
         self._noise_rngs[k] = core.sim._rng
-        for hook in self._hooks[k]:  # the vector env's hooks are not on the core
+        for hook in [*self._hooks[k], *self._batch_hooks]:  # not on the core
             entries = getattr(hook, "reset_info", None)
             if entries is not None:
                 info.update(entries())
@@ -415,7 +476,11 @@ class SlungLoadVectorEnv(VectorEnv):
         self._a[k] = 0.0
         self._a_prev[k] = 0.0
         self._steps[k] = 0
-        self._measured[k] = core.measured
+        self._measured[k] = measured = core.measured
+        self._state_stale[k] = False
+        self._core_noise[k] = core._noise
+        self._hook_q[k] = measured.cable_dir
+        self._hook_w[k] = measured.cable_omega_w
         if core.randomization.physical:
             self._models_dirty = True
         wind = core.sim._wind
@@ -497,6 +562,9 @@ class SlungLoadVectorEnv(VectorEnv):
                 hook_infos[k] = info_k
                 self._interp[k] = rate is not None
                 self._du[k] = 0.0 if rate is None else rate
+        batch_values = self._run_batch_hooks(~resetting, hook_terms) if self._batch_hooks \
+            else {}
+        if self._has_hooks or self._batch_hooks:
             if not np.isfinite(u).all():
                 k, i, j = (int(x) for x in np.argwhere(~np.isfinite(u))[0])
                 raise ValueError(f"thrust_w[{i}, {j}] of env {k} (from a command hook) must be "
@@ -534,6 +602,13 @@ class SlungLoadVectorEnv(VectorEnv):
                 state = self._state_of(k)
                 self._measured[k] = (self._measured_of(k, state) if self.cores[k]._noise
                                      else state)
+        else:  # rebuilt on demand (``_measured_state``)
+            self._state_stale |= stepped
+        if self._batch_hooks:  # the measured cable state the next step's batch hooks read
+            for src, rows in ((self._buf, stepped & ~self._core_noise),
+                              (self._mbuf, stepped & self._core_noise)):
+                self._hook_q[rows] = src[rows, 6:12].reshape(-1, 2, 3)
+                self._hook_w[rows] = src[rows, 12:18].reshape(-1, 2, 3)
 
         # task: observation, reward terms, violations, cost, termination
         m = self._mviews
@@ -569,6 +644,7 @@ class SlungLoadVectorEnv(VectorEnv):
             "simulator_warning": warned.copy(),
         })
         step_values.update({key: v.copy() for key, v in self._episode_values.items()})
+        step_values.update(batch_values)
         for k in np.flatnonzero(stepped):
             self.simulator_warnings[k] = warnings_k.get(int(k))
 

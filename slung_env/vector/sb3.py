@@ -26,7 +26,7 @@ from slung_env.envs.registry import TASKS, load_entry_point
 from slung_env.vector.env import SlungLoadVectorEnv
 from slung_env.vector.safety import VectorSafetyProjection
 
-__all__ = ["SB3VecEnv", "unbatch_info", "make_sb3_vec_env"]
+__all__ = ["SB3VecEnv", "unbatch_info", "unbatch_infos", "make_sb3_vec_env"]
 
 #: Keys of the SAME_STEP autoreset (the finished episode), not part of any sub-env's info.
 _AUTORESET_KEYS = ("final_obs", "final_info")
@@ -40,19 +40,42 @@ def unbatch_info(info: dict[str, Any], k: int, keys: Sequence[str] | None = None
     Args:
         info: the vector info; k: the sub-env; keys: top-level keys to keep (None: all).
     """
-    out: dict[str, Any] = {}
+    masks = [v for key, v in info.items() if key.startswith("_")]
+    if not masks:
+        return {}
+    wanted = np.zeros(len(masks[0]), dtype=np.bool_)
+    wanted[k] = True
+    return unbatch_infos(info, wanted, keys)[k]
+
+
+def unbatch_infos(info: dict[str, Any], wanted: np.ndarray, keys: Sequence[str] | None = None
+                  ) -> list[dict[str, Any]]:
+    """``unbatch_info(info, k, keys)`` of every sub-env k (empty dicts where ``wanted[k]``
+    is False), one pass per key: numbers become Python scalars, array entries views.
+
+    Args:
+        info: the vector info; wanted: (N,) bool; keys: top-level keys (None: all).
+    """
+    out: list[dict[str, Any]] = [{} for _ in range(len(wanted))]
     for key in (info if keys is None else keys):
         if key.startswith("_") or key in _AUTORESET_KEYS or key not in info:
             continue
         mask = info.get(f"_{key}")
-        if mask is None or not mask[k]:
+        if mask is None:
+            continue
+        ids = np.flatnonzero(mask & wanted).tolist()
+        if not ids:
             continue
         v = info[key]
         if isinstance(v, dict):
-            out[key] = unbatch_info(v, k)
-        else:
-            x = v[k]
-            out[key] = x.item() if isinstance(x, np.generic) else x
+            sub = unbatch_infos(v, mask & wanted)
+            for k in ids:
+                out[k][key] = sub[k]
+            continue
+        # a 1-d numeric array: tolist() gives the Python scalars x.item() would
+        values = v.tolist() if v.ndim == 1 and v.dtype != object else v
+        for k in ids:
+            out[k][key] = values[k]
     return out
 
 
@@ -86,9 +109,12 @@ class SB3VecEnv(VecEnv):
         self._actions: np.ndarray | None = None
         super().__init__(base.num_envs, base.single_observation_space, base.single_action_space)
 
-    def _info(self, info: dict[str, Any], k: int) -> dict[str, Any]:
-        d = unbatch_info(info, k, self.info_keys)
-        return self.info_filter(d) if self.info_filter is not None else d
+    def _infos(self, info: dict[str, Any], wanted: np.ndarray) -> list[dict[str, Any]]:
+        ds = unbatch_infos(info, wanted, self.info_keys)
+        if self.info_filter is not None:
+            ds = [self.info_filter(d) if w else d for d, w in zip(ds, wanted.tolist(),
+                                                                  strict=True)]
+        return ds
 
     def reset(self) -> VecEnvObs:
         seeds = self._seeds
@@ -98,7 +124,7 @@ class SB3VecEnv(VecEnv):
                              "takes one options dict)")
         seed = None if all(s is None for s in seeds) else list(seeds)
         obs, info = self.venv.reset(seed=seed, options=dict(options[0]) or None)
-        self.reset_infos = [self._info(info, k) for k in range(self.num_envs)]
+        self.reset_infos = self._infos(info, np.ones(self.num_envs, dtype=np.bool_))
         self._reset_seeds()
         self._reset_options()
         return obs
@@ -109,17 +135,17 @@ class SB3VecEnv(VecEnv):
     def step_wait(self) -> VecEnvStepReturn:
         obs, rewards, terminated, truncated, info = self.venv.step(self._actions)
         dones = terminated | truncated
-        infos: list[dict[str, Any]] = []
-        final_info = info.get("final_info", {})
-        for k in range(self.num_envs):
-            if dones[k]:
-                d = self._info(final_info, k)
-                d["terminal_observation"] = info["final_obs"][k]
-                self.reset_infos[k] = self._info(info, k)
-            else:
-                d = self._info(info, k)
-            d["TimeLimit.truncated"] = bool(truncated[k] and not terminated[k])
-            infos.append(d)
+        infos = self._infos(info, ~dones)
+        if dones.any():
+            finals = self._infos(info.get("final_info", {}), dones)
+            resets = self._infos(info, dones)
+            for k in np.flatnonzero(dones).tolist():
+                finals[k]["terminal_observation"] = info["final_obs"][k]
+                infos[k] = finals[k]
+                self.reset_infos[k] = resets[k]
+        limit = (truncated & ~terminated).tolist()
+        for d, t in zip(infos, limit, strict=True):
+            d["TimeLimit.truncated"] = t
         return obs, rewards.astype(np.float32), dones, infos
 
     def close(self) -> None:
@@ -158,8 +184,9 @@ def _vector_env_class(env_id: str) -> type[SlungLoadVectorEnv]:
 
 def make_sb3_vec_env(env_kwargs: dict[str, Any], num_envs: int, seed: int | None = None, *,
                      env_id: str = "SlungLoad-v0", shield: bool = False,
-                     shield_penalty_per_n: float = 0.0,
+                     shield_config: Any = None, shield_penalty_per_n: float = 0.0,
                      hook_factories: Sequence[Callable[[Any], Any]] = (),
+                     batch_hook_factories: Sequence[Callable[[Any], Any]] = (),
                      num_threads: int | None = None, info_keys: Sequence[str] | None = None,
                      info_filter: Callable[[dict[str, Any]], dict[str, Any]] | None = None
                      ) -> SB3VecEnv:
@@ -170,24 +197,33 @@ def make_sb3_vec_env(env_kwargs: dict[str, Any], num_envs: int, seed: int | None
         num_envs: N; seed: sub-env k is seeded ``seed + k`` at the first reset.
         env_id: a registered task (``slung_env.envs.registry.TASKS``): its native vector
             env, with the task's default config unless ``env_kwargs`` has a ``config``.
-        shield, shield_penalty_per_n: ``VectorSafetyProjection`` and its penalty.
+        shield, shield_config, shield_penalty_per_n: ``VectorSafetyProjection``, its
+            ``ProjectionConfig`` (or a mapping of overrides; None: the defaults) and penalty.
         hook_factories: each is called with sub-env k's core and returns a command hook
-            installed after the shield (e.g. a hard-limit monitor).
+            (unshielded envs only: per-sub-env hooks run before batch hooks).
+        batch_hook_factories: each is called with the vector env and returns a batch
+            command hook (``slung_env.vector.hooks``) installed after the shield.
         num_threads: batch threads (default: all CPUs of the process).
         info_keys, info_filter: as ``SB3VecEnv``.
 
     Raises:
-        ValueError: an ``env_id`` without a native vector env.
+        ValueError: an ``env_id`` without a native vector env, or ``hook_factories`` with
+            ``shield``.
     """
+    if shield and hook_factories:
+        raise ValueError("hook_factories run before the shield's batch hook; with shield=True "
+                         "pass batch_hook_factories")
     venv: Any = _vector_env_class(env_id)(num_envs, num_threads=num_threads,
                                           autoreset_mode=AutoresetMode.SAME_STEP,
                                           **{"config": env_id, **env_kwargs})
     if shield:
-        venv = VectorSafetyProjection(venv, penalty_per_n=shield_penalty_per_n)
+        venv = VectorSafetyProjection(venv, shield_config, penalty_per_n=shield_penalty_per_n)
     base = venv.unwrapped
     for factory in hook_factories:
         for k, core in enumerate(base.cores):
             base.add_command_hook(k, factory(core))
+    for batch_factory in batch_hook_factories:
+        base.add_batch_command_hook(batch_factory(base))
     out = SB3VecEnv(venv, info_keys=info_keys, info_filter=info_filter)
     if seed is not None:
         out.seed(seed)

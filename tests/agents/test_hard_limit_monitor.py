@@ -12,6 +12,7 @@ from agents.common import (
     HARD_LIMIT_INFO_KEYS,
     HARD_LIMIT_KINDS,
     TOLERANCE,
+    BatchHardLimitMonitor,
     HardLimitMonitor,
     install_monitor,
 )
@@ -121,8 +122,7 @@ def test_monitor_entries_keep_the_info_contract():
     venv = VectorSafetyProjection(gymnasium.make_vec(
         "SlungLoad-v0", num_envs=2, vectorization_mode="vector_entry_point", num_threads=1))
     base = venv.unwrapped
-    for k, core in enumerate(base.cores):
-        base.add_command_hook(k, HardLimitMonitor(core))
+    base.add_batch_command_hook(BatchHardLimitMonitor(base))
     _, vinfo = venv.reset(seed=0)
     vkeys = set(vinfo)
     assert {f"_{k}" for k in HARD_LIMIT_INFO_KEYS} <= vkeys
