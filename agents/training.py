@@ -50,10 +50,10 @@ from stable_baselines3.common.utils import get_linear_fn
 from stable_baselines3.common.vec_env import VecNormalize
 
 from agents.asymmetric import AsymmetricPolicy, find_attr
-from agents.common import HARD_LIMIT_KINDS, artefact_paths, vecnormalize_for
-from agents.config import TrainingConfig, save_config
+from agents.common import HARD_LIMIT_KINDS, artefact_paths, config_path, vecnormalize_for
+from agents.config import TrainingConfig, load_config, save_config
 from agents.mirror_policy import MirrorEquivariantPolicy
-from agents.policies import ObsNormalizer, PolicyController
+from agents.policies import ObsNormalizer, PolicyController, resolve_policy_path
 from agents.warm_start import CriticWarmup, warm_start
 from slung_env.distribution import check_training_seeds, evaluate_distribution
 from slung_env.envs.termination import termination_name
@@ -347,12 +347,39 @@ def build_model(cfg: TrainingConfig, venv: Any, tb_dir: Path | None,
                policy_kwargs=policy_kwargs, tensorboard_log=str(tb_dir) if tb_dir else None,
                seed=cfg.train.seed, device=cfg.train.device, verbose=0)
     if p.init_from is not None:
-        warm_start(model, venv, p.init_from, drop_inputs=p.init_drop_inputs)
+        warm_start(model, venv, p.init_from, drop_inputs=p.init_drop_inputs,
+                   action_scale=source_action_scale(p.init_from) / action_scale_n(cfg))
     if p.zero_init_action:
         with torch.no_grad():
             model.policy.action_net.weight.zero_()
             model.policy.action_net.bias.zero_()
     return model
+
+
+def action_scale_n(cfg: TrainingConfig) -> float:
+    """N per unit action of ``cfg``'s env (``thrust_scale_n``; ``residual_scale_n`` in
+    residual mode)."""
+    action = cfg.env.task_config().action
+    return float(action.residual_scale_n if action.action_mode == "residual"
+                 else action.thrust_scale_n)
+
+
+def source_action_scale(source: str | Path) -> float:
+    """N per unit action of the policy saved at ``source``: its training config (beside a
+    saved model, the recipe of a shipped one, or a checkpoint's run's ``config.yaml``).
+
+    Raises:
+        FileNotFoundError: no training config for ``source``.
+    """
+    model = artefact_paths(resolve_policy_path(source))["model"]
+    candidates = [config_path(model), model.parent / "config.yaml",
+                  model.parent.parent / "config.yaml"]
+    for path in candidates:
+        if path.is_file():
+            return action_scale_n(load_config(path))
+    raise FileNotFoundError(f"ppo.init_from: no training config for {model} (looked for "
+                            f"{', '.join(str(c) for c in candidates)}); its action scale "
+                            "is needed")
 
 
 def wrap_normalize(cfg: TrainingConfig, venv: Any, resume: Path | None) -> Any:

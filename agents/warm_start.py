@@ -20,6 +20,12 @@ layout, so an input the source had keeps its weights; the rest start at zero:
   must match in shape (same ``net_arch``, activation and action size), or a ``ValueError``
   names the tensor.
 
+A source trained with another action scale (``env.thrust_scale_n``: N per unit action)
+is carried over in Newtons: ``action_scale`` = source scale / new scale multiplies the
+action head's weights and bias, and its log adds to ``log_std``, so the copied policy
+commands the same thrust offsets with the same exploration noise in N (up to the [-1, 1]
+clip, which the wider range reaches later).
+
 The new run's ``VecNormalize`` takes the source's observation statistics for the shared
 inputs (zero-variance ones, and the inputs the source lacks, get mean 0 and variance 1)
 with the count ``prior_count``. The default, 1e12, keeps them fixed in effect: the copied
@@ -93,6 +99,10 @@ _PER_VEHICLE_NAMES = {"action_net.linear.weight": "action_net.weight",
                       "action_net.linear.bias": "action_net.bias"}
 
 
+#: The action head's tensors (plain and mirror-equivariant actors): the mean action.
+_ACTION_HEAD = {"action_net.weight", "action_net.bias", *_PER_VEHICLE_NAMES}
+
+
 def _first_layers(names: list[str]) -> set[str]:
     """The weight names that read the observation (the first layer of each MLP)."""
     return {n for n in names if n.endswith(".0.weight") and ("policy_net" in n
@@ -113,7 +123,8 @@ def _source_normalizer(files: dict[str, Path]) -> Any:
 
 
 def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1e12,
-               drop_inputs: tuple[str, ...] = ()) -> dict[str, Any]:
+               drop_inputs: tuple[str, ...] = (), action_scale: float = 1.0
+               ) -> dict[str, Any]:
     """Copy the policy saved at ``source`` into ``model`` and seed ``venv``'s statistics.
 
     Args:
@@ -126,15 +137,20 @@ def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1
         prior_count: the sample count the copied statistics are given (default: fixed).
         drop_inputs: observation blocks or entries (``input_indices``) whose weights start
             at zero and which the normaliser hides.
+        action_scale: the source's N per unit action over the model's (> 0; module
+            docstring).
 
     Returns:
-        ``{"source", "shared_inputs", "zeroed_inputs"}`` (counts of observation entries).
+        ``{"source", "shared_inputs", "zeroed_inputs"}`` (counts of observation entries)
+        and the ``action_scale`` applied.
 
     Raises:
         FileNotFoundError: no model at ``source``.
-        ValueError: a tensor whose shape cannot be carried over (named), or a source with
-            more observation entries than the model.
+        ValueError: a tensor whose shape cannot be carried over (named), a source with
+            more observation entries than the model, or ``action_scale`` <= 0.
     """
+    if not (np.isfinite(action_scale) and action_scale > 0):
+        raise ValueError(f"action_scale must be a finite number > 0; got {action_scale!r}")
     files = artefact_paths(resolve_policy_path(source))
     if not files["model"].is_file():
         raise FileNotFoundError(f"ppo.init_from: no saved policy at {files['model']}")
@@ -180,6 +196,10 @@ def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1
                                  f"{tuple(s.shape)} in the source, {tuple(value.shape)} "
                                  "here (same ppo.net_arch, activation and action size "
                                  "needed)")
+            if name in _ACTION_HEAD:
+                value.mul_(action_scale)
+            elif name == "log_std":
+                value.add_(float(np.log(action_scale)))
     model.policy.load_state_dict(new_state)
     rms = getattr(venv, "obs_rms", None)
     if norm is not None and rms is not None:
@@ -192,7 +212,7 @@ def warm_start(model: Any, venv: Any, source: str | Path, prior_count: float = 1
         rms.count = float(prior_count)
     zeroed = int((keep == 0).sum())
     return {"source": str(files["model"]), "shared_inputs": n_new - zeroed,
-            "zeroed_inputs": zeroed}
+            "zeroed_inputs": zeroed, "action_scale": float(action_scale)}
 
 
 class CriticWarmup(BaseCallback):

@@ -88,10 +88,13 @@ class NoiseConfig:
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
             _nonneg("NoiseConfig", f.name, getattr(self, f.name))
+        # read every control step: computed once (not a field: not in eq, repr or asdict)
+        object.__setattr__(self, "_active",
+                           any(getattr(self, f.name) > 0 for f in dataclasses.fields(self)))
 
     @property
     def active(self) -> bool:
-        return any(getattr(self, f.name) > 0 for f in dataclasses.fields(self))
+        return self._active
 
 
 @dataclasses.dataclass(frozen=True)

@@ -31,6 +31,8 @@ def source(tmp_path):
     var = rng.uniform(0.5, 2.0, 47)
     var[6:9] = 1e-9
     ObsNormalizer(rng.normal(size=47), var).save(tmp_path / "src_obs_norm.npz")
+    # its training config (the trainer reads the source's action scale from it)
+    (tmp_path / "src.yaml").write_text("algo: ppo\nenv: {env_id: SlungLoad-v0}\n")
     return model, path, var
 
 
@@ -104,6 +106,38 @@ def test_a_shape_that_cannot_be_carried_is_named(source):
     new, venv = _ppo("SlungLoad-v1", [32, 16], seed=2, domain_randomization=False)
     with pytest.raises(ValueError, match="policy_net.2.weight|net_arch"):
         warm_start(new, venv, path)
+
+
+def test_a_source_of_another_action_scale_commands_the_same_thrusts(source):
+    """action_scale = source N per unit action / new: the mean action and its std scale by
+    it, so mean and noise in N are the source's."""
+    src, path, _ = source
+    new, venv = _ppo("SlungLoad-v1", [16, 16], seed=2, observation="formation",
+                     domain_randomization=False)
+    info = warm_start(new, venv, path, action_scale=0.25)
+    assert info["action_scale"] == 0.25
+    z = torch.as_tensor(np.random.default_rng(3).normal(size=(64, 62)), dtype=torch.float32)
+    z_src = z[:, :47].clone()
+    z_src[:, 6:9] = 0.0
+    with torch.no_grad():
+        d_new = new.policy.get_distribution(z).distribution
+        d_src = src.policy.get_distribution(z_src).distribution
+    torch.testing.assert_close(d_new.mean, 0.25 * d_src.mean)
+    torch.testing.assert_close(d_new.stddev, 0.25 * d_src.stddev)
+    with pytest.raises(ValueError, match="action_scale"):
+        warm_start(new, venv, path, action_scale=0.0)
+
+
+def test_the_trainer_reads_the_source_action_scale_from_its_config(source, tmp_path):
+    from agents.training import source_action_scale
+    _, path, _ = source
+    assert source_action_scale(path) == 10.0  # SlungLoad-v0's default thrust_scale_n
+    path.with_suffix(".yaml").write_text(
+        "algo: ppo\nenv: {env_id: SlungLoad-v0, thrust_scale_n: 2.0}\n")
+    assert source_action_scale(path) == 2.0
+    path.with_suffix(".yaml").unlink()
+    with pytest.raises(FileNotFoundError, match="action scale"):
+        source_action_scale(path)
 
 
 def test_missing_source_is_named(tmp_path):
