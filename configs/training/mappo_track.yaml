@@ -11,8 +11,8 @@ algo: ppo
 env:
   env_id: SlungLoad-v1
   action_mode: feedforward
-  thrust_scale_n: 8.0           # covers every draw: a UAV at 75 % with a 0.5 kg payload needs
-                                # +6.2 N at rest (experiments/tracking_action_authority)
+  thrust_scale_n: 8.0           # every draw holdable: up to +6.5 N at rest on a UAV at 75 %
+                                # with a 0.5 kg payload (experiments/tracking_action_authority)
   episode_length_s: 20.0
   observation: formation_rates  # flying on the formation reads like hovering to a hover policy
   error_integral: true

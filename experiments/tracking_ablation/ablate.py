@@ -1,11 +1,12 @@
-"""Train ``configs/training/ppo_track.yaml`` with one ingredient taken out.
+"""Train the ``ppo_track`` recipe (``base_2n.yaml``: at 2 N per unit action) with one
+ingredient taken out.
 
     python experiments/tracking_ablation/ablate.py VARIANT [--timesteps N] [--seed S]
 
 writes the variant's config to ``runs/ablation_VARIANT/variant.yaml`` and trains it there
 with ``scripts/train_ppo.py`` (its validation curve is ``runs/ablation_VARIANT/curve.json``,
 its curriculum decisions ``curriculum.json``). ``full`` is the recipe itself. Each variant
-changes only the keys below, so the recipe's other settings stay those of the shipped file.
+changes only the keys below, so the other settings stay those of ``base_2n.yaml``.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from pathlib import Path
 
 import yaml
 
-RECIPE = Path("configs/training/ppo_track.yaml")
+RECIPE = Path(__file__).with_name("base_2n.yaml")
 DELETE = object()  # marks a key to remove, so the config's default applies
 #: applied to every variant, ``full`` included: a validation point every 250k steps
 COMMON = {"train": {"eval_freq": 250_000}}
