@@ -6,7 +6,7 @@ algo: ppo
 env:
   env_id: SlungLoad-v1
   action_mode: feedforward
-  thrust_scale_n: 2.0
+  thrust_scale_n: 8.0           # the shipped recipe's action range
   episode_length_s: 20.0
   observation: formation_rates  # flying on the formation reads like hovering to the hover policy
   error_integral: true
@@ -14,6 +14,8 @@ env:
   shield: false
   reward_weights:
     alive: 3.0                  # > 2 / m x 1 m: a step within 1 m of the reference pays
+    effort: 0.8                 # 16 x the defaults: the same cost per N^2 as at 2 N per unit
+    smoothness: 1.6
   termination:
     max_position_error_m: 1.0   # training only (evaluation: the task's 3 m): no surviving far off
 ppo:

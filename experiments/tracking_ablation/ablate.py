@@ -1,12 +1,14 @@
-"""Train the ``ppo_track`` recipe (``base_2n.yaml``: at 2 N per unit action) with one
-ingredient taken out.
+"""Train the ``ppo_track`` recipe with one ingredient taken out.
 
-    python experiments/tracking_ablation/ablate.py VARIANT [--timesteps N] [--seed S]
+    python experiments/tracking_ablation/ablate.py VARIANT [--recipe 8n|2n] [--timesteps N]
+        [--seed S]
 
-writes the variant's config to ``runs/ablation_VARIANT/variant.yaml`` and trains it there
-with ``scripts/train_ppo.py`` (its validation curve is ``runs/ablation_VARIANT/curve.json``,
-its curriculum decisions ``curriculum.json``). ``full`` is the recipe itself. Each variant
-changes only the keys below, so the other settings stay those of ``base_2n.yaml``.
+``--recipe 8n`` (the default) is ``configs/training/ppo_track.yaml`` as shipped (8 N per
+unit action); ``2n`` is ``base_2n.yaml``, the same recipe at 2 N per unit action. Writes the
+variant's config to ``runs/ablation_RECIPE_VARIANT_sSEED/variant.yaml`` and trains it there
+with ``scripts/train_ppo.py`` (its validation curve is ``curve.json`` in that directory, its
+curriculum decisions ``curriculum.json``). ``full`` is the recipe itself. Each variant
+changes only the keys below, so the other settings stay the recipe's.
 """
 
 from __future__ import annotations
@@ -19,20 +21,23 @@ from pathlib import Path
 
 import yaml
 
-RECIPE = Path(__file__).with_name("base_2n.yaml")
+HERE = Path(__file__).parent
+RECIPES = {"8n": HERE.parents[1] / "configs" / "training" / "ppo_track.yaml",
+           "2n": HERE / "base_2n.yaml"}
 DELETE = object()  # marks a key to remove, so the config's default applies
 #: applied to every variant, ``full`` included: a validation point every 250k steps
 COMMON = {"train": {"eval_freq": 250_000}}
 
-#: variant -> {section: {key: value or DELETE}} applied to the recipe
-VARIANTS: dict[str, dict[str, dict[str, object]]] = {
+#: variant -> nested {key: value, DELETE or a nested patch} applied to the recipe
+VARIANTS: dict[str, dict[str, object]] = {
     "full": {},
     # the critic sees the observation only (symmetric actor-critic)
     "no_privileged_critic": {"ppo": {"privileged_critic": False}},
     # the full task from the first step
     "no_curriculum": {"curriculum": DELETE},
-    # the task's default reward (alive 1.0: a step 0.5 m off pays nothing) and 3 m bound
-    "no_surviving_pays": {"env": {"reward_weights": DELETE, "termination": DELETE}},
+    # the task's default alive bonus (1.0: a step 0.5 m off pays nothing) and 3 m bound; the
+    # recipe's effort and smoothness weights stay
+    "no_surviving_pays": {"env": {"reward_weights": {"alive": DELETE}, "termination": DELETE}},
     # the env's default command interface: the thrust rate filtered from the action
     "filtered_rate": {"env": {"command_rate": "filtered"}},
     # the copied actor moves from the first update, beside an untrained critic
@@ -40,31 +45,41 @@ VARIANTS: dict[str, dict[str, dict[str, object]]] = {
 }
 
 
-def variant_config(name: str) -> dict:
+def run_dir(recipe: str, variant: str, seed: int, root: Path = Path("runs")) -> Path:
+    """Where ``ablate.py`` trains one recipe x variant x seed."""
+    return root / f"ablation_{recipe}_{variant}_s{seed}"
+
+
+def variant_config(name: str, recipe: str = "8n") -> dict:
     """The recipe's YAML mapping with ``VARIANTS[name]`` applied."""
-    cfg = copy.deepcopy(yaml.safe_load(RECIPE.read_text()))
-    for section, patch in [*COMMON.items(), *VARIANTS[name].items()]:
-        if patch is DELETE:
-            cfg.pop(section, None)
-            continue
-        for key, value in patch.items():
-            if value is DELETE:
-                cfg[section].pop(key, None)
-            else:
-                cfg[section][key] = value
+    cfg = copy.deepcopy(yaml.safe_load(RECIPES[recipe].read_text()))
+    _apply(cfg, COMMON)
+    _apply(cfg, VARIANTS[name])
     return cfg
+
+
+def _apply(mapping: dict, patch: dict) -> None:
+    """Apply a nested patch in place: DELETE removes a key, a dict patches a sub-mapping."""
+    for key, value in patch.items():
+        if value is DELETE:
+            mapping.pop(key, None)
+        elif isinstance(value, dict):
+            _apply(mapping.setdefault(key, {}), value)
+        else:
+            mapping[key] = value
 
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("variant", choices=sorted(VARIANTS))
+    parser.add_argument("--recipe", choices=sorted(RECIPES), default="8n")
     parser.add_argument("--timesteps", type=int, default=2_000_000)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args(argv)
-    out = Path("runs") / f"ablation_{args.variant}"
+    out = run_dir(args.recipe, args.variant, args.seed)
     out.mkdir(parents=True, exist_ok=True)
     config = out / "variant.yaml"
-    config.write_text(yaml.safe_dump(variant_config(args.variant), sort_keys=False))
+    config.write_text(yaml.safe_dump(variant_config(args.variant, args.recipe), sort_keys=False))
     subprocess.run([sys.executable, "scripts/train_ppo.py", "--config", str(config),
                     "--timesteps", str(args.timesteps), "--seed", str(args.seed),
                     "--out", str(out), "--no-progress"], check=True)
