@@ -163,6 +163,56 @@ def count_hard_limits(counts: dict[str, int], info: dict[str, Any]) -> None:
         counts["shield_corrections"] += int(info["safety_correction_norm_n"] > 1e-9)
 
 
+#: the info entries ``count_hard_limits`` and ``HardLimitCounter`` read
+_COUNTED_KEYS = (*(f"hard_limit_{k}" for k in (*HARD_LIMIT_KINDS, "any")), "tension_n",
+                 "uav_tilt_deg", "safety_fallback", "safety_correction_norm_n", "cost",
+                 "termination_code")
+
+
+def count_hard_limit_rows(counts: dict[str, int], outcomes: dict[str, Any],
+                          rows: dict[str, tuple[np.ndarray, np.ndarray]],
+                          dones: np.ndarray) -> None:
+    """``count_hard_limits`` and ``HardLimitCounter``'s outcomes for one step of N sub-envs
+    at once: ``rows`` key -> (values (N, ...), present (N,)) as ``SB3VecEnv.step_rows``
+    gives them, ``dones`` (N,) bool. Counts what the per-env dicts would count."""
+    def row(key: str) -> tuple[np.ndarray, np.ndarray]:
+        n = len(dones)
+        return rows.get(key, (np.zeros(n), np.zeros(n, dtype=np.bool_)))
+
+    cost, has_cost = row("cost")
+    for v in np.where(has_cost, cost, 0.0).tolist():  # in sub-env order, as one by one
+        outcomes["cost_sum"] += float(v)
+    ended = np.flatnonzero(dones)
+    outcomes["episodes"] += len(ended)
+    code, has_code = row("termination_code")
+    for k in ended.tolist():
+        reason = termination_name(int(code[k]) if has_code[k] else 0)
+        if reason is not None:
+            outcomes["terminations"][reason] = outcomes["terminations"].get(reason, 0) + 1
+    _, counted = row("hard_limit_any")
+    counts["steps"] += int(counted.sum())
+    for k in (*HARD_LIMIT_KINDS, "any"):
+        flags, present = row(f"hard_limit_{k}")
+        counts[k] += int(np.count_nonzero(flags.astype(bool) & present & counted))
+    tilt, has_tilt = row("uav_tilt_deg")
+    true_rows = counted & has_tilt
+    if true_rows.any():
+        tension = row("tension_n")[0].reshape(len(dones), -1)
+        true = {"slack": np.any(tension <= _SLACK_N, axis=1),
+                "tension_max": np.any(tension > _TENSION_MAX_N, axis=1),
+                "tilt": np.any(tilt.reshape(len(dones), -1) > _TILT_MAX_DEG, axis=1)}
+        for k, broken in true.items():
+            counts[f"true_{k}"] += int(np.count_nonzero(broken & true_rows))
+        counts["true_any"] += int(np.count_nonzero(
+            (true["slack"] | true["tension_max"] | true["tilt"]) & true_rows))
+    fallback, has_shield = row("safety_fallback")
+    shielded = counted & has_shield
+    if shielded.any():
+        counts["shield_fallbacks"] += int(np.count_nonzero((fallback != 0) & shielded))
+        norm = row("safety_correction_norm_n")[0]
+        counts["shield_corrections"] += int(np.count_nonzero((norm > 1e-9) & shielded))
+
+
 class HardLimitCounter(BaseCallback):
     """Counts steps whose applied command broke a hard limit (``info["hard_limit_*"]``).
 
@@ -194,9 +244,26 @@ class HardLimitCounter(BaseCallback):
             "terminations": {str(k): int(v) for k, v in prev.get("terminations", {}).items()},
             "cost_sum": float(prev.get("cost_sum", 0.0))}
 
+    def _init_callback(self) -> None:
+        # the native vec env gives the step's entries as arrays over all sub-envs
+        env = self.training_env
+        while env is not None and not hasattr(env, "step_rows"):
+            env = getattr(env, "venv", None)
+        self._rows_env = env if self.agents_per_env == 1 else None
+
     def _on_step(self) -> bool:
-        infos = self.locals.get("infos", [])
         dones = self.locals.get("dones")
+        if getattr(self, "_rows_env", None) is not None and dones is not None:
+            count_hard_limit_rows(self.counts, self.outcomes,
+                                  self._rows_env.step_rows(_COUNTED_KEYS), np.asarray(dones))
+        else:
+            self._count_infos(self.locals.get("infos", []), dones)
+        if self.n_calls % 256 == 0:
+            for k, v in self.counts.items():
+                self.logger.record(f"safety/{k}", v)
+        return True
+
+    def _count_infos(self, infos: list[dict[str, Any]], dones: Any) -> None:
         c, o = self.counts, self.outcomes
         for i in range(0, len(infos), self.agents_per_env):
             o["cost_sum"] += float(infos[i].get("cost", 0.0))
@@ -206,10 +273,6 @@ class HardLimitCounter(BaseCallback):
                 if reason is not None:
                     o["terminations"][reason] = o["terminations"].get(reason, 0) + 1
             count_hard_limits(c, infos[i])
-        if self.n_calls % 256 == 0:
-            for k, v in c.items():
-                self.logger.record(f"safety/{k}", v)
-        return True
 
 
 class ClosedLoopEval(BaseCallback):

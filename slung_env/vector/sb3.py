@@ -107,7 +107,36 @@ class SB3VecEnv(VecEnv):
         self.info_keys = None if info_keys is None else tuple(info_keys)
         self.info_filter = info_filter
         self._actions: np.ndarray | None = None
+        self._last_info: dict[str, Any] = {}
+        self._last_dones = np.zeros(base.num_envs, dtype=np.bool_)
         super().__init__(base.num_envs, base.single_observation_space, base.single_action_space)
+
+    def step_rows(self, keys: Sequence[str]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+        """The last ``step_wait``'s info entries as arrays over the N sub-envs: key ->
+        (values (N, ...), present (N,) bool), the finished episode's last step where a
+        sub-env autoreset, as in the per-env infos that ``step_wait`` returned (a key
+        missing from both, or not among ``info_keys``, is left out; ``info_filter`` is not
+        applied). For callbacks that count over all sub-envs at once instead of reading N
+        dicts."""
+        info, dones = self._last_info, self._last_dones
+        final = info.get("final_info", {})
+        rows: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        for key in keys:
+            if self.info_keys is not None and key not in self.info_keys:
+                continue
+            now, now_mask = info.get(key), info.get(f"_{key}")
+            fin, fin_mask = final.get(key), final.get(f"_{key}")
+            if now is None and fin is None:
+                continue
+            if fin is None or not dones.any():
+                rows[key] = (np.asarray(now), now_mask & ~dones)
+            elif now is None:
+                rows[key] = (np.asarray(fin), fin_mask & dones)
+            else:
+                pick = dones.reshape((-1,) + (1,) * (np.ndim(now) - 1))
+                rows[key] = (np.where(pick, fin, now),
+                             np.where(dones, fin_mask, now_mask))
+        return rows
 
     def _infos(self, info: dict[str, Any], wanted: np.ndarray) -> list[dict[str, Any]]:
         ds = unbatch_infos(info, wanted, self.info_keys)
@@ -135,6 +164,7 @@ class SB3VecEnv(VecEnv):
     def step_wait(self) -> VecEnvStepReturn:
         obs, rewards, terminated, truncated, info = self.venv.step(self._actions)
         dones = terminated | truncated
+        self._last_info, self._last_dones = info, dones
         infos = self._infos(info, ~dones)
         if dones.any():
             finals = self._infos(info.get("final_info", {}), dones)

@@ -83,3 +83,40 @@ def test_counter_skips_the_true_state_where_the_env_does_not_write_it():
     c = HardLimitCounter()
     _step(c, [_info(0.0)], [False])
     assert c.counts["steps"] == 1 and c.counts["true_any"] == 0
+
+
+@pytest.mark.parametrize("shield", [True, False])
+def test_counter_on_the_native_vec_env_counts_what_the_per_env_infos_count(shield):
+    """The counter reads the native vec env's step as arrays over all sub-envs
+    (``SB3VecEnv.step_rows``); it counts what it counts from the N per-env dicts, through
+    autoresets, with crashes, slack cables and shield corrections (shielded) or command
+    violations (unshielded) in the run."""
+    from agents.common import make_vec_env
+    from agents.config import config_to_dict, load_config, parse_config
+    from slung_env import resources
+
+    raw = config_to_dict(load_config(resources.config_file("training/ppo_track.yaml")))
+    raw["env"]["episode_length_s"] = 1.0
+    raw["env"]["shield"] = shield
+    raw["env"]["thrust_scale_n"] = 20.0  # past the tilt and thrust limits at |a| = 1
+    raw["train"] = {**raw["train"], "n_envs": 4, "seed": 3}
+    venv = make_vec_env(parse_config(raw))
+    batched, per_env = HardLimitCounter(), HardLimitCounter()
+    batched.init_callback(SimpleNamespace(get_env=lambda: venv))
+    assert batched._rows_env is not None  # the array path is the one under test
+    per_env._rows_env = None
+    venv.reset()
+    rng = np.random.default_rng(0)
+    for _ in range(300):
+        # climbing flat out on two sub-envs: off by more than 1 m within the episode
+        a = rng.uniform(-1.0, 1.0, (4, 6))
+        a[:2] = 1.0
+        venv.step_async(a.astype(np.float32))
+        _obs, _rew, dones, infos = venv.step_wait()
+        for c in (batched, per_env):
+            _step(c, infos, dones)
+    assert batched.counts == per_env.counts
+    assert batched.outcomes == per_env.outcomes
+    assert batched.outcomes["terminations"] and batched.counts["true_any"] > 0
+    assert batched.counts["shield_corrections" if shield else "any"] > 0
+    assert batched.counts["steps"] == 1200
