@@ -126,10 +126,9 @@ class SB3VecEnv(VecEnv):
                 continue
             now, now_mask = info.get(key), info.get(f"_{key}")
             fin, fin_mask = final.get(key), final.get(f"_{key}")
-            if now is None and fin is None:
-                continue
             if fin is None or not dones.any():
-                rows[key] = (np.asarray(now), now_mask & ~dones)
+                if now is not None:
+                    rows[key] = (np.asarray(now), now_mask & ~dones)
             elif now is None:
                 rows[key] = (np.asarray(fin), fin_mask & dones)
             else:
