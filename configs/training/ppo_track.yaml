@@ -45,7 +45,7 @@ curriculum:
   success_rate: 0.8
   success_error_m: 0.25
 train:
-  total_timesteps: 12000000    # trained as 8M, then --resume of its 8M model to 12M
+  total_timesteps: 19000000    # trained as 8M, then --resume of its model to 12M and to 19M
   n_envs: 32
   vec_env: native
   seed: 0
