@@ -48,7 +48,7 @@ curriculum:
   success_rate: 0.8
   success_error_m: 0.25
 train:
-  total_timesteps: 8000000     # trained as 4M, then --resume of its 4M model to 8M
+  total_timesteps: 17000000    # trained as 4M, then --resume of its model to 8M and to 17M
   n_envs: 32
   vec_env: native
   seed: 0
