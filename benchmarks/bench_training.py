@@ -1,7 +1,7 @@
 """Benchmark SB3 PPO end to end on the shipped training configs, shielded (SPEC 11).
 
     python benchmarks/bench_training.py [--tasks tracking hover] [--n-envs 16]
-        [--repeats 3] [--variants default piqp_refined] [--json OUT]
+        [--repeats 3] [--variants default piqp_refined] [--counter-from-infos] [--json OUT]
 
 For each task, the shipped config (``tracking``: ``configs/training/ppo_track.yaml``, its
 ``ppo`` section and env; ``hover``: ``configs/training/ppo_shielded_hover.yaml``) is trained
@@ -24,6 +24,8 @@ as microseconds per env step:
     ``qp_fraction``: the share of the checked commands that solved the QP, the others took
     the feasible fast path),
   - ``inference``: the policy's forward passes during collection,
+  - ``counter``: the trainer's ``HardLimitCounter`` callback after every vec env step
+    (from the step's arrays; ``--counter-from-infos``: from the N per-env info dicts),
 - ``updates``: ``PPO.train`` (the gradient steps of all epochs; ``target_kl`` may stop the
   epochs early, as in training: ``epochs_run`` says how many ran).
 
@@ -53,7 +55,7 @@ from stable_baselines3.common.vec_env import VecMonitor
 from agents.asymmetric import PrivilegedCritic
 from agents.common import KEPT_INFO, BatchHardLimitMonitor, slim_info
 from agents.config import TrainingConfig, apply_overrides, load_config
-from agents.training import build_model, wrap_normalize
+from agents.training import HardLimitCounter, build_model, wrap_normalize
 from slung_env import resources
 from slung_env.vector.safety import VectorSafetyProjection
 from slung_env.vector.sb3 import make_sb3_vec_env
@@ -61,7 +63,7 @@ from slung_env.vector.sb3 import make_sb3_vec_env
 TASKS = {"tracking": "training/ppo_track.yaml", "hover": "training/ppo_shielded_hover.yaml"}
 VARIANTS: dict[str, dict[str, Any]] = {"default": {}, "piqp_refined": {"daqp_first": False}}
 TARGET_STEPS_PER_S = 8000.0
-PHASES = ("collection", "env", "shield", "inference", "updates")
+PHASES = ("collection", "env", "shield", "inference", "counter", "updates")
 
 
 class _Clock:
@@ -139,7 +141,7 @@ class _Run:
     """One task x shield variant: its env, model and clocks."""
 
     def __init__(self, cfg: TrainingConfig, shield_config: dict[str, Any],
-                 clock: _Clock) -> None:
+                 clock: _Clock, counter_from_infos: bool = False) -> None:
         self.cfg = cfg
         self.clock = clock
         self.sb3_env, venv = native_vec_env(cfg, shield_config)
@@ -161,13 +163,23 @@ class _Run:
         m.policy.optimizer.step = counted_step
         self.rollout = cfg.ppo.n_steps * cfg.train.n_envs
         self.first = True
+        self.counter = HardLimitCounter()
+        self.counter._on_step = clock.timed("counter", self.counter._on_step)
+        if counter_from_infos:  # the counter's per-dict path
+            init = self.counter._init_callback
+
+            def infos_only() -> None:
+                init()
+                self.counter._rows_env = None
+            self.counter._init_callback = infos_only
 
     def learn(self) -> dict[str, Any]:
         """One rollout and its update; figures of this call."""
         self.clock.reset()
         self.gradient_steps = 0
         t = time.perf_counter()
-        self.model.learn(total_timesteps=self.rollout, reset_num_timesteps=self.first)
+        self.model.learn(total_timesteps=self.rollout, reset_num_timesteps=self.first,
+                         callback=self.counter)
         wall = time.perf_counter() - t
         self.first = False
         tot = self.clock.total
@@ -175,7 +187,8 @@ class _Run:
         out: dict[str, Any] = {"env_steps": n, "wall_s": wall, "steps_per_s": n / wall}
         us = {k: 1e6 * tot[k] / n for k in PHASES}
         us["env_excluding_shield"] = us["env"] - us["shield"]
-        us["collection_other"] = us["collection"] - us["env"] - us["inference"]
+        us["collection_other"] = (us["collection"] - us["env"] - us["inference"]
+                                  - us["counter"])
         us["other"] = 1e6 * wall / n - us["collection"] - us["updates"]
         out["us_per_env_step"] = us
         out["share"] = {k: tot[k] / wall for k in PHASES}
@@ -207,16 +220,17 @@ def _median_figures(runs: list[dict[str, Any]]) -> dict[str, Any]:
 
 
 def bench(tasks: list[str], n_envs: int, repeats: int, variants: list[str],
-          n_steps: int | None = None) -> dict[str, Any]:
+          n_steps: int | None = None, counter_from_infos: bool = False) -> dict[str, Any]:
     clock = _Clock()
     VectorSafetyProjection.__call__ = clock.timed_shield(VectorSafetyProjection.__call__)
     out: dict[str, Any] = {"n_envs": n_envs, "repeats": repeats, "threads": _cpus(),
                            "torch_threads": None, "target_steps_per_s": TARGET_STEPS_PER_S,
+                           "counter_from_infos": counter_from_infos,
                            "python": platform.python_version(),
                            "machine": platform.machine(), "tasks": {}}
     for task in tasks:
         cfg = shipped_config(task, n_envs, n_steps)
-        runs = {v: _Run(cfg, VARIANTS[v], clock) for v in variants}
+        runs = {v: _Run(cfg, VARIANTS[v], clock, counter_from_infos) for v in variants}
         out["torch_threads"] = torch.get_num_threads()
         warmup = {v: r.learn() for v, r in runs.items()}
         timed: dict[str, list[dict[str, Any]]] = {v: [] for v in variants}
@@ -246,14 +260,16 @@ def _print(r: dict[str, Any]) -> None:
               f"{', mirror' if t['mirror_equivariant'] else ''}, n_steps {t['n_steps']}, "
               f"batch {t['batch_size']}, {t['n_epochs']} epochs, target_kl {t['target_kl']})")
         print(f"  {'variant':14s} {'steps/s':>8s} {'collect/s':>9s}   us per env step: "
-              f"{'env':>6s} {'shield':>6s} {'infer':>6s} {'c.other':>7s} {'update':>6s} "
+              f"{'env':>6s} {'shield':>6s} {'infer':>6s} {'count':>6s} {'c.other':>7s} "
+              f"{'update':>6s} "
               f"{'other':>6s}  epochs  ms/grad step  QP share")
         for v, fig in t["variants"].items():
             m = fig["median"]
             us = m["us_per_env_step"]
             print(f"  {v:14s} {m['steps_per_s']:>8,.0f} {m['collection_steps_per_s']:>9,.0f}"
                   f"   {'':16s}{us['env_excluding_shield']:>6.1f} {us['shield']:>6.1f} "
-                  f"{us['inference']:>6.1f} {us['collection_other']:>7.1f} "
+                  f"{us['inference']:>6.1f} {us['counter']:>6.1f} "
+                  f"{us['collection_other']:>7.1f} "
                   f"{us['updates']:>6.1f} {us['other']:>6.1f}  "
                   f"{m['epochs_run']:>6.2f}  {m['ms_per_gradient_step']:>12.2f}  "
                   f"{100 * m['qp_fraction']:.1f} %")
@@ -270,10 +286,13 @@ def main() -> None:
     ap.add_argument("--variants", nargs="+", choices=list(VARIANTS), default=list(VARIANTS))
     ap.add_argument("--n-steps", type=int, default=None,
                     help="rollout length per env for a quick check (default: the config's)")
+    ap.add_argument("--counter-from-infos", action="store_true",
+                    help="time the training counter reading the N per-env info dicts")
     ap.add_argument("--json", type=str, default=None, help="write the figures to this file")
     args = ap.parse_args()
     np.seterr(all="ignore")
-    r = bench(args.tasks, args.n_envs, args.repeats, args.variants, args.n_steps)
+    r = bench(args.tasks, args.n_envs, args.repeats, args.variants, args.n_steps,
+              args.counter_from_infos)
     _print(r)
     if args.json:
         with open(args.json, "w") as f:
