@@ -67,12 +67,16 @@ def first_step_at(levels: list[tuple[int, float]], level: float) -> int | None:
     return next((s for s, lv in levels if lv >= level - 1e-9), None)
 
 
-def run_row(run: Path, level: float) -> dict[str, str]:
-    """One run's table cells (see ``main``)."""
+def load_run(run: Path) -> dict:
+    """One run's validation curve, its points, curriculum levels and rollout curves."""
     curve = json.loads((run / "curve.json").read_text())
-    levels = level_curve(run)
-    roll = rollout_curves(run)
-    points = validation_points(curve)
+    return {"curve": curve, "points": validation_points(curve), "levels": level_curve(run),
+            "roll": rollout_curves(run)}
+
+
+def run_row(data: dict, level: float) -> dict[str, str]:
+    """One run's table cells (see ``main``) from ``load_run``'s data."""
+    curve, points, levels, roll = data["curve"], data["points"], data["levels"], data["roll"]
     at = {p["timesteps"] // 250_000 * 250_000: p for p in points}
     s1, s2 = at.get(1_000_000), at.get(2_000_000)
     tail = [v for s, v in roll["ep_len"] if s >= 1_800_000]
@@ -118,18 +122,17 @@ def main(argv: list[str] | None = None) -> None:
             run = run_dir(args.recipe, name, seed, Path(args.runs))
             if not (run / "curve.json").is_file():
                 continue
-            cells = run_row(run, args.level)
+            data = load_run(run)
+            cells = run_row(data, args.level)
             rows.append(f"| {name} | {seed} | " + " | ".join(cells[c] for c in keys) + " |")
             label = name if j == 0 else None
-            curve = json.loads((run / "curve.json").read_text())
-            levels = level_curve(run)
-            points = validation_points(curve)
+            curve, points, levels, roll = (data["curve"], data["points"], data["levels"],
+                                           data["roll"])
             xs, ys = zip(*levels, (curve[-1]["timesteps"], levels[-1][1]), strict=True)
             axes[0].step(xs, ys, where="post", label=label, color=colour)
             axes[1].plot([p["timesteps"] for p in points],
                          [8 * p["success_rate"] for p in points], marker="o", label=label,
                          color=colour)
-            roll = rollout_curves(run)
             if roll["return_per_step"]:
                 xs, ys = zip(*roll["return_per_step"], strict=True)
                 axes[2].plot(xs, ys, label=label, color=colour)
