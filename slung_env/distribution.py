@@ -131,8 +131,10 @@ class TaskDraw:
         return f"tracking:{self.seed}"
 
     def generator(self) -> np.random.Generator:
-        """A new generator at ``rng_state`` (the simulator's reset stream)."""
-        bit = np.random.PCG64()
+        """A new generator at ``rng_state`` (the simulator's reset stream) on the seed's
+        ``SeedSequence``, as the env's is: the streams the simulator spawns from it (the
+        accelerometer noise) are then the env's too, and the same on every call."""
+        bit = np.random.PCG64(self.seed)
         bit.state = self.rng_state
         return np.random.Generator(bit)
 

@@ -22,6 +22,7 @@ from slung_env.distribution import (
 from slung_env.envs import TRACKING_ENV_ID
 from slung_env.envs.termination import TERMINATION_NAMES, termination_name
 from slung_env.scenarios.tracking_config import FAMILIES
+from slung_env.sim.simulator import Simulator
 
 
 @pytest.fixture(scope="module")
@@ -103,6 +104,27 @@ def test_termination_is_a_failure(nominal):
     assert s["termination_reason"] in TERMINATION_NAMES[1:]
     assert log.cycles < 600 and log.terminated == s["termination_reason"]
     assert not s["success"]
+
+
+def test_accelerometer_noise_is_the_envs_and_reproducible(distribution):
+    """The draw's generator spawns the env's accelerometer stream (a child of the seed's
+    SeedSequence): the first reading's noise is the env's, and two flights of the draw by a
+    controller that reads the accelerometer (at-dea-robust's thrust-gain estimate) agree."""
+    seed = next(s for s in range(EVALUATION_SEED_START, EVALUATION_SEED_START + 50)
+                if distribution.draw(s).disturbances.noise.accelerometer_m_s2 > 0)
+    draw = distribution.draw(seed)
+    env = gym.make(TRACKING_ENV_ID).unwrapped
+    env.reset(seed=seed)
+    core = env.core
+    env_noise = core.measured.uav_specific_force_b - core.state.uav_specific_force_b
+    sim = Simulator(draw.sim_params, draw.disturbances)
+    sim.reset(rng=draw.generator())
+    noise = sim.measured_state().uav_specific_force_b - sim.state().uav_specific_force_b
+    assert np.abs(env_noise).max() > 0
+    np.testing.assert_allclose(noise, env_noise, rtol=0, atol=1e-12)
+    logs = [fly_draw(make_controller("at-dea-robust", distribution.params, None), draw,
+                     duration_s=0.5)[1] for _ in range(2)]
+    np.testing.assert_array_equal(logs[0].thrust_cmd, logs[1].thrust_cmd)
 
 
 def test_termination_matches_the_env(nominal):
