@@ -53,6 +53,7 @@ from slung_env.envs.external_force import tracking_layout
 from slung_env.envs.multi_agent import MIRROR_ACTION
 from slung_env.envs.observation import OBS, ObservationBuilder
 from slung_env.envs.policy_interface import CommandInterface, TrackingObserver
+from slung_env.envs.thrust_compensation import ThrustCompensation
 from slung_env.envs.tracking_env import SlungLoadTrackingEnv
 from slung_env.evaluation import evaluate
 from slung_env.model.params import SystemParams
@@ -175,7 +176,9 @@ class PolicyController:
     maps the action to the command with the env's action interface (``CommandInterface``:
     the command filter or the rate entries, the thrust-rate rule; ``map_thrust``: ``u =
     u_base + scale a``). The feed-forward thrusts and their rate come from the same rows, so
-    the observation and the command share them, as the env's step does. On the tracking
+    the observation and the command share them, as the env's step does. With
+    ``thrust_gain_compensation`` the command and its rate are divided by the UAVs'
+    thrust-gain estimates (``ThrustCompensation``, updated from each cycle's state). On the tracking
     task ``t`` must be a step ``k * dt`` of the control period (the runner's times).
 
     The actor runs in numpy (``agents.numpy_actor.NumpyActor``, weights copied here: a model
@@ -228,6 +231,11 @@ class PolicyController:
             self._scale = self._core.residual_scale_n
         else:
             self._scale = self._core.thrust_scale_n
+        #: each UAV's thrust-gain estimate and the command correction (the env's
+        #: ``action.thrust_gain_compensation``), or None
+        self._compensation = (ThrustCompensation(self.params, self._core.dt)
+                              if self._tracking and task.action.thrust_gain_compensation
+                              else None)
         self.shield = env.shield if shield is None else bool(shield)
         self._projector = None
         if self.shield:
@@ -308,6 +316,7 @@ class PolicyController:
         return joint_action(self.model, self.normalizer, obs[None], self.kind)[0]
 
     def compute(self, t: float, state: SystemState, reference: Any) -> ControlOutput:
+        first = self._episode_start
         obs = self._observation(t, state, reference)
         a = self._act(obs)
         cmd = self._interface
@@ -329,6 +338,13 @@ class PolicyController:
                 origin = (self._observer.feedforward_rate_w(reference, self._step_of(t)).copy()
                           if self._feedforward else self._zero_rate.copy())
             rate = cmd.command_rate_w(u_nom, rate, origin)
+        comp = self._compensation
+        if comp is not None:  # the env's rule: the prior at reset, then each step's state
+            if first:
+                comp.reset()
+            else:
+                comp.update_state(state)
+            rate = comp.apply_one(u_nom, rate)
         diagnostics = None
         u = u_nom
         if self._projector is not None:

@@ -17,6 +17,7 @@ env:
   observation: formation_rates  # flying on the formation reads like hovering to a hover policy
   error_integral: true
   command_rate: reference       # the reference's thrust rate, the action unfiltered
+  thrust_gain_compensation: true  # each UAV's command / its own thrust-gain estimate
   shield: true
   reward_weights:
     alive: 3.0                  # > 2 / m x 1 m: a step within 1 m of the reference pays
@@ -48,7 +49,8 @@ curriculum:
   success_rate: 0.8
   success_error_m: 0.25
 train:
-  total_timesteps: 17000000    # trained as 4M, then --resume of its model to 8M and to 17M
+  total_timesteps: 18500000    # trained as 4M, then --resume of its model to 8M and to 17M,
+                               # then to 18.5M with thrust_gain_compensation
   n_envs: 32
   vec_env: native
   seed: 0

@@ -3,7 +3,8 @@
 # actor-critic (the critic also sees the true payload mass, cable lengths, rotor efficiencies,
 # wind and episode progress: agents/asymmetric.py), a reward under which surviving pays, a
 # training-only 1 m bound on the payload error, and a curriculum from slow references on the
-# nominal plant to the full task (agents/curriculum.py), on the native vector env.
+# nominal plant to the full task (agents/curriculum.py), each UAV's command divided by its own
+# thrust-gain estimate, and a share of calm nominal-plant episodes, on the native vector env.
 # python scripts/train_ppo.py --config configs/training/ppo_track.yaml --out runs/ppo_track
 algo: ppo
 env:
@@ -15,11 +16,17 @@ env:
   observation: formation_rates  # flying on the formation reads like hovering to the hover policy
   error_integral: true
   command_rate: reference       # the reference's thrust rate, the action unfiltered
+  thrust_gain_compensation: true  # each UAV's command / its own thrust-gain estimate
   shield: true
   reward_weights:
     alive: 3.0                  # > 2 / m x 1 m: a step within 1 m of the reference pays
     effort: 0.8                 # 16 x the defaults: the same cost per N^2 as at 2 N per unit
     smoothness: 1.6
+  domain_randomization:
+    nominal_fraction: 0.3       # calm air on the nominal plant (no wind, gusts or noise): a
+                                # full-range draw has all three in their lowest tenth ~1e-3 of
+                                # the time, and without it the policy came to need sensor noise
+                                # (experiments/thrust_gain_compensation)
   termination:
     max_position_error_m: 1.0   # training only (evaluation: the task's 3 m): no surviving far off
 ppo:
@@ -45,7 +52,10 @@ curriculum:
   success_rate: 0.8
   success_error_m: 0.25
 train:
-  total_timesteps: 19000000    # trained as 8M, then --resume of its model to 12M and to 19M
+  total_timesteps: 26000000    # trained as 8M, then --resume of its model to 12M and to 19M;
+                               # its 13M checkpoint --resume to 18.5M with thrust_gain_compensation,
+                               # then --resume to 21M with domain_randomization.nominal_fraction
+                               # 0.1 and to 26M with 0.3
   n_envs: 32
   vec_env: native
   seed: 0

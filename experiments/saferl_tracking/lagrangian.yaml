@@ -1,6 +1,7 @@
 # Safe-RL comparison on the tracking task, arm 'lagrangian': configs/training/ppo_track.yaml
-# with the curriculum at level 1.0 from the start (the full task, where the shield acts),
-# 400k steps, no shield, the Lagrangian penalty on info["cost"]. The seed is set on the command line
+# without its thrust-gain compensation and calm nominal episodes, with the curriculum at level
+# 1.0 from the start (the full task, where the shield acts), 400k steps, no shield, the
+# Lagrangian penalty on info["cost"]. The seed is set on the command line
 # (experiments/saferl_tracking/README.md).
 algo: ppo
 env:

@@ -40,7 +40,8 @@ from slung_env.config import dataclass_from_mapping
 from slung_env.model.params import SystemParams
 from slung_env.sim.state import SystemState
 
-__all__ = ["ThrustEstimationConfig", "ThrustGainEstimator", "MissingSensorError"]
+__all__ = ["ThrustEstimationConfig", "ThrustGainEstimator", "MissingSensorError",
+           "update_gain_rows"]
 
 
 class MissingSensorError(ValueError):
@@ -234,6 +235,19 @@ def _update(accel_b, rot, q, tension, rotor, consts, num, den, gain):  # pragma:
         den[i] = lam * den[i] + f * f
         g = num[i] / den[i]
         gain[i] = g_lo if g < g_lo else (g_hi if g > g_hi else g)
+
+
+@njit(cache=True)
+def update_gain_rows(skip, accel_b, rot, q, tension, rotor, consts, num, den,
+                     gain):  # pragma: no cover - numba
+    """``_update`` for each of N estimators not in ``skip`` (N,) bool: the rows of
+    accel_b (N, 2, 3), rot (N, 2, 3, 3), q (N, 2, 3), tension (N, 2), rotor (N, 2, 4) and of
+    the estimator state num, den, gain (N, 2), updated in place (the vector env's path; the
+    single env's is row 0 of N = 1)."""
+    for e in range(accel_b.shape[0]):
+        if not skip[e]:
+            _update(accel_b[e], rot[e], q[e], tension[e], rotor[e], consts, num[e], den[e],
+                    gain[e])
 
 
 @njit(cache=True)

@@ -276,6 +276,7 @@ class SlungLoadCore:
         self._observation = ObservationBuilder(params)
         self._hooks: list[CommandHook] = []
         self._rate_rule: Any = None
+        self._compensation: Any = None  # ThrustCompensation (N = 1), or None
 
         self._a = np.zeros(ACTION_SIZE)
         self._a_prev = np.zeros(ACTION_SIZE)
@@ -372,6 +373,13 @@ class SlungLoadCore:
         check(rule is None or callable(rule), "rule", "None or a callable", rule)
         self._rate_rule = rule
 
+    def set_thrust_compensation(self, compensation: Any) -> None:
+        """Divide every command (and its rate) by the UAVs' thrust-gain estimates after the
+        action mapping and the rate rule, before the command hooks: ``compensation`` is a
+        ``slung_env.envs.thrust_compensation.ThrustCompensation`` with one row, reset at
+        every ``reset`` and updated with the measured state after every step; None: off."""
+        self._compensation = compensation
+
     # ------------------------------------------------------------------ hooks
     def add_command_hook(self, hook: CommandHook) -> None:
         """Install ``hook`` after the action mapping (hooks run in installation order)."""
@@ -428,6 +436,8 @@ class SlungLoadCore:
         self._noise = self.sim.disturbances.noise.active  # set_episode may change the noise
         self.state = self.sim.reset(rng=rng, payload_pos_w=start)
         self.measured = self.sim.measured_state(self.state) if self._noise else self.state
+        if self._compensation is not None:
+            self._compensation.reset()
         if self.controller is not None:
             self.controller.reset(self.measured)
         self._a[:] = 0.0
@@ -524,6 +534,8 @@ class SlungLoadCore:
         _map_thrust(np.asarray(u_base, dtype=np.float64), self._scale, self._a, u)
         if self._rate_rule is not None:
             rate = self._rate_rule(u, rate)
+        if self._compensation is not None:
+            rate = self._compensation.apply_one(u, rate)
 
         info: dict[str, Any] = {}
         hook_terms: dict[str, float] = {}
@@ -542,6 +554,8 @@ class SlungLoadCore:
         self._steps += 1
         self.state = state
         self.measured = measured = self.sim.measured_state(state) if self._noise else state
+        if self._compensation is not None:
+            self._compensation.update_state(measured)
         t = self._steps * self.dt
         obs = np.empty(OBS_SIZE, dtype=np.float32)
         out = self._eval_out

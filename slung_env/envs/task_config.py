@@ -195,6 +195,10 @@ class TrackingActionInterface:
             low-passed with time constant ``command_filter_s``, its rate sent).
         rate_scale_n_s: N/s per unit of the rate entries (``"action"``), > 0.
         command_filter_s: time constant (s) of ``"filtered"``, > 0.
+        thrust_gain_compensation: divide each UAV's command (and its rate) by the vehicle's
+            own estimate of its thrust gain (``slung_env.envs.thrust_compensation``), so a
+            weak rotor is made up for; off by default, so that a policy trained without
+            it flies the interface it learnt.
     """
 
     action_mode: Literal[TRACKING_ACTION_MODES] = "feedforward"
@@ -203,8 +207,11 @@ class TrackingActionInterface:
     command_rate: Literal[COMMAND_RATES] = "filtered"
     rate_scale_n_s: float = RATE_ACTION_SCALE_N_S
     command_filter_s: float = COMMAND_FILTER_S
+    thrust_gain_compensation: bool = False
 
     def __post_init__(self) -> None:
+        _check(isinstance(self.thrust_gain_compensation, bool), "thrust_gain_compensation",
+               "true or false", self.thrust_gain_compensation)
         _check(self.action_mode in TRACKING_ACTION_MODES, "action_mode",
                f"one of {TRACKING_ACTION_MODES}", self.action_mode)
         _check(self.command_rate in COMMAND_RATES, "command_rate", f"one of {COMMAND_RATES}",

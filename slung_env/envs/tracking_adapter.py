@@ -18,6 +18,7 @@ from slung_env.envs.info import fresh
 from slung_env.envs.policy_interface import CommandInterface, TrackingObserver
 from slung_env.envs.reference_windows import ReferenceWindows
 from slung_env.envs.task_config import COMMAND_RATES, TRACKING_ACTION_MODES, TrackingTaskConfig
+from slung_env.envs.thrust_compensation import ThrustCompensation
 from slung_env.envs.tracking import (
     ExpertLabeler,
     TrackingTask,
@@ -66,6 +67,8 @@ class TrackingAdapter:
               action passes a first-order low-pass (``CommandFilter``, time constant
               ``command_filter_s``) before the core sees it, and ``du = du_base + scale
               dc/dt`` with ``c`` the filtered action.
+            - ``action.thrust_gain_compensation``: each UAV's command and rate divided by
+              its own thrust-gain estimate (``ThrustCompensation``, in the core).
             - ``observation.kind``: ``"absolute"``, ``"formation"``: the v0 block made
               relative to the reference's formation, or ``"formation_rates"``: the body
               rates too (``slung_env.envs.formation_observation``).
@@ -117,6 +120,8 @@ class TrackingAdapter:
         self.filter = self.interface.filter
         if self.interface.sets_rate:
             core.set_command_rate(self._command_rate)
+        if act.thrust_gain_compensation:
+            core.set_thrust_compensation(ThrustCompensation(core.params, core.dt))
         expert = config.expert
         self.expert = ExpertLabeler(core.params, model=expert.model) if expert.enabled else None
         # the base's command for a label, computed without advancing the base's own state

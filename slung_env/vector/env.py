@@ -319,6 +319,10 @@ class SlungLoadVectorEnv(VectorEnv):
         """After the action mapping (``_u`` holds the nominal commands): set ``_du`` and
         ``_interp``, the thrust-rate feed-forward (v0: none)."""
 
+    def _correct_commands(self, resetting: np.ndarray) -> None:
+        """After the command rates (``_u``, ``_du`` final): a subclass may correct the
+        commands of the stepping sub-envs before the hooks see them (v0: none)."""
+
     def _finish_step(self, stepped: np.ndarray, terminated: np.ndarray,
                      hook_infos: list[dict[str, Any] | None]) -> None:
         """After the task kernel, for the sub-envs in ``stepped``: extend ``_obs`` beyond the
@@ -540,6 +544,7 @@ class SlungLoadVectorEnv(VectorEnv):
         if self._residual:  # the base controller's rate is sent (the single env's rule)
             self._du[:] = self._base_rate
             self._interp[:] = self._base_has_rate
+        self._correct_commands(resetting)
 
         # command hooks (the safety projection), per sub-env
         hook_infos: list[dict[str, Any] | None] = [None] * self.num_envs

@@ -64,6 +64,7 @@ from slung_env.envs.privileged import (
 )
 from slung_env.envs.reference_windows import WINDOW_STEPS, ReferenceWindows
 from slung_env.envs.task_config import TrackingTaskConfig, tracking_v1_config
+from slung_env.envs.thrust_compensation import ThrustCompensation
 from slung_env.envs.tracking import WIND_EXPERT_MODELS, CommandFilter, write_lookahead
 from slung_env.envs.tracking_adapter import TrackingAdapter
 from slung_env.sim.state import SystemState
@@ -139,18 +140,25 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         # the external-force estimate of every sub-env (``estimate_forces``): the
         # accelerometers of the batch, each sub-env's accelerometer noise from its own stream
         self._force = cfg.observation.external_force
-        if self._force:
+        # each sub-env's thrust-gain estimate (``action.thrust_gain_compensation``)
+        self._compensation = (ThrustCompensation(self.params, self.dt, n)
+                              if cfg.action.thrust_gain_compensation else None)
+        # the accelerometers of the batch, each sub-env's accelerometer noise from its own
+        # stream (``Simulator.measured_state``'s draw), read by both of the above
+        self._accelerometers = self._force or self._compensation is not None
+        if self._accelerometers:
             self.physics.enable_accelerometers()
             self._accel = np.zeros((n, 2, 3))
             self._accel_z = np.zeros((n, 2, 3))
             self._accel_sigma = np.zeros(n)
             self._accel_rngs: list[Any] = [None] * n
+            # the motor state is not noisy: the true buffer's rotor block (a view)
+            self._rotor_thrust = self._buf[:, 56:64].reshape(n, 2, 4)
+        if self._force:
             self._force_value = np.zeros((n, 3, 3))
             self._force_vel = np.zeros((n, 3))
             self._force_constants = force_constants(self.params)
             self._force_gain = first.history.force.gain
-            # the motor state is not noisy: the true buffer's rotor block (a view)
-            self._rotor_thrust = self._buf[:, 56:64].reshape(n, 2, 4)
         # one filter row per sub-env (``CommandFilter.advance``)
         self._filter = (CommandFilter(self.dt, cfg.action.command_filter_s, ACTION_SIZE, n)
                         if command_rate == "filtered" else None)
@@ -268,21 +276,35 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
         if self._integral is not None:
             integrate_errors(obs, skip, self._no_first, self.dt, self._integral[0],
                              self._integral[1], INTEGRAL_START, INTEGRAL_SCALE_M_S)
-        if self._force:
-            self._estimate_forces(skip, obs)
+        if self._accelerometers:
+            accel = self._measured_accelerometers(skip)
+            if self._force:
+                self._estimate_forces(skip, obs, accel)
+            if self._compensation is not None:
+                m = self._mviews
+                self._compensation.update(skip, accel, m[5], m[2], m[7], self._rotor_thrust)
         if self._expert:
             for k in np.flatnonzero(stepped):
                 info_k = hook_infos[k] if hook_infos[k] is not None else {}
                 self._label(int(k), info_k, bool(terminated[k]))
                 hook_infos[k] = info_k
 
-    def _estimate_forces(self, skip: np.ndarray, obs: np.ndarray) -> None:
-        """The external-force entries of every stepped sub-env: its measured state (the
-        accelerometers with each sub-env's noise, ``Simulator.measured_state``'s draw)."""
+    def _correct_commands(self, resetting: np.ndarray) -> None:
+        if self._compensation is not None:
+            self._compensation.apply(self._u, self._du, resetting)
+
+    def _measured_accelerometers(self, skip: np.ndarray) -> np.ndarray:
+        """(N, 2, 3) the stepped sub-envs' accelerometer readings (m/s^2, body) with each
+        sub-env's noise (``Simulator.measured_state``'s draw: one per step)."""
         accel = self.physics.accelerometers(self._accel)
         for k in np.flatnonzero(~skip & (self._accel_sigma > 0.0)):
             self._accel_rngs[k].standard_normal(out=self._accel_z[k])
             accel[k] = accel[k] + (0.0 + self._accel_sigma[k] * self._accel_z[k])
+        return accel
+
+    def _estimate_forces(self, skip: np.ndarray, obs: np.ndarray, accel: np.ndarray) -> None:
+        """The external-force entries of every stepped sub-env from its measured state and
+        ``accel`` (``_measured_accelerometers``)."""
         m = self._mviews
         mass, uav_mass, g = self._force_constants
         estimate_forces(skip, self._no_first, m[1], m[2], m[7], m[5], accel,
@@ -315,10 +337,13 @@ class SlungLoadTrackingVectorEnv(SlungLoadVectorEnv):
             self._filter.reset(k)
         if self._integral is not None:  # the episode's first observation started it
             self._integral[:, k] = adapter.history.integral.state[:, 0]
+        if self._compensation is not None:
+            self._compensation.reset(k)
         if self._force:
             force = adapter.history.force
             self._force_value[k] = force.values[0]
             self._force_vel[k] = force.velocities[0]
+        if self._accelerometers:
             sim = self.cores[k].sim
             noise = sim.disturbances.noise
             self._accel_sigma[k] = noise.accelerometer_m_s2 if noise.active else 0.0

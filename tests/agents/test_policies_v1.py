@@ -72,6 +72,31 @@ def test_v1_observation_command_and_rate_match_the_env(mode, rate, observation, 
     assert (sent[0] is None) == (rate == "finite_difference") and sent[-1] is not None
 
 
+def test_thrust_gain_compensation_commands_match_the_env():
+    """A weak rotor and noisy sensors: the controller's estimate follows the env's, so its
+    corrected command and rate are the env's."""
+    cfg = parse_config({"algo": "ppo", "env": {
+        "env_id": "SlungLoad-v1", "shield": False, "command_rate": "reference",
+        "observation": "formation_rates", "error_integral": True, "episode_length_s": 1.0,
+        "thrust_gain_compensation": True, "thrust_scale_n": 8.0,
+        "domain_randomization": {"rotor_efficiency": [0.75, 0.8], "noise_scale": [1.0, 2.0]}}})
+    env = gymnasium.make("SlungLoad-v1", **cfg.env.env_kwargs())
+    model = ScriptedModel(n_obs=env.observation_space.shape[0])
+    ctrl = PolicyController(model, cfg, "ppo")
+    obs, _ = env.reset(seed=7)
+    core = env.unwrapped.core
+    ctrl.reset(core.measured)
+    for _ in range(60):
+        out = ctrl.compute(core.time_s, core.measured, core.reference)
+        np.testing.assert_allclose(model.seen[-1][0], obs, atol=1e-6)
+        obs, _, term, _, info = env.step(ctrl._a)
+        np.testing.assert_allclose(out.thrust_w, info["thrust_w"], atol=1e-9)
+        assert not term
+    ctrl.compute(core.time_s, core.measured, core.reference)  # folds in the last step
+    np.testing.assert_array_equal(ctrl._compensation.gain, core._compensation.gain)
+    assert ctrl._compensation.gain.min() < 0.85  # the weak UAV was found and made up for
+
+
 def test_v0_options_rejected_with_v1_keys():
     with pytest.raises(ValueError, match="feedforward"):
         parse_config({"algo": "ppo", "env": {"action_mode": "feedforward"}})

@@ -82,9 +82,14 @@ def test_default_window_and_a_long_episode_match_single_envs():
 
 
 @pytest.mark.parametrize("mode", ["next_step", "same_step"])
-def test_shielded_matches_shielded_single_envs(mode, small_windows):
+@pytest.mark.parametrize("options", [
+    {}, {"thrust_gain_compensation": True, "domain_randomization": {
+        "rotor_efficiency": [0.75, 0.8], "noise_scale": [1.0, 2.0]}}],
+    ids=["plain", "thrust_gain_compensation"])
+def test_shielded_matches_shielded_single_envs(mode, options, small_windows):
+    """The shield sees the command the action interface sends (the compensated one)."""
     native, sync = make_pair(
-        2, autoreset_mode=mode, env_id=V1, episode_length_s=0.3,
+        2, autoreset_mode=mode, env_id=V1, episode_length_s=0.3, **options,
         wrappers=(lambda e: SafetyProjection(e, penalty_per_n=0.1),),
         vector_wrapper=lambda v: VectorSafetyProjection(v, penalty_per_n=0.1))
     seen = run_both(native, sync, _actions(90, 2, seed=5), seed=2)
@@ -197,10 +202,18 @@ OPTIONS = [
      "randomization": {"payload_mass_kg": [0.3, 0.4]}},
     {"command_rate": "action", "rate_scale_n_s": 20.0},
     {"action_mode": "residual", "command_rate": "none", "residual_scale_n": 1.0},
+    # weak rotors and noisy accelerometers: the estimate of every sub-env moves
+    {"thrust_gain_compensation": True, "command_rate": "reference",
+     "domain_randomization": {"rotor_efficiency": [0.75, 0.8], "noise_scale": [1.0, 2.0]}},
+    # with the force estimate, the two readers of one accelerometer draw, on a residual
+    {"thrust_gain_compensation": True, "external_force": True, "action_mode": "residual",
+     "command_rate": "finite_difference",
+     "domain_randomization": {"rotor_efficiency": [0.75, 0.8], "noise_scale": [0.5, 1.0]}},
 ]
 OPTION_IDS = ["defaults", "formation", "thrust_integral", "expert", "external_force",
               "external_force_noisy", "residual", "residual_expert_force", "scripted_scenario",
-              "numeric_leaves", "rate_scale", "residual_scale"]
+              "numeric_leaves", "rate_scale", "residual_scale", "thrust_gain_compensation",
+              "thrust_gain_compensation_force_residual"]
 
 
 @pytest.mark.parametrize("options", OPTIONS, ids=OPTION_IDS)

@@ -1,0 +1,107 @@
+"""Validate a run's saved checkpoints as its training validates (and pick one by the rule).
+
+    python experiments/thrust_gain_compensation/validate_checkpoints.py runs/ppo_track \
+        [--after 13001280] [--calm 4] [--json runs/ppo_track/curve_checkpoints.json]
+
+Every ``checkpoints/model_STEPS_steps.zip`` with STEPS > ``--after``, and the run's final
+``model.zip``, flies the config's
+validation draws (``train.eval_draws`` from ``train.eval_draw_seed``, the training's own
+``evaluate_policy_draws`` through the ``PolicyController`` of the run's ``config.yaml``);
+each point gets the wall time of the training's last validation point at or before it
+(``curve.json``). The pick is ``agents.training.checkpoint_score``'s best (success rate,
+then the lower per-axis median RMSE), the rule ``best_model.zip`` is chosen by. This is
+for a run resumed with a changed action interface: its validation points during training
+were flown by the code it started with.
+
+``--calm N`` also flies each one on N draws of the task's references on the nominal plant in
+calm air (no randomisation, wind, gusts or noise; seeds 910000 .. 910000 + N - 1, in the
+training range), the corner of the task that full-range draws almost never reach; the pick
+then takes the success rate over all the flights (validation and calm) first, and the
+validation RMSE after it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import pickle
+import re
+from pathlib import Path
+
+from agents.config import load_config
+from agents.policies import ObsNormalizer, PolicyController
+from agents.training import checkpoint_score, evaluate_policy_draws
+from slung_env.distribution import TaskDistribution, check_training_seeds, evaluate_distribution
+
+#: First seed of the calm draws (after the validation draws' 900000-900007).
+CALM_SEED = 910_000
+
+
+def calm_flights(ctrl: PolicyController, draws: int) -> dict:
+    """``ctrl`` on ``draws`` calm nominal-plant draws: success rate and per-axis median RMSE."""
+    check_training_seeds(CALM_SEED, draws, "--calm")
+    report = evaluate_distribution(lambda: ctrl, draws, CALM_SEED,
+                                   distribution=TaskDistribution(domain_randomization=False))
+    rmse = {a: report["rmse_m"][a]["median"] for a in "xyz"}
+    return {"calm_success_rate": round(report["success_rate"], 4),
+            "calm_rmse_max_axis_m": round(max(rmse.values()), 4),
+            "calm_terminations": [d["termination_reason"] for d in report["per_draw"]
+                                  if d["termination_reason"] is not None]}
+
+
+def pick_score(point: dict, validation_draws: int, calm_draws: int) -> tuple[float, float]:
+    """``checkpoint_score`` with the success rate taken over validation and calm flights."""
+    if not calm_draws:
+        return checkpoint_score(point)
+    rate = ((point["success_rate"] * validation_draws + point["calm_success_rate"] * calm_draws)
+            / (validation_draws + calm_draws))
+    return checkpoint_score({**point, "success_rate": rate})
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run", type=Path)
+    ap.add_argument("--after", type=int, default=0)
+    ap.add_argument("--calm", type=int, default=0, help="calm nominal-plant draws per point")
+    ap.add_argument("--json", type=Path, default=None)
+    args = ap.parse_args()
+    import torch
+    from stable_baselines3 import PPO
+    torch.set_num_threads(1)
+    cfg = load_config(args.run / "config.yaml")
+    curve = json.loads((args.run / "curve.json").read_text())
+    found = []
+    for path in (args.run / "checkpoints").glob("model_*_steps.zip"):
+        m = re.fullmatch(r"model_(\d+)_steps\.zip", path.name)
+        if m and int(m.group(1)) > args.after:
+            found.append((int(m.group(1)), path))
+    final = args.run / "model_summary.json"
+    if final.is_file():  # the run's last model, saved at its end
+        found.append((int(json.loads(final.read_text())["timesteps"]), args.run / "model.zip"))
+    points = []
+    for steps, path in sorted(found):
+        model = PPO.load(path, device="cpu")
+        pkl = (path.with_name(f"model_vecnormalize_{steps}_steps.pkl")
+               if path.name != "model.zip" else args.run / "model_vecnormalize.pkl")
+        with open(pkl, "rb") as f:
+            norm = ObsNormalizer.from_vecnormalize(pickle.load(f))
+        ctrl = PolicyController(model, cfg, "ppo", norm)
+        res = evaluate_policy_draws(ctrl, cfg.train.eval_draws, cfg.train.eval_draw_seed)
+        wall = max((p["wall_s"] for p in curve if p["timesteps"] <= steps), default=0.0)
+        point = {"timesteps": steps, "checkpoint": path.name, "wall_s": wall,
+                 **{f"rmse_{a}_m": round(res["rmse_m"][a], 4) for a in "xyz"},
+                 "rmse_max_axis_m": round(res["rmse_max_axis_m"], 4),
+                 "success_rate": round(res["success_rate"], 4),
+                 "terminations": [t for t in res["terminated"] if t is not None]}
+        if args.calm:
+            point.update(calm_flights(ctrl, args.calm))
+        points.append(point)
+        print(json.dumps(point), flush=True)
+    best = max(points, key=lambda p: pick_score(p, cfg.train.eval_draws, args.calm))
+    print("pick", json.dumps(best))
+    if args.json is not None:
+        args.json.write_text(json.dumps({"points": points, "pick": best}, indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    main()
