@@ -714,7 +714,9 @@ class SlungLoadVectorEnv(VectorEnv):
         return tuple(self._seeds)
 
     def close_extras(self, **kwargs: Any) -> None:
-        self.physics.close()
+        physics = getattr(self, "physics", None)  # None: __init__ refused its arguments first
+        if physics is not None:
+            physics.close()
         self.cores = []
         self._models = []
 

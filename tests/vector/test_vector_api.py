@@ -150,6 +150,14 @@ def test_bad_construction_arguments_raise():
         SlungLoadVectorEnv(1).step(np.zeros((1, 6)))
 
 
+def test_closing_an_env_whose_construction_was_refused_raises_nothing():
+    # some gymnasium versions close a vector env when it is collected, also one whose
+    # __init__ raised before it built its batch physics
+    env = SlungLoadVectorEnv.__new__(SlungLoadVectorEnv)
+    env.close_extras()
+    assert env.cores == []
+
+
 def test_sb3_adapter_matches_dummy_vec_env():
     from stable_baselines3.common.vec_env import DummyVecEnv
     kwargs = {"episode_length_s": 1.0}
