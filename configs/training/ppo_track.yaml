@@ -23,10 +23,9 @@ env:
     effort: 0.8                 # 16 x the defaults: the same cost per N^2 as at 2 N per unit
     smoothness: 1.6
   domain_randomization:
-    nominal_fraction: 0.3       # calm air on the nominal plant (no wind, gusts or noise): a
-                                # full-range draw has all three in their lowest tenth ~1e-3 of
-                                # the time, and without it the policy came to need sensor noise
-                                # (experiments/thrust_gain_compensation)
+    nominal_fraction: 0.3       # calm air on the nominal plant (no wind, gusts or noise), which
+                                # full-range draws almost never reach: against a control run,
+                                # 13x fewer true slack steps (experiments/thrust_gain_compensation)
   termination:
     max_position_error_m: 1.0   # training only (evaluation: the task's 3 m): no surviving far off
 ppo:
