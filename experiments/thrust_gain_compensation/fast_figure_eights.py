@@ -14,6 +14,7 @@ terminations and the slack events.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 from pathlib import Path
 
@@ -30,20 +31,16 @@ def main() -> None:
     args = ap.parse_args()
     import torch
 
-    from agents.policies import is_policy_spec, make_policy_controller
+    from agents.policies import make_controller_from_spec
     torch.set_num_threads(1)
     check_training_seeds(args.seed, args.draws, "--seed")
     tracking = {"weights": {"waypoints": 0.0, "lissajous": 1.0, "hover": 0.0},
                 "lissajous": {"period_s": list(args.period), "frequency_ratios": [2],
                               "amplitude_xy_m": [1.2, 1.8]}}
     dist = TaskDistribution(tracking=tracking, domain_randomization=False)
-    if is_policy_spec(args.controller):
-        ctrl = make_policy_controller(args.controller)
-        report = evaluate_distribution(lambda: ctrl, args.draws, args.seed, distribution=dist,
-                                       label=args.controller)
-    else:
-        report = evaluate_distribution(args.controller, args.draws, args.seed,
-                                       distribution=dist)
+    factory = functools.partial(make_controller_from_spec, args.controller, dist.params)
+    report = evaluate_distribution(factory, args.draws, args.seed, distribution=dist,
+                                   label=args.controller)
     median = {a: round(report["rmse_m"][a]["median"], 4) for a in "xyz"}
     print(f"{args.controller}: {report['successes']}/{args.draws} successes, median RMSE "
           f"{median}, terminations {report['termination_reasons'] or 'none'}, slack events "

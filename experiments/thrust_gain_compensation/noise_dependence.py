@@ -14,10 +14,11 @@ termination reason, the cycles flown and the RMSE per axis.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 from pathlib import Path
 
-from agents.policies import make_policy_controller
+from agents.policies import make_controller_from_spec
 from slung_env.distribution import TaskDistribution, check_training_seeds, evaluate_distribution
 
 #: Every range of the task's randomisation off except the sensor noise.
@@ -27,7 +28,7 @@ CALM = {"payload_mass_kg": None, "cable_length_scale": None, "wind_speed_m_s": N
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("policy", help="a policy spec, e.g. ppo:ppo_track")
+    ap.add_argument("policy", help="a policy spec (ppo:ppo_track) or a controller name")
     ap.add_argument("--noise", type=float, nargs="+", default=[0.0, 0.3, 1.0])
     ap.add_argument("--draws", type=int, default=4)
     ap.add_argument("--seed", type=int, default=910_000)
@@ -36,11 +37,11 @@ def main() -> None:
     import torch
     torch.set_num_threads(1)
     check_training_seeds(args.seed, args.draws, "--seed")
-    ctrl = make_policy_controller(args.policy)
     levels = []
     for scale in args.noise:
         dist = TaskDistribution(domain_randomization={**CALM, "noise_scale": [scale, scale]})
-        report = evaluate_distribution(lambda: ctrl, args.draws, args.seed, distribution=dist)
+        factory = functools.partial(make_controller_from_spec, args.policy, dist.params)
+        report = evaluate_distribution(factory, args.draws, args.seed, distribution=dist)
         rows = [{"seed": d["seed"], "family": d["family"],
                  "termination_reason": d["termination_reason"], "cycles": d["cycles"],
                  "rmse_m": {a: round(v, 4) for a, v in d["rmse_m"].items()}}

@@ -8,12 +8,12 @@
 A shipped model keeps its input normalisation (``*_obs_norm.npz``: the observation and, for a
 privileged critic, its extra entries), while ``--resume`` needs the full ``VecNormalize`` of
 training, which also holds the running variance of the discounted return that scales every
-reward. This script rebuilds that pickle: the input statistics from the shipped file (any
-entries it lacks from the rollouts), the return variance from ``--steps-per-env`` steps of
-the shipped model (stochastic actions, as in training) on the config's training envs at the
-summary's last curriculum level, each statistic given the count of the steps trained so far
-so that it moves as slowly as the original would. The run directory also gets the shipped summary
-(curve, wall time and hard-limit counts carry over) and the curriculum state.
+reward. This script rebuilds that pickle: the input statistics from the shipped file, the
+return variance from ``--steps-per-env`` steps of the shipped model (stochastic actions, as
+in training) on the config's training envs at the summary's last curriculum level, as
+``VecNormalize`` itself updates it; each statistic is given the count of the steps trained
+so far, so that it moves as slowly as the original would. The run directory also gets the
+shipped summary (curve, wall time and hard-limit counts carry over) and the curriculum state.
 """
 
 from __future__ import annotations
@@ -35,7 +35,6 @@ def main() -> None:
     args = ap.parse_args()
     import torch
     from stable_baselines3 import PPO
-    from stable_baselines3.common.running_mean_std import RunningMeanStd
     from stable_baselines3.common.vec_env import VecNormalize
 
     from agents.asymmetric import PrivilegedCritic
@@ -55,26 +54,24 @@ def main() -> None:
 
     venv = PrivilegedCritic(make_vec_env(cfg))
     set_level(venv, level)
-    n_actor = shipped.mean.shape[0]
-    obs = venv.reset()
-    obs_rms, ret_rms = RunningMeanStd(shape=obs.shape[1:]), RunningMeanStd(shape=())
-    returns = np.zeros(venv.num_envs)
-    for _ in range(args.steps_per_env):
-        normed = np.zeros_like(obs, dtype=np.float32)
-        normed[:, :n_actor] = shipped(obs[:, :n_actor])  # entries it lacks: 0
-        action, _ = model.predict(normed, deterministic=False)
-        obs_rms.update(obs)
-        obs, reward, done, _ = venv.step(action)
-        returns = returns * cfg.ppo.gamma + reward  # VecNormalize's return recursion
-        ret_rms.update(returns)
-        returns[done] = 0.0
-
     norm = VecNormalize(venv, norm_obs=cfg.train.normalize_obs,
                         norm_reward=cfg.train.normalize_reward, clip_obs=cfg.train.clip_obs,
                         gamma=cfg.ppo.gamma)
-    obs_rms.mean[:n_actor], obs_rms.var[:n_actor] = shipped.mean, shipped.var
-    obs_rms.count = ret_rms.count = float(steps)
-    norm.obs_rms, norm.ret_rms = obs_rms, ret_rms
+    if norm.obs_rms.mean.shape != shipped.mean.shape:
+        raise ValueError(f"{files['obs_norm']} has {shipped.mean.shape[0]} input entries; the "
+                         f"training env of {args.config} has {norm.obs_rms.mean.shape[0]}")
+
+    def use_shipped_inputs() -> None:
+        norm.obs_rms.mean[:], norm.obs_rms.var[:] = shipped.mean, shipped.var
+        norm.obs_rms.count = float(steps)  # moves as slowly as after the steps trained
+
+    use_shipped_inputs()
+    obs = norm.reset()
+    for _ in range(args.steps_per_env):  # VecNormalize's own update of the return variance
+        action, _ = model.predict(obs, deterministic=False)
+        obs = norm.step(action)[0]
+    use_shipped_inputs()  # exactly the shipped statistics, not nudged by the rollouts
+    norm.ret_rms.count = float(steps)
     ckpt = args.out / "checkpoints"
     ckpt.mkdir(parents=True, exist_ok=True)
     shutil.copy(args.model, ckpt / f"model_{steps}_steps.zip")
@@ -84,8 +81,7 @@ def main() -> None:
     (args.out / "curriculum.json").write_text(json.dumps(summary["curriculum"], indent=1))
     venv.close()
     print(f"{ckpt / f'model_{steps}_steps.zip'}: level {level}, return std "
-          f"{np.sqrt(ret_rms.var):.1f} over {args.steps_per_env} x {venv.num_envs} steps, "
-          f"{obs.shape[1] - n_actor} input entries from the rollouts")
+          f"{np.sqrt(norm.ret_rms.var):.1f} over {args.steps_per_env} x {venv.num_envs} steps")
 
 
 if __name__ == "__main__":

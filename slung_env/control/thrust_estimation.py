@@ -149,6 +149,17 @@ class ThrustGainEstimator:
                           np.ones((2, 4)), self._consts, np.ones(2), np.ones(2), np.ones(2))
         self.reset()
 
+    @property
+    def kernel_constants(self) -> np.ndarray:
+        """(6,) the compiled update's constants: both UAV masses (kg), the forgetting factor
+        lambda, ``min_thrust_n`` (N), ``gain_min`` and ``gain_max`` (for ``update_gain_rows``)."""
+        return self._consts
+
+    @property
+    def prior(self) -> np.ndarray:
+        """(2,) the prior's weight per UAV (N^2): the sums ``num`` and ``den`` at eta = 1."""
+        return self._prior
+
     def reset(self, state: SystemState | None = None) -> None:
         """Back to the prior: eta = 1, or, given the episode's first measured ``state``, the
         gain that state measures (``delivered_thrust / f`` per UAV, clipped), with the same

@@ -67,8 +67,8 @@ class ThrustCompensation:
 
     def __init__(self, params: SystemParams, dt: float, n: int = 1) -> None:
         one = ThrustGainEstimator(params, ThrustEstimationConfig(), dt)
-        self._consts = one._consts
-        self._prior = one._prior.copy()
+        self._consts = one.kernel_constants
+        self._prior = one.prior.copy()
         self.num = np.empty((n, 2))
         self.den = np.empty((n, 2))
         self.gain = np.ones((n, 2))
