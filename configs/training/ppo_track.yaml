@@ -51,10 +51,8 @@ curriculum:
   success_rate: 0.8
   success_error_m: 0.25
 train:
-  total_timesteps: 26000000    # trained as 8M, then --resume of its model to 12M and to 19M;
-                               # its 13M checkpoint --resume to 18.5M with thrust_gain_compensation,
-                               # then --resume to 21M with domain_randomization.nominal_fraction
-                               # 0.1 and to 26M with 0.3
+  total_timesteps: 26000000    # in one run (48 min); ppo_track is its 7.0M checkpoint (12 min),
+                               # picked by experiments/fast_figure_eights' rule
   n_envs: 32
   vec_env: native
   seed: 0

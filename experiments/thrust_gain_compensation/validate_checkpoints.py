@@ -17,7 +17,11 @@ were flown by the code it started with.
 calm air (no randomisation, wind, gusts or noise; seeds 910000 .. 910000 + N - 1, in the
 training range), the corner of the task that full-range draws almost never reach; the pick
 then takes the success rate over all the flights (validation and calm) first, and the
-validation RMSE after it.
+validation RMSE after it. ``--fast-eights N`` adds N of the task's fastest figure-eights
+(``fast_figure_eights.py``; seeds 920000 onwards) to the flights the success rate is taken
+over, the same way. ``--from-level L`` keeps only the checkpoints saved once the run's
+curriculum had reached level L (its ``curriculum.json``), and ``--also SPEC`` scores other
+policies (``ppo:ppo_track``) on the same flights as candidates of the same pick.
 """
 
 from __future__ import annotations
@@ -28,8 +32,10 @@ import pickle
 import re
 from pathlib import Path
 
+from fast_figure_eights import FAST_EIGHT_SEED, fast_figure_eight_distribution
+
 from agents.config import load_config
-from agents.policies import ObsNormalizer, PolicyController
+from agents.policies import ObsNormalizer, PolicyController, make_controller_from_spec
 from agents.training import checkpoint_score, evaluate_policy_draws
 from slung_env.distribution import TaskDistribution, check_training_seeds, evaluate_distribution
 
@@ -37,25 +43,65 @@ from slung_env.distribution import TaskDistribution, check_training_seeds, evalu
 CALM_SEED = 910_000
 
 
-def calm_flights(ctrl: PolicyController, draws: int) -> dict:
-    """``ctrl`` on ``draws`` calm nominal-plant draws: success rate and per-axis median RMSE."""
-    check_training_seeds(CALM_SEED, draws, "--calm")
-    report = evaluate_distribution(lambda: ctrl, draws, CALM_SEED,
-                                   distribution=TaskDistribution(domain_randomization=False))
+def extra_flights(ctrl, draws: int, seed: int, distribution: TaskDistribution,
+                  prefix: str) -> dict:
+    """``ctrl`` on ``draws`` draws of ``distribution`` from ``seed``: success rate and
+    per-axis median RMSE, under keys starting with ``prefix``."""
+    check_training_seeds(seed, draws, f"--{prefix}")
+    report = evaluate_distribution(lambda: ctrl, draws, seed, distribution=distribution)
     rmse = {a: report["rmse_m"][a]["median"] for a in "xyz"}
-    return {"calm_success_rate": round(report["success_rate"], 4),
-            "calm_rmse_max_axis_m": round(max(rmse.values()), 4),
-            "calm_terminations": [d["termination_reason"] for d in report["per_draw"]
-                                  if d["termination_reason"] is not None]}
+    return {f"{prefix}_success_rate": round(report["success_rate"], 4),
+            f"{prefix}_rmse_max_axis_m": round(max(rmse.values()), 4),
+            f"{prefix}_terminations": [d["termination_reason"] for d in report["per_draw"]
+                                       if d["termination_reason"] is not None]}
 
 
-def pick_score(point: dict, validation_draws: int, calm_draws: int) -> tuple[float, float]:
-    """``checkpoint_score`` with the success rate taken over validation and calm flights."""
-    if not calm_draws:
-        return checkpoint_score(point)
-    rate = ((point["success_rate"] * validation_draws + point["calm_success_rate"] * calm_draws)
-            / (validation_draws + calm_draws))
-    return checkpoint_score({**point, "success_rate": rate})
+def calm_flights(ctrl, draws: int) -> dict:
+    """``ctrl`` on ``draws`` calm nominal-plant draws: success rate and per-axis median RMSE."""
+    return extra_flights(ctrl, draws, CALM_SEED, TaskDistribution(domain_randomization=False),
+                         "calm")
+
+
+def fast_eight_flights(ctrl, draws: int) -> dict:
+    """``ctrl`` on ``draws`` of the task's fastest figure-eights (``fast_figure_eights.py``)."""
+    return extra_flights(ctrl, draws, FAST_EIGHT_SEED, fast_figure_eight_distribution(),
+                         "fast_eight")
+
+
+def pick_score(point: dict, validation_draws: int, calm_draws: int,
+               fast_eight_draws: int = 0) -> tuple[float, float]:
+    """``checkpoint_score`` with the success rate taken over the validation, calm and fast
+    figure-eight flights."""
+    counts = {"": validation_draws, "calm_": calm_draws, "fast_eight_": fast_eight_draws}
+    # Whole successes: the rates are rounded to 4 decimals, and 11/12 rounded must not beat
+    # a tie of 23 successes out of 24 on the RMSE.
+    successes = sum(round(point[f"{k}success_rate"] * n) for k, n in counts.items() if n)
+    return checkpoint_score({**point, "success_rate": successes / sum(counts.values())})
+
+
+def level_reached_at(run: Path, level: float, step: float) -> int:
+    """The training step at which the run's curriculum (raised by ``step`` per decision)
+    first stood at ``level`` or above (``ValueError`` if it never did)."""
+    history = json.loads((run / "curriculum.json").read_text())["history"]
+    for decision in history:
+        reached = min(1.0, decision["level"] + step) if decision["raised"] else decision["level"]
+        if reached >= level - 1e-9:
+            return int(decision["timesteps"])
+    raise ValueError(f"--from-level {level}: the run's curriculum never reached it")
+
+
+def score_point(ctrl, cfg, args) -> dict:
+    """One candidate's flights: the validation draws, then ``--calm`` and ``--fast-eights``."""
+    res = evaluate_policy_draws(ctrl, cfg.train.eval_draws, cfg.train.eval_draw_seed)
+    point = {**{f"rmse_{a}_m": round(res["rmse_m"][a], 4) for a in "xyz"},
+             "rmse_max_axis_m": round(res["rmse_max_axis_m"], 4),
+             "success_rate": round(res["success_rate"], 4),
+             "terminations": [t for t in res["terminated"] if t is not None]}
+    if args.calm:
+        point.update(calm_flights(ctrl, args.calm))
+    if args.fast_eights:
+        point.update(fast_eight_flights(ctrl, args.fast_eights))
+    return point
 
 
 def main() -> None:
@@ -63,6 +109,9 @@ def main() -> None:
     ap.add_argument("run", type=Path)
     ap.add_argument("--after", type=int, default=0)
     ap.add_argument("--calm", type=int, default=0, help="calm nominal-plant draws per point")
+    ap.add_argument("--fast-eights", type=int, default=0, help="fast figure-eights per point")
+    ap.add_argument("--from-level", type=float, default=None)
+    ap.add_argument("--also", nargs="*", default=[], help="policy specs scored beside")
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args()
     import torch
@@ -70,10 +119,13 @@ def main() -> None:
     torch.set_num_threads(1)
     cfg = load_config(args.run / "config.yaml")
     curve = json.loads((args.run / "curve.json").read_text())
+    after = args.after
+    if args.from_level is not None:
+        after = max(after, level_reached_at(args.run, args.from_level, cfg.curriculum.step) - 1)
     found = []
     for path in (args.run / "checkpoints").glob("model_*_steps.zip"):
         m = re.fullmatch(r"model_(\d+)_steps\.zip", path.name)
-        if m and int(m.group(1)) > args.after:
+        if m and int(m.group(1)) > after:
             found.append((int(m.group(1)), path))
     final = args.run / "model_summary.json"
     if final.is_file():  # the run's last model, saved at its end
@@ -86,18 +138,17 @@ def main() -> None:
         with open(pkl, "rb") as f:
             norm = ObsNormalizer.from_vecnormalize(pickle.load(f))
         ctrl = PolicyController(model, cfg, "ppo", norm)
-        res = evaluate_policy_draws(ctrl, cfg.train.eval_draws, cfg.train.eval_draw_seed)
         wall = max((p["wall_s"] for p in curve if p["timesteps"] <= steps), default=0.0)
         point = {"timesteps": steps, "checkpoint": path.name, "wall_s": wall,
-                 **{f"rmse_{a}_m": round(res["rmse_m"][a], 4) for a in "xyz"},
-                 "rmse_max_axis_m": round(res["rmse_max_axis_m"], 4),
-                 "success_rate": round(res["success_rate"], 4),
-                 "terminations": [t for t in res["terminated"] if t is not None]}
-        if args.calm:
-            point.update(calm_flights(ctrl, args.calm))
+                 **score_point(ctrl, cfg, args)}
         points.append(point)
         print(json.dumps(point), flush=True)
-    best = max(points, key=lambda p: pick_score(p, cfg.train.eval_draws, args.calm))
+    for spec in args.also:
+        point = {"policy": spec, **score_point(make_controller_from_spec(spec), cfg, args)}
+        points.append(point)
+        print(json.dumps(point), flush=True)
+    best = max(points, key=lambda p: pick_score(p, cfg.train.eval_draws, args.calm,
+                                                args.fast_eights))
     print("pick", json.dumps(best))
     if args.json is not None:
         args.json.write_text(json.dumps({"points": points, "pick": best}, indent=1) + "\n")
