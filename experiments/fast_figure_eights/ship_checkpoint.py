@@ -20,6 +20,7 @@ import pickle
 import shutil
 from pathlib import Path
 
+from agents.common import vecnormalize_for
 from agents.config import load_config
 from agents.policies import ObsNormalizer
 
@@ -42,7 +43,7 @@ def main() -> None:
         raise ValueError(f"{recipe} is not the recipe {args.run} trained with")
     ckpt = args.run / "checkpoints"
     model = ckpt / f"model_{args.steps}_steps.zip"
-    with open(ckpt / f"model_vecnormalize_{args.steps}_steps.pkl", "rb") as f:
+    with open(vecnormalize_for(model), "rb") as f:
         normalizer = ObsNormalizer.from_vecnormalize(pickle.load(f))
     run = json.loads((args.run / "model_summary.json").read_text())
     curve = json.loads((args.run / "curve.json").read_text())

@@ -34,6 +34,7 @@ from pathlib import Path
 
 from fast_figure_eights import FAST_EIGHT_SEED, fast_figure_eight_distribution
 
+from agents.common import vecnormalize_for
 from agents.config import load_config
 from agents.policies import ObsNormalizer, PolicyController, make_controller_from_spec
 from agents.training import checkpoint_score, evaluate_policy_draws
@@ -133,8 +134,7 @@ def main() -> None:
     points = []
     for steps, path in sorted(found):
         model = PPO.load(path, device="cpu")
-        pkl = (path.with_name(f"model_vecnormalize_{steps}_steps.pkl")
-               if path.name != "model.zip" else args.run / "model_vecnormalize.pkl")
+        pkl = vecnormalize_for(path)
         with open(pkl, "rb") as f:
             norm = ObsNormalizer.from_vecnormalize(pickle.load(f))
         ctrl = PolicyController(model, cfg, "ppo", norm)
