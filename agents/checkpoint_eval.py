@@ -42,7 +42,7 @@ def training_env(cfg: TrainingConfig) -> Any:
         env = make(**kwargs)
     else:
         env = gymnasium.make(cfg.env.env_id, **kwargs)
-    return SafetyProjection(env) if cfg.env.shield else env
+    return SafetyProjection(env, cfg.env.projection_config()) if cfg.env.shield else env
 
 
 def fly(cfg: TrainingConfig, policy: Policy | None, episodes: int, seed0: int,

@@ -295,7 +295,8 @@ def make_env(cfg: TrainingConfig, seed: int) -> Callable[[], Any]:
     def thunk() -> Any:
         env = gymnasium.make(cfg.env.env_id, **cfg.env.env_kwargs())
         if cfg.env.shield:
-            env = SafetyProjection(env, penalty_per_n=cfg.env.shield_penalty_per_n)
+            env = SafetyProjection(env, cfg.env.projection_config(),
+                                   penalty_per_n=cfg.env.shield_penalty_per_n)
         install_monitor(env)
         env = SlimInfo(env)
         env.reset(seed=seed)
@@ -320,7 +321,7 @@ def make_vec_env(cfg: TrainingConfig, seed: int | None = None) -> Any:
         from slung_env.vector.sb3 import make_sb3_vec_env
         return VecMonitor(make_sb3_vec_env(
             cfg.env.env_kwargs(), cfg.train.n_envs, seed, env_id=cfg.env.env_id,
-            shield=cfg.env.shield,
+            shield=cfg.env.shield, shield_config=cfg.env.projection_config(),
             shield_penalty_per_n=cfg.env.shield_penalty_per_n,
             batch_hook_factories=(BatchHardLimitMonitor,), info_keys=KEPT_INFO,
             info_filter=slim_info))

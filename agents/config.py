@@ -30,6 +30,7 @@ import yaml
 
 from slung_env.envs.registry import TASKS
 from slung_env.envs.task_config import HoverTaskConfig, TrackingTaskConfig
+from slung_env.safety.projection_config import ProjectionConfig
 
 __all__ = ["EnvConfig", "PPOConfig", "TrainConfig", "BCConfig", "LagrangianConfig",
            "TrainingConfig", "load_config",
@@ -105,7 +106,28 @@ def _env_post_init(self: Any) -> None:
     if not (math.isfinite(self.shield_penalty_per_n) and self.shield_penalty_per_n >= 0):
         raise ValueError("env.shield_penalty_per_n must be a finite number >= 0; got "
                          f"{self.shield_penalty_per_n!r}")
+    _env_projection_config(self)  # validates env.shield_config
     self.task_config()  # validates every option, errors named env.<option>
+
+
+def _env_projection_config(self: Any) -> ProjectionConfig:
+    """The shield's ``ProjectionConfig``: the one safety configuration
+    (``configs/controllers/safety.yaml``) with ``env.shield_config``'s fields changed.
+
+    Raises:
+        ValueError: ``env.shield_config`` is not a mapping, or has an unknown field or a bad
+            value (the message names ``env.shield_config`` and the field).
+    """
+    overrides = self.shield_config
+    if overrides is None:
+        return ProjectionConfig()
+    if not isinstance(overrides, Mapping):
+        raise ValueError("env.shield_config must be a mapping of ProjectionConfig fields "
+                         f"(configs/controllers/safety.yaml) or null; got {overrides!r}")
+    try:
+        return ProjectionConfig.from_dict(overrides)
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"env.shield_config: {e}") from None
 
 
 def _yaml_value(cfg: Any, name: str) -> Any:
@@ -152,6 +174,11 @@ Attributes:
     base_controller: residual base controller name (None: the env's default, AT-DEA).
     shield: wrap the env in ``SafetyProjection``.
     shield_penalty_per_n: the projection reward term's weight (1/N).
+    shield_config: fields of the shield's ``ProjectionConfig`` that differ from the one
+        safety configuration (``configs/controllers/safety.yaml``), e.g. ``{cbf: false}``
+        for a shield without the cable-angle band rows; None: that configuration. Training
+        and a saved policy's ``PolicyController`` build the shield from it
+        (``projection_config()``).
     <option>: every option of the task's config tree by its env keyword
         (``HoverTaskConfig.keywords()``, ``TrackingTaskConfig.keywords()``; their meaning and
         defaults are documented there). Left out, an option takes the task's default, and
@@ -167,10 +194,12 @@ EnvConfig = dataclasses.make_dataclass(
      ("base_controller", str | None, dataclasses.field(default=None)),
      ("shield", bool, dataclasses.field(default=True)),
      ("shield_penalty_per_n", float, dataclasses.field(default=0.0)),
+     ("shield_config", dict[str, Any] | None, dataclasses.field(default=None)),
      *((name, _option_annotation(name), dataclasses.field(default=_UNSET))
        for name in _option_names())],
     namespace={"__post_init__": _env_post_init, "task_config": _env_task_config,
-               "env_kwargs": _env_kwargs, "__doc__": _ENV_DOC, "__module__": __name__},
+               "env_kwargs": _env_kwargs, "projection_config": _env_projection_config,
+               "__doc__": _ENV_DOC, "__module__": __name__},
     frozen=True)
 
 

@@ -56,7 +56,8 @@ def make_parallel_env(cfg: TrainingConfig) -> Any:
     make = tracking_parallel_env if cfg.env.env_id == "SlungLoad-v1" else parallel_env
     env = make(**cfg.env.env_kwargs())
     if cfg.env.shield:
-        env = SafetyProjection(env, penalty_per_n=cfg.env.shield_penalty_per_n)
+        env = SafetyProjection(env, cfg.env.projection_config(),
+                               penalty_per_n=cfg.env.shield_penalty_per_n)
     install_monitor(env)
     return SlimParallelInfo(env)
 

@@ -239,7 +239,7 @@ class PolicyController:
         self.shield = env.shield if shield is None else bool(shield)
         self._projector = None
         if self.shield:
-            self._projector = SafetyProjector(self.params)
+            self._projector = SafetyProjector(self.params, env.projection_config())
         self._observe = ObservationBuilder(self.params)
         #: the numpy actor (``agents.numpy_actor``), or None: ``model.predict`` acts
         self.actor = numpy_actor(model, normalizer, kind)

@@ -62,7 +62,8 @@ def make_single_agent_env(ctx: Any) -> Any:
                                    vectorization_mode="vector_entry_point", num_threads=1,
                                    **cfg.env.env_kwargs())
     if cfg.env.shield:
-        venv = VectorSafetyProjection(venv, penalty_per_n=cfg.env.shield_penalty_per_n)
+        venv = VectorSafetyProjection(venv, cfg.env.projection_config(),
+                                      penalty_per_n=cfg.env.shield_penalty_per_n)
     base = venv.unwrapped
     base.add_batch_command_hook(BatchHardLimitMonitor(base))
     return _VectorSlimScaled(venv, scale)

@@ -19,6 +19,8 @@ env:
   command_rate: reference       # the reference's thrust rate, the action unfiltered
   thrust_gain_compensation: true  # each UAV's command / its own thrust-gain estimate
   shield: true
+  shield_config: {cbf: false}  # flown with a shield without the cable-angle band rows (picked by
+                                # experiments/shield_band's rule; trained with them)
   reward_weights:
     alive: 3.0                  # > 2 / m x 1 m: a step within 1 m of the reference pays
     effort: 0.8                 # 16 x the defaults: the same cost per N^2 as at 2 N per unit

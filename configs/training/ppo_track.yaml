@@ -1,10 +1,13 @@
-# Shielded PPO on the tracking task from the RL-trained hover policy (ppo_shielded_hover, itself
-# shielded PPO from a random network), no teacher anywhere (agents/ppo.py): an asymmetric
-# actor-critic (the critic also sees the true payload mass, cable lengths, rotor efficiencies,
-# wind and episode progress: agents/asymmetric.py), a reward under which surviving pays, a
-# training-only 1 m bound on the payload error, and a curriculum from slow references on the
-# nominal plant to the full task (agents/curriculum.py), each UAV's command divided by its own
-# thrust-gain estimate, and a share of calm nominal-plant episodes, on the native vector env.
+# Shielded PPO on the tracking task, no teacher anywhere (agents/ppo.py), fine-tuned from the
+# pick of a chain of resumed PPO runs from the RL-trained hover policy (ppo_track_chain.zip,
+# experiments/thrust_gain_compensation; ppo_shielded_hover is itself shielded PPO from a random
+# network): an asymmetric actor-critic (the critic also sees the true payload mass, cable
+# lengths, rotor efficiencies, wind and episode progress: agents/asymmetric.py), a reward under
+# which surviving pays, a training-only 1 m bound on the payload error, the full task from the
+# first step (agents/curriculum.py), each UAV's command divided by its own thrust-gain
+# estimate, a share of calm nominal-plant episodes, and a shield without the cable-angle band
+# rows (experiments/shield_band), on the native vector env. ppo_track is its 7.0M checkpoint.
+# The one-command recipe from the hover policy: experiments/fast_figure_eights/ppo_track_from_hover.yaml.
 # python scripts/train_ppo.py --config configs/training/ppo_track.yaml --out runs/ppo_track
 algo: ppo
 env:
@@ -18,6 +21,8 @@ env:
   command_rate: reference       # the reference's thrust rate, the action unfiltered
   thrust_gain_compensation: true  # each UAV's command / its own thrust-gain estimate
   shield: true
+  shield_config: {cbf: false}  # the shield keeps the hard limits and the tension rows; the
+                                # cable-angle band is left to the policy (experiments/shield_band)
   reward_weights:
     alive: 3.0                  # > 2 / m x 1 m: a step within 1 m of the reference pays
     effort: 0.8                 # 16 x the defaults: the same cost per N^2 as at 2 N per unit
@@ -29,11 +34,8 @@ env:
   termination:
     max_position_error_m: 1.0   # training only (evaluation: the task's 3 m): no surviving far off
 ppo:
-  init_from: ppo_shielded_hover
-  # inputs whose hover statistics mislead on the tracking task (experiments/rl_tracking_chain):
-  # yaw (constant while hovering) and the tensions (one payload mass in hover training)
-  init_drop_inputs: [uav_x_axis_0, uav_x_axis_1, "uav_body_rate_0[2]", "uav_body_rate_1[2]", tension_0, tension_1]
-  critic_warmup_steps: 100000   # the new critic learns before the copied actor moves
+  init_from: experiments/thrust_gain_compensation/results/ppo_track_chain.zip
+  critic_warmup_steps: 100000   # the copied critic adjusts before the actor moves
   learning_rate: 0.0001
   target_kl: 0.01
   n_steps: 256                  # x 32 envs = 8192 samples per update
@@ -41,22 +43,21 @@ ppo:
   n_epochs: 10
   gamma: 0.998
   gae_lambda: 0.995
-  net_arch: [64, 64]            # the hover policy's
+  net_arch: [64, 64]            # the start policy's
   log_std_init: -1.5
   privileged_critic: true
 curriculum:
-  start_level: 0.0
+  start_level: 1.0             # the start policy flies the full task
   step: 0.1
   window: 32
   success_rate: 0.8
   success_error_m: 0.25
 train:
-  total_timesteps: 26000000    # in one run (48 min); ppo_track is its 7.0M checkpoint (12 min),
-                               # picked by experiments/fast_figure_eights' rule
+  total_timesteps: 8000000     # 20 min of training; ppo_track is its 7.0M checkpoint (17 min)
   n_envs: 32
   vec_env: native
   seed: 0
   eval_freq: 500000
   eval_draws: 8
   eval_draw_seed: 900000
-  checkpoint_freq: 500000
+  checkpoint_freq: 1000000

@@ -1,4 +1,4 @@
-# The fast-figure-eight arm of experiments/fast_figure_eights: configs/training/ppo_track.yaml
+# The fast-figure-eight arm of experiments/fast_figure_eights: ppo_track_from_hover.yaml
 # trained from its start (the RL-trained hover policy) with more of the task's fastest
 # Lissajous references: Lissajous drawn on half the episodes instead of 0.4, with periods
 # 3-9 s instead of 3-12 s, so figure-eights of x period 3-5 s make 8.3 % of the episodes at

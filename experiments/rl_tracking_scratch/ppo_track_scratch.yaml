@@ -1,5 +1,5 @@
 # PPO from a random network on the tracking task, shielded, no teacher (README.md here): the
-# configs/training/ppo_track.yaml ingredients without the hover-policy start.
+# experiments/fast_figure_eights/ppo_track_from_hover.yaml ingredients without the hover-policy start.
 # python scripts/train_ppo.py --config experiments/rl_tracking_scratch/ppo_track_scratch.yaml --out runs/ppo_track_scratch
 algo: ppo
 env:

@@ -1,4 +1,4 @@
-# Safe-RL comparison on the tracking task, arm 'lagrangian': configs/training/ppo_track.yaml
+# Safe-RL comparison on the tracking task, arm 'lagrangian': experiments/fast_figure_eights/ppo_track_from_hover.yaml
 # without its thrust-gain compensation and calm nominal episodes, with the curriculum at level
 # 1.0 from the start (the full task, where the shield acts), 400k steps, no shield, the
 # Lagrangian penalty on info["cost"]. The seed is set on the command line

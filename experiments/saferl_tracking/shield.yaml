@@ -1,4 +1,4 @@
-# Safe-RL comparison on the tracking task, arm 'shield': configs/training/ppo_track.yaml
+# Safe-RL comparison on the tracking task, arm 'shield': experiments/fast_figure_eights/ppo_track_from_hover.yaml
 # without its thrust-gain compensation and calm nominal episodes, with the curriculum at level
 # 1.0 from the start (the full task, where the shield acts), 400k steps, the shield on. The
 # seed is set on the command line (experiments/saferl_tracking/README.md).

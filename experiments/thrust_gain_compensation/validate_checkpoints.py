@@ -91,6 +91,36 @@ def level_reached_at(run: Path, level: float, step: float) -> int:
     raise ValueError(f"--from-level {level}: the run's curriculum never reached it")
 
 
+def run_checkpoints(run: Path, after: int = 0) -> list[tuple[int, Path]]:
+    """``(steps, path)`` of the run's checkpoints saved after ``after`` steps and of its
+    final ``model.zip``, by step."""
+    found = []
+    for path in (run / "checkpoints").glob("model_*_steps.zip"):
+        m = re.fullmatch(r"model_(\d+)_steps\.zip", path.name)
+        if m and int(m.group(1)) > after:
+            found.append((int(m.group(1)), path))
+    final = run / "model_summary.json"
+    if final.is_file():  # the run's last model, saved at its end
+        found.append((int(json.loads(final.read_text())["timesteps"]), run / "model.zip"))
+    return sorted(found)
+
+
+def checkpoint_controllers(run: Path, after: int = 0):
+    """Per checkpoint of ``run_checkpoints``: ``(steps, path, wall_s, controller)``, the
+    ``PolicyController`` built with the run's ``config.yaml`` and the checkpoint's
+    ``VecNormalize``, and the training wall time of the run's last validation point at or
+    before it (``curve.json``)."""
+    from stable_baselines3 import PPO
+    cfg = load_config(run / "config.yaml")
+    curve = json.loads((run / "curve.json").read_text())
+    for steps, path in run_checkpoints(run, after):
+        with open(vecnormalize_for(path), "rb") as f:
+            norm = ObsNormalizer.from_vecnormalize(pickle.load(f))
+        ctrl = PolicyController(PPO.load(path, device="cpu"), cfg, "ppo", norm)
+        wall = max((p["wall_s"] for p in curve if p["timesteps"] <= steps), default=0.0)
+        yield steps, path, wall, ctrl
+
+
 def score_point(ctrl, cfg, args) -> dict:
     """One candidate's flights: the validation draws, then ``--calm`` and ``--fast-eights``."""
     res = evaluate_policy_draws(ctrl, cfg.train.eval_draws, cfg.train.eval_draw_seed)
@@ -116,29 +146,13 @@ def main() -> None:
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args()
     import torch
-    from stable_baselines3 import PPO
     torch.set_num_threads(1)
     cfg = load_config(args.run / "config.yaml")
-    curve = json.loads((args.run / "curve.json").read_text())
     after = args.after
     if args.from_level is not None:
         after = max(after, level_reached_at(args.run, args.from_level, cfg.curriculum.step) - 1)
-    found = []
-    for path in (args.run / "checkpoints").glob("model_*_steps.zip"):
-        m = re.fullmatch(r"model_(\d+)_steps\.zip", path.name)
-        if m and int(m.group(1)) > after:
-            found.append((int(m.group(1)), path))
-    final = args.run / "model_summary.json"
-    if final.is_file():  # the run's last model, saved at its end
-        found.append((int(json.loads(final.read_text())["timesteps"]), args.run / "model.zip"))
     points = []
-    for steps, path in sorted(found):
-        model = PPO.load(path, device="cpu")
-        pkl = vecnormalize_for(path)
-        with open(pkl, "rb") as f:
-            norm = ObsNormalizer.from_vecnormalize(pickle.load(f))
-        ctrl = PolicyController(model, cfg, "ppo", norm)
-        wall = max((p["wall_s"] for p in curve if p["timesteps"] <= steps), default=0.0)
+    for steps, path, wall, ctrl in checkpoint_controllers(args.run, after):
         point = {"timesteps": steps, "checkpoint": path.name, "wall_s": wall,
                  **score_point(ctrl, cfg, args)}
         points.append(point)

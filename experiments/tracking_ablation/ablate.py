@@ -3,10 +3,11 @@
     python experiments/tracking_ablation/ablate.py VARIANT [--recipe 8n|2n] [--timesteps N]
         [--seed S]
 
-``--recipe 8n`` (the default) is ``configs/training/ppo_track.yaml`` as shipped (8 N per
-unit action); ``2n`` is ``base_2n.yaml``, the same recipe at 2 N per unit action. Writes the
-variant's config to ``runs/ablation_RECIPE_VARIANT_sSEED/variant.yaml`` and trains it there
-with ``scripts/train_ppo.py`` (its validation curve is ``curve.json`` in that directory, its
+``--recipe 8n`` (the default) is the one-command ``ppo_track`` recipe from the hover policy,
+``experiments/fast_figure_eights/ppo_track_from_hover.yaml`` (8 N per unit action); ``2n`` is
+``base_2n.yaml``, the same recipe at 2 N per unit action. Writes the variant's config to
+``runs/ablation_RECIPE_VARIANT_sSEED/variant.yaml`` and trains it there with
+``scripts/train_ppo.py`` (its validation curve is ``curve.json`` in that directory, its
 curriculum decisions ``curriculum.json``). ``full`` is the recipe itself. Each variant
 changes only the keys below, so the other settings stay the recipe's.
 """
@@ -22,7 +23,7 @@ from pathlib import Path
 import yaml
 
 HERE = Path(__file__).parent
-RECIPES = {"8n": HERE.parents[1] / "configs" / "training" / "ppo_track.yaml",
+RECIPES = {"8n": HERE.parents[1] / "fast_figure_eights" / "ppo_track_from_hover.yaml",
            "2n": HERE / "base_2n.yaml"}
 DELETE = object()  # marks a key to remove, so the config's default applies
 #: applied to every variant, ``full`` included: a validation point every 250k steps

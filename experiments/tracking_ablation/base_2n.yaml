@@ -1,5 +1,6 @@
-# The ablation's base: configs/training/ppo_track.yaml at 2 N per unit action, the recipe the
-# ablation (experiments/tracking_ablation/README.md) was measured on; the shipped recipe is the
+# The ablation's base: the ppo_track recipe from the hover policy
+# (experiments/fast_figure_eights/ppo_track_from_hover.yaml) at 2 N per unit action, the recipe
+# the ablation (experiments/tracking_ablation/README.md) was measured on; that recipe is the
 # same at 8 N per unit action (experiments/tracking_action_authority).
 algo: ppo
 env:

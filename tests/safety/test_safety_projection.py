@@ -77,6 +77,8 @@ HARD_CASES = {
     "default": (PARAMS, {}),
     "cheap-slack": (PARAMS, {"rho": 0.01}),
     "no-cbf": (PARAMS, {"rho": 0.01, "cbf": False, "facets": 5, "cap_rings": 2}),
+    # the tracking recipes' shield (env.shield_config: {cbf: false}), otherwise the defaults
+    "band-free": (PARAMS, {"cbf": False}),
     "low-tmax": (LOW_TMAX, {"rho": 0.01}),
 }
 
