@@ -22,7 +22,7 @@ import numpy as np
 import slung_env  # noqa: F401  (registers the envs)
 from agents.common import artefact_paths
 from agents.config import TrainingConfig
-from agents.policies import ObsNormalizer
+from agents.policies import ObsNormalizer, numpy_actor
 from slung_env.envs.multi_agent import parallel_env
 from slung_env.envs.tracking_multi_agent import tracking_parallel_env
 from slung_env.wrappers import SafetyProjection
@@ -96,7 +96,10 @@ def load_checkpoint(path: Path, vecnorm: Path | None = None) -> Policy:
     """The deterministic policy saved at ``path`` (a model or checkpoint ``.zip``).
 
     Observations are normalised with the ``vecnorm`` VecNormalize pickle when it exists,
-    else with the ``MODEL_obs_norm.npz`` beside the model (all a shipped policy keeps).
+    else with the ``MODEL_obs_norm.npz`` beside the model (all a shipped policy keeps). The
+    actor runs as a saved policy's controller runs it (``agents.policies.numpy_actor``),
+    so a privileged-critic model, whose normalisation also covers the critic's privileged
+    entries, acts on the observation alone.
 
     Raises:
         ImportError: stable-baselines3 / torch are not installed (the ``train`` extra).
@@ -112,6 +115,10 @@ def load_checkpoint(path: Path, vecnorm: Path | None = None) -> Policy:
             norm = ObsNormalizer.from_vecnormalize(pickle.load(f))
     elif npz.is_file():
         norm = ObsNormalizer.load(npz)
+
+    actor = numpy_actor(model, norm, "ppo")
+    if actor is not None:
+        return actor
 
     def policy(obs: np.ndarray) -> np.ndarray:
         return model.predict(norm(obs) if norm is not None else obs, deterministic=True)[0]

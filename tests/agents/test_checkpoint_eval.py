@@ -66,5 +66,40 @@ def test_a_shipped_policy_is_flown_with_its_saved_normaliser(tmp_path):
     norm.save(tmp_path / "policy_obs_norm.npz")
     obs = rng.normal(size=62).astype(np.float32)
     flown = tc.load_checkpoint(path, None)(obs)
-    np.testing.assert_allclose(flown, model.predict(norm(obs), deterministic=True)[0])
+    # the numpy actor, as a saved policy's controller flies it: equal to SB3's to float32
+    np.testing.assert_allclose(flown, model.predict(norm(obs), deterministic=True)[0],
+                               rtol=0, atol=1e-6)
     assert not np.allclose(flown, model.predict(obs, deterministic=True)[0])
+
+
+def test_a_privileged_critic_model_acts_on_the_observation_alone(tmp_path):
+    # its normaliser covers the observation and the critic's privileged entries; the actor
+    # reads the observation only, as a saved policy's controller runs it
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    from agents.asymmetric import AsymmetricPolicy, PrivilegedCritic
+    from agents.policies import ObsNormalizer
+    from slung_env.envs.privileged import PRIVILEGED_SIZE
+    from slung_env.vector.sb3 import make_sb3_vec_env
+    venv = make_sb3_vec_env({}, 2, 0, env_id="SlungLoad-v1")
+    n_obs = venv.observation_space.shape[0]
+    model = PPO(AsymmetricPolicy, PrivilegedCritic(VecMonitor(venv)), n_steps=8, device="cpu",
+                policy_kwargs={"actor_obs_dim": n_obs, "net_arch": {"pi": [16], "vf": [16]}})
+    with torch.no_grad():
+        for p in model.policy.action_net.parameters():
+            p.normal_(0, 0.3)
+    path = tmp_path / "policy.zip"
+    model.save(path)
+    rng = np.random.default_rng(2)
+    norm = ObsNormalizer(rng.normal(size=n_obs + PRIVILEGED_SIZE),
+                         rng.uniform(0.5, 2.0, n_obs + PRIVILEGED_SIZE))
+    norm.save(tmp_path / "policy_obs_norm.npz")
+    policy = tc.load_checkpoint(path, None)
+    for _ in range(4):
+        obs = rng.normal(size=n_obs).astype(np.float32)
+        full = np.concatenate([obs, rng.normal(size=PRIVILEGED_SIZE)]).astype(np.float32)
+        a, _ = model.predict(norm(full[None]), deterministic=True)
+        np.testing.assert_allclose(policy(obs), np.clip(a[0], -1, 1), rtol=0, atol=1e-5)
+    venv.close()
