@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import dataclasses
 import sys
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -432,11 +433,16 @@ def is_policy_spec(spec: str) -> bool:
     return ":" in spec and spec.split(":", 1)[0] in POLICY_HEADS + RLLIB_HEADS
 
 
-def make_policy_controller(spec: str, params: SystemParams | None = None) -> PolicyController:
+def make_policy_controller(spec: str, params: SystemParams | None = None,
+                           env_changes: Mapping[str, Any] | None = None) -> PolicyController:
     """A ``Controller`` from ``"ppo:PATH"``, ``"ppo+shield:PATH"``, ``"marl:PATH"``, ...
 
+    ``env_changes``: fields of the policy's ``EnvConfig`` flown differently from its
+    training config, e.g. ``{"shield_config": {"cbf": False}}`` or
+    ``{"thrust_gain_compensation": False}`` (studies of what an option does at flight).
+
     Raises:
-        ValueError: unknown prefix, or model/env space mismatch.
+        ValueError: unknown prefix, model/env space mismatch, or a bad ``env_changes``.
         FileNotFoundError: missing model, config or normalisation file.
     """
     if ":" not in spec:
@@ -450,14 +456,27 @@ def make_policy_controller(spec: str, params: SystemParams | None = None) -> Pol
             kind, shield = head[: -len(suffix)], value
     if kind == "rllib":
         policy, rllib_cfg = load_exported(path)
-        return PolicyController(policy, rllib_cfg.policy_config(),
+        return PolicyController(policy, _with_env_changes(rllib_cfg.policy_config(), env_changes),
                                 "marl" if rllib_cfg.multi_agent else "ppo", None, params,
                                 shield, name=head)
     if kind not in POLICY_KINDS:
         raise ValueError(f"unknown policy kind {kind!r} in {spec!r}; use one of "
                          f"{list(POLICY_HEADS + RLLIB_HEADS)}")
     model, cfg, normalizer = load_policy(path, kind)
-    return PolicyController(model, cfg, kind, normalizer, params, shield, name=head)
+    return PolicyController(model, _with_env_changes(cfg, env_changes), kind, normalizer, params,
+                            shield, name=head)
+
+
+def _with_env_changes(cfg: TrainingConfig, env_changes: Mapping[str, Any] | None
+                      ) -> TrainingConfig:
+    """``cfg`` with ``env_changes`` applied to its ``env`` (validated as a config is)."""
+    if not env_changes:
+        return cfg
+    try:
+        env = dataclasses.replace(cfg.env, **env_changes)
+    except TypeError as e:  # an unknown field
+        raise ValueError(f"env_changes: {e}") from None
+    return dataclasses.replace(cfg, env=env)
 
 
 def make_controller_from_spec(spec: str, params: SystemParams | None = None) -> Any:

@@ -17,7 +17,6 @@ kept), and unshielded (``none``). Success: no termination and no slack event.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 from pathlib import Path
 
@@ -65,13 +64,12 @@ def edge_eight_seeds(count: int, distribution: TaskDistribution | None = None,
 def policy_with_shield(spec: str, variant: str, params: SystemParams):
     """The ``PolicyController`` of ``spec`` (``ppo:PATH``) with its shield as trained
     (``default``), without the band rows (``band_free``) or off (``none``)."""
-    from agents.policies import PolicyController, load_policy
+    from agents.policies import make_policy_controller
     kind, path = spec.split(":", 1)
-    model, cfg, normalizer = load_policy(path, kind)
-    if variant == "band_free":
-        cfg = dataclasses.replace(cfg, env=dataclasses.replace(cfg.env, shield_config=BAND_FREE))
-    shield = False if variant == "none" else None
-    return PolicyController(model, cfg, kind, normalizer, params, shield)
+    if variant == "none":
+        return make_policy_controller(f"{kind}-shield:{path}", params)
+    changes = {"shield_config": BAND_FREE} if variant == "band_free" else None
+    return make_policy_controller(spec, params, changes)
 
 
 def fly_edge_eights(ctrl, seeds: list[int], distribution: TaskDistribution | None = None

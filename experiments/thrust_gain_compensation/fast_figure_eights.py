@@ -14,7 +14,6 @@ terminations and the slack events.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import functools
 import json
 from pathlib import Path
@@ -37,11 +36,8 @@ def fast_figure_eight_distribution(period_s: tuple[float, float] | list[float] =
 
 def uncompensated_policy(spec: str, params):
     """The policy of ``spec`` (``ppo:PATH``) flown with ``thrust_gain_compensation`` off."""
-    from agents.policies import PolicyController, load_policy
-    model, cfg, normalizer = load_policy(spec.split(":", 1)[1], "ppo")
-    cfg = dataclasses.replace(cfg, env=dataclasses.replace(cfg.env,
-                                                           thrust_gain_compensation=False))
-    return PolicyController(model, cfg, "ppo", normalizer, params)
+    from agents.policies import make_policy_controller
+    return make_policy_controller(spec, params, {"thrust_gain_compensation": False})
 
 
 def main() -> None:

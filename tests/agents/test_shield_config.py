@@ -77,3 +77,17 @@ def test_the_per_vehicle_env_and_a_saved_policy_take_it(shield_config, band_rows
 def test_bad_shield_config_is_named(value, message):
     with pytest.raises(ValueError, match=message):
         _cfg(value)
+
+
+def test_a_shipped_policy_flies_with_changed_env_options():
+    from agents.policies import make_policy_controller
+    as_trained = make_policy_controller("ppo:ppo_shielded_hover", PARAMS)
+    band_free = make_policy_controller("ppo:ppo_shielded_hover", PARAMS,
+                                       {"shield_config": BAND_FREE})
+    assert _band_correction_n(as_trained._projector) > 1.0
+    assert _band_correction_n(band_free._projector) == 0.0
+    assert band_free.config.env.shield_config == BAND_FREE
+    with pytest.raises(ValueError, match="env_changes: .*bogus"):
+        make_policy_controller("ppo:ppo_shielded_hover", PARAMS, {"bogus": 1})
+    with pytest.raises(ValueError, match=r"env\.shield_config"):
+        make_policy_controller("ppo:ppo_shielded_hover", PARAMS, {"shield_config": {"rho": 0}})
