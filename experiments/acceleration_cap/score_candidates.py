@@ -10,7 +10,8 @@ Each candidate flies ``experiments/shield_band/score.py``'s 24 draws (the run co
 validation draws, 4 calm nominal-plant draws, 12 edge figure-eights) and the 12 draws at the
 top of the task's acceleration range (``cap_draws.py``), all in the training range, with the
 band-free shield: a run's checkpoints with their run's ``config.yaml``, an ``--also`` policy
-with its own config and ``shield_config: {cbf: false}``.
+with its own config and ``shield_config: {cbf: false}``. ``--merge`` adds the points of
+earlier outputs (the same draws: e.g. another process's share of the candidates).
 """
 
 from __future__ import annotations
@@ -52,10 +53,19 @@ def score_all(ctrl, cfg, edge: list[int], cap: list[int]) -> dict:
     return point
 
 
+def hard_limit_steps_by(run: Path, steps: int) -> int:
+    """Applied-command hard-limit steps of ``run``'s training up to ``steps`` (its
+    ``curve.json``: cumulative counts at each validation point)."""
+    curve = json.loads((run / "curve.json").read_text())
+    return max([p["hard_limit_steps"] for p in curve if p["timesteps"] <= steps], default=0)
+
+
 def pick(points: list[dict]) -> dict:
-    """The rule: among the candidates within ``SUCCESS_TOLERANCE`` successes of the most and
+    """The rule: a run checkpoint whose training had an applied-command hard-limit step by
+    then is out; among the others within ``SUCCESS_TOLERANCE`` successes of the most and
     within ``VALIDATION_RMSE_FACTOR`` of the lowest validation RMSE (max axis) among those,
     the lowest mean max-axis RMSE on the cap draws; the first listed wins a tie."""
+    points = [p for p in points if not p.get("training_hard_limit_steps")]
     best = max(p["total_successes"] for p in points)
     close = [p for p in points if p["total_successes"] >= best - SUCCESS_TOLERANCE]
     lowest = min(p["validation_rmse_max_axis_m"] for p in close)
@@ -68,18 +78,22 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("runs", type=Path, nargs="+")
     ap.add_argument("--also", nargs="*", default=[], help="policy specs scored beside")
+    ap.add_argument("--merge", type=Path, nargs="*", default=[],
+                    help="earlier outputs (--json) whose points join the pick, listed first")
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args()
     import torch
     torch.set_num_threads(1)
     edge = edge_eight_seeds(EDGE_DRAWS, edge_eight_distribution())
     cap = cap_seeds(CAP_DRAWS, cap_distribution())
-    points = []
+    points = [p for path in args.merge for p in json.loads(path.read_text())["points"]]
     for run in args.runs:
         cfg = load_config(run / "config.yaml")
         for steps, path, wall, ctrl in checkpoint_controllers(run):
             points.append({"run": run.name, "timesteps": steps, "checkpoint": path.name,
-                           "wall_s": wall, **score_all(ctrl, cfg, edge, cap)})
+                           "wall_s": wall,
+                           "training_hard_limit_steps": hard_limit_steps_by(run, steps),
+                           **score_all(ctrl, cfg, edge, cap)})
             print(json.dumps(points[-1]), flush=True)
     cfg = load_config(args.runs[0] / "config.yaml")
     for spec in args.also:
