@@ -5,8 +5,9 @@
 # lengths, rotor efficiencies, wind and episode progress: agents/asymmetric.py), a reward under
 # which surviving pays, a training-only 1 m bound on the payload error, the full task from the
 # first step (agents/curriculum.py), each UAV's command divided by its own thrust-gain
-# estimate, a share of calm nominal-plant episodes, and a shield without the cable-angle band
-# rows (experiments/shield_band), on the native vector env. ppo_track is its 7.0M checkpoint.
+# estimate, a share of calm nominal-plant episodes, a shield without the cable-angle band rows
+# (experiments/shield_band), and fast figure-eights on half the training episodes
+# (experiments/acceleration_cap), on the native vector env. ppo_track is its 1.0M checkpoint.
 # The one-command recipe from the hover policy: experiments/fast_figure_eights/ppo_track_from_hover.yaml.
 # python scripts/train_ppo.py --config configs/training/ppo_track.yaml --out runs/ppo_track
 algo: ppo
@@ -23,6 +24,10 @@ env:
   shield: true
   shield_config: {cbf: false}  # the shield keeps the hard limits and the tension rows; the
                                 # cable-angle band is left to the policy (experiments/shield_band)
+  tracking:                     # training only (validation flies the task's): figure-eights of
+                                # period 3-6 s, 17.5 % of draws at >= 6 m/s^2 (the task's 1.3 %)
+    weights: {waypoints: 0.3, lissajous: 0.5, hover: 0.2}
+    lissajous: {period_s: [3.0, 6.0], frequency_ratios: [2], amplitude_xy_m: [0.5, 1.8]}
   reward_weights:
     alive: 3.0                  # > 2 / m x 1 m: a step within 1 m of the reference pays
     effort: 0.8                 # 16 x the defaults: the same cost per N^2 as at 2 N per unit
@@ -53,11 +58,12 @@ curriculum:
   success_rate: 0.8
   success_error_m: 0.25
 train:
-  total_timesteps: 8000000     # 20 min of training; ppo_track is its 7.0M checkpoint (17 min)
+  total_timesteps: 1000000     # the 8.0M-step run's checkpoints after 1.0M had applied-command
+                               # hard-limit steps (experiments/acceleration_cap)
   n_envs: 32
   vec_env: native
   seed: 0
   eval_freq: 500000
   eval_draws: 8
   eval_draw_seed: 900000
-  checkpoint_freq: 1000000
+  checkpoint_freq: 500000

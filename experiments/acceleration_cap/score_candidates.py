@@ -76,12 +76,14 @@ def pick(points: list[dict]) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("runs", type=Path, nargs="+")
+    ap.add_argument("runs", type=Path, nargs="*")
     ap.add_argument("--also", nargs="*", default=[], help="policy specs scored beside")
     ap.add_argument("--merge", type=Path, nargs="*", default=[],
                     help="earlier outputs (--json) whose points join the pick, listed first")
     ap.add_argument("--json", type=Path, default=None)
     args = ap.parse_args()
+    if args.also and not args.runs:
+        ap.error("--also flies the first run's validation draws: give a run")
     import torch
     torch.set_num_threads(1)
     edge = edge_eight_seeds(EDGE_DRAWS, edge_eight_distribution())
@@ -95,8 +97,8 @@ def main() -> None:
                            "training_hard_limit_steps": hard_limit_steps_by(run, steps),
                            **score_all(ctrl, cfg, edge, cap)})
             print(json.dumps(points[-1]), flush=True)
-    cfg = load_config(args.runs[0] / "config.yaml")
     for spec in args.also:
+        cfg = load_config(args.runs[0] / "config.yaml")
         ctrl = policy_with_shield(spec, "band_free", SystemParams())
         points.append({"policy": spec, **score_all(ctrl, cfg, edge, cap)})
         print(json.dumps(points[-1]), flush=True)
