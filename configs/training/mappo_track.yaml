@@ -1,11 +1,14 @@
-# MAPPO on the tracking task from the RL-trained per-vehicle hover policy (marl_hover, itself
-# shielded per-vehicle PPO from a random network), shielded, no teacher anywhere: one actor
-# network shared by both vehicles, each acting on its own (mirrored) observation, the PettingZoo
-# agent's (agents/mirror_policy.py; NumpyActor.vehicle_actors runs it per vehicle), and a
-# centralised critic on the joint observation (the PettingZoo state()) plus the privileged
-# state: true payload mass, cable lengths, rotor efficiencies, wind, episode progress
-# (agents/asymmetric.py); one PPO ratio for the joint action (agents/ppo.py on the native
-# vector env). Otherwise ppo_track.yaml's settings.
+# MAPPO on the tracking task, shielded, no teacher anywhere: one actor network shared by both
+# vehicles, each acting on its own (mirrored) observation, the PettingZoo agent's
+# (agents/mirror_policy.py; NumpyActor.vehicle_actors runs it per vehicle), and a centralised
+# critic on the joint observation (the PettingZoo state()) plus the privileged state: true
+# payload mass, cable lengths, rotor efficiencies, wind, episode progress (agents/asymmetric.py);
+# one PPO ratio for the joint action (agents/ppo.py on the native vector env). Fine-tuned from
+# the MAPPO policy trained from the RL-trained per-vehicle hover policy (marl_hover, itself
+# shielded per-vehicle PPO from a random network; experiments/acceleration_cap/results/
+# mappo_track_from_hover.yaml), with a shield without the cable-angle band rows
+# (experiments/shield_band) and fast figure-eights on half the training episodes
+# (experiments/acceleration_cap). mappo_track is its 1.0M checkpoint.
 # python scripts/train_ppo.py --config configs/training/mappo_track.yaml --out runs/mappo_track
 algo: ppo
 env:
@@ -19,8 +22,12 @@ env:
   command_rate: reference       # the reference's thrust rate, the action unfiltered
   thrust_gain_compensation: true  # each UAV's command / its own thrust-gain estimate
   shield: true
-  shield_config: {cbf: false}  # flown with a shield without the cable-angle band rows (picked by
-                                # experiments/shield_band's rule; trained with them)
+  shield_config: {cbf: false}  # the shield keeps the hard limits and the tension rows; the
+                                # cable-angle band is left to the policy (experiments/shield_band)
+  tracking:                     # training only (validation flies the task's): figure-eights of
+                                # period 3-6 s, 17.5 % of draws at >= 6 m/s^2 (the task's 1.3 %)
+    weights: {waypoints: 0.3, lissajous: 0.5, hover: 0.2}
+    lissajous: {period_s: [3.0, 6.0], frequency_ratios: [2], amplitude_xy_m: [0.5, 1.8]}
   reward_weights:
     alive: 3.0                  # > 2 / m x 1 m: a step within 1 m of the reference pays
     effort: 0.8                 # 16 x the defaults: the same cost per N^2 as at 2 N per unit
@@ -28,11 +35,8 @@ env:
   termination:
     max_position_error_m: 1.0   # training only (evaluation: the task's 3 m): no surviving far off
 ppo:
-  init_from: marl_hover           # its per-vehicle network and head; log std per vehicle
-  # inputs whose hover statistics mislead on the tracking task (experiments/rl_tracking_chain):
-  # yaw (constant while hovering) and the tensions (one payload mass in hover training)
-  init_drop_inputs: [uav_x_axis_0, uav_x_axis_1, "uav_body_rate_0[2]", "uav_body_rate_1[2]", tension_0, tension_1]
-  critic_warmup_steps: 100000   # the new critic learns before the copied actor moves
+  init_from: experiments/acceleration_cap/results/mappo_track_from_hover.zip
+  critic_warmup_steps: 100000   # the copied critic adjusts before the actor moves
   learning_rate: 0.0001
   target_kl: 0.01
   n_steps: 256                  # x 32 envs = 8192 samples per update
@@ -45,14 +49,13 @@ ppo:
   privileged_critic: true
   mirror_equivariant: true
 curriculum:
-  start_level: 0.0
+  start_level: 1.0             # the start policy flies the full task
   step: 0.1
   window: 32
   success_rate: 0.8
   success_error_m: 0.25
 train:
-  total_timesteps: 18500000    # trained as 4M, then --resume of its model to 8M and to 17M,
-                               # then to 18.5M with thrust_gain_compensation
+  total_timesteps: 1000000     # the pick among an 8.0M-step run's checkpoints (experiments/acceleration_cap)
   n_envs: 32
   vec_env: native
   seed: 0

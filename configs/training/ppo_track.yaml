@@ -58,8 +58,7 @@ curriculum:
   success_rate: 0.8
   success_error_m: 0.25
 train:
-  total_timesteps: 1000000     # the 8.0M-step run's checkpoints after 1.0M had applied-command
-                               # hard-limit steps (experiments/acceleration_cap)
+  total_timesteps: 1000000     # the pick among an 8.0M-step run's checkpoints (experiments/acceleration_cap)
   n_envs: 32
   vec_env: native
   seed: 0

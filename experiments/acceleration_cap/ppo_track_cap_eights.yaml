@@ -1,4 +1,4 @@
-# configs/training/ppo_track.yaml trained on figure-eights (k = 2) of period 3-6 s with both amplitudes >= 0.5 m on half the episodes
+# experiments/shield_band/ppo_track_band_free.yaml trained on figure-eights (k = 2) of period 3-6 s with both amplitudes >= 0.5 m on half the episodes
 # (experiments/acceleration_cap/README.md); everything else as there.
 # python scripts/train_ppo.py --config experiments/acceleration_cap/ppo_track_cap_eights.yaml --out runs/ppo_track_cap_eights
 algo: ppo

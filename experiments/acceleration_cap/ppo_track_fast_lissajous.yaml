@@ -1,4 +1,4 @@
-# configs/training/ppo_track.yaml trained on Lissajous curves (ellipses and figure-eights) of period 3-6 s with both amplitudes >= 0.5 m on half the episodes
+# experiments/shield_band/ppo_track_band_free.yaml trained on Lissajous curves (ellipses and figure-eights) of period 3-6 s with both amplitudes >= 0.5 m on half the episodes
 # (experiments/acceleration_cap/README.md); everything else as there.
 # python scripts/train_ppo.py --config experiments/acceleration_cap/ppo_track_fast_lissajous.yaml --out runs/ppo_track_fast_lissajous
 algo: ppo

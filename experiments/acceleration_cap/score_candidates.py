@@ -2,7 +2,7 @@
 (README.md: the pick rule).
 
     python experiments/acceleration_cap/score_candidates.py runs/ppo_track_cap_eights \
-        runs/ppo_track_fast_lissajous runs/ppo_track \
+        runs/ppo_track_fast_lissajous runs/ppo_track_band_free \
         --also ppo:experiments/thrust_gain_compensation/results/ppo_track_chain.zip \
         --json experiments/acceleration_cap/results/scores.json
 

@@ -1,5 +1,6 @@
 # Safe-RL comparison on the tracking task, arm 'band_free': the 'shield' arm (shield.yaml) with
-# the shield of configs/training/ppo_track.yaml, without the cable-angle band rows. The recipe
+# the shield of configs/training/ppo_track.yaml (env.shield_config: {cbf: false}), without the
+# cable-angle band rows. The recipe
 # from the hover policy (experiments/fast_figure_eights/ppo_track_from_hover.yaml) without its
 # thrust-gain compensation and calm nominal episodes, with the curriculum at level 1.0 from
 # the start, 400k steps. The seed is set on the command line (README.md here).

@@ -22,7 +22,7 @@ env:
   termination:
     max_position_error_m: 1.0   # training only (evaluation: the task's 3 m): no surviving far off
 ppo:
-  init_from: mappo_track
+  init_from: experiments/acceleration_cap/results/mappo_track_from_hover.zip
   critic_warmup_steps: 100000   # the copied critic adjusts before the actor moves
   learning_rate: 0.0001
   target_kl: 0.01
