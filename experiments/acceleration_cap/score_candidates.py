@@ -54,8 +54,9 @@ def score_all(ctrl, cfg, edge: list[int], cap: list[int]) -> dict:
 
 
 def hard_limit_steps_by(run: Path, steps: int) -> int:
-    """Applied-command hard-limit steps of ``run``'s training up to ``steps`` (its
-    ``curve.json``: cumulative counts at each validation point)."""
+    """Applied-command hard-limit steps of ``run``'s training up to ``steps``: the
+    cumulative count of its last validation point at or before ``steps`` (``curve.json``;
+    the recipes validate at every checkpoint)."""
     curve = json.loads((run / "curve.json").read_text())
     return max([p["hard_limit_steps"] for p in curve if p["timesteps"] <= steps], default=0)
 
