@@ -7,8 +7,8 @@
 # the MAPPO policy trained from the RL-trained per-vehicle hover policy (marl_hover, itself
 # shielded per-vehicle PPO from a random network; experiments/acceleration_cap/results/
 # mappo_track_from_hover.yaml), with a shield without the cable-angle band rows
-# (experiments/shield_band) and fast figure-eights on half the training episodes
-# (experiments/acceleration_cap). mappo_track is its 1.0M checkpoint.
+# (experiments/shield_band), at a learning rate of 3e-5 (experiments/acceleration_cap).
+# mappo_track is its 2.0M checkpoint.
 # python scripts/train_ppo.py --config configs/training/mappo_track.yaml --out runs/mappo_track
 algo: ppo
 env:
@@ -24,10 +24,6 @@ env:
   shield: true
   shield_config: {cbf: false}  # the shield keeps the hard limits and the tension rows; the
                                 # cable-angle band is left to the policy (experiments/shield_band)
-  tracking:                     # training only (validation flies the task's): figure-eights of
-                                # period 3-6 s, 17.5 % of draws at >= 6 m/s^2 (the task's 1.3 %)
-    weights: {waypoints: 0.3, lissajous: 0.5, hover: 0.2}
-    lissajous: {period_s: [3.0, 6.0], frequency_ratios: [2], amplitude_xy_m: [0.5, 1.8]}
   reward_weights:
     alive: 3.0                  # > 2 / m x 1 m: a step within 1 m of the reference pays
     effort: 0.8                 # 16 x the defaults: the same cost per N^2 as at 2 N per unit
@@ -37,7 +33,7 @@ env:
 ppo:
   init_from: experiments/acceleration_cap/results/mappo_track_from_hover.zip
   critic_warmup_steps: 100000   # the copied critic adjusts before the actor moves
-  learning_rate: 0.0001
+  learning_rate: 0.00003        # at 1e-4 the validation RMSE drifted up over 8M steps
   target_kl: 0.01
   n_steps: 256                  # x 32 envs = 8192 samples per update
   batch_size: 2048
@@ -55,7 +51,7 @@ curriculum:
   success_rate: 0.8
   success_error_m: 0.25
 train:
-  total_timesteps: 1000000     # the pick among an 8.0M-step run's checkpoints (experiments/acceleration_cap)
+  total_timesteps: 2000000     # the pick among a 4.0M-step run's checkpoints (experiments/acceleration_cap)
   n_envs: 32
   vec_env: native
   seed: 0

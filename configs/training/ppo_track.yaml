@@ -7,7 +7,8 @@
 # first step (agents/curriculum.py), each UAV's command divided by its own thrust-gain
 # estimate, a share of calm nominal-plant episodes, a shield without the cable-angle band rows
 # (experiments/shield_band), and fast figure-eights on half the training episodes
-# (experiments/acceleration_cap), on the native vector env. ppo_track is its 1.0M checkpoint.
+# (experiments/acceleration_cap), on the native vector env, at a learning rate of 3e-5.
+# ppo_track is its final model (4.0M steps).
 # The one-command recipe from the hover policy: experiments/fast_figure_eights/ppo_track_from_hover.yaml.
 # python scripts/train_ppo.py --config configs/training/ppo_track.yaml --out runs/ppo_track
 algo: ppo
@@ -41,7 +42,8 @@ env:
 ppo:
   init_from: experiments/thrust_gain_compensation/results/ppo_track_chain.zip
   critic_warmup_steps: 100000   # the copied critic adjusts before the actor moves
-  learning_rate: 0.0001
+  learning_rate: 0.00003        # at 1e-4 the validation drifted after 2M steps into shield
+                                # fallbacks (experiments/acceleration_cap)
   target_kl: 0.01
   n_steps: 256                  # x 32 envs = 8192 samples per update
   batch_size: 2048
@@ -58,7 +60,7 @@ curriculum:
   success_rate: 0.8
   success_error_m: 0.25
 train:
-  total_timesteps: 1000000     # the pick among an 8.0M-step run's checkpoints (experiments/acceleration_cap)
+  total_timesteps: 4000000
   n_envs: 32
   vec_env: native
   seed: 0

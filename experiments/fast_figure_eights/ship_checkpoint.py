@@ -1,4 +1,4 @@
-"""Ship one checkpoint of a training run as a policy of ``agents/pretrained``.
+"""Ship one checkpoint (or the final model) of a training run as a policy of ``agents/pretrained``.
 
     python experiments/fast_figure_eights/ship_checkpoint.py runs/fresh_a 7000000 \
         --name ppo_track --validation results/fresh_a_validation.json \
@@ -31,7 +31,8 @@ CONFIGS = Path(__file__).resolve().parents[2] / "configs" / "training"
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run", type=Path)
-    ap.add_argument("steps", type=int, help="the checkpoint's step count")
+    ap.add_argument("steps", type=int,
+                    help="the checkpoint's step count (the run's last: its final model)")
     ap.add_argument("--name", required=True)
     ap.add_argument("--validation", type=Path, required=True,
                     help="validate_checkpoints.py --json output holding the checkpoint")
@@ -41,11 +42,12 @@ def main() -> None:
     recipe = CONFIGS / f"{args.name}.yaml"
     if load_config(recipe) != load_config(args.run / "config.yaml"):
         raise ValueError(f"{recipe} is not the recipe {args.run} trained with")
-    ckpt = args.run / "checkpoints"
-    model = ckpt / f"model_{args.steps}_steps.zip"
+    run = json.loads((args.run / "model_summary.json").read_text())
+    # the run's final model (model.zip) when STEPS is its last step, else a checkpoint
+    model = (args.run / "model.zip" if args.steps == run["timesteps"]
+             else args.run / "checkpoints" / f"model_{args.steps}_steps.zip")
     with open(vecnormalize_for(model), "rb") as f:
         normalizer = ObsNormalizer.from_vecnormalize(pickle.load(f))
-    run = json.loads((args.run / "model_summary.json").read_text())
     curve = json.loads((args.run / "curve.json").read_text())
     validation = json.loads(args.validation.read_text())
     at_ckpt = [p for p in curve if p["timesteps"] == args.steps]
