@@ -63,11 +63,12 @@ def cap_seeds(count: int, distribution: TaskDistribution | None = None,
 
 def fly_cap_draws(ctrl, seeds: list[int], distribution: TaskDistribution | None = None
                   ) -> dict:
-    """``ctrl`` on the draws ``seeds``: successes, per-draw RMSE and the mean and median
-    over the draws of the max-axis RMSE (m)."""
+    """``ctrl`` on the draws ``seeds``: successes, per-draw RMSE, each draw's max-axis RMSE
+    and their mean and median over the draws (m)."""
     res = fly_edge_eights(ctrl, seeds, distribution or cap_distribution())
     worst_axis = [max(r["rmse_m"].values()) for r in res["per_draw"]]
-    return {**res, "rmse_max_axis_mean_m": round(float(np.mean(worst_axis)), 4),
+    return {**res, "rmse_max_axis_per_draw_m": worst_axis,
+            "rmse_max_axis_mean_m": round(float(np.mean(worst_axis)), 4),
             "rmse_max_axis_median_m": round(float(np.median(worst_axis)), 4)}
 
 

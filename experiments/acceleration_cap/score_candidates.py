@@ -46,8 +46,7 @@ def score_all(ctrl, cfg, edge: list[int], cap: list[int]) -> dict:
     point["total_successes"] += flown["successes"]
     point["cap_rmse_max_axis_mean_m"] = flown["rmse_max_axis_mean_m"]
     point["cap_rmse_max_axis_median_m"] = flown["rmse_max_axis_median_m"]
-    point["cap_rmse_max_axis_per_draw_m"] = [max(r["rmse_m"].values())
-                                             for r in flown["per_draw"]]
+    point["cap_rmse_max_axis_per_draw_m"] = flown["rmse_max_axis_per_draw_m"]
     point["failures"]["cap"] = [(r["seed"], r["termination"], r["slack_events"])
                                 for r in flown["per_draw"] if not r["success"]]
     return point
@@ -98,8 +97,9 @@ def main() -> None:
                            "training_hard_limit_steps": hard_limit_steps_by(run, steps),
                            **score_all(ctrl, cfg, edge, cap)})
             print(json.dumps(points[-1]), flush=True)
-    for spec in args.also:
+    if args.also:  # they fly the first run's validation draws
         cfg = load_config(args.runs[0] / "config.yaml")
+    for spec in args.also:
         ctrl = policy_with_shield(spec, "band_free", SystemParams())
         points.append({"policy": spec, **score_all(ctrl, cfg, edge, cap)})
         print(json.dumps(points[-1]), flush=True)

@@ -10,10 +10,12 @@ earlier stage of the same study (``experiments/rl_tracking_chain``), made by its
 
 from __future__ import annotations
 
+import functools
 import json
 from pathlib import Path
 
 import pytest
+import yaml
 
 from agents.common import artefact_paths
 from agents.config import load_config
@@ -25,12 +27,13 @@ RECIPES = sorted([*ROOT.glob("configs/training/*.yaml"), *ROOT.glob("experiments
 SHIPPED = sorted((ROOT / "agents" / "pretrained").glob("*_summary.json"))
 
 
+@functools.cache
 def _start(path: Path) -> str | None:
-    """The recipe's ``ppo.init_from`` (None: it is not a PPO recipe or starts afresh)."""
-    try:
-        cfg = load_config(path)
-    except (ValueError, KeyError, TypeError):
-        return None  # a study file that is not a training config (e.g. a draw set)
+    """The recipe's ``ppo.init_from`` (None: it starts afresh, or is an RLlib config, which
+    ``agents.rllib`` reads and which has no ``init_from``)."""
+    if str(yaml.safe_load(path.read_text()).get("algo", "")).startswith("rllib"):
+        return None
+    cfg = load_config(path)
     return cfg.ppo.init_from if cfg.ppo is not None else None
 
 
